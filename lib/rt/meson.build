@@ -1,0 +1,15 @@
+# Runtime library: libm + ERFA only.  One idea per file; add new files here.
+rt_sources = files(
+  'status.c',
+)
+
+rt_deps = [m_dep, erfa_dep]
+
+umbra_rt = static_library('umbra-rt', rt_sources,
+  include_directories: [public_inc, config_inc],
+  dependencies: rt_deps,
+  pic: true)
+
+umbra_rt_dep = declare_dependency(link_with: umbra_rt,
+  include_directories: [public_inc, config_inc],
+  dependencies: rt_deps)

@@ -1,0 +1,22 @@
+# The umbra command-line tool: one file per subcommand, no physics here.
+tool_sources = files(
+  'umbra.c',
+  'tool_util.c',
+  'json.c',
+)
+
+tool_deps = [umbra_render_dep, umbra_prep_dep, umbra_rt_dep, glib_dep]
+if cairo_dep.found()
+  tool_deps += cairo_dep
+endif
+if mpi_dep.found()
+  tool_deps += mpi_dep
+endif
+if hdf5_dep.found()
+  tool_deps += hdf5_dep
+endif
+
+umbra_exe = executable('umbra', tool_sources,
+  include_directories: [public_inc, config_inc],
+  dependencies: tool_deps,
+  install: true)

@@ -1,0 +1,76 @@
+/* umbra command-line tool: subcommand entry points and shared helpers.
+ * The tool holds no physics: every subcommand parses options, calls the
+ * libraries and prints.  Exit status: 0 ok, 1 the check found problems,
+ * 2 bad input or usage. */
+#ifndef UMBRA_TOOL_H
+#define UMBRA_TOOL_H
+
+#include <stdio.h>
+#include <stddef.h>
+
+#include "umbra/status.h"
+
+enum {
+	TOOL_EXIT_OK = 0,
+	TOOL_EXIT_PROBLEMS = 1,
+	TOOL_EXIT_USAGE = 2,
+};
+
+/* One subcommand.  argv[0] is the subcommand name. */
+struct tool_command {
+	const char *name;
+	const char *summary;
+	int (*run)(int argc, char **argv);
+};
+
+/* Subcommands (one file each: src/cmd_<name>.c).  Add new ones here and in
+ * the table in src/umbra.c. */
+int cmd_info(int argc, char **argv);
+int cmd_check(int argc, char **argv);
+int cmd_fix(int argc, char **argv);
+int cmd_render(int argc, char **argv);
+int cmd_tables(int argc, char **argv);
+int cmd_table(int argc, char **argv);
+int cmd_env(int argc, char **argv);
+int cmd_sim(int argc, char **argv);
+int cmd_plot(int argc, char **argv);
+int cmd_albedo(int argc, char **argv);
+
+/* Print "umbra <cmd>: <message>" to stderr; returns TOOL_EXIT_USAGE. */
+int tool_fail(const char *cmd, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+
+/* Print an umb_err as "umbra <cmd>: <msg>"; returns TOOL_EXIT_USAGE. */
+int tool_fail_err(const char *cmd, const struct umb_err *err);
+
+/* Parse "X,Y,Z" (n comma-separated doubles) into out; 0 on success. */
+int tool_parse_doubles(const char *text, double *out, size_t n);
+
+/* Parse a comma-separated list of unsigned integers ("3,7,12"); allocates
+ * *out (g_free); returns 0 on success. */
+int tool_parse_index_list(const char *text, size_t **out, size_t *count);
+
+/* Write data to path atomically (temporary file in the same folder, then
+ * rename).  Returns 0 or fills err. */
+int tool_write_atomic(const char *path, const void *data, size_t len, struct umb_err *err);
+
+/* Temporary file name next to path for an atomic write by a library that
+ * writes the file itself (g_free the result).  Rename it with
+ * tool_commit_temp(), or remove it with tool_discard_temp(). */
+char *tool_temp_path(const char *path);
+int tool_commit_temp(const char *tmp, const char *path, struct umb_err *err);
+void tool_discard_temp(const char *tmp);
+
+/* Progress bar on stderr when it is a terminal and not quiet. */
+struct tool_progress {
+	const char *label;
+	double total;
+	double start_s;
+	double last_draw_s;
+	int enabled;
+};
+void tool_progress_start(struct tool_progress *p, const char *label, double total, int quiet);
+void tool_progress_update(struct tool_progress *p, double done);
+void tool_progress_end(struct tool_progress *p);
+double tool_now_s(void);
+
+#endif

@@ -1,0 +1,190 @@
+/* Shared helpers of the umbra tool: messages, parsing, atomic writes, progress. */
+#include "tool.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <glib.h>
+#include <glib/gstdio.h>
+
+int tool_fail(const char *cmd, const char *fmt, ...)
+{
+	va_list ap;
+	fprintf(stderr, "umbra %s: ", cmd);
+	va_start(ap, fmt);
+	vfprintf(stderr, fmt, ap);
+	va_end(ap);
+	fputc('\n', stderr);
+	return TOOL_EXIT_USAGE;
+}
+
+int tool_fail_err(const char *cmd, const struct umb_err *err)
+{
+	return tool_fail(cmd, "%s", err && err->msg[0] ? err->msg : umb_status_str(err ? err->status : UMB_ERR_INVALID));
+}
+
+int tool_parse_doubles(const char *text, double *out, size_t n)
+{
+	double tmp[64];
+	const char *p = text;
+	if (!text || n == 0 || n > 64)
+		return -1;
+	for (size_t i = 0; i < n; i++) {
+		char *end;
+		errno = 0;
+		tmp[i] = strtod(p, &end);
+		if (end == p || errno == ERANGE || !isfinite(tmp[i]))
+			return -1;
+		p = end;
+		while (*p == ' ')
+			p++;
+		if (i + 1 < n) {
+			if (*p != ',')
+				return -1;
+			p++;
+		}
+	}
+	if (*p != '\0')
+		return -1;
+	memcpy(out, tmp, n * sizeof *out);
+	return 0;
+}
+
+int tool_parse_index_list(const char *text, size_t **out, size_t *count)
+{
+	GArray *a = g_array_new(FALSE, FALSE, sizeof(size_t));
+	const char *p = text;
+	if (!text || !*text)
+		goto fail;
+	for (;;) {
+		char *end;
+		unsigned long long v;
+		if (*p < '0' || *p > '9')
+			goto fail;
+		errno = 0;
+		v = strtoull(p, &end, 10);
+		if (errno)
+			goto fail;
+		size_t s = (size_t)v;
+		g_array_append_val(a, s);
+		p = end;
+		if (*p == '\0')
+			break;
+		if (*p != ',')
+			goto fail;
+		p++;
+	}
+	*count = a->len;
+	*out = (size_t *)(void *)g_array_free(a, FALSE);
+	return 0;
+fail:
+	g_array_free(a, TRUE);
+	return -1;
+}
+
+char *tool_temp_path(const char *path)
+{
+	char *dir = g_path_get_dirname(path);
+	char *base = g_path_get_basename(path);
+	char *tmp = g_strdup_printf("%s/.%s.tmp-%ld", dir, base, (long)getpid());
+	g_free(dir);
+	g_free(base);
+	return tmp;
+}
+
+int tool_commit_temp(const char *tmp, const char *path, struct umb_err *err)
+{
+	if (g_rename(tmp, path) != 0) {
+		int e = errno;
+		g_unlink(tmp);
+		umb_err_set(err, UMB_ERR_IO, "%s: cannot rename temporary file: %s", path, g_strerror(e));
+		return -1;
+	}
+	return 0;
+}
+
+void tool_discard_temp(const char *tmp)
+{
+	if (tmp)
+		g_unlink(tmp);
+}
+
+int tool_write_atomic(const char *path, const void *data, size_t len, struct umb_err *err)
+{
+	char *tmp = tool_temp_path(path);
+	FILE *f = fopen(tmp, "wb");
+	if (!f) {
+		umb_err_set(err, UMB_ERR_IO, "%s: cannot write: %s", path, g_strerror(errno));
+		g_free(tmp);
+		return -1;
+	}
+	if (len && fwrite(data, 1, len, f) != len) {
+		fclose(f);
+		tool_discard_temp(tmp);
+		umb_err_set(err, UMB_ERR_IO, "%s: write failed", path);
+		g_free(tmp);
+		return -1;
+	}
+	if (fflush(f) != 0 || fsync(fileno(f)) != 0 || fclose(f) != 0) {
+		tool_discard_temp(tmp);
+		umb_err_set(err, UMB_ERR_IO, "%s: write failed: %s", path, g_strerror(errno));
+		g_free(tmp);
+		return -1;
+	}
+	int rc = tool_commit_temp(tmp, path, err);
+	g_free(tmp);
+	return rc;
+}
+
+double tool_now_s(void)
+{
+	struct timespec ts;
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+void tool_progress_start(struct tool_progress *p, const char *label, double total, int quiet)
+{
+	p->label = label;
+	p->total = total > 0 ? total : 1;
+	p->start_s = tool_now_s();
+	p->last_draw_s = 0;
+	p->enabled = !quiet && isatty(fileno(stderr));
+}
+
+void tool_progress_update(struct tool_progress *p, double done)
+{
+	double now, frac, el, left;
+	int width = 30, fill;
+	if (!p->enabled)
+		return;
+	now = tool_now_s();
+	if (now - p->last_draw_s < 0.1 && done < p->total)
+		return;
+	p->last_draw_s = now;
+	frac = done / p->total;
+	if (frac > 1)
+		frac = 1;
+	el = now - p->start_s;
+	left = frac > 0 ? el * (1 - frac) / frac : 0;
+	fill = (int)(frac * width + 0.5);
+	fprintf(stderr, "\r%s [", p->label);
+	for (int i = 0; i < width; i++)
+		fputc(i < fill ? '#' : '.', stderr);
+	fprintf(stderr, "] %5.1f%%  %.0f/%.0f  %.1f/s  %.0fs left ", 100 * frac, done, p->total,
+		el > 0 ? done / el : 0, left);
+	fflush(stderr);
+}
+
+void tool_progress_end(struct tool_progress *p)
+{
+	if (p->enabled) {
+		tool_progress_update(p, p->total);
+		fputc('\n', stderr);
+	}
+}

@@ -1,0 +1,44 @@
+/* umbra: command-line front end.  Dispatches to one file per subcommand. */
+#include <stdio.h>
+#include <string.h>
+
+#include "umbra-config.h"
+#include "tool.h"
+
+/* Add a subcommand here (and its prototype in tool.h). */
+static const struct tool_command commands[] = {
+	{ NULL, NULL, NULL },
+};
+
+static void usage(FILE *f)
+{
+	fprintf(f, "Usage: umbra COMMAND [OPTIONS...]\n\n"
+		   "Umbra " UMBRA_VERSION ": satellite CAD model to surface force/torque tables, and the\n"
+		   "closed-loop simulation that uses them.\n\nCommands:\n");
+	for (const struct tool_command *c = commands; c->name; c++)
+		fprintf(f, "  %-10s %s\n", c->name, c->summary);
+	fprintf(f, "\nRun 'umbra COMMAND --help' for the options of a command.\n"
+		   "Exit status: 0 ok, 1 the check found problems, 2 bad input or usage.\n");
+}
+
+int main(int argc, char **argv)
+{
+	if (argc < 2) {
+		usage(stderr);
+		return TOOL_EXIT_USAGE;
+	}
+	if (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") || !strcmp(argv[1], "help")) {
+		usage(stdout);
+		return TOOL_EXIT_OK;
+	}
+	if (!strcmp(argv[1], "--version")) {
+		printf("umbra %s\n", UMBRA_VERSION);
+		return TOOL_EXIT_OK;
+	}
+	for (const struct tool_command *c = commands; c->name; c++)
+		if (!strcmp(argv[1], c->name))
+			return c->run(argc - 1, argv + 1);
+	fprintf(stderr, "umbra: unknown command '%s'\n\n", argv[1]);
+	usage(stderr);
+	return TOOL_EXIT_USAGE;
+}

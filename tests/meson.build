@@ -1,0 +1,51 @@
+# One GTest program per module, TAP protocol.  Add a module's test name to
+# the list of its layer; tests/test-<name>.c is built and run.
+test_env = environment()
+test_env.set('UMBRA_SOURCE_DIR', meson.project_source_root())
+test_env.set('UMBRA_BUILD_DIR', meson.project_build_root())
+test_env.set('UMBRA_EXE', umbra_exe.full_path())
+test_env.set('G_TEST_SRCDIR', meson.current_source_dir())
+test_env.set('G_TEST_BUILDDIR', meson.current_build_dir())
+test_env.set('G_DEBUG', 'fatal-criticals')
+test_env.set('OMPI_ALLOW_RUN_AS_ROOT', '1')
+test_env.set('OMPI_ALLOW_RUN_AS_ROOT_CONFIRM', '1')
+
+# runtime layer (libm + ERFA)
+rt_tests = [
+  'vecmath',
+]
+# preprocessing layer
+prep_tests = [
+]
+# rendering layer
+render_tests = [
+]
+# command-line tool (tests run the umbra executable)
+tool_tests = [
+]
+
+foreach t : rt_tests
+  exe = executable('test-' + t, 'test-' + t + '.c', dependencies: [umbra_rt_dep, glib_dep])
+  test(t, exe, protocol: 'tap', args: ['--tap'], env: test_env, suite: 'rt', timeout: 300)
+endforeach
+foreach t : prep_tests
+  exe = executable('test-' + t, 'test-' + t + '.c', dependencies: [umbra_prep_dep, glib_dep])
+  test(t, exe, protocol: 'tap', args: ['--tap'], env: test_env, suite: 'prep', timeout: 300)
+endforeach
+foreach t : render_tests
+  exe = executable('test-' + t, 'test-' + t + '.c', dependencies: [umbra_render_dep, glib_dep])
+  test(t, exe, protocol: 'tap', args: ['--tap'], env: test_env, suite: 'render', timeout: 300)
+endforeach
+foreach t : tool_tests
+  exe = executable('test-' + t, 'test-' + t + '.c', dependencies: [umbra_rt_dep, glib_dep])
+  test(t, exe, protocol: 'tap', args: ['--tap'], env: test_env, suite: 'tool', timeout: 600,
+    depends: umbra_exe)
+endforeach
+
+# Benchmarks (meson benchmark(), never timed unit tests).
+bench_programs = [
+]
+foreach b : bench_programs
+  exe = executable('bench-' + b[0], 'bench-' + b[0] + '.c', dependencies: b[1])
+  benchmark(b[0], exe, env: test_env, timeout: 3600)
+endforeach
