@@ -3,6 +3,7 @@ tool_sources = files(
   'umbra.c',
   'tool_util.c',
   'json.c',
+  'cmd_env.c',
 )
 
 tool_deps = [umbra_render_dep, umbra_prep_dep, umbra_rt_dep, glib_dep]

@@ -7,6 +7,7 @@
 
 /* Add a subcommand here (and its prototype in tool.h). */
 static const struct tool_command commands[] = {
+	{ "env", "evaluate an environment model (time, frames, gravity, atmosphere, field, Sun, Moon, eclipse)", cmd_env },
 	{ NULL, NULL, NULL },
 };
 

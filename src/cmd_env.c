@@ -1,0 +1,44 @@
+/* umbra env MODEL ...: environment-model calculator (also the interface of the tests). */
+#include <stdio.h>
+#include <string.h>
+
+#include "env.h"
+#include "tool.h"
+
+struct env_model {
+	const char *name;
+	const char *summary;
+	int (*run)(int argc, char **argv);
+};
+
+/* Add a model here (and its prototype in env.h, its file in src/meson.build). */
+static const struct env_model models[] = {
+	{ NULL, NULL, NULL },
+};
+
+static void usage(FILE *f)
+{
+	fprintf(f, "Usage: umbra env MODEL [OPTIONS...] [--json]\n\n"
+		   "Evaluate one environment model and print one JSON object (SI units).\n\nModels:\n");
+	for (const struct env_model *m = models; m->name; m++)
+		fprintf(f, "  %-16s %s\n", m->name, m->summary);
+	fprintf(f, "\nRun 'umbra env MODEL --help' for the options of a model.\n");
+}
+
+int cmd_env(int argc, char **argv)
+{
+	if (argc < 2) {
+		usage(stderr);
+		return TOOL_EXIT_USAGE;
+	}
+	if (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h")) {
+		usage(stdout);
+		return TOOL_EXIT_OK;
+	}
+	for (const struct env_model *m = models; m->name; m++)
+		if (!strcmp(argv[1], m->name))
+			return m->run(argc - 1, argv + 1);
+	fprintf(stderr, "umbra env: unknown model '%s'\n\n", argv[1]);
+	usage(stderr);
+	return TOOL_EXIT_USAGE;
+}
