@@ -1,5 +1,6 @@
 # Preprocessing library: runtime + assimp + Embree (+ GLib key files, OpenMP).
 prep_sources = files(
+  'mesh.c',
 )
 
 prep_deps = [umbra_rt_dep, glib_dep, assimp_dep, embree_dep, thread_dep]
