@@ -1,6 +1,7 @@
 # Runtime library: libm + ERFA only.  One idea per file; add new files here.
 rt_sources = files(
   'status.c',
+  'sha256.c',
 )
 
 rt_deps = [m_dep, erfa_dep]
