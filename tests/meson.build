@@ -15,6 +15,8 @@ rt_tests = [
   'vecmath',
   'dynamics',
   'sha256',
+  'srp',
+  'drag',
 ]
 # preprocessing layer
 prep_tests = [

@@ -4,6 +4,8 @@ rt_sources = files(
   'ode.c',
   'rigidbody.c',
   'sha256.c',
+  'srp.c',
+  'drag_fmf.c',
 )
 
 rt_deps = [m_dep, erfa_dep]
