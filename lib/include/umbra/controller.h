@@ -1,0 +1,93 @@
+/* Umbra: controller interface for software-in-the-loop (SiL).
+ *
+ * A controller is a C callback that reads a struct umb_ctrl_input (sensor
+ * measurements) and writes a struct umb_ctrl_output (actuator commands) once
+ * per external step.  The structs are versioned: `abi_version` and `size`
+ * are set by the simulator; a controller built against an older header
+ * reads only the fields it knows.  Fields are only ever appended.
+ *
+ * A controller in a shared object (umbra sim --controller PATH.so) exports:
+ *
+ *   uint32_t umbra_controller_abi = UMB_CTRL_ABI_VERSION;
+ *   int  umbra_controller_init(const char *config, void **state);  // 0 = ok
+ *   int  umbra_controller_step(void *state, const struct umb_ctrl_input *in,
+ *                              struct umb_ctrl_output *out);          // 0 = ok
+ *   void umbra_controller_finish(void *state);
+ *
+ * `config` is the text of the scenario's [controller] `config` key (may be
+ * empty).  A non-zero return from step stops the simulation with an error.
+ */
+#ifndef UMBRA_CONTROLLER_H
+#define UMBRA_CONTROLLER_H
+
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define UMB_CTRL_ABI_VERSION 1u
+#define UMB_CTRL_MAX_WHEELS 8
+
+struct umb_ctrl_input {
+	uint32_t abi_version;     /* UMB_CTRL_ABI_VERSION of the simulator */
+	uint32_t size;            /* sizeof(struct umb_ctrl_input) of the simulator */
+	double t_s;               /* simulation time since the epoch (s) */
+	double dt_s;              /* external step (s) */
+	double q_bi_meas[4];      /* measured attitude (star tracker), Hamilton scalar first */
+	int32_t q_valid;          /* 1 if the attitude measurement is valid */
+	int32_t sun_valid;        /* 1 if the Sun is visible (not in eclipse) */
+	double w_b_meas_rad_s[3]; /* measured body rate (gyro), body axes */
+	double sun_b[3];          /* measured unit Sun vector (body), zero if not valid */
+	double b_b_T[3];          /* measured magnetic field (body, tesla) */
+	double r_i_m[3];          /* position (GCRF, m), e.g. from GNSS */
+	double v_i_m_s[3];        /* velocity (GCRF, m/s) */
+	uint32_t n_wheels;
+	uint32_t pad0;
+	double wheel_speed_rad_s[UMB_CTRL_MAX_WHEELS];   /* relative to the body */
+	double wheel_momentum_Nms[UMB_CTRL_MAX_WHEELS];  /* absolute, about the spin axis */
+	double wheel_axis_b[UMB_CTRL_MAX_WHEELS][3];
+	double q_target_bi[4];    /* target attitude from the scenario */
+	double inertia_b[3][3];   /* nominal inertia (kg m^2) */
+};
+
+struct umb_ctrl_output {
+	double wheel_torque_Nm[UMB_CTRL_MAX_WHEELS]; /* motor torque commands (on the wheels) */
+	double mtq_dipole_Am2[3];  /* magnetorquer dipole command (body) */
+	double torque_b_Nm[3];     /* ideal body torque (thrusters / test actuator) */
+};
+
+typedef int (*umb_ctrl_step_fn)(void *state, const struct umb_ctrl_input *in,
+				struct umb_ctrl_output *out);
+
+/* Built-in laws (for examples and tests). */
+enum umb_ctrl_law {
+	UMB_CTRL_NONE = 0,   /* all commands zero */
+	UMB_CTRL_RATE_DAMP,  /* T = -kd w, through the wheels */
+	UMB_CTRL_QUAT_PD,    /* T = kp sgn(dq0) dq_v - kd w + w x (I w + h_w), dq = q_bi (x) conj(q_target) */
+};
+
+struct umb_ctrl_builtin {
+	enum umb_ctrl_law law;
+	double kp_Nm;         /* proportional gain (N m per unit quaternion error) */
+	double kd_Nms;        /* derivative gain (N m s / rad) */
+	double max_torque_Nm; /* 0: no limit (wheel limits still apply in the actuators) */
+};
+
+/* umb_ctrl_step_fn for a struct umb_ctrl_builtin passed as state.  Body
+ * torque demands are distributed to the wheels by the pseudo-inverse of the
+ * axis matrix (torque on the body = -sum tau_k a_k); with no wheels they go
+ * to torque_b_Nm. */
+int umb_ctrl_builtin_step(void *state, const struct umb_ctrl_input *in,
+			  struct umb_ctrl_output *out);
+
+/* Distribute a body torque demand to n wheels (least-norm): returns 0, or -1
+ * if the axes do not span the demand's space (the residual is then dropped). */
+int umb_ctrl_wheel_distribute(const double axes_b[][3], uint32_t n, const double torque_b[3],
+			      double wheel_torque_Nm[]);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

@@ -1,0 +1,103 @@
+/* Built-in attitude control laws (rate damping, quaternion PD) and wheel
+ * torque distribution.  Control laws as in Wie, Space Vehicle Dynamics and
+ * Control (2nd ed.), sec. 7.3 (quaternion feedback). */
+#include "umbra/controller.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "umbra/vecmath.h"
+
+/* Solve the symmetric 3x3 system a x = b by Cramer's rule; 0 if singular. */
+static int solve3(const double a[3][3], const double b[3], double x[3])
+{
+	double det = a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) -
+		     a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
+		     a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
+	double scale = fabs(a[0][0]) + fabs(a[1][1]) + fabs(a[2][2]);
+	if (!(fabs(det) > 1e-12 * scale * scale * scale))
+		return 0;
+	for (int c = 0; c < 3; c++) {
+		double m[3][3];
+		memcpy(m, a, sizeof m);
+		for (int r = 0; r < 3; r++)
+			m[r][c] = b[r];
+		x[c] = (m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
+			m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+			m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])) / det;
+	}
+	return 1;
+}
+
+int umb_ctrl_wheel_distribute(const double axes_b[][3], uint32_t n, const double torque_b[3],
+			      double wheel_torque_Nm[])
+{
+	/* body torque = -A tau with A = [a_1 ... a_n] (3 x n): least-norm
+	 * tau = -A^T (A A^T)^-1 T */
+	double aat[3][3] = { { 0 } }, x[3];
+	for (uint32_t k = 0; k < n; k++)
+		for (int i = 0; i < 3; i++)
+			for (int j = 0; j < 3; j++)
+				aat[i][j] += axes_b[k][i] * axes_b[k][j];
+	if (n == 0 || !solve3(aat, torque_b, x)) {
+		/* fewer than three independent axes: project on each axis alone */
+		for (uint32_t k = 0; k < n; k++) {
+			double nn = umb_v3_dot(axes_b[k], axes_b[k]);
+			wheel_torque_Nm[k] = nn > 0 ? -umb_v3_dot(axes_b[k], torque_b) / nn : 0;
+		}
+		return -1;
+	}
+	for (uint32_t k = 0; k < n; k++)
+		wheel_torque_Nm[k] = -umb_v3_dot(axes_b[k], x);
+	return 0;
+}
+
+int umb_ctrl_builtin_step(void *state, const struct umb_ctrl_input *in,
+			  struct umb_ctrl_output *out)
+{
+	const struct umb_ctrl_builtin *c = state;
+	const double *w = in->w_b_meas_rad_s;
+	double t[3] = { 0, 0, 0 };
+
+	memset(out, 0, sizeof *out);
+	switch (c->law) {
+	case UMB_CTRL_NONE:
+		return 0;
+	case UMB_CTRL_RATE_DAMP:
+		umb_v3_scale(t, w, -c->kd_Nms);
+		break;
+	case UMB_CTRL_QUAT_PD: {
+		/* error quaternion dq = q_meas (x) conj(q_target) maps target axes
+		 * to body axes; its vector part is half the rotation vector */
+		double qc[4], dq[4], iw[3], h[3] = { 0, 0, 0 }, gyro[3];
+		if (!in->q_valid)
+			umb_v3_scale(t, w, -c->kd_Nms);
+		else {
+			umb_q_conj(qc, in->q_target_bi);
+			umb_q_mul(dq, in->q_bi_meas, qc);
+			double s = dq[0] < 0 ? -1.0 : 1.0;
+			for (int i = 0; i < 3; i++)
+				t[i] = c->kp_Nm * s * dq[1 + i] - c->kd_Nms * w[i];
+		}
+		/* gyroscopic compensation w x (I w + h_w) */
+		umb_m3_mul_v3(iw, in->inertia_b, w);
+		for (uint32_t k = 0; k < in->n_wheels && k < UMB_CTRL_MAX_WHEELS; k++)
+			umb_v3_axpy(h, h, in->wheel_momentum_Nms[k], in->wheel_axis_b[k]);
+		umb_v3_add(h, h, iw);
+		umb_v3_cross(gyro, w, h);
+		umb_v3_add(t, t, gyro);
+		break;
+	}
+	}
+	if (c->max_torque_Nm > 0) {
+		double n = umb_v3_norm(t);
+		if (n > c->max_torque_Nm)
+			umb_v3_scale(t, t, c->max_torque_Nm / n);
+	}
+	if (in->n_wheels > 0)
+		umb_ctrl_wheel_distribute((const double(*)[3])in->wheel_axis_b, in->n_wheels, t,
+					  out->wheel_torque_Nm);
+	else
+		umb_v3_copy(out->torque_b_Nm, t);
+	return 0;
+}
