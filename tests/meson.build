@@ -14,6 +14,7 @@ test_env.set('OMPI_ALLOW_RUN_AS_ROOT_CONFIRM', '1')
 rt_tests = [
   'vecmath',
   'dynamics',
+  'controller',
   'sha256',
   'srp',
   'drag',

@@ -3,6 +3,8 @@ rt_sources = files(
   'status.c',
   'ode.c',
   'rigidbody.c',
+  'controller.c',
+  'sensors.c',
   'sha256.c',
   'srp.c',
   'drag_fmf.c',
