@@ -15,6 +15,7 @@ rt_tests = [
   'vecmath',
   'dynamics',
   'controller',
+  'hil',
   'sha256',
   'srp',
   'drag',

@@ -5,6 +5,7 @@ rt_sources = files(
   'rigidbody.c',
   'controller.c',
   'sensors.c',
+  'hil.c',
   'sha256.c',
   'srp.c',
   'drag_fmf.c',

@@ -1,0 +1,102 @@
+/* Umbra: hardware-in-the-loop (HiL) packet layout and link bookkeeping.
+ *
+ * The simulator sends a SENSOR packet every external step and expects an
+ * ACTUATOR packet back from the external computer.  Both are little-endian,
+ * fixed size, with a sequence number and a CRC-32 (IEEE, as umb_crc32) over
+ * every byte before the CRC.  Layout (docs/hil-protocol.md):
+ *
+ *   sensor packet (UMB_HIL_SENSOR_SIZE bytes)
+ *     0  char[4]  magic "UMBS"
+ *     4  u16      version (UMB_HIL_VERSION)
+ *     6  u16      n_wheels
+ *     8  u32      seq          (increments by 1 per step, from 1)
+ *    12  u32      reserved (0)
+ *    16  f64      t_s
+ *    24  f64[4]   q_bi_meas
+ *    56  f64[3]   w_b_meas_rad_s
+ *    80  f64[3]   sun_b        (zeros when not valid)
+ *   104  f64[3]   b_b_T
+ *   128  f64[3]   r_i_m
+ *   152  f64[3]   v_i_m_s
+ *   176  f64[8]   wheel_speed_rad_s
+ *   240  u32      flags        (bit 0 q_valid, bit 1 sun_valid)
+ *   244  u32      crc32
+ *
+ *   actuator packet (UMB_HIL_ACTUATOR_SIZE bytes)
+ *     0  char[4]  magic "UMBA"
+ *     4  u16      version
+ *     6  u16      reserved (0)
+ *     8  u32      seq          (peer's own counter, increasing)
+ *    12  u32      ack_seq      (sensor seq this command answers)
+ *    16  f64[8]   wheel_torque_Nm
+ *    80  f64[3]   mtq_dipole_Am2
+ *   104  f64[3]   torque_b_Nm
+ *   128  u32      crc32
+ *
+ * Link rules (struct umb_hil_link): a packet with wrong size, magic,
+ * version, CRC or a non-finite value is MALFORMED and dropped; a seq not
+ * greater than the last accepted one is a DUPLICATE and dropped; an ack_seq
+ * older than the sensor packet of the current step is LATE and dropped; a
+ * step without a fresh valid command is LOST and holds the last command;
+ * after `timeout_s` without a valid command the command falls to safe zero.
+ */
+#ifndef UMBRA_HIL_H
+#define UMBRA_HIL_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "umbra/controller.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define UMB_HIL_VERSION 1u
+#define UMB_HIL_SENSOR_SIZE 248u
+#define UMB_HIL_ACTUATOR_SIZE 132u
+
+/* Serialise the sensor packet of one step into buf[UMB_HIL_SENSOR_SIZE]. */
+void umb_hil_encode_sensor(const struct umb_ctrl_input *in, uint32_t seq, uint8_t *buf);
+
+/* Parse a sensor packet (for test peers and external computers written in C).
+ * Returns 0, or -1 if malformed. */
+int umb_hil_decode_sensor(const uint8_t *buf, size_t len, struct umb_ctrl_input *in, uint32_t *seq);
+
+/* Serialise an actuator packet into buf[UMB_HIL_ACTUATOR_SIZE]. */
+void umb_hil_encode_actuator(const struct umb_ctrl_output *out, uint32_t seq, uint32_t ack_seq,
+			     uint8_t *buf);
+
+/* Parse an actuator packet.  Returns 0, or -1 if malformed (out untouched). */
+int umb_hil_decode_actuator(const uint8_t *buf, size_t len, struct umb_ctrl_output *out,
+			    uint32_t *seq, uint32_t *ack_seq);
+
+struct umb_hil_link {
+	double timeout_s;            /* time without a valid command before safe zero */
+	struct umb_ctrl_output cmd;  /* command in force */
+	double last_valid_t_s;       /* time of the last valid command */
+	uint32_t last_peer_seq;      /* highest accepted peer seq */
+	uint32_t sensor_seq;         /* seq of the last sensor packet sent */
+	int fresh;                   /* a valid command arrived for the current step */
+	int safe;                    /* the command is the safe zero after a time-out */
+	/* counters */
+	uint64_t sent, accepted, malformed, duplicate, late, lost, timeouts;
+};
+
+void umb_hil_link_init(struct umb_hil_link *l, double timeout_s);
+
+/* Before the step at t_s: encode the sensor packet with the next seq into buf. */
+void umb_hil_link_sensor(struct umb_hil_link *l, const struct umb_ctrl_input *in, uint8_t *buf);
+
+/* A datagram arrived: classify and, if valid, take it as the command. */
+void umb_hil_link_receive(struct umb_hil_link *l, const uint8_t *buf, size_t len, double t_s);
+
+/* End of the wait for the step at t_s: count a lost command if none was
+ * fresh, apply the time-out; returns the command to apply. */
+const struct umb_ctrl_output *umb_hil_link_command(struct umb_hil_link *l, double t_s);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

@@ -1,0 +1,177 @@
+/* HiL packet codec and link bookkeeping (see umbra/hil.h). */
+#include "umbra/hil.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "umbra/table.h" /* umb_crc32 */
+
+static void put_u16(uint8_t *p, uint16_t v) { p[0] = (uint8_t)v; p[1] = (uint8_t)(v >> 8); }
+static void put_u32(uint8_t *p, uint32_t v)
+{
+	for (int i = 0; i < 4; i++)
+		p[i] = (uint8_t)(v >> (8 * i));
+}
+static void put_f64(uint8_t *p, double d)
+{
+	uint64_t v;
+	memcpy(&v, &d, 8);
+	for (int i = 0; i < 8; i++)
+		p[i] = (uint8_t)(v >> (8 * i));
+}
+static uint16_t get_u16(const uint8_t *p) { return (uint16_t)(p[0] | (p[1] << 8)); }
+static uint32_t get_u32(const uint8_t *p)
+{
+	return (uint32_t)p[0] | ((uint32_t)p[1] << 8) | ((uint32_t)p[2] << 16) | ((uint32_t)p[3] << 24);
+}
+static double get_f64(const uint8_t *p)
+{
+	uint64_t v = 0;
+	double d;
+	for (int i = 7; i >= 0; i--)
+		v = (v << 8) | p[i];
+	memcpy(&d, &v, 8);
+	return d;
+}
+static void put_vec(uint8_t *p, const double *v, int n)
+{
+	for (int i = 0; i < n; i++)
+		put_f64(p + 8 * i, v[i]);
+}
+/* Reads n doubles; returns 0 if any is not finite. */
+static int get_vec(const uint8_t *p, double *v, int n)
+{
+	int ok = 1;
+	for (int i = 0; i < n; i++) {
+		v[i] = get_f64(p + 8 * i);
+		ok &= isfinite(v[i]) != 0;
+	}
+	return ok;
+}
+
+void umb_hil_encode_sensor(const struct umb_ctrl_input *in, uint32_t seq, uint8_t *buf)
+{
+	memset(buf, 0, UMB_HIL_SENSOR_SIZE);
+	memcpy(buf, "UMBS", 4);
+	put_u16(buf + 4, UMB_HIL_VERSION);
+	put_u16(buf + 6, (uint16_t)(in->n_wheels > UMB_CTRL_MAX_WHEELS ? UMB_CTRL_MAX_WHEELS : in->n_wheels));
+	put_u32(buf + 8, seq);
+	put_f64(buf + 16, in->t_s);
+	put_vec(buf + 24, in->q_bi_meas, 4);
+	put_vec(buf + 56, in->w_b_meas_rad_s, 3);
+	put_vec(buf + 80, in->sun_b, 3);
+	put_vec(buf + 104, in->b_b_T, 3);
+	put_vec(buf + 128, in->r_i_m, 3);
+	put_vec(buf + 152, in->v_i_m_s, 3);
+	put_vec(buf + 176, in->wheel_speed_rad_s, 8);
+	put_u32(buf + 240, (in->q_valid ? 1u : 0u) | (in->sun_valid ? 2u : 0u));
+	put_u32(buf + 244, umb_crc32(0, buf, 244));
+}
+
+int umb_hil_decode_sensor(const uint8_t *buf, size_t len, struct umb_ctrl_input *in, uint32_t *seq)
+{
+	struct umb_ctrl_input t;
+	uint32_t flags;
+	if (len != UMB_HIL_SENSOR_SIZE || memcmp(buf, "UMBS", 4) || get_u16(buf + 4) != UMB_HIL_VERSION ||
+	    get_u32(buf + 244) != umb_crc32(0, buf, 244) || get_u16(buf + 6) > UMB_CTRL_MAX_WHEELS)
+		return -1;
+	memset(&t, 0, sizeof t);
+	t.abi_version = UMB_CTRL_ABI_VERSION;
+	t.size = sizeof t;
+	t.n_wheels = get_u16(buf + 6);
+	t.t_s = get_f64(buf + 16);
+	if (!isfinite(t.t_s) || !get_vec(buf + 24, t.q_bi_meas, 4) || !get_vec(buf + 56, t.w_b_meas_rad_s, 3) ||
+	    !get_vec(buf + 80, t.sun_b, 3) || !get_vec(buf + 104, t.b_b_T, 3) || !get_vec(buf + 128, t.r_i_m, 3) ||
+	    !get_vec(buf + 152, t.v_i_m_s, 3) || !get_vec(buf + 176, t.wheel_speed_rad_s, 8))
+		return -1;
+	flags = get_u32(buf + 240);
+	t.q_valid = (flags & 1u) != 0;
+	t.sun_valid = (flags & 2u) != 0;
+	*seq = get_u32(buf + 8);
+	*in = t;
+	return 0;
+}
+
+void umb_hil_encode_actuator(const struct umb_ctrl_output *out, uint32_t seq, uint32_t ack_seq,
+			     uint8_t *buf)
+{
+	memset(buf, 0, UMB_HIL_ACTUATOR_SIZE);
+	memcpy(buf, "UMBA", 4);
+	put_u16(buf + 4, UMB_HIL_VERSION);
+	put_u32(buf + 8, seq);
+	put_u32(buf + 12, ack_seq);
+	put_vec(buf + 16, out->wheel_torque_Nm, 8);
+	put_vec(buf + 80, out->mtq_dipole_Am2, 3);
+	put_vec(buf + 104, out->torque_b_Nm, 3);
+	put_u32(buf + 128, umb_crc32(0, buf, 128));
+}
+
+int umb_hil_decode_actuator(const uint8_t *buf, size_t len, struct umb_ctrl_output *out,
+			    uint32_t *seq, uint32_t *ack_seq)
+{
+	struct umb_ctrl_output t;
+	if (len != UMB_HIL_ACTUATOR_SIZE || memcmp(buf, "UMBA", 4) || get_u16(buf + 4) != UMB_HIL_VERSION ||
+	    get_u32(buf + 128) != umb_crc32(0, buf, 128))
+		return -1;
+	if (!get_vec(buf + 16, t.wheel_torque_Nm, 8) || !get_vec(buf + 80, t.mtq_dipole_Am2, 3) ||
+	    !get_vec(buf + 104, t.torque_b_Nm, 3))
+		return -1;
+	*seq = get_u32(buf + 8);
+	*ack_seq = get_u32(buf + 12);
+	*out = t;
+	return 0;
+}
+
+void umb_hil_link_init(struct umb_hil_link *l, double timeout_s)
+{
+	memset(l, 0, sizeof *l);
+	l->timeout_s = timeout_s;
+	l->safe = 1; /* nothing received yet: zero command */
+}
+
+void umb_hil_link_sensor(struct umb_hil_link *l, const struct umb_ctrl_input *in, uint8_t *buf)
+{
+	l->sensor_seq++;
+	l->fresh = 0;
+	umb_hil_encode_sensor(in, l->sensor_seq, buf);
+	l->sent++;
+}
+
+void umb_hil_link_receive(struct umb_hil_link *l, const uint8_t *buf, size_t len, double t_s)
+{
+	struct umb_ctrl_output cmd;
+	uint32_t seq, ack;
+	if (umb_hil_decode_actuator(buf, len, &cmd, &seq, &ack)) {
+		l->malformed++;
+		return;
+	}
+	if (l->accepted > 0 && seq <= l->last_peer_seq) {
+		l->duplicate++;
+		return;
+	}
+	if (ack != l->sensor_seq) {
+		/* answers an older sensor packet (or one not sent yet) */
+		l->late++;
+		l->last_peer_seq = seq;
+		return;
+	}
+	l->last_peer_seq = seq;
+	l->cmd = cmd;
+	l->accepted++;
+	l->fresh = 1;
+	l->safe = 0;
+	l->last_valid_t_s = t_s;
+}
+
+const struct umb_ctrl_output *umb_hil_link_command(struct umb_hil_link *l, double t_s)
+{
+	if (!l->fresh) {
+		l->lost++;
+		if (!l->safe && t_s - l->last_valid_t_s > l->timeout_s) {
+			memset(&l->cmd, 0, sizeof l->cmd);
+			l->safe = 1;
+			l->timeouts++;
+		}
+	}
+	return &l->cmd;
+}

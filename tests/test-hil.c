@@ -1,0 +1,115 @@
+/* HiL packet codec and link rules (docs/hil-protocol.md). */
+#include "umbra/hil.h"
+#include "testutil.h"
+
+#include <string.h>
+
+static void fill_input(struct umb_ctrl_input *in)
+{
+	memset(in, 0, sizeof *in);
+	in->t_s = 12.5;
+	in->q_bi_meas[0] = 0.5; in->q_bi_meas[1] = -0.5; in->q_bi_meas[2] = 0.5; in->q_bi_meas[3] = 0.5;
+	in->w_b_meas_rad_s[2] = 1e-3;
+	in->sun_b[0] = 1;
+	in->b_b_T[1] = 2.5e-5;
+	in->r_i_m[0] = 7e6;
+	in->v_i_m_s[1] = 7.5e3;
+	in->n_wheels = 3;
+	in->wheel_speed_rad_s[1] = 150;
+	in->q_valid = 1;
+	in->sun_valid = 1;
+}
+
+static void test_roundtrip(void)
+{
+	struct umb_ctrl_input in, back;
+	struct umb_ctrl_output out = { { 0.01, -0.02, 0.03 }, { 1, 2, 3 }, { 0, 0, 1e-3 } }, out2;
+	uint8_t s[UMB_HIL_SENSOR_SIZE], a[UMB_HIL_ACTUATOR_SIZE];
+	uint32_t seq, ack;
+
+	fill_input(&in);
+	umb_hil_encode_sensor(&in, 42, s);
+	g_assert_cmpint(umb_hil_decode_sensor(s, sizeof s, &back, &seq), ==, 0);
+	g_assert_cmpuint(seq, ==, 42);
+	g_assert_cmpfloat(back.t_s, ==, 12.5);
+	g_assert_cmpfloat(back.q_bi_meas[1], ==, -0.5);
+	g_assert_cmpfloat(back.wheel_speed_rad_s[1], ==, 150);
+	g_assert_cmpint(back.sun_valid, ==, 1);
+	g_assert_cmpuint(back.n_wheels, ==, 3);
+	/* little-endian layout: seq at offset 8 */
+	g_assert_cmpuint(s[8], ==, 42);
+	g_assert_cmpint(memcmp(s, "UMBS", 4), ==, 0);
+
+	umb_hil_encode_actuator(&out, 7, 42, a);
+	g_assert_cmpint(umb_hil_decode_actuator(a, sizeof a, &out2, &seq, &ack), ==, 0);
+	g_assert_cmpuint(seq, ==, 7);
+	g_assert_cmpuint(ack, ==, 42);
+	g_assert_cmpfloat(out2.wheel_torque_Nm[1], ==, -0.02);
+	g_assert_cmpfloat(out2.torque_b_Nm[2], ==, 1e-3);
+	/* every single flipped byte is caught (CRC-32 detects all 1-byte errors) */
+	for (size_t i = 0; i < sizeof a; i++) {
+		a[i] ^= 0x10;
+		g_assert_cmpint(umb_hil_decode_actuator(a, sizeof a, &out2, &seq, &ack), ==, -1);
+		a[i] ^= 0x10;
+	}
+	g_assert_cmpint(umb_hil_decode_actuator(a, sizeof a - 1, &out2, &seq, &ack), ==, -1);
+}
+
+static void send_cmd(struct umb_hil_link *l, double tq, uint32_t seq, uint32_t ack, double t)
+{
+	struct umb_ctrl_output out;
+	uint8_t a[UMB_HIL_ACTUATOR_SIZE];
+	memset(&out, 0, sizeof out);
+	out.wheel_torque_Nm[0] = tq;
+	umb_hil_encode_actuator(&out, seq, ack, a);
+	umb_hil_link_receive(l, a, sizeof a, t);
+}
+
+static void test_link_rules(void)
+{
+	struct umb_hil_link l;
+	struct umb_ctrl_input in;
+	uint8_t s[UMB_HIL_SENSOR_SIZE], junk[20] = { 1, 2, 3 };
+	const struct umb_ctrl_output *c;
+
+	fill_input(&in);
+	umb_hil_link_init(&l, 0.35);
+	/* step 1 at t=0: valid answer */
+	umb_hil_link_sensor(&l, &in, s);
+	send_cmd(&l, 0.5, 1, 1, 0.0);
+	c = umb_hil_link_command(&l, 0.0);
+	g_assert_cmpfloat(c->wheel_torque_Nm[0], ==, 0.5);
+	/* step 2: duplicate of the old packet, a malformed one, a late one */
+	umb_hil_link_sensor(&l, &in, s);
+	send_cmd(&l, 0.9, 1, 1, 0.1);     /* duplicate seq */
+	umb_hil_link_receive(&l, junk, sizeof junk, 0.1); /* malformed */
+	send_cmd(&l, 0.8, 2, 1, 0.1);     /* answers step 1: late */
+	c = umb_hil_link_command(&l, 0.1);
+	g_assert_cmpfloat(c->wheel_torque_Nm[0], ==, 0.5); /* held */
+	g_assert_cmpuint(l.duplicate, ==, 1);
+	g_assert_cmpuint(l.malformed, ==, 1);
+	g_assert_cmpuint(l.late, ==, 1);
+	g_assert_cmpuint(l.lost, ==, 1);
+	/* steps 3..5 lost: after 0.35 s without a command it falls to zero */
+	for (int k = 3; k <= 5; k++) {
+		umb_hil_link_sensor(&l, &in, s);
+		c = umb_hil_link_command(&l, 0.1 * (k - 1));
+	}
+	g_assert_cmpfloat(c->wheel_torque_Nm[0], ==, 0.0);
+	g_assert_cmpuint(l.timeouts, ==, 1);
+	g_assert_cmpint(l.safe, ==, 1);
+	/* recovery */
+	umb_hil_link_sensor(&l, &in, s);
+	send_cmd(&l, 0.25, 3, l.sensor_seq, 0.5);
+	c = umb_hil_link_command(&l, 0.5);
+	g_assert_cmpfloat(c->wheel_torque_Nm[0], ==, 0.25);
+	g_assert_cmpuint(l.accepted, ==, 2);
+}
+
+int main(int argc, char **argv)
+{
+	g_test_init(&argc, &argv, NULL);
+	g_test_add_func("/hil/roundtrip", test_roundtrip);
+	g_test_add_func("/hil/link-rules", test_link_rules);
+	return g_test_run();
+}
