@@ -1,6 +1,8 @@
 # Runtime library: libm + ERFA only.  One idea per file; add new files here.
 rt_sources = files(
   'status.c',
+  'nrlmsise.c',
+  'nrlmsise_coeffs.c',
   'ode.c',
   'rigidbody.c',
   'controller.c',
