@@ -23,6 +23,7 @@ rt_tests = [
 ]
 # preprocessing layer
 prep_tests = [
+  'scene',
 ]
 # rendering layer
 render_tests = [

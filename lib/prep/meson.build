@@ -1,6 +1,8 @@
 # Preprocessing library: runtime + assimp + Embree (+ GLib key files, OpenMP).
 prep_sources = files(
   'mesh.c',
+  'scene.c',
+  'illum.c',
 )
 
 prep_deps = [umbra_rt_dep, glib_dep, assimp_dep, embree_dep, thread_dep]

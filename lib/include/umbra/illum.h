@@ -52,6 +52,14 @@ void umb_illum_finish(struct umb_illum *il);
 enum umb_status umb_illum_compute(const struct umb_scene *scene, const double dir[3],
 				  double spacing_m, struct umb_illum *il, struct umb_err *err);
 
+/* umb_illum_compute for n_dirs directions dirs[d] into il[d] (each already
+ * umb_illum_init'ed for the mesh), in parallel with OpenMP when built in.
+ * Every direction is checked before any work: a zero or non-finite one
+ * returns UMB_ERR_INVALID naming its index, with every il untouched. */
+enum umb_status umb_illum_compute_many(const struct umb_scene *scene, size_t n_dirs,
+				       const double (*dirs)[3], double spacing_m,
+				       struct umb_illum *il, struct umb_err *err);
+
 /* Per-direction summary (six-direction check). */
 struct umb_illum_summary {
 	double dir[3];

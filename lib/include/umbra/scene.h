@@ -26,10 +26,19 @@ void umb_scene_free(struct umb_scene *scene);
 
 const struct umb_mesh *umb_scene_mesh(const struct umb_scene *scene);
 
-/* Distance (m) by which ray origins are moved off a surface. */
+/* Distance (m) by which ray origins are moved off a surface: a few 1e-6 of
+ * the bounding-box diagonal plus the float precision of the coordinates
+ * (see lib/prep/scene.c). */
 double umb_scene_epsilon(const struct umb_scene *scene);
 
-/* Closest hit along org + t dir, t in (tnear, tfar).  Returns the facet index
+/* Bounding-box diagonal of the scene's mesh (m). */
+double umb_scene_size(const struct umb_scene *scene);
+
+/* org: ray origin (m, body frame); dir: direction (body frame, need not be
+ * unit: t counts lengths of dir); tnear >= 0, tfar > tnear (INFINITY allowed).
+ * Both functions are thread-safe and return "no hit" for unusable arguments.
+ *
+ * Closest hit along org + t dir, t in (tnear, tfar).  Returns the facet index
  * or -1 if nothing is hit; *t_hit gets the distance (may be NULL). */
 long umb_scene_intersect(const struct umb_scene *scene, const double org[3],
 			 const double dir[3], double tnear, double tfar, double *t_hit);
