@@ -20,6 +20,8 @@ rt_tests = [
   'sha256',
   'srp',
   'drag',
+  'time',
+  'frames',
 ]
 # preprocessing layer
 prep_tests = [

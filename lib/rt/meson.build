@@ -11,6 +11,11 @@ rt_sources = files(
   'sha256.c',
   'srp.c',
   'drag_fmf.c',
+  'time.c',
+  'frames.c',
+  'orbit.c',
+  'ephem.c',
+  'eclipse.c',
 )
 
 rt_deps = [m_dep, erfa_dep]
