@@ -25,6 +25,7 @@ rt_tests = [
 ]
 # preprocessing layer
 prep_tests = [
+  'mesh',
   'scene',
 ]
 # rendering layer

@@ -3,6 +3,8 @@ prep_sources = files(
   'mesh.c',
   'scene.c',
   'illum.c',
+  'tablegen.c',
+  'mesh_load.c',
 )
 
 prep_deps = [umbra_rt_dep, glib_dep, assimp_dep, embree_dep, thread_dep]

@@ -65,6 +65,8 @@ struct umb_mesh_load_stats {
 	size_t duplicate_dropped;   /* same three vertices as an earlier facet */
 	size_t first_degenerate;    /* source index of the first dropped degenerate, or SIZE_MAX */
 	size_t first_duplicate;     /* source index of the first dropped duplicate, or SIZE_MAX */
+	size_t triangles_read;      /* triangles in the file (after triangulation), dropped ones included */
+	size_t ignored_primitives;  /* points and lines in the file, not loaded */
 };
 
 /* Metres per unit of the given file unit (1, 1e-3, 1e-2, 0.0254). */
