@@ -3,7 +3,6 @@ prep_sources = files(
   'mesh.c',
   'scene.c',
   'illum.c',
-  'tablegen.c',
   'mesh_load.c',
 )
 
