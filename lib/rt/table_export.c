@@ -1,0 +1,147 @@
+/* Tables: text exports, CSV and the SPAD tabulated area-vector file
+ * (docs/table-format.md, "Exports"). */
+#include "umbra/table.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "table_internal.h"
+
+static enum umb_status need_whole(const struct umb_table *t, const char *path,
+				  struct umb_err *err)
+{
+	if (!t || !path)
+		return umb_err_set(err, UMB_ERR_INVALID, "export: missing argument");
+	if (t->part_count != 1)
+		return umb_err_set(err, UMB_ERR_INVALID,
+				   "%s: cannot export part %u of %u; merge the parts first", path,
+				   t->part_index + 1, t->part_count);
+	return umb_table_validate(t, path, err);
+}
+
+enum umb_status umb_table_export_csv(const struct umb_table *t, const char *path,
+				     struct umb_err *err)
+{
+	struct umb_atomic_file af = { 0 };
+	enum umb_status st;
+
+	if ((st = need_whole(t, path, err)) || (st = umb_atomic_open(&af, path, err)))
+		return st;
+	fputs("az_deg,el_deg", af.f);
+	for (size_t c = 0; c < t->n_channels; c++)
+		fprintf(af.f, ",%s [%s]", t->channels[c].name,
+			t->channels[c].unit[0] ? t->channels[c].unit : "1");
+	fputc('\n', af.f);
+	for (size_t d = 0; d < umb_table_n_dirs(t); d++) {
+		double az, el;
+		const double *v = umb_table_values_const(t, d);
+		umb_table_dir(t, d, NULL, &az, &el);
+		fprintf(af.f, "%.17g,%.17g", az * 180.0 / M_PI, el * 180.0 / M_PI);
+		for (size_t c = 0; c < t->n_channels; c++)
+			fprintf(af.f, ",%.17g", v[c]);
+		fputc('\n', af.f);
+	}
+	return umb_atomic_commit(&af, err);
+}
+
+/* Step (deg) of an axis that runs uniformly from lo_deg by an integer
+ * number of steps to hi_deg, or 0. */
+static double spad_step(const double *v, size_t n, double lo_deg, double hi_deg, int closes)
+{
+	if (n < 2)
+		return 0.0;
+	double step = (v[1] - v[0]) * 180.0 / M_PI;
+	double steps = (hi_deg - lo_deg) / step;
+	double ns = floor(steps + 0.5);
+	if (fabs(steps - ns) > 1e-6 || fabs(v[0] * 180.0 / M_PI - lo_deg) > 1e-9)
+		return 0.0;
+	if ((size_t)ns + (closes ? 0 : 1) != n)
+		return 0.0;
+	for (size_t i = 1; i < n; i++)
+		if (fabs((v[i] - v[i - 1]) * 180.0 / M_PI - step) > 1e-9 * step)
+			return 0.0;
+	/* a step like 2.0000000000000004 is written as the step the user gave */
+	double r = floor(step * 1e9 + 0.5) / 1e9;
+	return r;
+}
+
+enum umb_status umb_table_export_spad(const struct umb_table *t, const char *path,
+				      struct umb_err *err)
+{
+	struct umb_atomic_file af = { 0 };
+	enum umb_status st;
+	int ic[3];
+	static const char *const fname[3] = { UMB_TABLE_CH_FX, UMB_TABLE_CH_FY, UMB_TABLE_CH_FZ };
+
+	if ((st = need_whole(t, path, err)))
+		return st;
+	for (int k = 0; k < 3; k++) {
+		ic[k] = umb_table_channel_index(t, fname[k]);
+		if (ic[k] < 0)
+			return umb_err_set(err, UMB_ERR_UNSUPPORTED,
+					   "%s: a SPAD area-vector file needs the force channels Fx, Fy, Fz "
+					   "(this %s table has no %s)", path, t->kind, fname[k]);
+		if (strcmp(t->channels[ic[k]].unit, "m^2"))
+			return umb_err_set(err, UMB_ERR_UNSUPPORTED,
+					   "%s: channel %s is in '%s', SPAD export needs m^2", path,
+					   fname[k], t->channels[ic[k]].unit);
+	}
+	/* GMAT and STK read only the full sphere: azimuth -180..180 and
+	 * elevation -90..90 in constant steps, both ends written. */
+	double az_step = spad_step(t->az, t->n_az, -180.0, 180.0, 1);
+	double el_step = spad_step(t->el, t->n_el, -90.0, 90.0, 0);
+	if (az_step <= 0.0 || el_step <= 0.0)
+		return umb_err_set(err, UMB_ERR_UNSUPPORTED,
+				   "%s: SPAD export needs a full-sphere grid, azimuth -180:STEP:180-STEP "
+				   "and elevation -90:STEP:90 with 360/STEP and 180/STEP integers", path);
+	/* pole rows get their mean (what the interpolation uses) */
+	struct umb_table tmp_prepared;
+	const double *pole = NULL;
+	double *pole_buf = NULL;
+	if (t->prepared && t->pole_avg) {
+		pole = t->pole_avg;
+	} else {
+		tmp_prepared = *t;
+		tmp_prepared.pole_avg = NULL;
+		if ((st = umb_table_prepare(&tmp_prepared, err)))
+			return st;
+		pole = pole_buf = tmp_prepared.pole_avg;
+	}
+	if ((st = umb_atomic_open(&af, path, err))) {
+		free(pole_buf);
+		return st;
+	}
+	FILE *f = af.f;
+	const size_t n_rec = (t->n_az + 1) * t->n_el;
+	fprintf(f, "Version: 1\n");
+	fprintf(f, "System: Umbra table export\n");
+	fprintf(f, "Analysis Type: %s\n", !strcmp(t->kind, UMB_TABLE_KIND_DRAG) ? "Drag" : "Area");
+	fprintf(f, "Motion: 1\nName: Azimuth\nMethod: Step\nMinimum: -180\nMaximum: 180\n"
+		   "Step: %.10g\n", az_step);
+	fprintf(f, "Motion: 2\nName: Elevation\nMethod: Step\nMinimum: -90\nMaximum: 90\n"
+		   "Step: %.10g\n", el_step);
+	fprintf(f, "END\nRecord count: %zu\n", n_rec);
+	fprintf(f, "Azimuth Elevation Force(X) Force(Y) Force(Z)\n");
+	fprintf(f, "degrees degrees m^2 m^2 m^2\n");
+	fprintf(f, "------- --------- -------- -------- --------\n");
+	/* records azimuth-major, elevation inner (the order GMAT indexes) */
+	for (size_t ia = 0; ia <= t->n_az; ia++) {
+		size_t a = ia % t->n_az;
+		double az_deg = ia == t->n_az ? 180.0 : -180.0 + (double)ia * az_step;
+		for (size_t ie = 0; ie < t->n_el; ie++) {
+			double el_deg = -90.0 + (double)ie * el_step;
+			const double *v;
+			if (ie == 0 && t->el[0] == -M_PI_2)
+				v = pole;
+			else if (ie == t->n_el - 1 && t->el[ie] == M_PI_2)
+				v = pole + t->n_channels;
+			else
+				v = umb_table_values_const(t, ie * t->n_az + a);
+			fprintf(f, "%.10g %.10g %.15e %.15e %.15e\n", az_deg, el_deg, v[ic[0]],
+				v[ic[1]], v[ic[2]]);
+		}
+	}
+	free(pole_buf);
+	return umb_atomic_commit(&af, err);
+}

@@ -1,0 +1,43 @@
+/* Internal helpers shared by the table files of lib/rt (not installed). */
+#ifndef UMBRA_RT_TABLE_INTERNAL_H
+#define UMBRA_RT_TABLE_INTERNAL_H
+
+#include <stdio.h>
+
+#include "umbra/table.h"
+
+/* owns_ values of struct umb_table */
+enum {
+	UMB_TABLE_OWNS_DATA = 0, /* data is its own malloc'ed array */
+	UMB_TABLE_OWNS_BUF = 1,  /* data points into map_, a malloc'ed file image */
+	UMB_TABLE_OWNS_MAP = 2,  /* data points into map_, an mmap of the file */
+};
+
+/* Atomic file: a temporary file next to path, committed by rename. */
+struct umb_atomic_file {
+	FILE *f;
+	char *tmp;        /* malloc'ed temporary path */
+	const char *path;
+};
+
+/* Open the temporary file next to path for writing (binary). */
+enum umb_status umb_atomic_open(struct umb_atomic_file *af, const char *path,
+				struct umb_err *err);
+/* Flush, fsync, close and rename over path; on any error remove the
+ * temporary file.  Always releases af. */
+enum umb_status umb_atomic_commit(struct umb_atomic_file *af, struct umb_err *err);
+/* Close and remove the temporary file. */
+void umb_atomic_discard(struct umb_atomic_file *af);
+
+/* Structural validation shared by prepare, encode and merge (axes, sizes,
+ * part range, finite payload).  name prefixes messages (may be NULL). */
+enum umb_status umb_table_validate(const struct umb_table *t, const char *name,
+				   struct umb_err *err);
+
+/* munmap a file mapping (table_io.c). */
+void umb_table_unmap_(void *map, size_t len);
+
+/* Relative tolerance used to decide uniform steps, grid ends and wrap. */
+#define UMB_TABLE_GRID_TOL 1e-9
+
+#endif

@@ -1,0 +1,275 @@
+/* Tables: interpolation at any body-frame direction (see umbra/table.h).
+ *
+ * Each axis yields up to four node indices and weights; the value is the
+ * tensor sum over them.  Pole rows are read from pole_avg (their mean), so
+ * a pole is a single node whatever the azimuth.  Beyond the ends of a
+ * non-wrapping axis the bicubic stencil uses the linear ghost node
+ * p[-1] = 2 p[0] - p[1] folded into the weights.
+ */
+#include "umbra/table.h"
+
+#include <math.h>
+#include <string.h>
+
+/* Node indices and weights along one axis. */
+struct axw {
+	size_t idx[4];
+	double w[4];
+	int k;
+};
+
+/* Tolerance (rad) below which a direction just past the end node counts as on it. */
+#define EDGE_TOL 1e-12
+
+/* Cell j in [0, n-2] of x on a non-wrapping axis and its fraction f.
+ * Returns -1 below v[0], +1 above v[n-1], 0 inside. */
+static int locate(const double *v, size_t n, int uniform, double step, double x,
+		  size_t *j_out, double *f_out)
+{
+	int side = x < v[0] - EDGE_TOL ? -1 : x > v[n - 1] + EDGE_TOL ? 1 : 0;
+	if (n == 1) {
+		*j_out = 0;
+		*f_out = 0.0;
+		return side;
+	}
+	size_t j;
+	if (uniform) {
+		double q = (x - v[0]) / step;
+		if (!(q > 0.0))
+			j = 0;
+		else if (q >= (double)(n - 1))
+			j = n - 2;
+		else
+			j = (size_t)q;
+		/* rounding of q near a node */
+		if (j > 0 && x < v[j])
+			j--;
+		else if (j + 2 < n && x >= v[j + 1])
+			j++;
+	} else {
+		size_t lo = 0, hi = n - 1; /* v[lo] <= x < v[hi] (or x beyond the ends) */
+		while (hi - lo > 1) {
+			size_t mid = (lo + hi) / 2;
+			if (v[mid] <= x)
+				lo = mid;
+			else
+				hi = mid;
+		}
+		j = lo;
+	}
+	double f = (x - v[j]) / (v[j + 1] - v[j]);
+	if (side == 0)
+		f = f < 0.0 ? 0.0 : f > 1.0 ? 1.0 : f;
+	*j_out = j;
+	*f_out = f;
+	return side;
+}
+
+/* Catmull-Rom weights of nodes j-1, j, j+1, j+2 at fraction f in [0, 1]. */
+static void catmull_rom(double f, double w[4])
+{
+	double f2 = f * f, f3 = f2 * f;
+	w[0] = 0.5 * (-f3 + 2.0 * f2 - f);
+	w[1] = 0.5 * (3.0 * f3 - 5.0 * f2 + 2.0);
+	w[2] = 0.5 * (-3.0 * f3 + 4.0 * f2 + f);
+	w[3] = 0.5 * (f3 - f2);
+}
+
+/* Weights along a non-wrapping axis of n nodes, cell j, fraction f. */
+static void weights_open(size_t n, size_t j, double f, int cubic, struct axw *a)
+{
+	if (n == 1) {
+		a->k = 1;
+		a->idx[0] = 0;
+		a->w[0] = 1.0;
+		return;
+	}
+	if (!cubic || f < 0.0 || f > 1.0) {
+		a->k = 2;
+		a->idx[0] = j;
+		a->idx[1] = j + 1;
+		a->w[0] = 1.0 - f;
+		a->w[1] = f;
+		return;
+	}
+	double w[4];
+	catmull_rom(f, w);
+	/* ghost nodes beyond the ends: p[-1] = 2 p[0] - p[1], p[n] = 2 p[n-1] - p[n-2] */
+	double wl = 0.0, wr = 0.0;
+	double w0 = w[1], w1 = w[2];
+	a->k = 0;
+	if (j == 0) {
+		wl = w[0];
+	} else {
+		a->idx[a->k] = j - 1;
+		a->w[a->k++] = w[0];
+	}
+	if (j + 2 >= n)
+		wr = w[3];
+	w0 += 2.0 * wl;
+	w1 -= wl;
+	w1 += 2.0 * wr;
+	w0 -= wr;
+	a->idx[a->k] = j;
+	a->w[a->k++] = w0;
+	a->idx[a->k] = j + 1;
+	a->w[a->k++] = w1;
+	if (j + 2 < n) {
+		a->idx[a->k] = j + 2;
+		a->w[a->k++] = w[3];
+	}
+}
+
+/* Apply the out-of-range policy to (j, f) of a non-wrapping axis. */
+static int apply_policy(int side, unsigned policy, size_t n, size_t *j, double *f)
+{
+	if (side == 0)
+		return 0;
+	if (policy == UMB_INTERP_STRICT)
+		return -1;
+	if (n == 1) {
+		*j = 0;
+		*f = 0.0;
+	} else if (policy != UMB_INTERP_EXTRAPOLATE) {
+		*f = side < 0 ? 0.0 : 1.0;
+	}
+	return 0;
+}
+
+static int azimuth_weights(const struct umb_table *t, double az, int cubic, unsigned policy,
+			   struct axw *a)
+{
+	const size_t n = t->n_az;
+	const double az0 = t->az[0];
+	double x = az - az0; /* offset in [0, 2 pi) */
+	while (x < 0.0)
+		x += 2.0 * M_PI;
+	while (x >= 2.0 * M_PI)
+		x -= 2.0 * M_PI;
+
+	if (t->az_wrap) {
+		size_t j;
+		if (t->az_uniform) {
+			double q = x / t->az_step;
+			j = q >= (double)(n - 1) ? n - 1 : (size_t)q;
+			if (j > 0 && x < t->az[j] - az0)
+				j--;
+			else if (j + 1 < n && x >= t->az[j + 1] - az0)
+				j++;
+		} else {
+			size_t lo = 0, hi = n;
+			while (hi - lo > 1) {
+				size_t mid = (lo + hi) / 2;
+				if (t->az[mid] - az0 <= x)
+					lo = mid;
+				else
+					hi = mid;
+			}
+			j = lo;
+		}
+		double x0 = t->az[j] - az0;
+		double x1 = j + 1 < n ? t->az[j + 1] - az0 : 2.0 * M_PI;
+		double f = (x - x0) / (x1 - x0);
+		f = f < 0.0 ? 0.0 : f > 1.0 ? 1.0 : f;
+		if (!cubic) {
+			a->k = 2;
+			a->idx[0] = j;
+			a->idx[1] = (j + 1) % n;
+			a->w[0] = 1.0 - f;
+			a->w[1] = f;
+		} else {
+			a->k = 4;
+			catmull_rom(f, a->w);
+			a->idx[0] = (j + n - 1) % n;
+			a->idx[1] = j;
+			a->idx[2] = (j + 1) % n;
+			a->idx[3] = (j + 2) % n;
+		}
+		return 0;
+	}
+
+	/* Partial azimuth range: inside, or nearer to one of its two ends. */
+	double span = t->az[n - 1] - az0;
+	double xs = x;
+	if (x > span + EDGE_TOL && (x - span) > (2.0 * M_PI - x))
+		xs = x - 2.0 * M_PI; /* nearer to the first node: below it */
+	size_t j;
+	double f;
+	int side = locate(t->az, n, t->az_uniform, t->az_step, az0 + xs, &j, &f);
+	if (apply_policy(side, policy, n, &j, &f))
+		return -1;
+	weights_open(n, j, f, cubic, a);
+	return 0;
+}
+
+static enum umb_status interp_core(const struct umb_table *t, double az, double el,
+				   enum umb_interp method, double *out)
+{
+	unsigned m = (unsigned)method & UMB_INTERP_METHOD_MASK;
+	unsigned policy = (unsigned)method & UMB_INTERP_POLICY_MASK;
+	int cubic = m == UMB_INTERP_BICUBIC;
+	struct axw wa, we;
+	size_t j;
+	double f;
+
+	if (!t || !t->prepared || t->part_count != 1 || !out ||
+	    (m != UMB_INTERP_BILINEAR && m != UMB_INTERP_BICUBIC) ||
+	    (policy != UMB_INTERP_CLAMP && policy != UMB_INTERP_EXTRAPOLATE &&
+	     policy != UMB_INTERP_STRICT))
+		return UMB_ERR_INVALID;
+
+	int side = locate(t->el, t->n_el, t->el_uniform, t->el_step, el, &j, &f);
+	if (apply_policy(side, policy, t->n_el, &j, &f))
+		return UMB_ERR_RANGE;
+	weights_open(t->n_el, j, f, cubic, &we);
+	if (azimuth_weights(t, az, cubic, policy, &wa))
+		return UMB_ERR_RANGE;
+
+	const size_t nc = t->n_channels, naz = t->n_az, nel = t->n_el;
+	memset(out, 0, nc * sizeof *out);
+	for (int e = 0; e < we.k; e++) {
+		size_t ie = we.idx[e];
+		const double *row;
+		size_t stride;
+		if (ie == 0 && t->pole_lo) {
+			row = t->pole_avg;
+			stride = 0;
+		} else if (ie == nel - 1 && t->pole_hi) {
+			row = t->pole_avg + nc;
+			stride = 0;
+		} else {
+			row = t->data + ie * naz * nc;
+			stride = nc;
+		}
+		for (int a = 0; a < wa.k; a++) {
+			const double w = we.w[e] * wa.w[a];
+			const double *v = row + wa.idx[a] * stride;
+			for (size_t c = 0; c < nc; c++)
+				out[c] += w * v[c];
+		}
+	}
+	return UMB_OK;
+}
+
+enum umb_status umb_table_interp_azel(const struct umb_table *t, double az_rad, double el_rad,
+				      enum umb_interp method, double *out_channels)
+{
+	if (!isfinite(az_rad) || !(el_rad >= -M_PI_2 && el_rad <= M_PI_2))
+		return UMB_ERR_INVALID;
+	return interp_core(t, az_rad, el_rad, method, out_channels);
+}
+
+enum umb_status umb_table_interp(const struct umb_table *t, const double u_b[3],
+				 enum umb_interp method, double *out_channels)
+{
+	const double x = u_b[0], y = u_b[1], z = u_b[2];
+	if (!isfinite(x) || !isfinite(y) || !isfinite(z))
+		return UMB_ERR_INVALID;
+	double rho = sqrt(x * x + y * y);
+	if (rho == 0.0 && z == 0.0)
+		return UMB_ERR_INVALID;
+	/* conventions: az = atan2(u_y, u_x), el = asin(u_z/|u|), here as atan2 (no clamp needed) */
+	double az = rho > 0.0 ? atan2(y, x) : 0.0;
+	double el = atan2(z, rho);
+	return interp_core(t, az, el, method, out_channels);
+}
