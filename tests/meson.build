@@ -23,6 +23,7 @@ rt_tests = [
   'drag',
   'time',
   'frames',
+  'gravity',
 ]
 # preprocessing layer
 prep_tests = [

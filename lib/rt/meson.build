@@ -21,6 +21,11 @@ rt_sources = files(
   'orbit.c',
   'ephem.c',
   'eclipse.c',
+  'gravity_model.c',
+  'gravity_sh.c',
+  'gravity_legendre.c',
+  'gravity_pines.c',
+  'gravity_simple.c',
 )
 
 rt_deps = [m_dep, erfa_dep]

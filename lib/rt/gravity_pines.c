@@ -1,0 +1,124 @@
+/* Pines' singularity-free formulation of the spherical-harmonic gravity
+ * field, with fully normalised derived Legendre functions.
+ *
+ * With s = x/r, t = y/r, u = z/r and (s + i t)^m = r_m + i i_m,
+ *   U = GM/r sum_n (a/r)^n sum_m Abar_nm(u) (C_nm r_m + S_nm i_m),
+ * Abar_nm = Pbar_nm / cos^m(lat) (polynomials in u, no singularity).
+ * Each term is g_n(r) H(s) with H a polynomial in (s, t, u); treating s, t, u
+ * as independent, with G = dH/ds and K = d2H/ds2, P = 1 - s s^T:
+ *   a  = (1/r) (-(n+1) g H s + g P G)
+ *   grad a = (g/r^2) [ (n+1)(n+2) H s s^T - (n+2) (s (PG)^T + (PG) s^T)
+ *                      - ((n+1) H + s.G) P + P K P ]
+ * (differentiating g(r) H(x/r) twice; the Pines a1..a4 form for the
+ * acceleration).  The m-dependence sits in r_m, i_m; the u-dependence in
+ * Abar and its derivatives dAbar_nm/du = k_nm Abar_n,m+1. */
+#include "gravity_internal.h"
+
+#include <math.h>
+#include <string.h>
+
+void umb_gravity_pines_eval(const struct umb_gravity_model *model,
+			    struct umb_gravity_workspace *ws, int degree, int order,
+			    const double r_e[3], int grad, struct umb_gravity_result *out)
+{
+	const double r = sqrt(r_e[0] * r_e[0] + r_e[1] * r_e[1] + r_e[2] * r_e[2]);
+	const double s = r_e[0] / r, t = r_e[1] / r, u = r_e[2] / r;
+	const double mu = model->gm_m3_s2;
+
+	umb_gravity_alf_columns(ws, degree, order + 2, u, 1.0);
+	umb_gravity_powers(ws, degree, model->radius_m / r);
+	const double *p = ws->p, *kd = ws->kd, *rho = ws->rho;
+
+	double S0 = 0, S1 = 0, S2 = 0;
+	double G0[3] = { 0, 0, 0 }, Gt[3] = { 0, 0, 0 };
+	double Kss = 0, Kst = 0, Ksu = 0, Ktu = 0, Kuu = 0;
+	/* r_m, i_m and the two previous powers */
+	double rm = 1.0, im = 0.0, rm1 = 0.0, im1 = 0.0, rm2 = 0.0, im2 = 0.0;
+
+	for (int m = 0; m <= order; m++) {
+		const size_t k0 = ws->col[m], k1 = ws->col[m + 1], k2 = ws->col[m + 2];
+		const size_t c0 = umb_gravity_model_index(model, m, m);
+		const double *C = model->c + c0, *S = model->s + c0;
+		double a0c = 0, a0s = 0, a1c = 0, a1s = 0, a2c = 0, a2s = 0;
+		double b0c = 0, b0s = 0, b1c = 0, b1s = 0, e0c = 0, e0s = 0;
+		for (int n = m; n <= degree; n++) {
+			const int i = n - m;
+			const double cc = rho[n] * C[i], ss = rho[n] * S[i];
+			const double A = p[k0 + i];
+			/* dA/du = k_nm A_n,m+1 (k_mm = 0 covers the index below the column) */
+			const double kA = kd[k0 + i];
+			const double A1 = kA * p[k1 + i - 1];
+			const double w1 = n + 1.0;
+			a0c += A * cc; a0s += A * ss;
+			a1c += w1 * A * cc; a1s += w1 * A * ss;
+			b0c += A1 * cc; b0s += A1 * ss;
+			if (grad) {
+				const double w2 = w1 * (n + 2.0);
+				/* d2A/du2 = k_nm k_n,m+1 A_n,m+2 (zero for n < m + 2) */
+				const double A2 = n >= m + 2 ? kA * kd[k1 + i - 1] * p[k2 + i - 2] : 0.0;
+				a2c += w2 * A * cc; a2s += w2 * A * ss;
+				b1c += (w1 + 1.0) * A1 * cc; b1s += (w1 + 1.0) * A1 * ss;
+				e0c += A2 * cc; e0s += A2 * ss;
+			}
+		}
+		const double dm = m, mm1 = dm * (dm - 1.0);
+		S0 += a0c * rm + a0s * im;
+		S1 += a1c * rm + a1s * im;
+		G0[0] += dm * (a0c * rm1 + a0s * im1);
+		G0[1] += dm * (a0s * rm1 - a0c * im1);
+		G0[2] += b0c * rm + b0s * im;
+		if (grad) {
+			const double tc = a0c + a1c, ts = a0s + a1s; /* weight n + 2 */
+			S2 += a2c * rm + a2s * im;
+			Gt[0] += dm * (tc * rm1 + ts * im1);
+			Gt[1] += dm * (ts * rm1 - tc * im1);
+			Gt[2] += b1c * rm + b1s * im;
+			Kss += mm1 * (a0c * rm2 + a0s * im2);
+			Kst += mm1 * (a0s * rm2 - a0c * im2);
+			Ksu += dm * (b0c * rm1 + b0s * im1);
+			Ktu += dm * (b0s * rm1 - b0c * im1);
+			Kuu += e0c * rm + e0s * im;
+		}
+		/* (s + i t)^(m+1) */
+		rm2 = rm1; im2 = im1;
+		rm1 = rm; im1 = im;
+		rm = s * rm1 - t * im1;
+		im = s * im1 + t * rm1;
+	}
+	const double sv[3] = { s, t, u };
+	const double f0 = mu / r, f1 = f0 / r, f2 = f1 / r;
+	const double sG0 = s * G0[0] + t * G0[1] + u * G0[2];
+	double PG0[3];
+	for (int i = 0; i < 3; i++)
+		PG0[i] = G0[i] - sv[i] * sG0;
+	out->potential_m2_s2 = f0 * S0;
+	for (int i = 0; i < 3; i++)
+		out->accel_m_s2[i] = f1 * (-S1 * sv[i] + PG0[i]);
+	if (!grad) {
+		memset(out->gradient_s2, 0, sizeof out->gradient_s2);
+		return;
+	}
+	const double K[3][3] = {
+		{ Kss, Kst, Ksu },
+		{ Kst, -Kss, Ktu },   /* H is harmonic in (s, t): H_tt = -H_ss */
+		{ Ksu, Ktu, Kuu },
+	};
+	double P[3][3], PK[3][3], PKP[3][3], PGt[3];
+	for (int i = 0; i < 3; i++)
+		for (int j = 0; j < 3; j++)
+			P[i][j] = (i == j ? 1.0 : 0.0) - sv[i] * sv[j];
+	const double sGt = s * Gt[0] + t * Gt[1] + u * Gt[2];
+	for (int i = 0; i < 3; i++)
+		PGt[i] = Gt[i] - sv[i] * sGt;
+	for (int i = 0; i < 3; i++)
+		for (int j = 0; j < 3; j++)
+			PK[i][j] = P[i][0] * K[0][j] + P[i][1] * K[1][j] + P[i][2] * K[2][j];
+	for (int i = 0; i < 3; i++)
+		for (int j = 0; j < 3; j++)
+			PKP[i][j] = PK[i][0] * P[0][j] + PK[i][1] * P[1][j] + PK[i][2] * P[2][j];
+	const double cP = S1 + sG0;
+	for (int i = 0; i < 3; i++)
+		for (int j = 0; j < 3; j++)
+			out->gradient_s2[i][j] = f2 * (S2 * sv[i] * sv[j] - sv[i] * PGt[j] - PGt[i] * sv[j]
+						       - cP * P[i][j] + PKP[i][j]);
+}
