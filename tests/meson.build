@@ -27,6 +27,8 @@ rt_tests = [
 ]
 # preprocessing layer
 prep_tests = [
+  'scene',
+  'illum',
   'mesh',
   'scene',
 ]
