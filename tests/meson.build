@@ -29,6 +29,7 @@ rt_tests = [
 prep_tests = [
   'scene',
   'illum',
+  'tablegen',
   'mesh',
   'scene',
 ]

@@ -1,0 +1,127 @@
+/* Umbra: generation of surface force/torque/area tables (lib/prep).
+ *
+ * For every direction u of a table's grid (body frame, towards the source:
+ * the Sun for SRP, where the flow comes from for drag), the illumination of
+ * the mesh is computed by ray casting (umb_illum_compute: per facet class,
+ * lit fraction and lit centroid) and the element law of every facet is
+ * summed, in facet order, at the centroid of its lit part:
+ *
+ *   srp:  HPS Eq. 1 (srp.h) with the facet's c_s, c_d on its lit area;
+ *         optional specular multiple reflections (bounces > 0);
+ *   drag: the facet's drag model (drag.h: Sentman, Schaaf-Chambre or the
+ *         HPS form), normalised by q = 1/2 rho V^2; windward facets count
+ *         their flow-exposed (lit) area, leeward facets count whole;
+ *   area: projected area, total (no shadowing) and lit (the silhouette).
+ *
+ * Channels: srp, drag: Fx Fy Fz (m^2), Tx Ty Tz (m^3, about r_ref_m),
+ * area_lit (m^2); area: area_total, area_lit (m^2).  docs/physics.md.
+ *
+ * Determinism: each direction is computed by one thread, with sums in fixed
+ * facet order, so the payload does not depend on the number of threads or
+ * on sharding.
+ */
+#ifndef UMBRA_TABLEGEN_H
+#define UMBRA_TABLEGEN_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "umbra/illum.h"
+#include "umbra/material.h"
+#include "umbra/mesh.h"
+#include "umbra/scene.h"
+#include "umbra/status.h"
+#include "umbra/table.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+enum umb_tablegen_kind {
+	UMB_TABLEGEN_SRP = 0,
+	UMB_TABLEGEN_DRAG,
+	UMB_TABLEGEN_AREA,
+};
+
+/* Progress callback: done of total directions finished.  Called from the
+ * thread that called umb_tablegen_fill(), about every 0.1 s and once at
+ * the end.  Return non-zero to cancel (umb_tablegen_fill then returns
+ * UMB_ERR_CANCELLED). */
+typedef int (*umb_tablegen_progress_fn)(void *user, size_t done, size_t total);
+
+#define UMB_TABLEGEN_MAX_BOUNCES 16
+
+struct umb_tablegen_options {
+	enum umb_tablegen_kind kind;
+	double spacing_m;      /* ray spacing on the facets (m); <= 0: umb_illum_default_spacing() */
+	int bounces;           /* srp: specular reflections traced (0..UMB_TABLEGEN_MAX_BOUNCES) */
+	double r_ref_m[3];     /* torque reference point (m, body frame) */
+	double speed_ratio;    /* drag: molecular speed ratio s (> 0) */
+	double temp_ratio;     /* drag: T_wall / T_freestream for every facet (>= 0) */
+	double freestream_temp_K; /* drag: > 0 uses each facet's wall_temperature_K / this instead */
+	unsigned threads;      /* worker threads; 0: number of online processors */
+	umb_tablegen_progress_fn progress; /* may be NULL */
+	void *progress_user;
+};
+
+/* Defaults: srp, default spacing, no bounces, r_ref at the origin,
+ * s = 7.5 and T_w/T = 0.3 (atomic oxygen at ~1000 K, 7.7 km/s, 300 K wall),
+ * all processors, no progress. */
+void umb_tablegen_options_default(struct umb_tablegen_options *o);
+
+/* Parse "srp" | "drag" | "area".  Returns UMB_ERR_INVALID otherwise. */
+enum umb_status umb_tablegen_kind_parse(const char *text, enum umb_tablegen_kind *kind);
+const char *umb_tablegen_kind_str(enum umb_tablegen_kind kind);
+
+/* Default torque reference point: the centre of volume when the mesh is
+ * closed (every edge shared by exactly two facets with opposite windings)
+ * and encloses a positive volume, else the origin.  r_ref_m: out (m, body
+ * frame).  Returns 1 for the centre of volume, 0 for the origin. */
+int umb_tablegen_default_ref(const struct umb_mesh *mesh, double r_ref_m[3]);
+
+/* Channels of a kind: *out points to a static array of *n entries. */
+void umb_tablegen_channels(enum umb_tablegen_kind kind, const struct umb_table_channel **out,
+			   size_t *n);
+
+/* Workspace of one thread for umb_tablegen_direction(). */
+struct umb_tablegen_work;
+enum umb_status umb_tablegen_work_new(const struct umb_scene *scene,
+				      struct umb_tablegen_work **out, struct umb_err *err);
+void umb_tablegen_work_free(struct umb_tablegen_work *w);
+
+/* Channel values of one direction, computed directly.
+ * scene: the mesh's scene; surf: [n_facets] surface of every facet
+ * (umb_materials_assign); o: options (threads and progress ignored);
+ * u_b: direction towards the source (body frame, need not be unit, not
+ * zero); w: workspace (one per thread); values: [n channels of o->kind];
+ * rays: out, rays cast (may be NULL); lit_area_m2: out, lit projected
+ * area (may be NULL).  Returns the error of umb_illum_compute or
+ * UMB_ERR_INVALID for bad options; outputs untouched on failure. */
+enum umb_status umb_tablegen_direction(const struct umb_scene *scene,
+				       const struct umb_surface *surf,
+				       const struct umb_tablegen_options *o, const double u_b[3],
+				       struct umb_tablegen_work *w, double *values, size_t *rays,
+				       double *lit_area_m2, struct umb_err *err);
+
+struct umb_tablegen_stats {
+	size_t directions;     /* directions computed */
+	size_t rays;           /* rays cast in total (illumination + bounces) */
+};
+
+/* Fill the payload of table t (directions [t->d0, t->d1), whole or part),
+ * created with the channels of o->kind, in o->threads threads, and set
+ * t->r_ref_m, speed_ratio, temp_ratio and the provenance of every option
+ * that affects the values (kind, spacing, bounces, reference point, flow).
+ * Errors: UMB_ERR_INVALID (bad options, channels that do not match, or no
+ * facet lit in any direction: "no lit facets", e.g. inward normals),
+ * UMB_ERR_CANCELLED, errors of umb_illum_compute.  The payload is
+ * untouched on failure.  stats may be NULL. */
+enum umb_status umb_tablegen_fill(const struct umb_scene *scene, const struct umb_surface *surf,
+				  const struct umb_tablegen_options *o, struct umb_table *t,
+				  struct umb_tablegen_stats *stats, struct umb_err *err);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

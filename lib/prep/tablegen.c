@@ -1,0 +1,603 @@
+/* Surface force/torque/area tables: element laws summed over the lit facets
+ * of every grid direction, in parallel over directions (docs/physics.md). */
+#include "umbra/tablegen.h"
+
+#include <math.h>
+#include <pthread.h>
+#include <stdatomic.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "umbra/drag.h"
+#include "umbra/srp.h"
+#include "umbra/vecmath.h"
+
+static const struct umb_table_channel force_channels[] = {
+	{ UMB_TABLE_CH_FX, "m^2" }, { UMB_TABLE_CH_FY, "m^2" }, { UMB_TABLE_CH_FZ, "m^2" },
+	{ UMB_TABLE_CH_TX, "m^3" }, { UMB_TABLE_CH_TY, "m^3" }, { UMB_TABLE_CH_TZ, "m^3" },
+	{ UMB_TABLE_CH_AREA_LIT, "m^2" },
+};
+static const struct umb_table_channel area_channels[] = {
+	{ UMB_TABLE_CH_AREA_TOTAL, "m^2" }, { UMB_TABLE_CH_AREA_LIT, "m^2" },
+};
+
+void umb_tablegen_options_default(struct umb_tablegen_options *o)
+{
+	memset(o, 0, sizeof *o);
+	o->kind = UMB_TABLEGEN_SRP;
+	o->speed_ratio = 7.5;
+	o->temp_ratio = 0.3;
+}
+
+enum umb_status umb_tablegen_kind_parse(const char *text, enum umb_tablegen_kind *kind)
+{
+	static const char *const names[] = { "srp", "drag", "area" };
+	for (int i = 0; text && i < 3; i++)
+		if (!strcmp(text, names[i])) {
+			*kind = (enum umb_tablegen_kind)i;
+			return UMB_OK;
+		}
+	return UMB_ERR_INVALID;
+}
+
+const char *umb_tablegen_kind_str(enum umb_tablegen_kind kind)
+{
+	switch (kind) {
+	case UMB_TABLEGEN_SRP: return UMB_TABLE_KIND_SRP;
+	case UMB_TABLEGEN_DRAG: return UMB_TABLE_KIND_DRAG;
+	case UMB_TABLEGEN_AREA: return UMB_TABLE_KIND_AREA;
+	}
+	return "?";
+}
+
+void umb_tablegen_channels(enum umb_tablegen_kind kind, const struct umb_table_channel **out,
+			   size_t *n)
+{
+	if (kind == UMB_TABLEGEN_AREA) {
+		*out = area_channels;
+		*n = sizeof area_channels / sizeof area_channels[0];
+	} else {
+		*out = force_channels;
+		*n = sizeof force_channels / sizeof force_channels[0];
+	}
+}
+
+/* ---- reference point ------------------------------------------------------ */
+
+static int cmp_u64(const void *a, const void *b)
+{
+	uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
+	return x < y ? -1 : x > y;
+}
+
+/* Closed: every undirected edge appears exactly twice, once in each direction.
+ * Key: (min << 33) | (max << 1) | (a > b). */
+static int mesh_is_closed(const struct umb_mesh *m)
+{
+	size_t ne = 3 * m->n_facets;
+	uint64_t *e = malloc(ne * sizeof *e);
+	int closed = 1;
+	if (!e || m->n_vertices >= (1ull << 31)) {
+		free(e);
+		return 0;
+	}
+	for (size_t k = 0; k < m->n_facets; k++)
+		for (int j = 0; j < 3; j++) {
+			uint64_t a = m->indices[3 * k + j], b = m->indices[3 * k + (j + 1) % 3];
+			uint64_t lo = a < b ? a : b, hi = a < b ? b : a;
+			e[3 * k + j] = (lo << 33) | (hi << 1) | (uint64_t)(a > b);
+		}
+	qsort(e, ne, sizeof *e, cmp_u64);
+	for (size_t i = 0; i < ne && closed; i += 2) {
+		if (i + 1 >= ne || (e[i] >> 1) != (e[i + 1] >> 1) || (e[i] & 1) == (e[i + 1] & 1))
+			closed = 0;
+		else if (i + 2 < ne && (e[i + 2] >> 1) == (e[i] >> 1))
+			closed = 0; /* non-manifold edge */
+	}
+	free(e);
+	return closed;
+}
+
+int umb_tablegen_default_ref(const struct umb_mesh *mesh, double r_ref_m[3])
+{
+	double vol = 0, c[3] = { 0, 0, 0 };
+	if (!mesh_is_closed(mesh)) {
+		umb_v3_set(r_ref_m, 0, 0, 0);
+		return 0;
+	}
+	/* signed tetrahedra (origin, v0, v1, v2); taken relative to vertex 0 to
+	 * keep rounding small for models far from the origin */
+	const double *o = mesh->vertices;
+	for (size_t k = 0; k < mesh->n_facets; k++) {
+		double p[3][3], cr[3];
+		for (int j = 0; j < 3; j++)
+			umb_v3_sub(p[j], mesh->vertices + 3 * mesh->indices[3 * k + j], o);
+		umb_v3_cross(cr, p[1], p[2]);
+		double dv = umb_v3_dot(p[0], cr) / 6.0;
+		vol += dv;
+		for (int i = 0; i < 3; i++)
+			c[i] += dv * (p[0][i] + p[1][i] + p[2][i]) / 4.0;
+	}
+	if (!(vol > 0)) {
+		umb_v3_set(r_ref_m, 0, 0, 0);
+		return 0;
+	}
+	for (int i = 0; i < 3; i++)
+		r_ref_m[i] = o[i] + c[i] / vol;
+	return 1;
+}
+
+/* ---- one direction --------------------------------------------------------- */
+
+struct umb_tablegen_work {
+	struct umb_illum il;
+};
+
+enum umb_status umb_tablegen_work_new(const struct umb_scene *scene,
+				      struct umb_tablegen_work **out, struct umb_err *err)
+{
+	struct umb_tablegen_work *w = calloc(1, sizeof *w);
+	enum umb_status st;
+	if (!w)
+		return umb_err_set(err, UMB_ERR_NOMEM, "tablegen: out of memory");
+	st = umb_illum_init(&w->il, umb_scene_mesh(scene)->n_facets, err);
+	if (st) {
+		free(w);
+		return st;
+	}
+	*out = w;
+	return UMB_OK;
+}
+
+void umb_tablegen_work_free(struct umb_tablegen_work *w)
+{
+	if (!w)
+		return;
+	umb_illum_finish(&w->il);
+	free(w);
+}
+
+static enum umb_status check_options(const struct umb_tablegen_options *o, struct umb_err *err)
+{
+	if (o->kind != UMB_TABLEGEN_SRP && o->kind != UMB_TABLEGEN_DRAG && o->kind != UMB_TABLEGEN_AREA)
+		return umb_err_set(err, UMB_ERR_INVALID, "tablegen: unknown kind %d", (int)o->kind);
+	if (o->bounces < 0 || o->bounces > UMB_TABLEGEN_MAX_BOUNCES)
+		return umb_err_set(err, UMB_ERR_INVALID, "tablegen: bounces %d outside 0..%d",
+				   o->bounces, UMB_TABLEGEN_MAX_BOUNCES);
+	if (o->bounces > 0 && o->kind != UMB_TABLEGEN_SRP)
+		return umb_err_set(err, UMB_ERR_INVALID,
+				   "tablegen: multiple reflections (bounces) apply to srp tables only");
+	if (!isfinite(o->spacing_m))
+		return umb_err_set(err, UMB_ERR_INVALID, "tablegen: spacing is not finite");
+	for (int i = 0; i < 3; i++)
+		if (!isfinite(o->r_ref_m[i]))
+			return umb_err_set(err, UMB_ERR_INVALID, "tablegen: reference point is not finite");
+	if (o->kind == UMB_TABLEGEN_DRAG) {
+		if (!(o->speed_ratio > 0) || !isfinite(o->speed_ratio))
+			return umb_err_set(err, UMB_ERR_INVALID,
+					   "tablegen: speed ratio %g must be positive", o->speed_ratio);
+		if (!(o->temp_ratio >= 0) || !isfinite(o->temp_ratio))
+			return umb_err_set(err, UMB_ERR_INVALID,
+					   "tablegen: temperature ratio %g must be >= 0", o->temp_ratio);
+		if (!(o->freestream_temp_K >= 0) || !isfinite(o->freestream_temp_K))
+			return umb_err_set(err, UMB_ERR_INVALID,
+					   "tablegen: free-stream temperature %g K must be >= 0",
+					   o->freestream_temp_K);
+	}
+	return UMB_OK;
+}
+
+/* Force / q of facet k (drag) on area_m2. */
+static void drag_facet(const struct umb_surface *sf, const struct umb_tablegen_options *o,
+		       const double u[3], const double n[3], double area_m2, double f[3])
+{
+	double tr = o->temp_ratio;
+	if (o->freestream_temp_K > 0)
+		tr = sf->wall_temperature_K / o->freestream_temp_K;
+	switch (sf->drag_model) {
+	case UMB_DRAG_SENTMAN:
+		umb_drag_sentman(u, n, area_m2, o->speed_ratio, tr, sf->accommodation, f);
+		break;
+	case UMB_DRAG_SCHAAF_CHAMBRE:
+		umb_drag_schaaf_chambre(u, n, area_m2, o->speed_ratio, tr, sf->normal_accommodation,
+					sf->tangential_accommodation, f);
+		break;
+	case UMB_DRAG_HPS:
+	default:
+		umb_drag_hps(u, n, area_m2, sf->drag_specular, sf->drag_diffuse, f);
+		break;
+	}
+}
+
+/* F += f, T += (p - r) x f */
+static void add_load(double F[3], double T[3], const double r[3], const double p[3],
+		     const double f[3])
+{
+	double arm[3], t[3];
+	umb_v3_sub(arm, p, r);
+	umb_v3_cross(t, arm, f);
+	umb_v3_add(F, F, f);
+	umb_v3_add(T, T, t);
+}
+
+/* Specular multiple reflections from the lit part of facet k (SRP).  The
+ * facet is split into m^2 equal sub-triangles (edge <= spacing); from the
+ * centroid of each lit one a reflected ray of cross-section
+ * sigma = A cos a / m^2 and relative intensity c_s is traced; where it
+ * hits the front of a facet j at incidence cos b the element law acts on
+ * sigma / cos b with intensity scaled by the reflectivities so far, then
+ * the ray reflects on.  Rays that leave the model or hit the back of a
+ * facet end there. */
+static size_t bounce_facet(const struct umb_scene *scene, const struct umb_surface *surf,
+			   const struct umb_tablegen_options *o, double spacing, const double u[3],
+			   size_t k, double lit_fraction, double F[3], double T[3])
+{
+	const struct umb_mesh *m = umb_scene_mesh(scene);
+	const double *v0 = m->vertices + 3 * m->indices[3 * k];
+	const double *v1 = m->vertices + 3 * m->indices[3 * k + 1];
+	const double *v2 = m->vertices + 3 * m->indices[3 * k + 2];
+	const double *n = m->normals + 3 * k;
+	double e1[3], e2[3], e3[3], eps = umb_scene_epsilon(scene);
+	size_t rays = 0;
+	umb_v3_sub(e1, v1, v0);
+	umb_v3_sub(e2, v2, v0);
+	umb_v3_sub(e3, v2, v1);
+	double lmax = fmax(umb_v3_norm(e1), fmax(umb_v3_norm(e2), umb_v3_norm(e3)));
+	double mm = ceil(lmax / spacing);
+	int msub = mm < 1 ? 1 : (mm > 4096 ? 4096 : (int)mm);
+	double cos_a = umb_v3_dot(u, n);
+	double sigma = m->areas[k] * cos_a / ((double)msub * msub);
+	double d0[3];
+	/* reflected direction of the photons: e - 2 (e.n) n with e = -u */
+	umb_v3_axpy(d0, u, -2.0 * cos_a, n);
+	umb_v3_scale(d0, d0, -1.0);
+	for (int i = 0; i < msub; i++)
+		for (int j = 0; i + j < msub; j++)
+			for (int up = 0; up < 2; up++) {
+				if (!up && i + j > msub - 2)
+					continue;
+				double a = (i + (up ? 1.0 : 2.0) / 3.0) / msub;
+				double b = (j + (up ? 1.0 : 2.0) / 3.0) / msub;
+				double x[3], d[3], org[3], w = surf[k].specular;
+				for (int c = 0; c < 3; c++)
+					x[c] = v0[c] + a * e1[c] + b * e2[c];
+				if (lit_fraction < 1.0) {
+					umb_v3_axpy(org, x, eps, n);
+					rays++;
+					if (umb_scene_occluded(scene, org, u, 0.0, INFINITY))
+						continue;
+				}
+				umb_v3_copy(d, d0);
+				const double *nprev = n;
+				for (int bo = 0; bo < o->bounces && w > 0; bo++) {
+					double t;
+					umb_v3_axpy(org, x, eps, nprev);
+					rays++;
+					long hit = umb_scene_intersect(scene, org, d, 0.0, INFINITY, &t);
+					if (hit < 0)
+						break;
+					const double *nj = m->normals + 3 * (size_t)hit;
+					double cos_b = -umb_v3_dot(d, nj);
+					if (!(cos_b > 0))
+						break;
+					double uj[3], f[3], p[3];
+					umb_v3_scale(uj, d, -1.0);
+					umb_v3_axpy(p, org, t, d);
+					umb_srp_element(uj, nj, sigma / cos_b, surf[hit].specular,
+							surf[hit].diffuse, f);
+					umb_v3_scale(f, f, w);
+					add_load(F, T, o->r_ref_m, p, f);
+					w *= surf[hit].specular;
+					umb_v3_axpy(d, d, 2.0 * cos_b, nj);
+					umb_v3_copy(x, p);
+					nprev = nj;
+				}
+			}
+	return rays;
+}
+
+enum umb_status umb_tablegen_direction(const struct umb_scene *scene,
+				       const struct umb_surface *surf,
+				       const struct umb_tablegen_options *o, const double u_b[3],
+				       struct umb_tablegen_work *w, double *values, size_t *rays,
+				       double *lit_area_m2, struct umb_err *err)
+{
+	const struct umb_mesh *m = umb_scene_mesh(scene);
+	struct umb_illum *il = &w->il;
+	double u[3], F[3] = { 0, 0, 0 }, T[3] = { 0, 0, 0 }, a_tot = 0, a_lit = 0;
+	size_t nr;
+	enum umb_status st = check_options(o, err);
+	if (st)
+		return st;
+	if (!surf && o->kind != UMB_TABLEGEN_AREA)
+		return umb_err_set(err, UMB_ERR_INVALID, "tablegen: no surface properties given");
+	if (!(umb_v3_normalize(u, u_b) > 0) || !isfinite(u[0] + u[1] + u[2]))
+		return umb_err_set(err, UMB_ERR_INVALID, "tablegen: zero or non-finite direction");
+	st = umb_illum_compute(scene, u, o->spacing_m, il, err);
+	if (st)
+		return st;
+	nr = il->rays;
+	for (size_t k = 0; k < m->n_facets; k++) {
+		const double *n = m->normals + 3 * k;
+		double area = m->areas[k], cos_a = umb_v3_dot(u, n), f[3];
+		double lit = il->cls[k] == UMB_FACET_LIT ? il->lit_fraction[k] : 0.0;
+		int front = il->cls[k] != UMB_FACET_BACK;
+		if (front && cos_a > 0) {
+			a_tot += area * cos_a;
+			a_lit += lit * area * cos_a;
+		}
+		if (o->kind == UMB_TABLEGEN_SRP && lit > 0) {
+			umb_srp_element(u, n, lit * area, surf[k].specular, surf[k].diffuse, f);
+			add_load(F, T, o->r_ref_m, il->lit_centroid + 3 * k, f);
+		} else if (o->kind == UMB_TABLEGEN_DRAG) {
+			/* windward: only the part the flow reaches (flow shadowing);
+			 * leeward: the whole facet feels the thermal tail */
+			if (front && lit > 0) {
+				drag_facet(surf + k, o, u, n, lit * area, f);
+				add_load(F, T, o->r_ref_m, il->lit_centroid + 3 * k, f);
+			} else if (!front) {
+				drag_facet(surf + k, o, u, n, area, f);
+				add_load(F, T, o->r_ref_m, m->centroids + 3 * k, f);
+			}
+		}
+	}
+	if (o->kind == UMB_TABLEGEN_SRP && o->bounces > 0) {
+		double spacing = il->spacing_m > 0 ? il->spacing_m : umb_illum_default_spacing(scene);
+		for (size_t k = 0; k < m->n_facets; k++)
+			if (il->cls[k] == UMB_FACET_LIT && il->lit_fraction[k] > 0 && surf[k].specular > 0)
+				nr += bounce_facet(scene, surf, o, spacing, u, k, il->lit_fraction[k], F, T);
+	}
+	if (o->kind == UMB_TABLEGEN_AREA) {
+		values[0] = a_tot;
+		values[1] = a_lit;
+	} else {
+		for (int i = 0; i < 3; i++) {
+			values[i] = F[i];
+			values[3 + i] = T[i];
+		}
+		values[6] = a_lit;
+	}
+	if (rays)
+		*rays = nr;
+	if (lit_area_m2)
+		*lit_area_m2 = a_lit;
+	return UMB_OK;
+}
+
+/* ---- the whole table, in parallel over directions ------------------------ */
+
+struct fill_job {
+	const struct umb_scene *scene;
+	const struct umb_surface *surf;
+	const struct umb_tablegen_options *o;
+	const struct umb_table *t;
+	size_t nch;
+	double *vals;              /* [(d1 - d0) nch] */
+	double *lit;               /* [d1 - d0] lit projected area */
+	atomic_size_t next;        /* next direction to take */
+	atomic_size_t done;
+	atomic_size_t rays;
+	atomic_int stop;           /* error or cancel */
+	pthread_mutex_t lock;
+	pthread_cond_t cond;
+	size_t err_d;              /* direction of the first error (lowest d) */
+	struct umb_err err;
+	int running;               /* workers still running */
+};
+
+static void job_error(struct fill_job *j, size_t d, const struct umb_err *e)
+{
+	pthread_mutex_lock(&j->lock);
+	if (!j->err.status || d < j->err_d) {
+		j->err = *e;
+		j->err_d = d;
+	}
+	pthread_mutex_unlock(&j->lock);
+	atomic_store(&j->stop, 1);
+}
+
+static void *fill_worker(void *arg)
+{
+	struct fill_job *j = arg;
+	struct umb_tablegen_work *w = NULL;
+	struct umb_err e = { 0 };
+	if (umb_tablegen_work_new(j->scene, &w, &e)) {
+		job_error(j, 0, &e);
+		goto out;
+	}
+	for (;;) {
+		size_t d = atomic_fetch_add(&j->next, 1) + j->t->d0, rays = 0;
+		double u[3];
+		if (d >= j->t->d1 || atomic_load(&j->stop))
+			break;
+		umb_table_dir(j->t, d, u, NULL, NULL);
+		size_t i = d - j->t->d0;
+		if (umb_tablegen_direction(j->scene, j->surf, j->o, u, w, j->vals + i * j->nch, &rays,
+					   j->lit + i, &e)) {
+			umb_err_prefix(&e, "direction %zu: ", d);
+			job_error(j, d, &e);
+			break;
+		}
+		atomic_fetch_add(&j->rays, rays);
+		atomic_fetch_add(&j->done, 1);
+	}
+out:
+	umb_tablegen_work_free(w);
+	pthread_mutex_lock(&j->lock);
+	j->running--;
+	pthread_cond_signal(&j->cond);
+	pthread_mutex_unlock(&j->lock);
+	return NULL;
+}
+
+static unsigned n_threads(unsigned want, size_t n_dirs)
+{
+	long ncpu = sysconf(_SC_NPROCESSORS_ONLN);
+	unsigned n = want ? want : (ncpu > 0 ? (unsigned)ncpu : 1);
+	if (n > 256)
+		n = 256;
+	if (n > n_dirs)
+		n = (unsigned)n_dirs;
+	return n ? n : 1;
+}
+
+static enum umb_status set_provenance(const struct umb_tablegen_options *o, double spacing,
+				      struct umb_table *t, struct umb_err *err)
+{
+	char buf[256];
+	enum umb_status st;
+#define PROV(key, ...) do { \
+		snprintf(buf, sizeof buf, __VA_ARGS__); \
+		if ((st = umb_table_set_prov(t, key, buf, err))) \
+			return st; \
+	} while (0)
+	PROV("tablegen.kind", "%s", umb_tablegen_kind_str(o->kind));
+	PROV("tablegen.spacing_m", "%.17g", spacing);
+	PROV("tablegen.ref_point_m", "%.17g,%.17g,%.17g", o->r_ref_m[0], o->r_ref_m[1], o->r_ref_m[2]);
+	if (o->kind == UMB_TABLEGEN_SRP)
+		PROV("tablegen.bounces", "%d", o->bounces);
+	if (o->kind == UMB_TABLEGEN_DRAG) {
+		PROV("tablegen.speed_ratio", "%.17g", o->speed_ratio);
+		if (o->freestream_temp_K > 0)
+			PROV("tablegen.freestream_temp_K", "%.17g", o->freestream_temp_K);
+		else
+			PROV("tablegen.temp_ratio", "%.17g", o->temp_ratio);
+		PROV("tablegen.normalisation", "%s", "dynamic pressure q = rho V^2 / 2");
+	} else if (o->kind == UMB_TABLEGEN_SRP) {
+		PROV("tablegen.normalisation", "%s", "solar radiation pressure p");
+	}
+#undef PROV
+	return UMB_OK;
+}
+
+enum umb_status umb_tablegen_fill(const struct umb_scene *scene, const struct umb_surface *surf,
+				  const struct umb_tablegen_options *o, struct umb_table *t,
+				  struct umb_tablegen_stats *stats, struct umb_err *err)
+{
+	const struct umb_table_channel *ch;
+	size_t nch, nd;
+	enum umb_status st = check_options(o, err);
+	struct fill_job j;
+	pthread_t *tid = NULL;
+	unsigned nt, started = 0;
+	double spacing;
+	if (st)
+		return st;
+	umb_tablegen_channels(o->kind, &ch, &nch);
+	if (t->n_channels != nch)
+		return umb_err_set(err, UMB_ERR_INVALID, "tablegen: table has %zu channels, kind %s needs %zu",
+				   t->n_channels, umb_tablegen_kind_str(o->kind), nch);
+	for (size_t i = 0; i < nch; i++)
+		if (strcmp(t->channels[i].name, ch[i].name))
+			return umb_err_set(err, UMB_ERR_INVALID, "tablegen: table channel %zu is '%s', expected '%s'",
+					   i, t->channels[i].name, ch[i].name);
+	if (!surf && o->kind != UMB_TABLEGEN_AREA)
+		return umb_err_set(err, UMB_ERR_INVALID, "tablegen: no surface properties given");
+	nd = t->d1 - t->d0;
+	spacing = o->spacing_m > 0 ? o->spacing_m : umb_illum_default_spacing(scene);
+
+	memset(&j, 0, sizeof j);
+	j.scene = scene;
+	j.surf = surf;
+	j.o = o;
+	j.t = t;
+	j.nch = nch;
+	j.vals = calloc(nd ? nd * nch : 1, sizeof *j.vals);
+	j.lit = calloc(nd ? nd : 1, sizeof *j.lit);
+	nt = n_threads(o->threads, nd);
+	tid = calloc(nt, sizeof *tid);
+	if (!j.vals || !j.lit || !tid) {
+		st = umb_err_set(err, UMB_ERR_NOMEM, "tablegen: out of memory for %zu directions", nd);
+		goto done;
+	}
+	atomic_init(&j.next, 0);
+	atomic_init(&j.done, 0);
+	atomic_init(&j.rays, 0);
+	atomic_init(&j.stop, 0);
+	pthread_mutex_init(&j.lock, NULL);
+	pthread_cond_init(&j.cond, NULL);
+	j.running = (int)nt;
+	for (started = 0; started < nt; started++)
+		if (pthread_create(&tid[started], NULL, fill_worker, &j))
+			break;
+	pthread_mutex_lock(&j.lock);
+	j.running -= (int)(nt - started);
+	int cancelled = 0;
+	while (j.running > 0) {
+		struct timespec ts;
+		clock_gettime(CLOCK_REALTIME, &ts);
+		ts.tv_nsec += 100000000L;
+		if (ts.tv_nsec >= 1000000000L) {
+			ts.tv_sec++;
+			ts.tv_nsec -= 1000000000L;
+		}
+		pthread_cond_timedwait(&j.cond, &j.lock, &ts);
+		if (o->progress && !cancelled) {
+			size_t dn = atomic_load(&j.done);
+			pthread_mutex_unlock(&j.lock);
+			if (o->progress(o->progress_user, dn, nd)) {
+				cancelled = 1;
+				atomic_store(&j.stop, 1);
+			}
+			pthread_mutex_lock(&j.lock);
+		}
+	}
+	pthread_mutex_unlock(&j.lock);
+	for (unsigned i = 0; i < started; i++)
+		pthread_join(tid[i], NULL);
+	pthread_mutex_destroy(&j.lock);
+	pthread_cond_destroy(&j.cond);
+
+	if (started == 0) {
+		st = umb_err_set(err, UMB_ERR_BACKEND, "tablegen: cannot start worker threads");
+		goto done;
+	}
+	if (j.err.status) {
+		st = j.err.status;
+		if (err)
+			*err = j.err;
+		goto done;
+	}
+	if (cancelled || atomic_load(&j.done) != nd) {
+		st = umb_err_set(err, UMB_ERR_CANCELLED, "tablegen: cancelled after %zu of %zu directions",
+				 atomic_load(&j.done), nd);
+		goto done;
+	}
+	if (o->progress)
+		o->progress(o->progress_user, nd, nd);
+	if (o->kind != UMB_TABLEGEN_AREA || 1) {
+		double max_lit = 0;
+		for (size_t i = 0; i < nd; i++)
+			max_lit = fmax(max_lit, j.lit[i]);
+		if (nd > 0 && !(max_lit > 0)) {
+			const struct umb_mesh *m = umb_scene_mesh(scene);
+			st = umb_err_set(err, UMB_ERR_INVALID,
+					 "%s: no lit facets in any of the %zu directions (facet normals "
+					 "pointing inwards? see umbra check)",
+					 m->source_path ? m->source_path : "mesh", nd);
+			goto done;
+		}
+	}
+	st = set_provenance(o, spacing, t, err);
+	if (st)
+		goto done;
+	umb_v3_copy(t->r_ref_m, o->r_ref_m);
+	if (o->kind == UMB_TABLEGEN_DRAG) {
+		t->speed_ratio = o->speed_ratio;
+		t->temp_ratio = o->freestream_temp_K > 0 ? 0.0 : o->temp_ratio;
+	}
+	if (nd)
+		memcpy(t->data, j.vals, nd * nch * sizeof *j.vals);
+	if (stats) {
+		stats->directions = nd;
+		stats->rays = atomic_load(&j.rays);
+	}
+done:
+	free(tid);
+	free(j.vals);
+	free(j.lit);
+	return st;
+}
