@@ -13,6 +13,8 @@ test_env.set('OMPI_ALLOW_RUN_AS_ROOT_CONFIRM', '1')
 # runtime layer (libm + ERFA)
 rt_tests = [
   'vecmath',
+  'harris-priester',
+  'spaceweather',
   'table',
   'nrlmsise',
   'dynamics',
