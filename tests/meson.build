@@ -37,6 +37,7 @@ prep_tests = [
 ]
 # rendering layer
 render_tests = [
+  'render',
 ]
 # command-line tool (tests run the umbra executable)
 tool_tests = [

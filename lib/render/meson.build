@@ -1,12 +1,18 @@
 # Rendering library: one GL 3.3 core drawing module (function pointers resolved
 # per back end), the OSMesa off-screen back end and PNG writing.
 render_sources = files(
+  'gl_draw.c',
+  'font.c',
+  'render.c',
 )
 
 render_deps = [umbra_prep_dep, png_dep]
 
 if have_osmesa
   render_sources += files(
+    'osmesa.c',
+    'png_write.c',
+    'png_read.c',
   )
   render_deps += osmesa_dep
 endif

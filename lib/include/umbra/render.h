@@ -39,6 +39,14 @@ enum umb_status umb_render_dir_png(const struct umb_mesh *mesh, const struct umb
 enum umb_status umb_render_normals_png(const struct umb_mesh *mesh, const double view_dir[3],
 				       int width, int height, const char *path, struct umb_err *err);
 
+/* View rectangle {x, y, w, h} (image pixels, origin top-left, y down) of
+ * panel k of an image: panels 6 (six-direction layout, k 0..5 in the order
+ * +X -X +Y / -Y +Z -Z) or 1 (single direction or normals view).  width and
+ * height as given to the functions above (0: default).  The camera target
+ * (bounding-box centre) projects to the centre of the rectangle.  Returns 0,
+ * or -1 for a bad panels/k. */
+int umb_render_panel_rect(int width, int height, int panels, int k, int rect[4]);
+
 #ifdef __cplusplus
 }
 #endif

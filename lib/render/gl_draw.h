@@ -1,0 +1,73 @@
+/* Internal: the GL entry points of the drawing module, resolved through a
+ * loader (never linked), and the mesh-side geometry the module derives.
+ * Public API: lib/include/umbra/gldraw.h. */
+#ifndef UMBRA_RENDER_GL_DRAW_H
+#define UMBRA_RENDER_GL_DRAW_H
+
+#include <GL/glcorearb.h>
+
+#include "umbra/gldraw.h"
+
+/* X-macro list of every GL function the module calls: (type, name). */
+#define UMB_GL_FUNCS(X) \
+	X(PFNGLGETSTRINGPROC, GetString) \
+	X(PFNGLGETERRORPROC, GetError) \
+	X(PFNGLGETINTEGERVPROC, GetIntegerv) \
+	X(PFNGLGETFLOATVPROC, GetFloatv) \
+	X(PFNGLVIEWPORTPROC, Viewport) \
+	X(PFNGLSCISSORPROC, Scissor) \
+	X(PFNGLENABLEPROC, Enable) \
+	X(PFNGLDISABLEPROC, Disable) \
+	X(PFNGLCLEARCOLORPROC, ClearColor) \
+	X(PFNGLCLEARDEPTHPROC, ClearDepth) \
+	X(PFNGLCLEARPROC, Clear) \
+	X(PFNGLDEPTHFUNCPROC, DepthFunc) \
+	X(PFNGLDEPTHMASKPROC, DepthMask) \
+	X(PFNGLPOLYGONOFFSETPROC, PolygonOffset) \
+	X(PFNGLPOLYGONMODEPROC, PolygonMode) \
+	X(PFNGLLINEWIDTHPROC, LineWidth) \
+	X(PFNGLREADPIXELSPROC, ReadPixels) \
+	X(PFNGLPIXELSTOREIPROC, PixelStorei) \
+	X(PFNGLFINISHPROC, Finish) \
+	X(PFNGLCREATESHADERPROC, CreateShader) \
+	X(PFNGLSHADERSOURCEPROC, ShaderSource) \
+	X(PFNGLCOMPILESHADERPROC, CompileShader) \
+	X(PFNGLGETSHADERIVPROC, GetShaderiv) \
+	X(PFNGLGETSHADERINFOLOGPROC, GetShaderInfoLog) \
+	X(PFNGLDELETESHADERPROC, DeleteShader) \
+	X(PFNGLCREATEPROGRAMPROC, CreateProgram) \
+	X(PFNGLATTACHSHADERPROC, AttachShader) \
+	X(PFNGLLINKPROGRAMPROC, LinkProgram) \
+	X(PFNGLGETPROGRAMIVPROC, GetProgramiv) \
+	X(PFNGLGETPROGRAMINFOLOGPROC, GetProgramInfoLog) \
+	X(PFNGLDELETEPROGRAMPROC, DeleteProgram) \
+	X(PFNGLUSEPROGRAMPROC, UseProgram) \
+	X(PFNGLGETUNIFORMLOCATIONPROC, GetUniformLocation) \
+	X(PFNGLUNIFORMMATRIX4FVPROC, UniformMatrix4fv) \
+	X(PFNGLUNIFORM3FPROC, Uniform3f) \
+	X(PFNGLUNIFORM4FPROC, Uniform4f) \
+	X(PFNGLUNIFORM1IPROC, Uniform1i) \
+	X(PFNGLUNIFORM1FPROC, Uniform1f) \
+	X(PFNGLGENVERTEXARRAYSPROC, GenVertexArrays) \
+	X(PFNGLBINDVERTEXARRAYPROC, BindVertexArray) \
+	X(PFNGLDELETEVERTEXARRAYSPROC, DeleteVertexArrays) \
+	X(PFNGLGENBUFFERSPROC, GenBuffers) \
+	X(PFNGLBINDBUFFERPROC, BindBuffer) \
+	X(PFNGLBUFFERDATAPROC, BufferData) \
+	X(PFNGLBUFFERSUBDATAPROC, BufferSubData) \
+	X(PFNGLDELETEBUFFERSPROC, DeleteBuffers) \
+	X(PFNGLVERTEXATTRIBPOINTERPROC, VertexAttribPointer) \
+	X(PFNGLENABLEVERTEXATTRIBARRAYPROC, EnableVertexAttribArray) \
+	X(PFNGLDISABLEVERTEXATTRIBARRAYPROC, DisableVertexAttribArray) \
+	X(PFNGLVERTEXATTRIB4FPROC, VertexAttrib4f) \
+	X(PFNGLVERTEXATTRIB3FPROC, VertexAttrib3f) \
+	X(PFNGLVERTEXATTRIB1FPROC, VertexAttrib1f) \
+	X(PFNGLDRAWARRAYSPROC, DrawArrays)
+
+struct umb_gl_fns {
+#define UMB_GL_FIELD(type, name) type name;
+	UMB_GL_FUNCS(UMB_GL_FIELD)
+#undef UMB_GL_FIELD
+};
+
+#endif

@@ -1,0 +1,590 @@
+/* Check images: panels drawn off-screen by the GL drawing module, read back,
+ * down-sampled, then labelled on the CPU (titles, triad letters, legend) and
+ * written as PNG.
+ *
+ * Every step is deterministic: llvmpipe rasterises the same input to the
+ * same pixels whatever its thread count, the supersampling filter is an
+ * integer box filter, and the PNG has no time stamp.  Pixels inside a facet
+ * keep its exact flat colour (all the samples of the box are equal). */
+#include "umbra/render.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "umbra-config.h"
+#include "umbra/gldraw.h"
+
+#if UMBRA_HAVE_OSMESA
+#include "font.h"
+#include "osmesa.h"
+#include "png_io.h"
+#endif
+
+#define SIX_W 1200
+#define SIX_H 800
+#define ONE_W 800
+#define ONE_H 800
+#define MAX_SIDE 8192
+
+/* Geometry of an image: font scale, strips, panel cells (image pixels, top-left origin). */
+struct layout {
+	int width, height;
+	int cols, rows;
+	int fs;          /* font scale */
+	int title_h;     /* title strip above each panel */
+	int legend_h;    /* legend strip at the bottom of the image */
+};
+
+static void make_layout(int width, int height, int cols, int rows, struct layout *lo)
+{
+	lo->width = width;
+	lo->height = height;
+	lo->cols = cols;
+	lo->rows = rows;
+	int cell_w = width / cols;
+	int fs = cell_w / 190;
+	lo->fs = fs < 1 ? 1 : fs > 6 ? 6 : fs;
+	lo->title_h = 13 * lo->fs;
+	lo->legend_h = 16 * lo->fs;
+}
+
+/* Panel cell k and its view rectangle (below the title), image pixels. */
+static void cell_rects(const struct layout *lo, int k, int cell[4], int view[4])
+{
+	int area_h = lo->height - lo->legend_h;
+	int c = k % lo->cols, r = k / lo->cols;
+	cell[0] = lo->width * c / lo->cols;
+	cell[1] = area_h * r / lo->rows;
+	cell[2] = lo->width * (c + 1) / lo->cols - cell[0];
+	cell[3] = area_h * (r + 1) / lo->rows - cell[1];
+	int m = 2 * lo->fs;
+	view[0] = cell[0] + m;
+	view[1] = cell[1] + lo->title_h;
+	view[2] = cell[2] - 2 * m;
+	view[3] = cell[3] - lo->title_h - m;
+}
+
+int umb_render_panel_rect(int width, int height, int panels, int k, int rect[4])
+{
+	struct layout lo;
+	int cell[4];
+	if (width <= 0)
+		width = panels == 6 ? SIX_W : ONE_W;
+	if (height <= 0)
+		height = panels == 6 ? SIX_H : ONE_H;
+	if ((panels != 6 && panels != 1) || k < 0 || k >= panels)
+		return -1;
+	make_layout(width, height, panels == 6 ? 3 : 1, panels == 6 ? 2 : 1, &lo);
+	cell_rects(&lo, k, cell, rect);
+	return 0;
+}
+
+#if UMBRA_HAVE_OSMESA
+
+static const uint8_t ink[3] = { 30, 30, 30 };
+static const uint8_t faint[3] = { 205, 205, 205 };
+
+/* "+X" for an axis direction, else the components. */
+static void dir_label(const double d[3], char *buf, size_t n)
+{
+	static const char axes[3] = { 'X', 'Y', 'Z' };
+	double len = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+	for (int i = 0; i < 3 && len > 0; i++) {
+		double a = d[i] / len, b = d[(i + 1) % 3] / len, c = d[(i + 2) % 3] / len;
+		if (fabs(fabs(a) - 1) < 1e-9 && fabs(b) < 1e-6 && fabs(c) < 1e-6) {
+			snprintf(buf, n, "%c%c", a > 0 ? '+' : '-', axes[i]);
+			return;
+		}
+	}
+	snprintf(buf, n, "(%.3g, %.3g, %.3g)", len > 0 ? d[0] / len : 0, len > 0 ? d[1] / len : 0,
+		 len > 0 ? d[2] / len : 0);
+}
+
+static enum umb_status check_mesh(const struct umb_mesh *mesh, struct umb_err *err)
+{
+	if (!mesh || mesh->n_facets == 0 || !mesh->vertices || !mesh->indices || !mesh->normals)
+		return umb_err_set(err, UMB_ERR_INVALID, "render: empty mesh");
+	return UMB_OK;
+}
+
+static enum umb_status check_illum(const struct umb_mesh *mesh, const struct umb_illum *il,
+				   int k, struct umb_err *err)
+{
+	if (!il || !il->cls || il->n_facets != mesh->n_facets)
+		return umb_err_set(err, UMB_ERR_INVALID,
+				   "render: mask %d has %zu facets, the mesh has %zu", k,
+				   il ? il->n_facets : 0, mesh->n_facets);
+	double d = il->dir[0] * il->dir[0] + il->dir[1] * il->dir[1] + il->dir[2] * il->dir[2];
+	if (!(d > 0) || !isfinite(d))
+		return umb_err_set(err, UMB_ERR_INVALID, "render: mask %d has a zero direction", k);
+	return UMB_OK;
+}
+
+static enum umb_status check_size(int *w, int *h, int dw, int dh, int min_w, int min_h,
+				  struct umb_err *err)
+{
+	if (*w == 0)
+		*w = dw;
+	if (*h == 0)
+		*h = dh;
+	if (*w < min_w || *h < min_h || *w > MAX_SIDE || *h > MAX_SIDE)
+		return umb_err_set(err, UMB_ERR_INVALID,
+				   "render: image size %dx%d outside %dx%d .. %dx%d", *w, *h, min_w,
+				   min_h, MAX_SIDE, MAX_SIDE);
+	return UMB_OK;
+}
+
+static enum umb_status check_path(const char *path, struct umb_err *err)
+{
+	if (!path || !*path)
+		return umb_err_set(err, UMB_ERR_INVALID, "render: no output path");
+	return UMB_OK;
+}
+
+/* One image being drawn: the off-screen context, the module, the layout. */
+struct canvas {
+	struct layout lo;
+	int ss;                   /* supersampling factor */
+	struct umb_osmesa *ctx;
+	struct umb_gl *gl;
+	uint8_t *img;             /* [4 W H] final RGBA */
+	const struct umb_mesh *mesh;
+};
+
+static void canvas_finish(struct canvas *cv)
+{
+	umb_gl_free(cv->gl);
+	umb_osmesa_free(cv->ctx);
+	free(cv->img);
+	memset(cv, 0, sizeof *cv);
+}
+
+static enum umb_status canvas_begin(struct canvas *cv, const struct umb_mesh *mesh, int w, int h,
+				    int cols, int rows, struct umb_err *err)
+{
+	enum umb_status st;
+	memset(cv, 0, sizeof *cv);
+	make_layout(w, h, cols, rows, &cv->lo);
+	int side = w > h ? w : h;
+	cv->ss = side <= 2048 ? 3 : side <= 4096 ? 2 : 1;
+	cv->mesh = mesh;
+	st = umb_osmesa_new(w * cv->ss, h * cv->ss, &cv->ctx, err);
+	if (st)
+		goto fail;
+	st = umb_gl_new(umb_osmesa_get_proc, &cv->gl, err);
+	if (st)
+		goto fail;
+	st = umb_gl_set_mesh(cv->gl, mesh, err);
+	if (st)
+		goto fail;
+	static const uint8_t white[4] = { 255, 255, 255, 255 };
+	umb_gl_clear(cv->gl, white);
+	return UMB_OK;
+fail:
+	canvas_finish(cv);
+	return st;
+}
+
+static void panel_style(const struct canvas *cv, const int view[4], struct umb_gl_style *st)
+{
+	umb_gl_style_default(st);
+	st->line_width_px = cv->ss * (cv->lo.fs > 1 ? 1.5 : 1.0);
+	int tpx = (view[2] < view[3] ? view[2] : view[3]) / 5;
+	st->triad_px = tpx < 40 ? 40 : tpx > 110 ? 110 : tpx;
+}
+
+/* Draw into the panel whose view rectangle (image pixels) is view. */
+static enum umb_status draw_panel(struct canvas *cv, const struct umb_gl_camera *cam,
+				  const struct umb_gl_style *st, const int view[4],
+				  struct umb_err *err)
+{
+	struct umb_gl_style s = *st;
+	int ss = cv->ss, H = cv->lo.height;
+	s.triad_px *= ss;
+	return umb_gl_draw(cv->gl, cam, &s, view[0] * ss, (H - view[1] - view[3]) * ss,
+			   view[2] * ss, view[3] * ss, err);
+}
+
+/* Read the supersampled framebuffer back and box-filter it to the image. */
+static enum umb_status canvas_resolve(struct canvas *cv, struct umb_err *err)
+{
+	int W = cv->lo.width, H = cv->lo.height, ss = cv->ss;
+	size_t bw = (size_t)W * ss, bh = (size_t)H * ss;
+	uint8_t *big = malloc(bw * bh * 4);
+	enum umb_status st;
+	if (!big)
+		return umb_err_set(err, UMB_ERR_NOMEM, "render: out of memory for %zux%zu pixels", bw, bh);
+	cv->img = malloc((size_t)W * H * 4);
+	if (!cv->img) {
+		free(big);
+		return umb_err_set(err, UMB_ERR_NOMEM, "render: out of memory");
+	}
+	st = umb_gl_read_rgba(cv->gl, 0, 0, (int)bw, (int)bh, big, err);
+	if (st) {
+		free(big);
+		return st;
+	}
+	int n = ss * ss;
+	for (int y = 0; y < H; y++)
+		for (int x = 0; x < W; x++)
+			for (int c = 0; c < 4; c++) {
+				unsigned sum = 0;
+				for (int dy = 0; dy < ss; dy++) {
+					const uint8_t *row = big + ((size_t)(y * ss + dy) * bw + (size_t)x * ss) * 4;
+					for (int dx = 0; dx < ss; dx++)
+						sum += row[4 * dx + c];
+				}
+				cv->img[((size_t)y * W + x) * 4 + c] = (uint8_t)((sum + n / 2) / n);
+			}
+	free(big);
+	return UMB_OK;
+}
+
+static void fill_rect(struct canvas *cv, int x, int y, int w, int h, const uint8_t rgb[3])
+{
+	for (int j = y; j < y + h; j++)
+		for (int i = x; i < x + w; i++) {
+			if (i < 0 || j < 0 || i >= cv->lo.width || j >= cv->lo.height)
+				continue;
+			uint8_t *p = cv->img + ((size_t)j * cv->lo.width + i) * 4;
+			p[0] = rgb[0], p[1] = rgb[1], p[2] = rgb[2], p[3] = 255;
+		}
+}
+
+static void frame_rect(struct canvas *cv, int x, int y, int w, int h, const uint8_t rgb[3])
+{
+	fill_rect(cv, x, y, w, 1, rgb);
+	fill_rect(cv, x, y + h - 1, w, 1, rgb);
+	fill_rect(cv, x, y, 1, h, rgb);
+	fill_rect(cv, x + w - 1, y, 1, h, rgb);
+}
+
+static void text(struct canvas *cv, int x, int y, int scale, const uint8_t rgb[3], const char *s)
+{
+	umb_font_draw(cv->img, cv->lo.width, cv->lo.height, x, y, scale, rgb, s);
+}
+
+/* Centre text in [x, x + w) at row y, shrinking the scale until it fits. */
+static void text_centred(struct canvas *cv, int x, int w, int y, int scale, const uint8_t rgb[3],
+			 const char *s)
+{
+	while (scale > 1 && umb_font_text_width(s, scale) > w - 4)
+		scale--;
+	int tw = umb_font_text_width(s, scale);
+	text(cv, x + (w - tw) / 2, y, scale, rgb, s);
+}
+
+/* Letters X, Y, Z at the tips of the triad of panel view; an axis along the
+ * line of sight is marked by a dot (towards the eye) or a cross (away). */
+static void triad_labels(struct canvas *cv, const struct umb_gl_camera *cam,
+			 const struct umb_gl_style *st, const int view[4])
+{
+	static const uint8_t col[3][3] = { { 191, 20, 20 }, { 13, 140, 26 }, { 26, 64, 204 } };
+	static const char *const name[3] = { "X", "Y", "Z" };
+	int vp[4], fs = cv->lo.fs, H = cv->lo.height;
+	struct umb_gl_camera tc;
+	/* GL viewport of the panel in image pixels (bottom-left origin) */
+	umb_gl_triad_layout(cam, st, view[0], H - view[1] - view[3], view[2], view[3], vp, &tc);
+	int top = H - vp[1] - vp[3];
+	for (int i = 0; i < 3; i++) {
+		double e[3] = { 0, 0, 0 }, tip[2], o[2];
+		e[i] = 1.28;
+		umb_gl_project(&tc, vp[2], vp[3], e, tip);
+		static const double zero[3] = { 0, 0, 0 };
+		umb_gl_project(&tc, vp[2], vp[3], zero, o);
+		double dx = tip[0] - o[0], dy = tip[1] - o[1];
+		int lx, ly;
+		if (dx * dx + dy * dy < 0.04 * vp[2] * vp[2]) {
+			double toward = cam->eye_dir[i];
+			int cx = vp[0] + (int)lround(o[0]), cy = top + (int)lround(o[1]);
+			int r = 3 * fs;
+			for (int a = 0; a < 64; a++) {
+				double t = a * 2 * M_PI / 64;
+				fill_rect(cv, cx + (int)lround(r * cos(t)), cy + (int)lround(r * sin(t)),
+					  1, 1, col[i]);
+			}
+			if (toward > 0) {
+				fill_rect(cv, cx - fs / 2, cy - fs / 2, fs > 1 ? fs : 1, fs > 1 ? fs : 1, col[i]);
+			} else {
+				for (int d = -r / 2 - 1; d <= r / 2 + 1; d++) {
+					fill_rect(cv, cx + d, cy + d, 1, 1, col[i]);
+					fill_rect(cv, cx + d, cy - d, 1, 1, col[i]);
+				}
+			}
+			lx = cx + r + fs;
+			ly = cy - r - umb_font_text_height(fs);
+		} else {
+			lx = vp[0] + (int)lround(tip[0]) - umb_font_text_width(name[i], fs) / 2;
+			ly = top + (int)lround(tip[1]) - umb_font_text_height(fs) / 2;
+		}
+		text(cv, lx, ly, fs, col[i], name[i]);
+	}
+}
+
+/* Swatch + label; returns the x after it. */
+static int legend_item(struct canvas *cv, int x, int y, const uint8_t rgb[3], const char *label,
+		       int draw)
+{
+	int fs = cv->lo.fs, sw = 7 * fs;
+	if (draw) {
+		fill_rect(cv, x, y, sw, sw, rgb);
+		frame_rect(cv, x, y, sw, sw, ink);
+		text(cv, x + sw + 2 * fs, y, fs, ink, label);
+	}
+	return x + sw + 2 * fs + umb_font_text_width(label, fs) + 8 * fs;
+}
+
+/* Gradient bar between labels lo_text and hi_text; colour of t in [0,1] by fn. */
+static int legend_bar(struct canvas *cv, int x, int y, const char *title, const char *lo_text,
+		      const char *hi_text, void (*fn)(double t, uint8_t rgb[3]), int draw)
+{
+	int fs = cv->lo.fs, bw = 50 * fs, bh = 7 * fs;
+	int x0 = x;
+	if (draw)
+		text(cv, x, y, fs, ink, title);
+	x += umb_font_text_width(title, fs) + 3 * fs;
+	if (draw)
+		text(cv, x, y, fs, ink, lo_text);
+	x += umb_font_text_width(lo_text, fs) + 2 * fs;
+	if (draw) {
+		for (int i = 0; i < bw; i++) {
+			uint8_t rgb[3];
+			fn((i + 0.5) / bw, rgb);
+			fill_rect(cv, x + i, y, 1, bh, rgb);
+		}
+		frame_rect(cv, x, y, bw, bh, ink);
+	}
+	x += bw + 2 * fs;
+	if (draw)
+		text(cv, x, y, fs, ink, hi_text);
+	x += umb_font_text_width(hi_text, fs);
+	return x - x0;
+}
+
+static void lit_ramp(double t, uint8_t rgb[3])
+{
+	umb_gl_illum_color(UMB_FACET_LIT, t, rgb);
+}
+
+static void ndotv_ramp(double t, uint8_t rgb[3])
+{
+	umb_gl_ndotv_color(2 * t - 1, rgb);
+}
+
+/* Legend of the illumination code, centred in the bottom strip. */
+static void legend_illum(struct canvas *cv)
+{
+	static const uint8_t lit[3] = { UMB_GL_RGB_LIT }, sh[3] = { UMB_GL_RGB_SHADOWED },
+			     back[3] = { UMB_GL_RGB_BACK };
+	int fs = cv->lo.fs, y = cv->lo.height - cv->lo.legend_h + (cv->lo.legend_h - 7 * fs) / 2;
+	for (int pass = 0, x0 = 0; pass < 2; pass++) {
+		int x = x0;
+		x = legend_item(cv, x, y, lit, "lit", pass);
+		x = legend_item(cv, x, y, sh, "shadowed", pass);
+		x = legend_item(cv, x, y, back, "back-facing / not exposed", pass);
+		x += legend_bar(cv, x, y, "lit fraction", "0", "1", lit_ramp, pass);
+		x0 = (cv->lo.width - (x - x0)) / 2;
+		if (x0 < fs)
+			x0 = fs;
+	}
+}
+
+static void legend_normals(struct canvas *cv)
+{
+	int fs = cv->lo.fs, y = cv->lo.height - cv->lo.legend_h + (cv->lo.legend_h - 7 * fs) / 2;
+	for (int pass = 0, x0 = 0; pass < 2; pass++) {
+		int x = x0;
+		x += legend_bar(cv, x, y, "n.v", "-1", "+1", ndotv_ramp, pass);
+		x += 8 * fs;
+		const char *note = "arrows: facet normals";
+		if (pass)
+			text(cv, x, y, fs, ink, note);
+		x += umb_font_text_width(note, fs);
+		x0 = (cv->lo.width - (x - x0)) / 2;
+		if (x0 < fs)
+			x0 = fs;
+	}
+}
+
+static void illum_title(const struct umb_illum *il, char *buf, size_t n)
+{
+	char d[64];
+	size_t lit = 0, sh = 0, back = 0;
+	for (size_t k = 0; k < il->n_facets; k++) {
+		if (il->cls[k] == UMB_FACET_LIT)
+			lit++;
+		else if (il->cls[k] == UMB_FACET_SHADOWED)
+			sh++;
+		else
+			back++;
+	}
+	dir_label(il->dir, d, sizeof d);
+	snprintf(buf, n, "%s   lit %zu / shadowed %zu / back %zu", d, lit, sh, back);
+}
+
+static enum umb_status finish_png(struct canvas *cv, const char *path, struct umb_err *err)
+{
+	int W = cv->lo.width, H = cv->lo.height;
+	uint8_t *rgb = malloc((size_t)W * H * 3);
+	if (!rgb)
+		return umb_err_set(err, UMB_ERR_NOMEM, "render: out of memory");
+	for (size_t i = 0; i < (size_t)W * H; i++)
+		memcpy(rgb + 3 * i, cv->img + 4 * i, 3);
+	enum umb_status st = umb_png_write(path, W, H, 3, rgb, err);
+	free(rgb);
+	return st;
+}
+
+/* Draw the illumination panels of il[0..n-1] into a cols x rows image. */
+static enum umb_status render_illum(const struct umb_mesh *mesh, const struct umb_illum *il,
+				    int n, int cols, int rows, int w, int h, const char *path,
+				    struct umb_err *err)
+{
+	struct canvas cv;
+	enum umb_status st = canvas_begin(&cv, mesh, w, h, cols, rows, err);
+	struct umb_gl_camera cams[6];
+	struct umb_gl_style styles[6];
+	int views[6][4], cells[6][4];
+	if (st)
+		return st;
+	for (int k = 0; k < n; k++) {
+		cell_rects(&cv.lo, k, cells[k], views[k]);
+		st = umb_gl_set_illum(cv.gl, &il[k], err);
+		if (st)
+			goto done;
+		umb_gl_camera_fit(&cams[k], mesh, il[k].dir, NULL);
+		panel_style(&cv, views[k], &styles[k]);
+		st = draw_panel(&cv, &cams[k], &styles[k], views[k], err);
+		if (st)
+			goto done;
+	}
+	st = canvas_resolve(&cv, err);
+	if (st)
+		goto done;
+	for (int k = 0; k < n; k++) {
+		char title[160];
+		const int *c = cells[k];
+		illum_title(&il[k], title, sizeof title);
+		text_centred(&cv, c[0], c[2], c[1] + 3 * cv.lo.fs, cv.lo.fs, ink, title);
+		if (n > 1) {
+			if (k % cols)
+				fill_rect(&cv, c[0], c[1] + 2 * cv.lo.fs, 1, c[3] - 4 * cv.lo.fs, faint);
+			if (k >= cols)
+				fill_rect(&cv, c[0] + 2 * cv.lo.fs, c[1], c[2] - 4 * cv.lo.fs, 1, faint);
+		}
+		triad_labels(&cv, &cams[k], &styles[k], views[k]);
+	}
+	fill_rect(&cv, 0, cv.lo.height - cv.lo.legend_h, cv.lo.width, 1, faint);
+	legend_illum(&cv);
+	st = finish_png(&cv, path, err);
+done:
+	canvas_finish(&cv);
+	return st;
+}
+
+enum umb_status umb_render_six_png(const struct umb_mesh *mesh, const struct umb_illum il[6],
+				   int width, int height, const char *path, struct umb_err *err)
+{
+	enum umb_status st = check_mesh(mesh, err);
+	if (!st && !il)
+		st = umb_err_set(err, UMB_ERR_INVALID, "render: no masks");
+	for (int k = 0; !st && k < 6; k++)
+		st = check_illum(mesh, &il[k], k, err);
+	if (!st)
+		st = check_size(&width, &height, SIX_W, SIX_H, 240, 160, err);
+	if (!st)
+		st = check_path(path, err);
+	if (st)
+		return st;
+	return render_illum(mesh, il, 6, 3, 2, width, height, path, err);
+}
+
+enum umb_status umb_render_dir_png(const struct umb_mesh *mesh, const struct umb_illum *il,
+				   int width, int height, const char *path, struct umb_err *err)
+{
+	enum umb_status st = check_mesh(mesh, err);
+	if (!st)
+		st = check_illum(mesh, il, 0, err);
+	if (!st)
+		st = check_size(&width, &height, ONE_W, ONE_H, 160, 120, err);
+	if (!st)
+		st = check_path(path, err);
+	if (st)
+		return st;
+	return render_illum(mesh, il, 1, 1, 1, width, height, path, err);
+}
+
+enum umb_status umb_render_normals_png(const struct umb_mesh *mesh, const double view_dir[3],
+				       int width, int height, const char *path, struct umb_err *err)
+{
+	struct canvas cv;
+	struct umb_gl_camera cam;
+	struct umb_gl_style style;
+	int cell[4], view[4];
+	char d[64], title[128];
+	enum umb_status st = check_mesh(mesh, err);
+	if (!st && (!view_dir || !(view_dir[0] * view_dir[0] + view_dir[1] * view_dir[1] +
+				   view_dir[2] * view_dir[2] > 0)))
+		st = umb_err_set(err, UMB_ERR_INVALID, "render: zero view direction");
+	if (!st)
+		st = check_size(&width, &height, ONE_W, ONE_H, 160, 120, err);
+	if (!st)
+		st = check_path(path, err);
+	if (st)
+		return st;
+	st = canvas_begin(&cv, mesh, width, height, 1, 1, err);
+	if (st)
+		return st;
+	cell_rects(&cv.lo, 0, cell, view);
+	umb_gl_camera_fit(&cam, mesh, view_dir, NULL);
+	panel_style(&cv, view, &style);
+	style.mode = UMB_GL_MODE_NDOTV;
+	style.normals = 1;
+	st = draw_panel(&cv, &cam, &style, view, err);
+	if (!st)
+		st = canvas_resolve(&cv, err);
+	if (st)
+		goto done;
+	dir_label(view_dir, d, sizeof d);
+	snprintf(title, sizeof title, "normals, seen from %s   (%zu facets)", d, mesh->n_facets);
+	text_centred(&cv, cell[0], cell[2], cell[1] + 3 * cv.lo.fs, cv.lo.fs, ink, title);
+	triad_labels(&cv, &cam, &style, view);
+	fill_rect(&cv, 0, cv.lo.height - cv.lo.legend_h, cv.lo.width, 1, faint);
+	legend_normals(&cv);
+	st = finish_png(&cv, path, err);
+done:
+	canvas_finish(&cv);
+	return st;
+}
+
+#else /* !UMBRA_HAVE_OSMESA */
+
+static enum umb_status no_osmesa(struct umb_err *err)
+{
+	return umb_err_set(err, UMB_ERR_UNSUPPORTED,
+			   "render: this build has no off-screen rendering (OSMesa or libpng not "
+			   "found; install libosmesa6-dev and libpng-dev and reconfigure with "
+			   "-Dosmesa=enabled)");
+}
+
+enum umb_status umb_render_six_png(const struct umb_mesh *mesh, const struct umb_illum il[6],
+				   int width, int height, const char *path, struct umb_err *err)
+{
+	return no_osmesa(err);
+}
+
+enum umb_status umb_render_dir_png(const struct umb_mesh *mesh, const struct umb_illum *il,
+				   int width, int height, const char *path, struct umb_err *err)
+{
+	return no_osmesa(err);
+}
+
+enum umb_status umb_render_normals_png(const struct umb_mesh *mesh, const double view_dir[3],
+				       int width, int height, const char *path, struct umb_err *err)
+{
+	return no_osmesa(err);
+}
+
+#endif

@@ -1,0 +1,464 @@
+/* Rendering: check images read back from PNG and compared pixel by pixel.
+ *
+ * The reference is the colour code itself: a facet inside a panel is drawn
+ * flat and unlit, so its pixels must equal umb_gl_illum_color() exactly
+ * (tolerance 0: there is no lighting, no blending and the supersampling box
+ * of an interior pixel holds identical samples). */
+#include <glib.h>
+#include <glib/gstdio.h>
+#include <string.h>
+
+#include "testutil.h"
+#include "umbra-config.h"
+#include "umbra/gldraw.h"
+#include "umbra/render.h"
+
+#if UMBRA_HAVE_OSMESA
+#include "../lib/render/font.h"
+#include "../lib/render/osmesa.h"
+#include "../lib/render/png_io.h"
+
+/* Unit cube [-0.5, 0.5]^3, 24 vertices (one quad per face), 12 facets:
+ * face f = 2 axis + (negative side), facets 2f and 2f + 1.  Panel order of
+ * the six-direction image is the same: +X -X +Y -Y +Z -Z. */
+static struct umb_mesh *make_cube(void)
+{
+	double v[24 * 3];
+	uint32_t idx[12 * 3];
+	struct umb_mesh *m = NULL;
+	struct umb_err err = { 0 };
+	static const double q[4][2] = { { -1, -1 }, { 1, -1 }, { 1, 1 }, { -1, 1 } };
+	for (int f = 0; f < 6; f++) {
+		int a = f / 2, u = (a + 1) % 3, w = (a + 2) % 3;
+		double s = f % 2 ? -1 : 1;
+		for (int c = 0; c < 4; c++) {
+			int cc = s > 0 ? c : 3 - c; /* reversed order on the negative side */
+			double *p = v + 3 * (4 * f + c);
+			p[a] = 0.5 * s;
+			p[u] = 0.5 * q[cc][0];
+			p[w] = 0.5 * q[cc][1];
+		}
+		uint32_t b = 4 * f;
+		uint32_t t[6] = { b, b + 1, b + 2, b, b + 2, b + 3 };
+		memcpy(idx + 6 * f, t, sizeof t);
+	}
+	g_assert_cmpint(umb_mesh_new_from_arrays(v, 24, idx, 12, NULL, NULL, 0, &m, &err), ==, UMB_OK);
+	return m;
+}
+
+/* Masks by hand for a convex body (nothing shadows): lit where n.u > 0. */
+static void make_illum(const struct umb_mesh *m, const double dir[3], struct umb_illum *il)
+{
+	memset(il, 0, sizeof *il);
+	il->n_facets = m->n_facets;
+	memcpy(il->dir, dir, sizeof il->dir);
+	il->cls = g_new0(uint8_t, m->n_facets);
+	il->lit_fraction = g_new0(double, m->n_facets);
+	il->lit_centroid = g_new0(double, 3 * m->n_facets);
+	for (size_t k = 0; k < m->n_facets; k++) {
+		const double *n = m->normals + 3 * k;
+		double d = n[0] * dir[0] + n[1] * dir[1] + n[2] * dir[2];
+		il->cls[k] = d > 1e-12 ? UMB_FACET_LIT : UMB_FACET_BACK;
+		il->lit_fraction[k] = d > 1e-12 ? 1.0 : 0.0;
+		memcpy(il->lit_centroid + 3 * k, m->centroids + 3 * k, 3 * sizeof(double));
+	}
+}
+
+static void free_illum(struct umb_illum *il)
+{
+	g_free(il->cls);
+	g_free(il->lit_fraction);
+	g_free(il->lit_centroid);
+}
+
+static const double six[6][3] = {
+	{ 1, 0, 0 }, { -1, 0, 0 }, { 0, 1, 0 }, { 0, -1, 0 }, { 0, 0, 1 }, { 0, 0, -1 },
+};
+
+struct image {
+	int w, h;
+	uint8_t *rgba;
+};
+
+static void read_png(const char *path, struct image *img)
+{
+	struct umb_err err = { 0 };
+	enum umb_status st = umb_png_read(path, &img->w, &img->h, &img->rgba, &err);
+	if (st)
+		g_error("%s", err.msg);
+}
+
+static void pixel_at(const struct image *img, int x, int y, uint8_t out[3])
+{
+	g_assert_true(x >= 0 && y >= 0 && x < img->w && y < img->h);
+	memcpy(out, img->rgba + 4 * ((size_t)y * img->w + x), 3);
+}
+
+static void assert_rgb(const uint8_t got[3], const uint8_t want[3], const char *what)
+{
+	if (memcmp(got, want, 3))
+		g_error("%s: pixel (%u, %u, %u), expected (%u, %u, %u)", what, got[0], got[1], got[2],
+			want[0], want[1], want[2]);
+}
+
+/* Centre pixel of panel k of an image of the given size. */
+static void panel_centre(int w, int h, int panels, int k, int *x, int *y)
+{
+	int r[4];
+	g_assert_cmpint(umb_render_panel_rect(w, h, panels, k, r), ==, 0);
+	*x = r[0] + r[2] / 2;
+	*y = r[1] + r[3] / 2;
+}
+
+struct fixture {
+	char *dir;
+	struct umb_mesh *cube;
+	struct umb_illum il[6];
+};
+
+static void fx_setup(struct fixture *fx, gconstpointer data)
+{
+	GError *gerr = NULL;
+	fx->dir = g_dir_make_tmp("umbra-render-XXXXXX", &gerr);
+	g_assert_no_error(gerr);
+	fx->cube = make_cube();
+	for (int k = 0; k < 6; k++)
+		make_illum(fx->cube, six[k], &fx->il[k]);
+}
+
+static void fx_teardown(struct fixture *fx, gconstpointer data)
+{
+	GDir *d = g_dir_open(fx->dir, 0, NULL);
+	const char *name;
+	while (d && (name = g_dir_read_name(d))) {
+		char *p = g_build_filename(fx->dir, name, NULL);
+		if (g_file_test(p, G_FILE_TEST_IS_DIR))
+			g_rmdir(p);
+		else
+			g_unlink(p);
+		g_free(p);
+	}
+	if (d)
+		g_dir_close(d);
+	g_rmdir(fx->dir);
+	g_free(fx->dir);
+	for (int k = 0; k < 6; k++)
+		free_illum(&fx->il[k]);
+	umb_mesh_free(fx->cube);
+}
+
+static char *out_path(const struct fixture *fx, const char *name)
+{
+	return g_build_filename(fx->dir, name, NULL);
+}
+
+/* In panel k (viewed from direction k) the centre pixel is face k, lit: yellow. */
+static void test_six_cube(struct fixture *fx, gconstpointer data)
+{
+	struct umb_err err = { 0 };
+	struct image img;
+	static const uint8_t yellow[3] = { UMB_GL_RGB_LIT }, white[3] = { 255, 255, 255 };
+	char *p = out_path(fx, "six.png");
+	g_assert_cmpint(umb_render_six_png(fx->cube, fx->il, 0, 0, p, &err), ==, UMB_OK);
+	read_png(p, &img);
+	g_assert_cmpint(img.w, ==, 1200);
+	g_assert_cmpint(img.h, ==, 800);
+	for (int k = 0; k < 6; k++) {
+		int x, y, r[4];
+		uint8_t px[3];
+		char what[64];
+		panel_centre(img.w, img.h, 6, k, &x, &y);
+		pixel_at(&img, x, y, px);
+		snprintf(what, sizeof what, "panel %d centre", k);
+		assert_rgb(px, yellow, what);
+		/* the cube's projection is a square of half-size 0.5/0.866 of the
+		 * half-height: a point at 0.3 of the half-size is still on the face */
+		umb_render_panel_rect(img.w, img.h, 6, k, r);
+		pixel_at(&img, x + r[3] / 8, y - r[3] / 8, px);
+		assert_rgb(px, yellow, what);
+		/* the top-right corner of the view is background */
+		pixel_at(&img, r[0] + r[2] - 3, r[1] + 3, px);
+		snprintf(what, sizeof what, "panel %d corner", k);
+		assert_rgb(px, white, what);
+	}
+	g_free(img.rgba);
+	g_free(p);
+}
+
+/* HPS Fig. 4 case: the +X face flipped.  Seen from +X it is back-facing
+ * (blue); seen from -X its facets are front-facing but hidden behind the -X
+ * face (the hand-made mask calls them shadowed), and the -X face in front is
+ * yellow. */
+static void test_six_flipped(struct fixture *fx, gconstpointer data)
+{
+	struct umb_err err = { 0 };
+	struct image img;
+	struct umb_illum il[6];
+	static const uint8_t blue[3] = { UMB_GL_RGB_BACK }, yellow[3] = { UMB_GL_RGB_LIT };
+	umb_mesh_flip_facet(fx->cube, 0);
+	umb_mesh_flip_facet(fx->cube, 1);
+	for (int k = 0; k < 6; k++)
+		make_illum(fx->cube, six[k], &il[k]);
+	il[1].cls[0] = il[1].cls[1] = UMB_FACET_SHADOWED;
+	il[1].lit_fraction[0] = il[1].lit_fraction[1] = 0;
+	char *p = out_path(fx, "flipped.png");
+	g_assert_cmpint(umb_render_six_png(fx->cube, il, 900, 600, p, &err), ==, UMB_OK);
+	read_png(p, &img);
+	int x, y;
+	uint8_t px[3];
+	panel_centre(img.w, img.h, 6, 0, &x, &y);
+	pixel_at(&img, x, y, px);
+	assert_rgb(px, blue, "+X panel, flipped face");
+	panel_centre(img.w, img.h, 6, 1, &x, &y);
+	pixel_at(&img, x, y, px);
+	assert_rgb(px, yellow, "-X panel, front face");
+	for (int k = 0; k < 6; k++)
+		free_illum(&il[k]);
+	g_free(img.rgba);
+	g_free(p);
+}
+
+/* Shadowed and partly lit facets in a single-direction view. */
+static void test_dir_partial(struct fixture *fx, gconstpointer data)
+{
+	struct umb_err err = { 0 };
+	struct image img;
+	uint8_t want[3], px[3];
+	struct umb_illum *il = &fx->il[4]; /* +Z: face 4 is facets 8, 9 */
+	char *p = out_path(fx, "dir.png");
+	int x, y, r[4];
+	/* facet 8 shadowed, facet 9 a quarter lit */
+	il->cls[8] = UMB_FACET_SHADOWED;
+	il->lit_fraction[8] = 0;
+	il->lit_fraction[9] = 0.25;
+	g_assert_cmpint(umb_render_dir_png(fx->cube, il, 500, 400, p, &err), ==, UMB_OK);
+	read_png(p, &img);
+	g_assert_cmpint(img.w, ==, 500);
+	umb_render_panel_rect(img.w, img.h, 1, 0, r);
+	panel_centre(img.w, img.h, 1, 0, &x, &y);
+	/* Seen from +Z with +Y up, screen right is +X: facet 8 = corners
+	 * (-,-),(+,-),(+,+) in (x, y) lies below the diagonal, facet 9 above. */
+	int d = r[3] / 10;
+	pixel_at(&img, x + d, y + d / 3, px); /* right, slightly below centre: facet 8 */
+	umb_gl_illum_color(UMB_FACET_SHADOWED, 0, want);
+	assert_rgb(px, want, "shadowed facet");
+	pixel_at(&img, x - d, y - d / 3, px);
+	umb_gl_illum_color(UMB_FACET_LIT, 0.25, want);
+	assert_rgb(px, want, "partly lit facet");
+	g_assert_cmpint(want[0], ==, 214 + (255 - 214) / 4 + 0); /* red..yellow at 1/4 */
+	g_free(img.rgba);
+	g_free(p);
+}
+
+/* Same mesh, same options: same bytes. */
+static void test_deterministic(struct fixture *fx, gconstpointer data)
+{
+	struct umb_err err = { 0 };
+	char *a = out_path(fx, "a.png"), *b = out_path(fx, "b.png");
+	gchar *ba = NULL, *bb = NULL;
+	gsize la = 0, lb = 0;
+	g_assert_cmpint(umb_render_six_png(fx->cube, fx->il, 600, 400, a, &err), ==, UMB_OK);
+	g_assert_cmpint(umb_render_six_png(fx->cube, fx->il, 600, 400, b, &err), ==, UMB_OK);
+	g_assert_true(g_file_get_contents(a, &ba, &la, NULL));
+	g_assert_true(g_file_get_contents(b, &bb, &lb, NULL));
+	g_assert_cmpuint(la, ==, lb);
+	g_assert_true(memcmp(ba, bb, la) == 0);
+	g_free(ba);
+	g_free(bb);
+	g_free(a);
+	g_free(b);
+}
+
+/* Normals view: outward face seen head-on is n.v = +1 (blue end of the map);
+ * after flipping it, n.v = -1 (red end). */
+static void test_normals(struct fixture *fx, gconstpointer data)
+{
+	struct umb_err err = { 0 };
+	struct image img;
+	uint8_t px[3], want[3];
+	int x, y;
+	static const double view[3] = { 1, 0, 0 };
+	char *p = out_path(fx, "normals.png");
+	g_assert_cmpint(umb_render_normals_png(fx->cube, view, 0, 0, p, &err), ==, UMB_OK);
+	read_png(p, &img);
+	panel_centre(img.w, img.h, 1, 0, &x, &y);
+	pixel_at(&img, x, y, px);
+	umb_gl_ndotv_color(1.0, want);
+	assert_rgb(px, want, "n.v = +1");
+	g_free(img.rgba);
+	umb_mesh_flip_facet(fx->cube, 0);
+	umb_mesh_flip_facet(fx->cube, 1);
+	g_assert_cmpint(umb_render_normals_png(fx->cube, view, 0, 0, p, &err), ==, UMB_OK);
+	read_png(p, &img);
+	pixel_at(&img, x, y, px);
+	umb_gl_ndotv_color(-1.0, want);
+	assert_rgb(px, want, "n.v = -1 (flipped)");
+	g_assert_cmpint(want[0], >, want[2]);
+	g_free(img.rgba);
+	g_free(p);
+}
+
+static int dir_entries(const char *dir)
+{
+	GDir *d = g_dir_open(dir, 0, NULL);
+	int n = 0;
+	while (d && g_dir_read_name(d))
+		n++;
+	if (d)
+		g_dir_close(d);
+	return n;
+}
+
+static void test_bad_input(struct fixture *fx, gconstpointer data)
+{
+	struct umb_err err = { 0 };
+	char *p = out_path(fx, "bad.png");
+	char *nodir = out_path(fx, "no/such/folder/x.png");
+	char *isdir = out_path(fx, "dir.png");
+	struct umb_illum il = fx->il[0];
+	/* unwritable output (missing folder): error naming the path, no file */
+	g_assert_cmpint(umb_render_six_png(fx->cube, fx->il, 0, 0, nodir, &err), ==, UMB_ERR_IO);
+	g_assert_nonnull(strstr(err.msg, "x.png"));
+	g_assert_cmpint(dir_entries(fx->dir), ==, 0);
+	/* the output is a folder: rename fails, the temporary file is removed */
+	g_assert_cmpint(g_mkdir(isdir, 0755), ==, 0);
+	g_assert_cmpint(umb_render_dir_png(fx->cube, &il, 200, 200, isdir, &err), ==, UMB_ERR_IO);
+	g_assert_cmpint(dir_entries(fx->dir), ==, 1);
+	g_rmdir(isdir);
+	/* bad sizes */
+	g_assert_cmpint(umb_render_six_png(fx->cube, fx->il, 10, 10, p, &err), ==, UMB_ERR_INVALID);
+	g_assert_nonnull(strstr(err.msg, "10x10"));
+	g_assert_cmpint(umb_render_dir_png(fx->cube, &il, 100000, 400, p, &err), ==, UMB_ERR_INVALID);
+	g_assert_cmpint(umb_render_normals_png(fx->cube, six[0], -5, 400, p, &err), ==,
+			UMB_ERR_INVALID);
+	/* mask of another mesh, zero direction, no mesh */
+	il.n_facets = 5;
+	g_assert_cmpint(umb_render_dir_png(fx->cube, &il, 0, 0, p, &err), ==, UMB_ERR_INVALID);
+	g_assert_nonnull(strstr(err.msg, "5 facets"));
+	static const double zero[3] = { 0, 0, 0 };
+	g_assert_cmpint(umb_render_normals_png(fx->cube, zero, 0, 0, p, &err), ==, UMB_ERR_INVALID);
+	g_assert_cmpint(umb_render_six_png(NULL, fx->il, 0, 0, p, &err), ==, UMB_ERR_INVALID);
+	g_assert_cmpint(dir_entries(fx->dir), ==, 0);
+	g_free(p);
+	g_free(nodir);
+	g_free(isdir);
+}
+
+/* The drawing module directly: picking, highlight, read-back. */
+static void test_gldraw_pick(struct fixture *fx, gconstpointer data)
+{
+	struct umb_err err = { 0 };
+	struct umb_osmesa *ctx = NULL;
+	struct umb_gl *gl = NULL;
+	struct umb_gl_camera cam;
+	struct umb_gl_style st;
+	enum { W = 200, H = 160 };
+	g_assert_cmpint(umb_osmesa_new(W, H, &ctx, &err), ==, UMB_OK);
+	g_assert_cmpint(umb_gl_new(umb_osmesa_get_proc, &gl, &err), ==, UMB_OK);
+	g_test_message("GL %s on %s", umb_gl_version(gl), umb_gl_renderer(gl));
+	g_assert_cmpint(umb_gl_set_mesh(gl, fx->cube, &err), ==, UMB_OK);
+	umb_gl_camera_fit(&cam, fx->cube, six[2], NULL); /* from +Y: face 2 = facets 4, 5 */
+	long f = umb_gl_pick(gl, &cam, 0, 0, W, H, W / 2 + 10, H / 2 + 3);
+	g_assert_true(f == 4 || f == 5);
+	g_assert_cmpint(umb_gl_pick(gl, &cam, 0, 0, W, H, 2, 2), ==, -1);
+	/* highlight facets 4 and 5: the centre pixel turns magenta */
+	uint8_t flags[12] = { 0 }, px[4];
+	static const uint8_t magenta[3] = { UMB_GL_RGB_HIGHLIGHT };
+	flags[4] = flags[5] = 1;
+	g_assert_cmpint(umb_gl_set_highlight(gl, flags, NULL, &err), ==, UMB_OK);
+	umb_gl_style_default(&st);
+	umb_gl_clear(gl, st.background);
+	g_assert_cmpint(umb_gl_draw(gl, &cam, &st, 0, 0, W, H, &err), ==, UMB_OK);
+	g_assert_cmpint(umb_gl_read_rgba(gl, W / 2 + 10, H / 2 - 3, 1, 1, px, &err), ==, UMB_OK);
+	assert_rgb(px, magenta, "highlighted facet");
+	/* projection: the cube centre is the viewport centre */
+	double c[3] = { 0, 0, 0 }, q[2];
+	g_assert_true(umb_gl_project(&cam, W, H, c, q));
+	umb_assert_abs(q[0], W / 2.0, 1e-9, "projected x");
+	umb_assert_abs(q[1], H / 2.0, 1e-9, "projected y");
+	/* errors: empty viewport */
+	g_assert_cmpint(umb_gl_draw(gl, &cam, &st, 0, 0, 0, H, &err), ==, UMB_ERR_INVALID);
+	umb_gl_free(gl);
+	umb_osmesa_free(ctx);
+}
+
+/* PNG round trip is exact and a damaged file is an error. */
+static void test_png_roundtrip(struct fixture *fx, gconstpointer data)
+{
+	struct umb_err err = { 0 };
+	enum { W = 7, H = 5 };
+	uint8_t rgb[W * H * 3];
+	for (int i = 0; i < W * H * 3; i++)
+		rgb[i] = (uint8_t)(i * 37 + 11);
+	char *p = out_path(fx, "rt.png");
+	g_assert_cmpint(umb_png_write(p, W, H, 3, rgb, &err), ==, UMB_OK);
+	struct image img;
+	read_png(p, &img);
+	g_assert_cmpint(img.w, ==, W);
+	g_assert_cmpint(img.h, ==, H);
+	for (int i = 0; i < W * H; i++) {
+		g_assert_cmpmem(img.rgba + 4 * i, 3, rgb + 3 * i, 3);
+		g_assert_cmpint(img.rgba[4 * i + 3], ==, 255);
+	}
+	g_free(img.rgba);
+	g_assert_true(g_file_set_contents(p, "\x89PNG\r\n\x1a\nnot really", 18, NULL));
+	int w = -1, h = -1;
+	uint8_t *px = NULL;
+	g_assert_cmpint(umb_png_read(p, &w, &h, &px, &err), ==, UMB_ERR_FORMAT);
+	g_assert_cmpint(w, ==, -1);
+	g_assert_null(px);
+	g_unlink(p);
+	g_free(p);
+}
+
+/* Every glyph the titles use exists (a missing one is drawn as a box, whose
+ * top row is full: no real glyph of ours but '#', '-' lookalikes has it). */
+static void test_font(void)
+{
+	const char *need = "+-.,:()/%0123456789 abcdefghijklmnopqrstuvwxyz"
+			   "ABCDEFGHIJKLMNOPQRSTUVWXYZ";
+	for (const char *c = need; *c; c++) {
+		int full_box = 1;
+		for (int col = 0; col < UMB_FONT_W; col++)
+			for (int row = 0; row < UMB_FONT_H; row += UMB_FONT_H - 1)
+				full_box &= umb_font_pixel(*c, col, row);
+		for (int row = 1; row < UMB_FONT_H - 1; row++)
+			full_box &= umb_font_pixel(*c, 0, row) && umb_font_pixel(*c, 4, row) &&
+				    !umb_font_pixel(*c, 2, row);
+		if (full_box)
+			g_error("glyph '%c' missing", *c);
+	}
+	g_assert_cmpint(umb_font_text_width("lit", 2), ==, (3 * 6 - 1) * 2);
+}
+
+#else
+/* Without OSMesa the renderer must say so instead of writing anything. */
+static void test_unsupported(void)
+{
+	struct umb_err err = { 0 };
+	g_assert_cmpint(umb_render_six_png(NULL, NULL, 0, 0, "x.png", &err), ==,
+			UMB_ERR_UNSUPPORTED);
+	g_assert_nonnull(strstr(err.msg, "OSMesa"));
+	g_assert_false(g_file_test("x.png", G_FILE_TEST_EXISTS));
+}
+#endif
+
+int main(int argc, char **argv)
+{
+	g_test_init(&argc, &argv, NULL);
+#if UMBRA_HAVE_OSMESA
+#define ADD(path, fn) g_test_add(path, struct fixture, NULL, fx_setup, fn, fx_teardown)
+	ADD("/render/six/cube", test_six_cube);
+	ADD("/render/six/flipped-face", test_six_flipped);
+	ADD("/render/dir/partial", test_dir_partial);
+	ADD("/render/six/deterministic", test_deterministic);
+	ADD("/render/normals/cube", test_normals);
+	ADD("/render/errors/bad-input", test_bad_input);
+	ADD("/render/gldraw/pick-highlight", test_gldraw_pick);
+	ADD("/render/png/roundtrip", test_png_roundtrip);
+	g_test_add_func("/render/font/glyphs", test_font);
+#else
+	g_test_add_func("/render/unsupported", test_unsupported);
+#endif
+	return g_test_run();
+}
