@@ -674,6 +674,59 @@ static void test_cancel(void)
 	umb_mesh_free(m);
 }
 
+/* Interpolated values between nodes agree with directly computed ones within
+ * the error umb_tablegen_check reports (issue 3).  The check evaluates every
+ * cell centre and edge midpoint; bilinear error peaks near them, so 24
+ * other between-node directions stay within the reported maximum; margin
+ * 1.5 because they are not the same points (shadow edges make the error
+ * piecewise smooth only). */
+static void test_check_bound(void)
+{
+	struct umb_mesh *m = shadow_model();
+	struct umb_scene *sc = scene_of(m);
+	struct umb_surface *surf = uniform_surf(m, 0.2, 0.3);
+	struct umb_tablegen_options o;
+	struct umb_err err = { 0 };
+	struct umb_tablegen_check res;
+	umb_tablegen_options_default(&o);
+	umb_tablegen_default_ref(m, o.r_ref_m);
+	o.threads = 2;
+	struct umb_table *t = make_table(sc, surf, &o, 30, 0, 1);
+	g_assert_cmpint(umb_table_prepare(t, &err), ==, UMB_OK);
+	if (umb_tablegen_check(sc, surf, &o, t, 0, UMB_INTERP_BILINEAR, &res, &err))
+		g_error("check: %s", err.msg);
+	g_assert_cmpuint(res.n_samples, ==, res.n_candidates);
+	g_assert_cmpuint(res.n_channels, ==, 7);
+	for (size_t c = 0; c < 3; c++) {
+		g_assert_cmpfloat(res.max_abs[c], >, 0);
+		g_assert_cmpfloat(res.rms[c], <=, res.max_abs[c]);
+		g_assert_cmpfloat(res.scale[c], >, 0);
+	}
+	GRand *rng = g_rand_new_with_seed(7);
+	struct umb_tablegen_work *w = NULL;
+	g_assert_cmpint(umb_tablegen_work_new(sc, &w, &err), ==, UMB_OK);
+	double worst = 0;
+	for (int k = 0; k < 24; k++) {
+		double az = g_rand_double_range(rng, -M_PI, M_PI);
+		double el = g_rand_double_range(rng, -M_PI / 2, M_PI / 2);
+		double u[3] = { cos(el) * cos(az), cos(el) * sin(az), sin(el) }, v[7], iv[7];
+		g_assert_cmpint(umb_tablegen_direction(sc, surf, &o, u, w, v, NULL, NULL, &err), ==, UMB_OK);
+		g_assert_cmpint(umb_table_interp(t, u, UMB_INTERP_BILINEAR, iv), ==, UMB_OK);
+		for (int c = 0; c < 7; c++) {
+			umb_assert_abs(iv[c], v[c], 1.5 * res.max_abs[c] + 1e-12, "interp vs direct");
+			if (res.max_abs[c] > 0)
+				worst = fmax(worst, fabs(iv[c] - v[c]) / res.max_abs[c]);
+		}
+	}
+	g_test_message("random directions: worst error / reported max = %.3f", worst);
+	g_rand_free(rng);
+	umb_tablegen_work_free(w);
+	umb_table_free(t);
+	g_free(surf);
+	umb_scene_free(sc);
+	umb_mesh_free(m);
+}
+
 int main(int argc, char **argv)
 {
 	g_test_init(&argc, &argv, NULL);
@@ -685,6 +738,7 @@ int main(int argc, char **argv)
 	g_test_add_func("/tablegen/drag/sphere", test_drag_sphere);
 	g_test_add_func("/tablegen/srp/bounce", test_bounce);
 	g_test_add_func("/tablegen/determinism/threads-shards", test_threads_shards);
+	g_test_add_func("/tablegen/check/bound", test_check_bound);
 	g_test_add_func("/tablegen/errors/no-lit", test_no_lit);
 	g_test_add_func("/tablegen/errors/cancel", test_cancel);
 	return g_test_run();

@@ -601,3 +601,206 @@ done:
 	free(j.lit);
 	return st;
 }
+
+/* ---- interpolation error ------------------------------------------------- */
+
+struct check_job {
+	const struct umb_scene *scene;
+	const struct umb_surface *surf;
+	const struct umb_tablegen_options *o;
+	size_t n;                 /* samples */
+	const double *azel;       /* [2 n] */
+	double *vals;             /* [n nch] direct values */
+	atomic_size_t next, done, rays;
+	atomic_int stop;
+	pthread_mutex_t lock;
+	struct umb_err err;
+	size_t nch;
+};
+
+static void *check_worker(void *arg)
+{
+	struct check_job *j = arg;
+	struct umb_tablegen_work *w = NULL;
+	struct umb_err e = { 0 };
+	if (umb_tablegen_work_new(j->scene, &w, &e))
+		goto fail;
+	for (;;) {
+		size_t i = atomic_fetch_add(&j->next, 1), rays = 0;
+		if (i >= j->n || atomic_load(&j->stop))
+			break;
+		double az = j->azel[2 * i], el = j->azel[2 * i + 1];
+		double u[3] = { cos(el) * cos(az), cos(el) * sin(az), sin(el) };
+		if (umb_tablegen_direction(j->scene, j->surf, j->o, u, w, j->vals + i * j->nch, &rays,
+					   NULL, &e))
+			goto fail;
+		atomic_fetch_add(&j->rays, rays);
+		atomic_fetch_add(&j->done, 1);
+	}
+	umb_tablegen_work_free(w);
+	return NULL;
+fail:
+	pthread_mutex_lock(&j->lock);
+	if (!j->err.status)
+		j->err = e;
+	pthread_mutex_unlock(&j->lock);
+	atomic_store(&j->stop, 1);
+	umb_tablegen_work_free(w);
+	return NULL;
+}
+
+/* Candidate c of the between-node points: cell (ia, ie), kind 0 centre,
+ * 1 midpoint of the lower edge (constant el), 2 of the left edge (constant az). */
+static void check_point(const struct umb_table *t, size_t n_az_cells, size_t c, double *az,
+			double *el)
+{
+	size_t kind = c % 3, cell = c / 3, ia = cell % n_az_cells, ie = cell / n_az_cells;
+	double a0 = t->az[ia], a1 = ia + 1 < t->n_az ? t->az[ia + 1] : t->az[0] + 2 * M_PI;
+	double e0 = t->el[ie], e1 = t->el[ie + 1];
+	*az = kind == 2 ? a0 : 0.5 * (a0 + a1);
+	*el = kind == 1 ? e0 : 0.5 * (e0 + e1);
+	if (*az > M_PI)
+		*az -= 2 * M_PI;
+}
+
+static int is_force(const char *n) { return !strcmp(n, "Fx") || !strcmp(n, "Fy") || !strcmp(n, "Fz"); }
+static int is_torque(const char *n) { return !strcmp(n, "Tx") || !strcmp(n, "Ty") || !strcmp(n, "Tz"); }
+
+enum umb_status umb_tablegen_check(const struct umb_scene *scene, const struct umb_surface *surf,
+				   const struct umb_tablegen_options *o, const struct umb_table *t,
+				   size_t max_samples, enum umb_interp method,
+				   struct umb_tablegen_check *res, struct umb_err *err)
+{
+	const struct umb_table_channel *ch;
+	size_t nch, n_az_cells, n_cand, n;
+	struct check_job j;
+	struct umb_tablegen_check r;
+	enum umb_status st = check_options(o, err);
+	pthread_t *tid = NULL;
+	unsigned nt, started;
+	double *interp = NULL, *az_el = NULL;
+	if (st)
+		return st;
+	umb_tablegen_channels(o->kind, &ch, &nch);
+	if (t->part_count != 1 || !t->prepared)
+		return umb_err_set(err, UMB_ERR_INVALID, "table check: need a whole, prepared table");
+	if (t->n_channels != nch || nch > UMB_TABLEGEN_CHECK_MAX_CHANNELS)
+		return umb_err_set(err, UMB_ERR_INVALID,
+				   "table check: the table has %zu channels, kind %s has %zu",
+				   t->n_channels, umb_tablegen_kind_str(o->kind), nch);
+	if (t->n_el < 2 || t->n_az < 2)
+		return umb_err_set(err, UMB_ERR_INVALID,
+				   "table check: the grid has no cells (%zu x %zu nodes)", t->n_az, t->n_el);
+	n_az_cells = t->az_wrap ? t->n_az : t->n_az - 1;
+	n_cand = 3 * n_az_cells * (t->n_el - 1);
+	n = max_samples && max_samples < n_cand ? max_samples : n_cand;
+
+	memset(&j, 0, sizeof j);
+	memset(&r, 0, sizeof r);
+	az_el = malloc(2 * n * sizeof *az_el);
+	j.vals = malloc(n * nch * sizeof *j.vals);
+	interp = malloc(nch * sizeof *interp);
+	nt = n_threads(o->threads, n);
+	tid = calloc(nt, sizeof *tid);
+	if (!az_el || !j.vals || !interp || !tid) {
+		st = umb_err_set(err, UMB_ERR_NOMEM, "table check: out of memory");
+		goto done;
+	}
+	for (size_t i = 0; i < n; i++) /* evenly spread subset, deterministic */
+		check_point(t, n_az_cells, (size_t)((double)i * n_cand / n), &az_el[2 * i],
+			    &az_el[2 * i + 1]);
+	j.scene = scene;
+	j.surf = surf;
+	j.o = o;
+	j.n = n;
+	j.azel = az_el;
+	j.nch = nch;
+	atomic_init(&j.next, 0);
+	atomic_init(&j.done, 0);
+	atomic_init(&j.rays, 0);
+	atomic_init(&j.stop, 0);
+	pthread_mutex_init(&j.lock, NULL);
+	for (started = 0; started < nt; started++)
+		if (pthread_create(&tid[started], NULL, check_worker, &j))
+			break;
+	int cancelled = 0;
+	for (;;) {
+		size_t dn = atomic_load(&j.done);
+		if (dn >= n || atomic_load(&j.stop) || !started)
+			break;
+		if (o->progress && o->progress(o->progress_user, dn, n)) {
+			cancelled = 1;
+			atomic_store(&j.stop, 1);
+			break;
+		}
+		struct timespec ts = { 0, 50000000L };
+		nanosleep(&ts, NULL);
+	}
+	for (unsigned i = 0; i < started; i++)
+		pthread_join(tid[i], NULL);
+	pthread_mutex_destroy(&j.lock);
+	if (!started) {
+		st = umb_err_set(err, UMB_ERR_BACKEND, "table check: cannot start threads");
+		goto done;
+	}
+	if (j.err.status) {
+		st = j.err.status;
+		if (err)
+			*err = j.err;
+		goto done;
+	}
+	if (cancelled || atomic_load(&j.done) != n) {
+		st = umb_err_set(err, UMB_ERR_CANCELLED, "table check: cancelled");
+		goto done;
+	}
+	if (o->progress)
+		o->progress(o->progress_user, n, n);
+
+	r.n_candidates = n_cand;
+	r.n_samples = n;
+	r.n_channels = nch;
+	r.rays = atomic_load(&j.rays);
+	for (size_t i = 0; i < n; i++) {
+		st = umb_table_interp_azel(t, az_el[2 * i], az_el[2 * i + 1], method, interp);
+		if (st) {
+			umb_err_set(err, st, "table check: interpolation failed at az %g el %g deg",
+				    az_el[2 * i] * 180 / M_PI, az_el[2 * i + 1] * 180 / M_PI);
+			goto done;
+		}
+		for (size_t c = 0; c < nch; c++) {
+			double d = fabs(interp[c] - j.vals[i * nch + c]);
+			if (d > r.max_abs[c] || i == 0) {
+				r.max_abs[c] = d;
+				r.worst_az_rad[c] = az_el[2 * i];
+				r.worst_el_rad[c] = az_el[2 * i + 1];
+			}
+			r.rms[c] += d * d;
+		}
+	}
+	for (size_t c = 0; c < nch; c++)
+		r.rms[c] = sqrt(r.rms[c] / (double)n);
+	/* scales over the nodes */
+	for (size_t d = 0; d < umb_table_n_dirs(t); d++) {
+		const double *v = umb_table_values_const(t, d);
+		double f2 = 0, t2 = 0;
+		for (size_t c = 0; c < nch; c++) {
+			if (is_force(t->channels[c].name))
+				f2 += v[c] * v[c];
+			else if (is_torque(t->channels[c].name))
+				t2 += v[c] * v[c];
+		}
+		for (size_t c = 0; c < nch; c++) {
+			double s = is_force(t->channels[c].name) ? sqrt(f2)
+				   : is_torque(t->channels[c].name) ? sqrt(t2) : fabs(v[c]);
+			r.scale[c] = fmax(r.scale[c], s);
+		}
+	}
+	*res = r;
+	st = UMB_OK;
+done:
+	free(tid);
+	free(az_el);
+	free(j.vals);
+	free(interp);
+	return st;
+}

@@ -120,6 +120,38 @@ enum umb_status umb_tablegen_fill(const struct umb_scene *scene, const struct um
 				  const struct umb_tablegen_options *o, struct umb_table *t,
 				  struct umb_tablegen_stats *stats, struct umb_err *err);
 
+/* ---- interpolation error of a table (umbra table check) ------------------ */
+
+#define UMB_TABLEGEN_CHECK_MAX_CHANNELS 16
+
+struct umb_tablegen_check {
+	size_t n_candidates;  /* cell centres and edge midpoints of the grid */
+	size_t n_samples;     /* of them computed (an evenly spread subset) */
+	size_t n_channels;
+	double max_abs[UMB_TABLEGEN_CHECK_MAX_CHANNELS];  /* max |interp - direct| (channel unit) */
+	double rms[UMB_TABLEGEN_CHECK_MAX_CHANNELS];      /* RMS of interp - direct */
+	double scale[UMB_TABLEGEN_CHECK_MAX_CHANNELS];    /* max |F| (force channels), max |T|
+							     (torques), max |value| (others) over
+							     the nodes */
+	double worst_az_rad[UMB_TABLEGEN_CHECK_MAX_CHANNELS]; /* where max_abs occurs */
+	double worst_el_rad[UMB_TABLEGEN_CHECK_MAX_CHANNELS];
+	size_t rays;
+};
+
+/* Interpolation error of a whole, prepared table t generated from scene and
+ * surf with options o (o->kind must match t): the channel values computed
+ * directly at between-node directions (centres of the grid cells and
+ * midpoints of their edges; when there are more than max_samples of them an
+ * evenly spread subset of max_samples, 0 meaning all) are compared with
+ * umb_table_interp(method).  Runs in o->threads threads; o->progress is
+ * called as in umb_tablegen_fill.  res: out.  Errors as
+ * umb_tablegen_direction, UMB_ERR_INVALID for a part or a mismatched kind,
+ * UMB_ERR_CANCELLED. */
+enum umb_status umb_tablegen_check(const struct umb_scene *scene, const struct umb_surface *surf,
+				   const struct umb_tablegen_options *o, const struct umb_table *t,
+				   size_t max_samples, enum umb_interp method,
+				   struct umb_tablegen_check *res, struct umb_err *err);
+
 #ifdef __cplusplus
 }
 #endif
