@@ -33,7 +33,7 @@ prep_tests = [
   'illum',
   'tablegen',
   'mesh',
-  'scene',
+  'material',
 ]
 # rendering layer
 render_tests = [

@@ -5,6 +5,7 @@ prep_sources = files(
   'illum.c',
   'tablegen.c',
   'mesh_load.c',
+  'material.c',
 )
 
 prep_deps = [umbra_rt_dep, glib_dep, assimp_dep, embree_dep, thread_dep]

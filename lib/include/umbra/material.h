@@ -15,6 +15,12 @@
  *
  * A group named exactly like a material wins over a glob; among globs the
  * first in the file wins; "[*]" matches every facet no other group matches.
+ * A key a group does not set takes its value from [default] (if present),
+ * else the built-in default (umb_surface_default); normal_ and
+ * tangential_accommodation default to the group's accommodation.
+ * Facets that no group (exact, glob or "[*]") matches get the [default]
+ * properties (or the built-in ones) and are reported as unmatched: [default]
+ * is the base of the other groups, "[*]" is an explicit catch-all.
  */
 #ifndef UMBRA_MATERIAL_H
 #define UMBRA_MATERIAL_H
@@ -58,7 +64,8 @@ struct umb_materials {
 	char *source_path;          /* or NULL */
 };
 
-/* Built-in default surface (c_s 0, c_d 0, absorptivity 1; alpha 1; 300 K; sentman; eps 0.8). */
+/* Built-in default surface (c_s 0, c_d 0, absorptivity 1; alpha = sigma_n =
+ * sigma_t = 1; drag c_s 0, c_d 1; 300 K; sentman; eps 0.8). */
 void umb_surface_default(struct umb_surface *s);
 
 /* Parse a materials file.  Unknown, duplicate or out-of-range keys and
@@ -71,6 +78,11 @@ enum umb_status umb_materials_parse(const char *text, const char *path,
 				    struct umb_materials **out, struct umb_err *err);
 
 void umb_materials_free(struct umb_materials *m);
+
+/* Index of the group that applies to a material name (exact name, else the
+ * first matching glob other than "*", else "*"), or -1 if none matches
+ * (mats may be NULL). */
+long umb_materials_find(const struct umb_materials *mats, const char *material);
 
 /* Resolve the surface of every facet.  surf_out: [mesh->n_facets];
  * matched_out: [mesh->n_facets] or NULL, 1 where a group matched the facet's
