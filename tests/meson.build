@@ -20,6 +20,7 @@ rt_tests = [
   'dynamics',
   'controller',
   'hil',
+  'sim',
   'sha256',
   'srp',
   'drag',

@@ -12,6 +12,7 @@ rt_sources = files(
   'controller.c',
   'sensors.c',
   'hil.c',
+  'sim.c',
   'sha256.c',
   'srp.c',
   'drag_fmf.c',

@@ -1,0 +1,189 @@
+/* Umbra: closed-loop simulation of one or more spacecraft (HPS sec. 2.1, 3).
+ *
+ * Each external step of dt_s (HPS two-rate scheme):
+ *  1. the environment at the step start: Sun and Moon (GCRF), Earth
+ *     orientation, eclipse and solar pressure, density and co-rotating flow,
+ *     magnetic field;
+ *  2. the surface forces and torques from the tables: the Sun direction and
+ *     the flow direction in body axes are looked up (umb_table_interp),
+ *     scaled by the solar pressure (with the visible Sun fraction) and by the
+ *     dynamic pressure, and the torques shifted from the table's reference
+ *     point to the current centre of mass: T = p T_n + (r_ref - r_com) x F;
+ *     plus gravity-gradient torque, residual-dipole torque, third-body
+ *     accelerations; each disturbance can be switched off and is output
+ *     separately;
+ *  3. sensors, the controller (SiL callback) and the actuators (wheel torque
+ *     and momentum limits, magnetorquers);
+ *  4. the state is integrated over the step with those loads held constant
+ *     while gravity (spherical harmonics) is evaluated at every internal
+ *     integrator stage.
+ *
+ * No allocation, no I/O and no globals in umb_sim_step(): everything is
+ * allocated by umb_sim_init() / umb_sim_add_spacecraft().
+ */
+#ifndef UMBRA_SIM_H
+#define UMBRA_SIM_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "umbra/controller.h"
+#include "umbra/frames.h"
+#include "umbra/gravity.h"
+#include "umbra/ode.h"
+#include "umbra/rigidbody.h"
+#include "umbra/sensors.h"
+#include "umbra/status.h"
+#include "umbra/table.h"
+#include "umbra/time.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Disturbances (bits of umb_sim_sc.dist_mask). */
+enum {
+	UMB_DIST_SRP = 1u << 0,        /* solar radiation pressure (table) */
+	UMB_DIST_DRAG = 1u << 1,       /* aerodynamic drag (table) */
+	UMB_DIST_GG = 1u << 2,         /* gravity-gradient torque */
+	UMB_DIST_MAG = 1u << 3,        /* residual magnetic dipole torque */
+	UMB_DIST_SUN = 1u << 4,        /* third-body Sun gravity on the orbit */
+	UMB_DIST_MOON = 1u << 5,       /* third-body Moon gravity on the orbit */
+	UMB_DIST_ALL = 0x3fu,
+};
+
+/* Models timed by the profiler (umb_sim.profile_ns). */
+enum umb_sim_model {
+	UMB_SIMP_FRAMES = 0, UMB_SIMP_EPHEM, UMB_SIMP_ECLIPSE, UMB_SIMP_ATMOS, UMB_SIMP_FIELD,
+	UMB_SIMP_TABLES, UMB_SIMP_GG, UMB_SIMP_CONTROL, UMB_SIMP_INTEGRATE, UMB_SIMP_COUNT,
+};
+const char *umb_sim_model_name(enum umb_sim_model m);
+
+/* Inputs of a density model at one point. */
+struct umb_sim_atmos_in {
+	const struct umb_time *epoch;  /* epoch of the simulation start */
+	double t_s;                    /* seconds since the epoch */
+	double lat_rad, lon_rad, alt_m;/* geodetic (WGS84) */
+	const double *r_e;             /* ITRF position (m) */
+	const double *r_sun_i;         /* Sun (GCRF, m) */
+	const double *r_i;             /* spacecraft (GCRF, m) */
+};
+/* Density provider: *rho_kg_m3 at the point; returns 0 or non-zero on error. */
+typedef int (*umb_sim_density_fn)(void *ctx, const struct umb_sim_atmos_in *in, double *rho_kg_m3);
+/* Magnetic field provider: ITRF field vector (T) at r_e (m) at decimal year. */
+typedef int (*umb_sim_field_fn)(void *ctx, double decimal_year, const double r_e[3], double b_e_T[3]);
+/* Optional clock for the profiler (seconds, monotonic); NULL: no profiling. */
+typedef double (*umb_sim_clock_fn)(void);
+
+/* Environment shared by all spacecraft (read-only during the run). */
+struct umb_sim_env {
+	const struct umb_gravity_model *gravity; /* NULL: point mass with gm_m3_s2 */
+	int gravity_degree, gravity_order;
+	enum umb_gravity_method gravity_method;
+	double gm_m3_s2;                 /* used when gravity is NULL (default UMB_GM_EARTH) */
+	umb_sim_density_fn density;      /* NULL: no atmosphere */
+	void *density_ctx;
+	umb_sim_field_fn field;          /* NULL: no magnetic field */
+	void *field_ctx;
+	struct umb_eop eop;              /* polar motion (dUT1 is in the epoch) */
+	double c2i_interval_s;           /* precession-nutation update interval (default 60 s) */
+	int moon_shadow;                 /* include the Moon in the eclipse */
+	enum umb_interp table_interp;    /* interpolation of the tables (default bilinear, clamp) */
+};
+
+/* Diagnostics of the last external step of one spacecraft (SI, frames in names). */
+struct umb_sim_out {
+	double t_s;
+	double f_srp_b[3], t_srp_b[3];   /* N, N m about the CoM (body) */
+	double f_drag_b[3], t_drag_b[3];
+	double t_gg_b[3], t_mag_b[3];
+	double a_sun_i[3], a_moon_i[3];  /* third-body accelerations (m/s^2, GCRF) */
+	double t_ctrl_b[3];              /* torque of the actuators on the body (N m) */
+	double lit_fraction, srp_pressure_Pa;
+	double density_kg_m3, dyn_pressure_Pa;
+	double alt_m, lat_rad, lon_rad;
+	double sun_b[3];                 /* unit Sun direction (body) */
+	double flow_b[3];                /* unit direction the flow comes from (body) */
+	double b_b_T[3];                 /* magnetic field (body, T) */
+	double r_sun_i[3], r_moon_i[3];  /* m, GCRF */
+	struct umb_ctrl_output cmd;      /* actuator commands in force */
+};
+
+/* One spacecraft.  Fill the configuration fields, then umb_sim_add_spacecraft(). */
+struct umb_sim_sc {
+	/* configuration */
+	struct umb_rb_body body;
+	const struct umb_table *srp;     /* NULL: no SRP */
+	const struct umb_table *drag;    /* NULL: no drag */
+	double dipole_Am2[3];            /* residual dipole (body) */
+	double mtq_max_Am2;              /* magnetorquer dipole limit per axis (0: no MTQ) */
+	unsigned dist_mask;              /* UMB_DIST_* enabled */
+	umb_ctrl_step_fn ctrl;           /* NULL: no controller */
+	void *ctrl_state;
+	double q_target_bi[4];
+	struct umb_gyro gyro;
+	struct umb_star_tracker star_tracker;
+	struct umb_sun_sensor sun_sensor;
+	struct umb_magnetometer magnetometer;
+	uint64_t seed;
+	/* state (set by umb_sim_set_state), owned by the simulation */
+	double *y;                       /* [13 + n_wheels] see umbra/rigidbody.h */
+	size_t n;
+	struct umb_ode ode;
+	struct umb_rb_loads loads;
+	struct umb_rng rng;
+	struct umb_sim_out out;
+	struct umb_ctrl_input ctrl_in;
+	int srp_ch[6], drag_ch[6];       /* channel indices of Fx..Fz, Tx..Tz */
+};
+
+struct umb_sim {
+	const struct umb_sim_env *env;
+	struct umb_time epoch;
+	double t_s;                      /* seconds (TT) since the epoch */
+	double dt_s;                     /* external step */
+	enum umb_ode_method method;
+	double h_s, rtol, atol;          /* integrator settings */
+	size_t n_sc, cap_sc;
+	struct umb_sim_sc *sc;
+	struct umb_gravity_workspace gws;
+	/* cached Earth orientation */
+	double rc2i[3][3], rc2i_t_s;
+	double dcm_ei[3][3];             /* at the current step start */
+	double decimal_year;
+	umb_sim_clock_fn clock;
+	double profile_ns[UMB_SIMP_COUNT]; /* accumulated time per model (ns) */
+	uint64_t steps;
+	struct umb_err step_err;
+};
+
+/* Prepare a simulation.  dt_s: external step (s); method/h_s/rtol/atol:
+ * integrator (h_s <= dt_s); cap_sc: spacecraft capacity.  Returns
+ * UMB_ERR_INVALID for a step larger than the external step or non-positive. */
+enum umb_status umb_sim_init(struct umb_sim *sim, const struct umb_sim_env *env,
+			     const struct umb_time *epoch, double dt_s, enum umb_ode_method method,
+			     double h_s, double rtol, double atol, size_t cap_sc, struct umb_err *err);
+void umb_sim_finish(struct umb_sim *sim);
+
+/* Copy a configured spacecraft into the simulation and give it the initial
+ * state r_i (m), v_i (m/s), q_bi, w_b (rad/s), wheel momenta h_w (N m s,
+ * NULL = 0).  A non-unit quaternion (|1 - |q|| > 1e-6) is refused; smaller
+ * deviations are normalised.  Returns the spacecraft index in *index. */
+enum umb_status umb_sim_add_spacecraft(struct umb_sim *sim, const struct umb_sim_sc *config,
+				       const double r_i[3], const double v_i[3], const double q_bi[4],
+				       const double w_b[3], const double *h_w, size_t *index,
+				       struct umb_err *err);
+
+/* One external step of every spacecraft.  No allocation.  On failure the
+ * state of the failing step is not applied. */
+enum umb_status umb_sim_step(struct umb_sim *sim, struct umb_err *err);
+
+/* Compute the environment, disturbances, sensors and controller outputs at
+ * the current time without integrating (fills sc->out and sc->loads). */
+enum umb_status umb_sim_evaluate(struct umb_sim *sim, struct umb_err *err);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

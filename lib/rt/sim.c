@@ -1,0 +1,491 @@
+/* Closed-loop simulation: environment, table disturbances, controller and
+ * integration over one external step (see umbra/sim.h). */
+#include "umbra/sim.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "umbra/eclipse.h"
+#include "umbra/ephem.h"
+#include "umbra/orbit.h"
+#include "umbra/vecmath.h"
+
+#define UMB_SIM_MAX_CHANNELS 64
+#define GM_SUN_M3_S2 1.32712440018e20   /* IAU 2015 / DE430 */
+#define GM_MOON_M3_S2 4.9028e12         /* DE430: 4902.800066 km^3/s^2 */
+/* Earth rotation rate along the ERA (rad/s): 2 pi 1.00273781191135448 / 86400 */
+#define ERA_RATE_RAD_S (2.0 * M_PI * 1.00273781191135448 / 86400.0)
+
+const char *umb_sim_model_name(enum umb_sim_model m)
+{
+	static const char *const names[UMB_SIMP_COUNT] = {
+		"frames", "ephemerides", "eclipse", "atmosphere", "magnetic field",
+		"tables", "gravity gradient", "sensors+control", "integration (gravity)",
+	};
+	return (unsigned)m < UMB_SIMP_COUNT ? names[m] : "?";
+}
+
+enum umb_status umb_sim_init(struct umb_sim *sim, const struct umb_sim_env *env,
+			     const struct umb_time *epoch, double dt_s, enum umb_ode_method method,
+			     double h_s, double rtol, double atol, size_t cap_sc, struct umb_err *err)
+{
+	enum umb_status st;
+	if (!(dt_s > 0) || !isfinite(dt_s))
+		return umb_err_set(err, UMB_ERR_INVALID, "external step must be positive (got %g s)", dt_s);
+	if (!(h_s > 0) || h_s > dt_s * (1 + 1e-12))
+		return umb_err_set(err, UMB_ERR_INVALID,
+				   "integrator step %g s must be positive and not larger than the external step %g s",
+				   h_s, dt_s);
+	if (cap_sc == 0)
+		return umb_err_set(err, UMB_ERR_INVALID, "need room for at least one spacecraft");
+	if (env->gravity && (env->gravity_degree < 0 || env->gravity_degree > env->gravity->nmax ||
+			     env->gravity_order < 0 || env->gravity_order > env->gravity_degree))
+		return umb_err_set(err, UMB_ERR_INVALID, "gravity degree %d / order %d outside the model (max %d)",
+				   env->gravity_degree, env->gravity_order, env->gravity->nmax);
+	memset(sim, 0, sizeof *sim);
+	sim->sc = calloc(cap_sc, sizeof *sim->sc);
+	if (!sim->sc)
+		return umb_err_set(err, UMB_ERR_NOMEM, "out of memory");
+	if (env->gravity) {
+		st = umb_gravity_workspace_init(&sim->gws, env->gravity_degree > 0 ? env->gravity_degree : 1, err);
+		if (st) {
+			free(sim->sc);
+			sim->sc = NULL;
+			return st;
+		}
+	}
+	sim->env = env;
+	sim->epoch = *epoch;
+	sim->dt_s = dt_s;
+	sim->method = method;
+	sim->h_s = h_s;
+	sim->rtol = rtol;
+	sim->atol = atol;
+	sim->cap_sc = cap_sc;
+	sim->rc2i_t_s = -INFINITY;
+	if (umb_time_decimal_year(epoch, &sim->decimal_year, err))
+		sim->decimal_year = 2000.0 + (epoch->tt[0] - UMB_JD_J2000 + epoch->tt[1]) / 365.25;
+	return UMB_OK;
+}
+
+void umb_sim_finish(struct umb_sim *sim)
+{
+	if (!sim)
+		return;
+	for (size_t i = 0; i < sim->n_sc; i++) {
+		umb_ode_finish(&sim->sc[i].ode);
+		free(sim->sc[i].y);
+	}
+	free(sim->sc);
+	sim->sc = NULL;
+	umb_gravity_workspace_finish(&sim->gws);
+}
+
+/* Channel indices of the force and torque in a table (t may be NULL). */
+static enum umb_status resolve_channels(const struct umb_table *t, const char *what, int idx[6],
+					struct umb_err *err)
+{
+	static const char *const names[6] = { "Fx", "Fy", "Fz", "Tx", "Ty", "Tz" };
+	if (!t)
+		return UMB_OK;
+	if (t->n_channels > UMB_SIM_MAX_CHANNELS || t->part_count != 1 || !t->prepared)
+		return umb_err_set(err, UMB_ERR_INVALID, "%s table: not a prepared whole table of at most %d channels",
+				   what, UMB_SIM_MAX_CHANNELS);
+	for (int i = 0; i < 6; i++) {
+		idx[i] = umb_table_channel_index(t, names[i]);
+		if (idx[i] < 0)
+			return umb_err_set(err, UMB_ERR_INVALID, "%s table has no channel %s", what, names[i]);
+	}
+	return UMB_OK;
+}
+
+enum umb_status umb_sim_add_spacecraft(struct umb_sim *sim, const struct umb_sim_sc *config,
+				       const double r_i[3], const double v_i[3], const double q_bi[4],
+				       const double w_b[3], const double *h_w, size_t *index,
+				       struct umb_err *err)
+{
+	struct umb_sim_sc *sc;
+	double qn = umb_q_norm(q_bi);
+	enum umb_status st;
+
+	if (sim->n_sc >= sim->cap_sc)
+		return umb_err_set(err, UMB_ERR_INVALID, "more spacecraft than the capacity %zu", sim->cap_sc);
+	if (!(fabs(qn - 1.0) <= 1e-6))
+		return umb_err_set(err, UMB_ERR_INVALID, "initial quaternion is not a unit quaternion (|q| = %.9g)", qn);
+	for (int i = 0; i < 3; i++)
+		if (!isfinite(r_i[i]) || !isfinite(v_i[i]) || !isfinite(w_b[i]))
+			return umb_err_set(err, UMB_ERR_INVALID, "initial state is not finite");
+	if (umb_v3_norm(r_i) < 1e5)
+		return umb_err_set(err, UMB_ERR_INVALID, "initial position %.3g m is inside the Earth", umb_v3_norm(r_i));
+	sc = &sim->sc[sim->n_sc];
+	*sc = *config;
+	st = resolve_channels(sc->srp, "SRP", sc->srp_ch, err);
+	if (!st)
+		st = resolve_channels(sc->drag, "drag", sc->drag_ch, err);
+	if (st)
+		return st;
+	sc->n = umb_rb_state_size(&sc->body);
+	sc->y = calloc(sc->n, sizeof(double));
+	if (!sc->y)
+		return umb_err_set(err, UMB_ERR_NOMEM, "out of memory");
+	st = umb_ode_init(&sc->ode, sim->method, sc->n, sim->h_s, sim->rtol, sim->atol, err);
+	if (st) {
+		free(sc->y);
+		return st;
+	}
+	umb_v3_copy(sc->y + UMB_RB_R, r_i);
+	umb_v3_copy(sc->y + UMB_RB_V, v_i);
+	memcpy(sc->y + UMB_RB_Q, q_bi, 4 * sizeof(double));
+	umb_q_normalize(sc->y + UMB_RB_Q);
+	umb_v3_copy(sc->y + UMB_RB_W, w_b);
+	for (size_t k = 0; k < sc->body.n_wheels; k++)
+		sc->y[UMB_RB_HW + k] = h_w ? h_w[k] : 0.0;
+	memset(&sc->loads, 0, sizeof sc->loads);
+	memset(&sc->out, 0, sizeof sc->out);
+	umb_rng_seed(&sc->rng, sc->seed);
+	umb_gyro_init(&sc->gyro);
+	if (umb_q_norm(sc->q_target_bi) == 0)
+		umb_q_identity(sc->q_target_bi);
+	if (index)
+		*index = sim->n_sc;
+	sim->n_sc++;
+	return UMB_OK;
+}
+
+/* Epoch advanced by t_s in TT, TAI and UT1 (the scales the models use). */
+static void epoch_at(const struct umb_time *e, double t_s, struct umb_time *t)
+{
+	double d = t_s / UMB_DAY_S;
+	*t = *e;
+	t->tt[1] += d;
+	t->tai[1] += d;
+	t->ut1[1] += d;
+	t->tdb[1] += d;
+	t->utc[1] += d;
+}
+
+static double tic(const struct umb_sim *sim)
+{
+	return sim->clock ? sim->clock() : 0.0;
+}
+
+static void toc(struct umb_sim *sim, enum umb_sim_model m, double *t0)
+{
+	if (sim->clock) {
+		double t1 = sim->clock();
+		sim->profile_ns[m] += 1e9 * (t1 - *t0);
+		*t0 = t1;
+	}
+}
+
+/* Gravity at an integrator stage: Earth orientation rotated on by the ERA
+ * rate from the step start (polar motion commutes to ~1e-12 rad). */
+struct grav_ctx {
+	struct umb_sim *sim;
+	double t0_s;
+	int failed;
+};
+
+static int gravity_stage(double t_s, const double r_i[3], double a_i[3], void *p)
+{
+	struct grav_ctx *g = p;
+	struct umb_sim *sim = g->sim;
+	const struct umb_sim_env *env = sim->env;
+	struct umb_gravity_result res;
+	double th = ERA_RATE_RAD_S * (t_s - g->t0_s), c = cos(th), s = sin(th);
+	double r0[3], r_e[3], a0[3], a_e[3];
+
+	if (!env->gravity) {
+		double r = umb_v3_norm(r_i), k = -(env->gm_m3_s2 > 0 ? env->gm_m3_s2 : UMB_GM_EARTH) / (r * r * r);
+		umb_v3_scale(a_i, r_i, k);
+		return r > 0 ? 0 : -1;
+	}
+	umb_m3_mul_v3(r0, sim->dcm_ei, r_i);
+	/* R3(th): x' = c x + s y, y' = -s x + c y */
+	r_e[0] = c * r0[0] + s * r0[1];
+	r_e[1] = -s * r0[0] + c * r0[1];
+	r_e[2] = r0[2];
+	if (umb_gravity_sh(env->gravity, &sim->gws, env->gravity_method, env->gravity_degree,
+			   env->gravity_order, r_e, 0, &res, NULL)) {
+		g->failed = 1;
+		return -1;
+	}
+	a0[0] = c * res.accel_m_s2[0] - s * res.accel_m_s2[1];
+	a0[1] = s * res.accel_m_s2[0] + c * res.accel_m_s2[1];
+	a0[2] = res.accel_m_s2[2];
+	umb_v3_copy(a_e, a0);
+	umb_m3t_mul_v3(a_i, sim->dcm_ei, a_e);
+	return 0;
+}
+
+struct rhs_ctx {
+	const struct umb_sim_sc *sc;
+	struct grav_ctx g;
+};
+
+static int rhs(double t_s, const double *y, double *dydt, void *p)
+{
+	struct rhs_ctx *c = p;
+	return umb_rb_deriv(&c->sc->body, &c->sc->loads, gravity_stage, &c->g, t_s, y, dydt);
+}
+
+/* Third-body acceleration of a point mass gm at r_b on a spacecraft at r
+ * (geocentric, Montenbruck & Gill Eq. 3.37). */
+static void third_body(double gm, const double r[3], const double r_b[3], double a[3])
+{
+	double d[3], dn, bn;
+	umb_v3_sub(d, r_b, r);
+	dn = umb_v3_norm(d);
+	bn = umb_v3_norm(r_b);
+	for (int i = 0; i < 3; i++)
+		a[i] = gm * (d[i] / (dn * dn * dn) - r_b[i] / (bn * bn * bn));
+}
+
+/* Table force and torque about the CoM for pressure p along direction u_b. */
+static enum umb_status table_load(const struct umb_sim *sim, const struct umb_table *t, const int ch_idx[6],
+				  const struct umb_rb_body *body, const double u_b[3], double p,
+				  double f_b[3], double tq_b[3], struct umb_err *err)
+{
+	double ch[UMB_SIM_MAX_CHANNELS], arm[3], extra[3];
+	enum umb_status st = umb_table_interp(t, u_b, sim->env->table_interp, ch);
+	if (st)
+		return umb_err_set(err, st, "table lookup failed for direction (%g, %g, %g)", u_b[0], u_b[1], u_b[2]);
+	for (int i = 0; i < 3; i++) {
+		f_b[i] = p * ch[ch_idx[i]];
+		tq_b[i] = p * ch[ch_idx[3 + i]];
+	}
+	/* shift from the table's reference point to the centre of mass */
+	umb_v3_sub(arm, t->r_ref_m, body->com_b);
+	umb_v3_cross(extra, arm, f_b);
+	umb_v3_add(tq_b, tq_b, extra);
+	return UMB_OK;
+}
+
+/* Wheel and magnetorquer limits applied to the controller's commands. */
+static void actuators(struct umb_sim_sc *sc, const struct umb_ctrl_output *cmd, double t_ctrl_b[3])
+{
+	double m[3], tm[3];
+	umb_v3_set(t_ctrl_b, 0, 0, 0);
+	for (size_t k = 0; k < sc->body.n_wheels; k++) {
+		const struct umb_wheel *w = &sc->body.wheels[k];
+		double tau = cmd->wheel_torque_Nm[k], h = sc->y[UMB_RB_HW + k];
+		if (!isfinite(tau))
+			tau = 0;
+		if (w->max_torque_Nm > 0)
+			tau = fmax(-w->max_torque_Nm, fmin(w->max_torque_Nm, tau));
+		if (w->max_momentum_Nms > 0 && ((h >= w->max_momentum_Nms && tau > 0) ||
+						(h <= -w->max_momentum_Nms && tau < 0)))
+			tau = 0; /* saturated */
+		sc->loads.wheel_torque_Nm[k] = tau;
+		umb_v3_axpy(t_ctrl_b, t_ctrl_b, -tau, w->axis_b);
+	}
+	for (int i = 0; i < 3; i++) {
+		double v = isfinite(cmd->mtq_dipole_Am2[i]) ? cmd->mtq_dipole_Am2[i] : 0;
+		m[i] = sc->mtq_max_Am2 > 0 ? fmax(-sc->mtq_max_Am2, fmin(sc->mtq_max_Am2, v)) : 0;
+	}
+	umb_v3_cross(tm, m, sc->out.b_b_T);
+	umb_v3_add(t_ctrl_b, t_ctrl_b, tm);
+	for (int i = 0; i < 3; i++)
+		t_ctrl_b[i] += isfinite(cmd->torque_b_Nm[i]) ? cmd->torque_b_Nm[i] : 0;
+}
+
+static enum umb_status evaluate_sc(struct umb_sim *sim, struct umb_sim_sc *sc, const struct umb_time *now,
+				   const double r_sun_i[3], const double r_moon_i[3], struct umb_err *err)
+{
+	const struct umb_sim_env *env = sim->env;
+	struct umb_sim_out *o = &sc->out;
+	const double *r_i = sc->y + UMB_RB_R, *v_i = sc->y + UMB_RB_V, *q = sc->y + UMB_RB_Q, *w = sc->y + UMB_RB_W;
+	double dcm_bi[3][3], r_e[3], f_b[3], t_b[3], f_i[3], t0 = tic(sim);
+	enum umb_status st;
+
+	memset(o, 0, sizeof *o);
+	o->t_s = sim->t_s;
+	umb_v3_copy(o->r_sun_i, r_sun_i);
+	umb_v3_copy(o->r_moon_i, r_moon_i);
+	umb_q_to_dcm(dcm_bi, q);
+	umb_m3_mul_v3(r_e, sim->dcm_ei, r_i);
+	if (umb_ecef_to_geodetic(r_e, &o->lat_rad, &o->lon_rad, &o->alt_m, err))
+		return UMB_ERR_INVALID;
+	if (o->alt_m < 0)
+		return umb_err_set(err, UMB_ERR_RANGE, "spacecraft below the surface (altitude %.0f m) at t = %.3f s",
+				   o->alt_m, sim->t_s);
+	toc(sim, UMB_SIMP_FRAMES, &t0);
+
+	/* eclipse and solar pressure */
+	{
+		struct umb_eclipse ecl;
+		double d[3];
+		st = umb_eclipse_eval(r_i, r_sun_i, env->moon_shadow ? r_moon_i : NULL, &ecl, err);
+		if (st)
+			return st;
+		o->lit_fraction = ecl.lit_fraction;
+		o->srp_pressure_Pa = ecl.srp_pressure_Pa;
+		umb_v3_sub(d, r_sun_i, r_i);
+		umb_m3_mul_v3(o->sun_b, dcm_bi, d);
+		umb_v3_normalize(o->sun_b, o->sun_b);
+	}
+	toc(sim, UMB_SIMP_ECLIPSE, &t0);
+
+	/* atmosphere and the co-rotating flow */
+	{
+		double we_i[3], vatm[3], vrel[3], speed;
+		const double we_e[3] = { 0, 0, UMB_EARTH_OMEGA_RAD_S };
+		if (env->density) {
+			struct umb_sim_atmos_in in = { &sim->epoch, sim->t_s, o->lat_rad, o->lon_rad, o->alt_m,
+						       r_e, r_sun_i, r_i };
+			if (env->density(env->density_ctx, &in, &o->density_kg_m3))
+				return umb_err_set(err, UMB_ERR_RANGE, "density model failed at altitude %.0f m, t = %.3f s",
+						   o->alt_m, sim->t_s);
+		}
+		umb_m3t_mul_v3(we_i, sim->dcm_ei, we_e);
+		umb_v3_cross(vatm, we_i, r_i);
+		umb_v3_sub(vrel, v_i, vatm);
+		speed = umb_v3_norm(vrel);
+		o->dyn_pressure_Pa = 0.5 * o->density_kg_m3 * speed * speed;
+		umb_m3_mul_v3(o->flow_b, dcm_bi, vrel);
+		umb_v3_normalize(o->flow_b, o->flow_b);
+	}
+	toc(sim, UMB_SIMP_ATMOS, &t0);
+
+	if (env->field) {
+		double b_e[3], b_i[3];
+		if (env->field(env->field_ctx, sim->decimal_year + sim->t_s / (365.25 * UMB_DAY_S), r_e, b_e))
+			return umb_err_set(err, UMB_ERR_RANGE, "magnetic field model failed at t = %.3f s", sim->t_s);
+		umb_m3t_mul_v3(b_i, sim->dcm_ei, b_e);
+		umb_m3_mul_v3(o->b_b_T, dcm_bi, b_i);
+	}
+	toc(sim, UMB_SIMP_FIELD, &t0);
+
+	/* surface forces from the tables */
+	umb_v3_set(sc->loads.force_i, 0, 0, 0);
+	umb_v3_set(sc->loads.torque_b, 0, 0, 0);
+	umb_v3_set(sc->loads.accel_i, 0, 0, 0);
+	if ((sc->dist_mask & UMB_DIST_SRP) && sc->srp && o->srp_pressure_Pa > 0) {
+		st = table_load(sim, sc->srp, sc->srp_ch, &sc->body, o->sun_b, o->srp_pressure_Pa, o->f_srp_b, o->t_srp_b, err);
+		if (st)
+			return st;
+	}
+	if ((sc->dist_mask & UMB_DIST_DRAG) && sc->drag && o->dyn_pressure_Pa > 0) {
+		st = table_load(sim, sc->drag, sc->drag_ch, &sc->body, o->flow_b, o->dyn_pressure_Pa, o->f_drag_b, o->t_drag_b, err);
+		if (st)
+			return st;
+	}
+	umb_v3_add(f_b, o->f_srp_b, o->f_drag_b);
+	umb_m3t_mul_v3(f_i, dcm_bi, f_b);
+	umb_v3_copy(sc->loads.force_i, f_i);
+	umb_v3_add(t_b, o->t_srp_b, o->t_drag_b);
+	toc(sim, UMB_SIMP_TABLES, &t0);
+
+	if (sc->dist_mask & UMB_DIST_GG) {
+		double r_b[3];
+		umb_m3_mul_v3(r_b, dcm_bi, r_i);
+		if (umb_gravity_gradient_torque(env->gravity ? env->gravity->gm_m3_s2 :
+						(env->gm_m3_s2 > 0 ? env->gm_m3_s2 : UMB_GM_EARTH),
+						r_b, sc->body.inertia_total_b, o->t_gg_b, err))
+			return UMB_ERR_INVALID;
+	}
+	if (sc->dist_mask & UMB_DIST_MAG)
+		umb_v3_cross(o->t_mag_b, sc->dipole_Am2, o->b_b_T);
+	umb_v3_add(t_b, t_b, o->t_gg_b);
+	umb_v3_add(t_b, t_b, o->t_mag_b);
+	if (sc->dist_mask & UMB_DIST_SUN)
+		third_body(GM_SUN_M3_S2, r_i, r_sun_i, o->a_sun_i);
+	if (sc->dist_mask & UMB_DIST_MOON)
+		third_body(GM_MOON_M3_S2, r_i, r_moon_i, o->a_moon_i);
+	umb_v3_add(sc->loads.accel_i, o->a_sun_i, o->a_moon_i);
+	toc(sim, UMB_SIMP_GG, &t0);
+
+	/* sensors -> controller -> actuators */
+	{
+		struct umb_ctrl_input *in = &sc->ctrl_in;
+		memset(in, 0, sizeof *in);
+		in->abi_version = UMB_CTRL_ABI_VERSION;
+		in->size = sizeof *in;
+		in->t_s = sim->t_s;
+		in->dt_s = sim->dt_s;
+		umb_star_tracker_measure(&sc->star_tracker, &sc->rng, q, in->q_bi_meas);
+		in->q_valid = 1;
+		umb_gyro_measure(&sc->gyro, &sc->rng, w, sim->dt_s, in->w_b_meas_rad_s);
+		in->sun_valid = umb_sun_sensor_measure(&sc->sun_sensor, &sc->rng, o->sun_b, o->lit_fraction, in->sun_b);
+		umb_magnetometer_measure(&sc->magnetometer, &sc->rng, o->b_b_T, in->b_b_T);
+		umb_v3_copy(in->r_i_m, r_i);
+		umb_v3_copy(in->v_i_m_s, v_i);
+		in->n_wheels = (uint32_t)sc->body.n_wheels;
+		for (size_t k = 0; k < sc->body.n_wheels; k++) {
+			in->wheel_speed_rad_s[k] = umb_rb_wheel_speed(&sc->body, sc->y, k);
+			in->wheel_momentum_Nms[k] = sc->y[UMB_RB_HW + k];
+			umb_v3_copy(in->wheel_axis_b[k], sc->body.wheels[k].axis_b);
+		}
+		memcpy(in->q_target_bi, sc->q_target_bi, sizeof in->q_target_bi);
+		memcpy(in->inertia_b, sc->body.inertia_total_b, sizeof in->inertia_b);
+		if (sc->ctrl) {
+			if (sc->ctrl(sc->ctrl_state, in, &o->cmd))
+				return umb_err_set(err, UMB_ERR_INVALID, "controller failed at t = %.3f s", sim->t_s);
+		}
+		actuators(sc, &o->cmd, o->t_ctrl_b);
+		umb_v3_add(t_b, t_b, o->t_ctrl_b);
+		/* wheel reaction is inside the dynamics (h_w'): only the external part here */
+		for (size_t k = 0; k < sc->body.n_wheels; k++)
+			umb_v3_axpy(t_b, t_b, sc->loads.wheel_torque_Nm[k], sc->body.wheels[k].axis_b);
+	}
+	umb_v3_copy(sc->loads.torque_b, t_b);
+	toc(sim, UMB_SIMP_CONTROL, &t0);
+	(void)now;
+	return UMB_OK;
+}
+
+/* Earth orientation, Sun and Moon at the current time. */
+static void environment(struct umb_sim *sim, struct umb_time *now, double r_sun_i[3], double r_moon_i[3])
+{
+	double t0 = tic(sim);
+	epoch_at(&sim->epoch, sim->t_s, now);
+	if (fabs(sim->t_s - sim->rc2i_t_s) >= (sim->env->c2i_interval_s > 0 ? sim->env->c2i_interval_s : 60.0)) {
+		umb_frames_c2i(now, sim->rc2i);
+		sim->rc2i_t_s = sim->t_s;
+	}
+	umb_frames_dcm_ei_from_c2i(sim->rc2i, now, &sim->env->eop, sim->dcm_ei);
+	toc(sim, UMB_SIMP_FRAMES, &t0);
+	umb_sun_pos_gcrf(now->tt[0], now->tt[1], r_sun_i, NULL);
+	umb_moon_pos_gcrf(now->tt[0], now->tt[1], r_moon_i, NULL);
+	toc(sim, UMB_SIMP_EPHEM, &t0);
+}
+
+enum umb_status umb_sim_evaluate(struct umb_sim *sim, struct umb_err *err)
+{
+	struct umb_time now;
+	double r_sun_i[3], r_moon_i[3];
+	environment(sim, &now, r_sun_i, r_moon_i);
+	for (size_t i = 0; i < sim->n_sc; i++) {
+		enum umb_status st = evaluate_sc(sim, &sim->sc[i], &now, r_sun_i, r_moon_i, err);
+		if (st) {
+			if (sim->n_sc > 1)
+				umb_err_prefix(err, "spacecraft %zu: ", i);
+			return st;
+		}
+	}
+	return UMB_OK;
+}
+
+enum umb_status umb_sim_step(struct umb_sim *sim, struct umb_err *err)
+{
+	enum umb_status st = umb_sim_evaluate(sim, err);
+	double t0;
+	if (st)
+		return st;
+	t0 = tic(sim);
+	for (size_t i = 0; i < sim->n_sc; i++) {
+		struct umb_sim_sc *sc = &sim->sc[i];
+		struct rhs_ctx c = { sc, { sim, sim->t_s, 0 } };
+		st = umb_ode_advance(&sc->ode, rhs, &c, sim->t_s, sim->t_s + sim->dt_s, sc->y, err);
+		if (st) {
+			umb_err_prefix(err, "spacecraft %zu at t = %.3f s: ", i, sim->t_s);
+			return st;
+		}
+		umb_rb_normalize(sc->y);
+	}
+	toc(sim, UMB_SIMP_INTEGRATE, &t0);
+	sim->t_s += sim->dt_s;
+	sim->steps++;
+	return UMB_OK;
+}
