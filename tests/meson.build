@@ -26,6 +26,9 @@ rt_tests = [
   'drag',
   'time',
   'frames',
+  'orbit',
+  'ephem',
+  'eclipse',
   'gravity',
 ]
 # preprocessing layer

@@ -202,11 +202,18 @@ enum umb_status umb_sun_ecliptic(double tt1, double tt2, double *lon_rad, double
 	double c = (1.914602 - t * (0.004817 + t * 0.000014)) * sin(m) +
 		   (0.019993 - 0.000101 * t) * sin(2.0 * m) + 0.000289 * sin(3.0 * m);
 	double nu = m + c * DEG;
+	/* The series is for the Earth-Moon barycentre; the geocentre is displaced
+	 * from it by mu_M/(mu_E+mu_M) * 384400 km = 4671 km away from the Moon,
+	 * which moves the Sun by (4671 km / 1 AU) sin D = 6.44" sin D in longitude
+	 * and by 4671 km cos D in distance, D the mean elongation of the Moon
+	 * (Meeus 47.2). */
+	double dmoon = deg_rad(297.8501921 + 445267.1114034 * t);
+	double lon_moon = 6.44 / 3600.0 * sin(dmoon);
 	/* (25.5) */
 	double r_au = 1.000001018 * (1.0 - e * e) / (1.0 + e * cos(nu));
-	if (lon_rad) *lon_rad = deg_rad(l0 + c);
+	if (lon_rad) *lon_rad = deg_rad(l0 + c + lon_moon);
 	if (lat_rad) *lat_rad = 0.0;
-	if (dist_m) *dist_m = r_au * UMB_AU_M;
+	if (dist_m) *dist_m = r_au * UMB_AU_M + 4.671e6 * cos(dmoon);
 	return UMB_OK;
 }
 
