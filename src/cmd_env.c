@@ -13,6 +13,8 @@ struct env_model {
 
 /* Add a model here (and its prototype in env.h, its file in src/meson.build). */
 static const struct env_model models[] = {
+	{ "msis", "NRLMSISE-00 neutral atmosphere (densities, temperatures)", env_msis },
+	{ "harris-priester", "modified Harris-Priester density (Montenbruck & Gill)", env_harris_priester },
 	{ NULL, NULL, NULL },
 };
 

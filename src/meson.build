@@ -4,6 +4,8 @@ tool_sources = files(
   'tool_util.c',
   'json.c',
   'cmd_env.c',
+  'env_msis.c',
+  'env_harris_priester.c',
 )
 
 tool_deps = [umbra_render_dep, umbra_prep_dep, umbra_rt_dep, glib_dep]

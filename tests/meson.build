@@ -45,6 +45,7 @@ render_tests = [
 ]
 # command-line tool (tests run the umbra executable)
 tool_tests = [
+  'env-atmos',
 ]
 
 foreach t : rt_tests

@@ -1,0 +1,249 @@
+/* umbra env msis: NRLMSISE-00 at one point, indices given or from the space-weather file. */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <erfa.h>
+#include <glib.h>
+
+#include "umbra-config.h"
+#include "umbra/nrlmsise.h"
+#include "umbra/spaceweather.h"
+
+#include "env.h"
+#include "json.h"
+#include "tool.h"
+
+#define CMD "env msis"
+#define DEFAULT_SW UMBRA_SOURCE_DIR "/data/spaceweather/sw19571001.txt"
+
+/* Strict number: the whole text, finite. */
+static int parse_num(const char *opt, const char *text, double *v)
+{
+	char *end;
+	errno = 0;
+	double x = strtod(text, &end);
+	if (end == text || *end || errno || !isfinite(x)) {
+		tool_fail(CMD, "%s: not a number: '%s'", opt, text);
+		return -1;
+	}
+	*v = x;
+	return 0;
+}
+
+/* "YYYY-MM-DDTHH:MM[:SS[.fff]][Z]" (or a space for T) -> calendar fields. */
+static int parse_utc(const char *text, int *y, int *mo, int *d, int *h, int *mi, double *s)
+{
+	char sep, tail[8] = "";
+	int n;
+	*s = 0.0;
+	if (sscanf(text, "%d-%d-%d%c%d:%d%n", y, mo, d, &sep, h, mi, &n) != 6 || (sep != 'T' && sep != ' '))
+		return -1;
+	const char *p = text + n;
+	if (*p == ':') {
+		char *end;
+		*s = strtod(p + 1, &end);
+		if (end == p + 1)
+			return -1;
+		p = end;
+	}
+	if (sscanf(p, "%7s", tail) == 1 && strcmp(tail, "Z") != 0)
+		return -1;
+	return 0;
+}
+
+int env_msis(int argc, char **argv)
+{
+	char *o_doy = NULL, *o_sec = NULL, *o_alt = NULL, *o_lat = NULL, *o_lon = NULL;
+	char *o_lst = NULL, *o_f107a = NULL, *o_f107 = NULL, *o_ap = NULL, *o_aparr = NULL;
+	char *o_utc = NULL, *o_sw = NULL, **o_switch = NULL;
+	gboolean o_json = FALSE;
+	GOptionEntry entries[] = {
+		{ "doy", 0, 0, G_OPTION_ARG_STRING, &o_doy, "Day of year 1..366", "D" },
+		{ "sec", 0, 0, G_OPTION_ARG_STRING, &o_sec, "UT seconds of the day 0..86400", "S" },
+		{ "utc", 0, 0, G_OPTION_ARG_STRING, &o_utc,
+		  "UTC epoch YYYY-MM-DDTHH:MM:SS (instead of --doy/--sec; indices from the space-weather file)", "T" },
+		{ "space-weather", 0, 0, G_OPTION_ARG_FILENAME, &o_sw,
+		  "CelesTrak space-weather file for --utc (default data/spaceweather/sw19571001.txt)", "FILE" },
+		{ "alt-km", 0, 0, G_OPTION_ARG_STRING, &o_alt, "Geodetic altitude (km), 0..1000 (to 2000 flagged)", "H" },
+		{ "lat", 0, 0, G_OPTION_ARG_STRING, &o_lat, "Geodetic latitude (deg)", "DEG" },
+		{ "lon", 0, 0, G_OPTION_ARG_STRING, &o_lon, "Geodetic longitude (deg, east +)", "DEG" },
+		{ "lst", 0, 0, G_OPTION_ARG_STRING, &o_lst,
+		  "Local solar time (h; default sec/3600 + lon/15)", "HOURS" },
+		{ "f107a", 0, 0, G_OPTION_ARG_STRING, &o_f107a, "81-day centred mean F10.7 (sfu)", "X" },
+		{ "f107", 0, 0, G_OPTION_ARG_STRING, &o_f107, "Observed F10.7 of the previous day (sfu)", "Y" },
+		{ "ap", 0, 0, G_OPTION_ARG_STRING, &o_ap, "Daily Ap", "Z" },
+		{ "ap-array", 0, 0, G_OPTION_ARG_STRING, &o_aparr,
+		  "Ap history (daily, 0h, -3h, -6h, -9h, mean -12..-33h, mean -36..-57h); sets switch 9 = -1 "
+		  "unless --switch 9=V is given", "A1,...,A7" },
+		{ "switch", 0, 0, G_OPTION_ARG_STRING_ARRAY, &o_switch,
+		  "Model switch K (1..23) = V (0 off, 1 on, 2 cross terms only; 9 also -1); repeatable", "K=V" },
+		{ "json", 0, 0, G_OPTION_ARG_NONE, &o_json, "JSON output (the default and only format)", NULL },
+		{ NULL },
+	};
+	GOptionContext *ctx = g_option_context_new("- NRLMSISE-00 neutral atmosphere at one point");
+	g_option_context_set_summary(ctx,
+		"Prints rho_kg_m3 (GTD7), rho_eff_kg_m3 (GTD7D, with anomalous O), t_exo_K, t_K and the\n"
+		"number densities n_he_m3, n_o_m3, n_n2_m3, n_o2_m3, n_ar_m3, n_h_m3, n_n_m3, n_anom_o_m3.\n"
+		"Either --doy --sec --f107a --f107 --ap (or --ap-array), or --utc with the indices from the\n"
+		"space-weather file (explicit --f107a/--f107/--ap/--ap-array override them).");
+	g_option_context_add_main_entries(ctx, entries, NULL);
+	GError *gerr = NULL;
+	int rc = TOOL_EXIT_USAGE;
+	struct umb_sw *sw = NULL;
+	struct umb_err err = { 0 };
+	struct umb_nrlmsise m;
+	struct umb_nrlmsise_input in;
+	struct umb_sw_msis idx;
+	int have_idx = 0, sw9_set = 0;
+
+	memset(&in, 0, sizeof in);
+	umb_nrlmsise_init(&m);
+	if (!g_option_context_parse(ctx, &argc, &argv, &gerr)) {
+		tool_fail(CMD, "%s", gerr->message);
+		g_error_free(gerr);
+		goto out;
+	}
+	if (argc > 1) {
+		tool_fail(CMD, "unexpected argument '%s'", argv[1]);
+		goto out;
+	}
+	if (!o_alt || !o_lat || !o_lon) {
+		tool_fail(CMD, "--alt-km, --lat and --lon are required (see --help)");
+		goto out;
+	}
+	if (parse_num("--alt-km", o_alt, &in.alt_km) || parse_num("--lat", o_lat, &in.lat_deg)
+	    || parse_num("--lon", o_lon, &in.lon_deg))
+		goto out;
+
+	if (o_utc) {
+		int y, mo, d, h, mi;
+		double s, d1, d2, djm0, djm, jan1;
+		if (o_doy || o_sec) {
+			tool_fail(CMD, "--utc excludes --doy and --sec");
+			goto out;
+		}
+		if (parse_utc(o_utc, &y, &mo, &d, &h, &mi, &s)) {
+			tool_fail(CMD, "--utc: expected YYYY-MM-DDTHH:MM:SS, got '%s'", o_utc);
+			goto out;
+		}
+		/* calendar -> MJD UTC (ERFA quasi-JD); envtime's lib/rt/time.c will replace this */
+		if (eraDtf2d("UTC", y, mo, d, h, mi, s, &d1, &d2) < 0) {
+			tool_fail(CMD, "--utc: invalid date or time '%s'", o_utc);
+			goto out;
+		}
+		eraCal2jd(y, mo, d, &djm0, &djm);
+		eraCal2jd(y, 1, 1, &djm0, &jan1);
+		in.doy = (int)(djm - jan1) + 1;
+		in.ut_s = h * 3600.0 + mi * 60.0 + s;
+		double mjd = (d1 - 2400000.5) + d2;
+		const char *path = o_sw ? o_sw : DEFAULT_SW;
+		if (umb_sw_load(path, &sw, &err) != UMB_OK || umb_sw_msis_inputs(sw, mjd, &idx, &err) != UMB_OK) {
+			tool_fail_err(CMD, &err);
+			goto out;
+		}
+		have_idx = 1;
+		in.f107a = idx.f107a;
+		in.f107 = idx.f107;
+		in.ap = idx.ap;
+		memcpy(in.ap_array, idx.ap_array, sizeof in.ap_array);
+	} else {
+		double doy;
+		if (o_sw) {
+			tool_fail(CMD, "--space-weather needs --utc");
+			goto out;
+		}
+		if (!o_doy || !o_sec || !o_f107a || !o_f107 || (!o_ap && !o_aparr)) {
+			tool_fail(CMD, "without --utc, --doy, --sec, --f107a, --f107 and --ap (or --ap-array) "
+				  "are required");
+			goto out;
+		}
+		if (parse_num("--doy", o_doy, &doy) || parse_num("--sec", o_sec, &in.ut_s))
+			goto out;
+		if (doy != floor(doy) || doy < 1 || doy > 366) {
+			tool_fail(CMD, "--doy: day of year must be an integer 1..366, got '%s'", o_doy);
+			goto out;
+		}
+		in.doy = (int)doy;
+	}
+	if ((o_f107a && parse_num("--f107a", o_f107a, &in.f107a))
+	    || (o_f107 && parse_num("--f107", o_f107, &in.f107))
+	    || (o_ap && parse_num("--ap", o_ap, &in.ap)))
+		goto out;
+	if (o_aparr) {
+		if (tool_parse_doubles(o_aparr, in.ap_array, 7)) {
+			tool_fail(CMD, "--ap-array: expected 7 comma-separated numbers, got '%s'", o_aparr);
+			goto out;
+		}
+		if (!o_ap)
+			in.ap = in.ap_array[0];
+	}
+	in.lst_h = umb_nrlmsise_lst_h(in.ut_s, in.lon_deg);
+	if (o_lst && parse_num("--lst", o_lst, &in.lst_h))
+		goto out;
+
+	for (char **s = o_switch; s && *s; s++) {
+		int k, v, n = 0;
+		if (sscanf(*s, "%d=%d%n", &k, &v, &n) != 2 || (*s)[n] != '\0') {
+			tool_fail(CMD, "--switch: expected K=V, got '%s'", *s);
+			goto out;
+		}
+		if (umb_nrlmsise_set_switch(&m, k, v, &err) != UMB_OK) {
+			tool_fail_err(CMD, &err);
+			goto out;
+		}
+		if (k == 9)
+			sw9_set = 1;
+	}
+	if (o_aparr && !sw9_set)
+		umb_nrlmsise_set_switch(&m, 9, -1, NULL);
+
+	struct umb_nrlmsise_output o;
+	if (umb_nrlmsise_eval(&m, &in, &o, &err) != UMB_OK) {
+		tool_fail_err(CMD, &err);
+		goto out;
+	}
+
+	struct json j;
+	json_init(&j, stdout, 1);
+	json_begin_object(&j);
+	json_kv_string(&j, "model", "NRLMSISE-00");
+	json_kv_double(&j, "rho_kg_m3", o.rho_kg_m3);
+	json_kv_double(&j, "rho_eff_kg_m3", o.rho_eff_kg_m3);
+	json_kv_double(&j, "t_exo_K", o.t_exo_K);
+	json_kv_double(&j, "t_K", o.t_K);
+	json_kv_double(&j, "n_he_m3", o.n_he_m3);
+	json_kv_double(&j, "n_o_m3", o.n_o_m3);
+	json_kv_double(&j, "n_n2_m3", o.n_n2_m3);
+	json_kv_double(&j, "n_o2_m3", o.n_o2_m3);
+	json_kv_double(&j, "n_ar_m3", o.n_ar_m3);
+	json_kv_double(&j, "n_h_m3", o.n_h_m3);
+	json_kv_double(&j, "n_n_m3", o.n_n_m3);
+	json_kv_double(&j, "n_anom_o_m3", o.n_anom_o_m3);
+	json_kv_bool(&j, "extrapolated", o.extrapolated);
+	json_kv_int(&j, "doy", in.doy);
+	json_kv_double(&j, "sec", in.ut_s);
+	json_kv_double(&j, "lst_h", in.lst_h);
+	json_kv_double(&j, "f107a", in.f107a);
+	json_kv_double(&j, "f107", in.f107);
+	json_kv_double(&j, "ap", in.ap);
+	if (m.sw[9] == -1.0)
+		json_kv_doubles(&j, "ap_array", in.ap_array, 7);
+	if (have_idx) {
+		json_kv_bool(&j, "indices_daily_predicted", (idx.flags & UMB_SW_DAILY_PREDICTED) != 0);
+		json_kv_bool(&j, "indices_monthly_predicted", (idx.flags & UMB_SW_MONTHLY_PREDICTED) != 0);
+		json_kv_bool(&j, "ap_nominal", (idx.flags & UMB_SW_AP_NOMINAL) != 0);
+	}
+	json_end_object(&j);
+	json_finish(&j);
+	rc = TOOL_EXIT_OK;
+out:
+	umb_sw_free(sw);
+	g_option_context_free(ctx);
+	g_free(o_doy); g_free(o_sec); g_free(o_alt); g_free(o_lat); g_free(o_lon); g_free(o_lst);
+	g_free(o_f107a); g_free(o_f107); g_free(o_ap); g_free(o_aparr); g_free(o_utc); g_free(o_sw);
+	g_strfreev(o_switch);
+	return rc;
+}
