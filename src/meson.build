@@ -4,6 +4,7 @@ tool_sources = files(
   'tool_util.c',
   'json.c',
   'cmd_env.c',
+  'tool_mesh.c',
   'env_msis.c',
   'env_harris_priester.c',
 )

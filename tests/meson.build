@@ -38,6 +38,7 @@ prep_tests = [
   'tablegen',
   'mesh',
   'material',
+  'validate',
 ]
 # rendering layer
 render_tests = [

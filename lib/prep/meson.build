@@ -7,6 +7,7 @@ prep_sources = files(
   'tablegen.c',
   'mesh_load.c',
   'material.c',
+  'mesh_validate.c',
 )
 
 prep_deps = [umbra_rt_dep, glib_dep, assimp_dep, embree_dep, thread_dep]
