@@ -8,6 +8,7 @@
 /* Add a subcommand here (and its prototype in tool.h). */
 static const struct tool_command commands[] = {
 	{ "env", "evaluate an environment model (time, frames, gravity, atmosphere, field, Sun, Moon, eclipse)", cmd_env },
+	{ "tables", "generate a force/torque/area lookup table (srp, drag, area) from a mesh", cmd_tables },
 	{ NULL, NULL, NULL },
 };
 

@@ -1,0 +1,449 @@
+/* umbra tables MESH: generate a force/torque/area table (lib/prep/tablegen.c). */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <glib.h>
+
+#include "umbra-config.h"
+#include "umbra/sha256.h"
+#include "umbra/tablegen.h"
+#include "tables_tool.h"
+#include "tool.h"
+
+#if UMBRA_HAVE_MPI
+#include <mpi.h>
+#endif
+
+static const char CMD[] = "tables";
+
+/* ---- model ---------------------------------------------------------------- */
+
+int tables_model_load(const char *cmd, const char *mesh_path, const char *materials_path,
+		      struct tables_model *m)
+{
+	struct umb_err err = { 0 };
+	memset(m, 0, sizeof *m);
+	if (umb_mesh_load(mesh_path, NULL, &m->mesh, NULL, &err))
+		return tool_fail_err(cmd, &err);
+	umb_sha256_hex(m->mesh->sha256, m->mesh_sha256);
+	if (materials_path) {
+		gsize len = 0;
+		GError *ge = NULL;
+		uint8_t dig[32];
+		if (umb_materials_load(materials_path, &m->mats, &err)) {
+			tables_model_free(m);
+			return tool_fail_err(cmd, &err);
+		}
+		if (!g_file_get_contents(materials_path, &m->mats_text, &len, &ge)) {
+			tool_fail(cmd, "%s: %s", materials_path, ge->message);
+			g_error_free(ge);
+			tables_model_free(m);
+			return TOOL_EXIT_USAGE;
+		}
+		umb_sha256(m->mats_text, len, dig);
+		umb_sha256_hex(dig, m->mats_sha256);
+	}
+	m->surf = g_new0(struct umb_surface, m->mesh->n_facets ? m->mesh->n_facets : 1);
+	m->unmatched = umb_materials_assign(m->mats, m->mesh, m->surf, NULL);
+	if (umb_scene_new(m->mesh, &m->scene, &err)) {
+		umb_err_prefix(&err, "%s: ", mesh_path);
+		tables_model_free(m);
+		return tool_fail_err(cmd, &err);
+	}
+	return 0;
+}
+
+void tables_model_free(struct tables_model *m)
+{
+	umb_scene_free(m->scene);
+	umb_mesh_free(m->mesh);
+	umb_materials_free(m->mats);
+	g_free(m->surf);
+	g_free(m->mats_text);
+	memset(m, 0, sizeof *m);
+}
+
+/* ---- options -------------------------------------------------------------- */
+
+struct opts {
+	char *kind, *materials, *az, *el, *ref, *shard, *out;
+	double spacing, speed_ratio, temp_ratio, freestream_K, step_deg;
+	int rays_across, bounces, threads, quiet;
+	char **args;
+};
+
+static int parse_shard(const char *text, uint32_t *i, uint32_t *n)
+{
+	char *end;
+	errno = 0;
+	unsigned long a = strtoul(text, &end, 10);
+	if (end == text || *end != '/')
+		return -1;
+	const char *p = end + 1;
+	unsigned long b = strtoul(p, &end, 10);
+	if (end == p || *end || errno || b == 0 || b > 1000000 || a >= b)
+		return -1;
+	*i = (uint32_t)a;
+	*n = (uint32_t)b;
+	return 0;
+}
+
+struct progress_ctx {
+	struct tool_progress bar;
+};
+
+static int on_progress(void *user, size_t done, size_t total)
+{
+	struct progress_ctx *p = user;
+	(void)total;
+	tool_progress_update(&p->bar, (double)done);
+	return 0;
+}
+
+static char *base_name(const char *path)
+{
+	return g_path_get_basename(path);
+}
+
+/* Provenance of the inputs (the library records its own options). */
+static int set_tool_prov(struct umb_table *t, const struct tables_model *m, const char *mesh_path,
+			 const char *mats_path, const struct opts *op, struct umb_err *err)
+{
+	char *b = base_name(mesh_path), buf[64];
+	int bad = umb_table_set_prov(t, TABLES_PROV_MESH_FILE, b, err) ||
+		  umb_table_set_prov(t, TABLES_PROV_MESH_SHA, m->mesh_sha256, err) ||
+		  umb_table_set_prov(t, TABLES_PROV_VERSION, UMBRA_VERSION, err);
+	g_free(b);
+	if (!bad && mats_path) {
+		b = base_name(mats_path);
+		bad = umb_table_set_prov(t, TABLES_PROV_MATS_FILE, b, err) ||
+		      umb_table_set_prov(t, TABLES_PROV_MATS_SHA, m->mats_sha256, err) ||
+		      umb_table_set_prov(t, TABLES_PROV_MATS_TEXT, m->mats_text, err);
+		g_free(b);
+	} else if (!bad) {
+		bad = umb_table_set_prov(t, TABLES_PROV_MATS_FILE, "(none: built-in default surface)", err);
+	}
+	if (!bad && op->rays_across > 0) {
+		snprintf(buf, sizeof buf, "%d", op->rays_across);
+		bad = umb_table_set_prov(t, "tables.rays_across", buf, err);
+	}
+	return bad;
+}
+
+/* Axes from --az / --el (or the full sphere at --step-deg). */
+static int make_axes(const struct opts *op, double **az, size_t *naz, double **el, size_t *nel)
+{
+	struct umb_err err = { 0 };
+	enum umb_status st;
+	st = op->az ? umb_table_grid_parse(op->az, UMB_TABLE_AXIS_AZ, az, naz, &err)
+		    : umb_table_grid_full(UMB_TABLE_AXIS_AZ, op->step_deg, az, naz, &err);
+	if (st) {
+		umb_err_prefix(&err, "--az: ");
+		return tool_fail_err(CMD, &err);
+	}
+	st = op->el ? umb_table_grid_parse(op->el, UMB_TABLE_AXIS_EL, el, nel, &err)
+		    : umb_table_grid_full(UMB_TABLE_AXIS_EL, op->step_deg, el, nel, &err);
+	if (st) {
+		free(*az);
+		umb_err_prefix(&err, "--el: ");
+		return tool_fail_err(CMD, &err);
+	}
+	return 0;
+}
+
+#if UMBRA_HAVE_MPI
+/* Under mpirun with more than one rank every rank computes part rank/size;
+ * rank 0 receives the encoded parts, merges and writes.  Number of ranks
+ * (1 when MPI was not initialised). */
+static int mpi_size(int *rank)
+{
+	int size = 1, inited = 0;
+	MPI_Initialized(&inited);
+	if (!inited)
+		return 1;
+	MPI_Comm_rank(MPI_COMM_WORLD, rank);
+	MPI_Comm_size(MPI_COMM_WORLD, &size);
+	return size;
+}
+#endif
+
+static int tables_run(int argc, char **argv)
+{
+	struct opts op = { 0 };
+	op.spacing = 0;
+	op.speed_ratio = NAN;
+	op.temp_ratio = NAN;
+	op.step_deg = 5;
+	op.bounces = 0;
+	GOptionEntry entries[] = {
+		{ "kind", 'k', 0, G_OPTION_ARG_STRING, &op.kind, "srp | drag | area (default srp)", "KIND" },
+		{ "materials", 'm', 0, G_OPTION_ARG_FILENAME, &op.materials,
+		  "materials file (docs/materials.md); default: absorbing surfaces", "FILE" },
+		{ "az", 0, 0, G_OPTION_ARG_STRING, &op.az, "azimuth grid START:STEP:END (degrees)", "A0:STEP:A1" },
+		{ "el", 0, 0, G_OPTION_ARG_STRING, &op.el, "elevation grid START:STEP:END (degrees)", "E0:STEP:E1" },
+		{ "step-deg", 0, 0, G_OPTION_ARG_DOUBLE, &op.step_deg,
+		  "step of the full-sphere default grid (degrees, default 5)", "DEG" },
+		{ "spacing", 0, 0, G_OPTION_ARG_DOUBLE, &op.spacing,
+		  "ray spacing on the facets (m); default: model size / 400", "M" },
+		{ "rays-across", 0, 0, G_OPTION_ARG_INT, &op.rays_across,
+		  "ray spacing = model size (bounding-box diagonal) / N", "N" },
+		{ "bounces", 0, 0, G_OPTION_ARG_INT, &op.bounces,
+		  "srp: specular reflections traced (default 0)", "N" },
+		{ "ref-point", 0, 0, G_OPTION_ARG_STRING, &op.ref,
+		  "torque reference point (m, body frame); default: centre of volume of a closed mesh, else the origin",
+		  "X,Y,Z" },
+		{ "speed-ratio", 0, 0, G_OPTION_ARG_DOUBLE, &op.speed_ratio,
+		  "drag: molecular speed ratio s = V / sqrt(2kT/m) (default 7.5)", "S" },
+		{ "temp-ratio", 0, 0, G_OPTION_ARG_DOUBLE, &op.temp_ratio,
+		  "drag: wall / free-stream temperature for every facet (default 0.3)", "R" },
+		{ "freestream-temp-K", 0, 0, G_OPTION_ARG_DOUBLE, &op.freestream_K,
+		  "drag: free-stream temperature (K); uses each material's wall_temperature_K instead of --temp-ratio",
+		  "T" },
+		{ "threads", 'j', 0, G_OPTION_ARG_INT, &op.threads, "worker threads (default: all processors)", "N" },
+		{ "shard", 0, 0, G_OPTION_ARG_STRING, &op.shard,
+		  "compute part I of N only (merge with umbra table merge)", "I/N" },
+		{ "quiet", 'q', 0, G_OPTION_ARG_NONE, &op.quiet, "no progress bar or summary", NULL },
+		{ "output", 'o', 0, G_OPTION_ARG_FILENAME, &op.out, "output table file (.utab)", "OUT" },
+		{ G_OPTION_REMAINING, 0, 0, G_OPTION_ARG_FILENAME_ARRAY, &op.args, NULL, "MESH" },
+		{ NULL, 0, 0, 0, NULL, NULL, NULL },
+	};
+	GOptionContext *ctx = g_option_context_new("-o OUT.utab : force/torque/area lookup table of a mesh");
+	GError *ge = NULL;
+	struct tables_model model = { 0 };
+	struct umb_tablegen_options o;
+	struct umb_table *t = NULL;
+	struct umb_err err = { 0 };
+	double *az = NULL, *el = NULL;
+	size_t naz = 0, nel = 0, nch;
+	const struct umb_table_channel *ch;
+	uint32_t part = 0, nparts = 1;
+	int rc = TOOL_EXIT_USAGE, rank = 0, size = 1, model_ok = 0;
+	struct progress_ctx prog;
+	struct umb_tablegen_stats stats = { 0 };
+
+	g_option_context_add_main_entries(ctx, entries, NULL);
+	g_option_context_set_summary(ctx,
+		"For every direction of an azimuth/elevation grid (body frame, towards the Sun for srp,\n"
+		"where the flow comes from for drag), casts rays to find the lit part of every facet and\n"
+		"sums the element law: force per unit pressure (m^2), torque about the reference point\n"
+		"(m^3) and projected area.  Output is identical for any --threads and --shard layout.");
+	if (!g_option_context_parse(ctx, &argc, &argv, &ge)) {
+		tool_fail(CMD, "%s", ge->message);
+		g_error_free(ge);
+		goto out;
+	}
+	if (!op.args || !op.args[0] || op.args[1]) {
+		tool_fail(CMD, "give exactly one MESH (see --help)");
+		goto out;
+	}
+	if (!op.out) {
+		tool_fail(CMD, "missing -o OUT.utab");
+		goto out;
+	}
+	umb_tablegen_options_default(&o);
+	if (op.kind && umb_tablegen_kind_parse(op.kind, &o.kind)) {
+		tool_fail(CMD, "--kind '%s': expected srp, drag or area", op.kind);
+		goto out;
+	}
+	if (op.spacing != 0 && op.rays_across != 0) {
+		tool_fail(CMD, "give --spacing or --rays-across, not both");
+		goto out;
+	}
+	if (op.spacing < 0 || !isfinite(op.spacing) || op.rays_across < 0) {
+		tool_fail(CMD, "--spacing and --rays-across must be positive");
+		goto out;
+	}
+	if (op.threads < 0) {
+		tool_fail(CMD, "--threads must be >= 0");
+		goto out;
+	}
+	if (!(op.step_deg > 0)) {
+		tool_fail(CMD, "--step-deg must be positive");
+		goto out;
+	}
+	if (op.bounces < 0 || op.bounces > UMB_TABLEGEN_MAX_BOUNCES) {
+		tool_fail(CMD, "--bounces must be in 0..%d", UMB_TABLEGEN_MAX_BOUNCES);
+		goto out;
+	}
+	if (o.kind != UMB_TABLEGEN_DRAG &&
+	    (!isnan(op.speed_ratio) || !isnan(op.temp_ratio) || op.freestream_K != 0)) {
+		tool_fail(CMD, "--speed-ratio, --temp-ratio and --freestream-temp-K apply to --kind drag");
+		goto out;
+	}
+	if (o.kind != UMB_TABLEGEN_SRP && op.bounces) {
+		tool_fail(CMD, "--bounces applies to --kind srp");
+		goto out;
+	}
+	if (!isnan(op.speed_ratio))
+		o.speed_ratio = op.speed_ratio;
+	if (!isnan(op.temp_ratio))
+		o.temp_ratio = op.temp_ratio;
+	if (op.freestream_K != 0 && !isnan(op.temp_ratio)) {
+		tool_fail(CMD, "give --temp-ratio or --freestream-temp-K, not both");
+		goto out;
+	}
+	o.freestream_temp_K = op.freestream_K;
+	if (o.kind == UMB_TABLEGEN_DRAG && (!(o.speed_ratio > 0) || !(o.temp_ratio >= 0) ||
+					    !(o.freestream_temp_K >= 0) || !isfinite(o.speed_ratio) ||
+					    !isfinite(o.temp_ratio) || !isfinite(o.freestream_temp_K))) {
+		tool_fail(CMD, "--speed-ratio must be > 0, --temp-ratio and --freestream-temp-K >= 0");
+		goto out;
+	}
+	o.bounces = op.bounces;
+	o.threads = (unsigned)op.threads;
+	if (op.shard && parse_shard(op.shard, &part, &nparts)) {
+		tool_fail(CMD, "--shard '%s': expected I/N with 0 <= I < N", op.shard);
+		goto out;
+	}
+	if (make_axes(&op, &az, &naz, &el, &nel))
+		goto out;
+
+#if UMBRA_HAVE_MPI
+	size = mpi_size(&rank);
+	if (size > 1 && op.shard) {
+		tool_fail(CMD, "--shard cannot be combined with mpirun (the ranks are the shards)");
+		goto out;
+	}
+	if (size > 1) {
+		part = (uint32_t)rank;
+		nparts = (uint32_t)size;
+	}
+#endif
+	if (tables_model_load(CMD, op.args[0], op.materials, &model))
+		goto out;
+	model_ok = 1;
+	if (model.unmatched && op.materials && !op.quiet && rank == 0)
+		fprintf(stderr, "umbra tables: %zu facets match no group of %s: they get its default surface\n",
+			model.unmatched, op.materials);
+	if (op.rays_across > 0)
+		o.spacing_m = umb_mesh_size(model.mesh) / op.rays_across;
+	else
+		o.spacing_m = op.spacing; /* 0: library default */
+	if (op.ref) {
+		if (tool_parse_doubles(op.ref, o.r_ref_m, 3)) {
+			tool_fail(CMD, "--ref-point '%s': expected X,Y,Z in metres", op.ref);
+			goto out;
+		}
+	} else {
+		umb_tablegen_default_ref(model.mesh, o.r_ref_m);
+	}
+	umb_tablegen_channels(o.kind, &ch, &nch);
+	if (umb_table_new_part(umb_tablegen_kind_str(o.kind), az, naz, el, nel, ch, nch, part, nparts,
+			       &t, &err) ||
+	    set_tool_prov(t, &model, op.args[0], op.materials, &op, &err)) {
+		rc = tool_fail_err(CMD, &err);
+		goto out;
+	}
+	tool_progress_start(&prog.bar, "directions", (double)(t->d1 - t->d0), op.quiet || rank != 0);
+	o.progress = on_progress;
+	o.progress_user = &prog;
+	double t0 = tool_now_s();
+	enum umb_status st = umb_tablegen_fill(model.scene, model.surf, &o, t, &stats, &err);
+	double secs = tool_now_s() - t0;
+	tool_progress_end(&prog.bar);
+	if (st) {
+		umb_err_prefix(&err, "%s: ", op.args[0]);
+		rc = tool_fail_err(CMD, &err);
+#if UMBRA_HAVE_MPI
+		if (size > 1)
+			MPI_Abort(MPI_COMM_WORLD, TOOL_EXIT_USAGE);
+#endif
+		goto out;
+	}
+
+#if UMBRA_HAVE_MPI
+	if (size > 1) {
+		/* gather the encoded parts on rank 0 */
+		void *buf = NULL;
+		size_t len = 0;
+		unsigned long long rays_all = 0, rays = stats.rays;
+		if (umb_table_encode(t, &buf, &len, &err)) {
+			rc = tool_fail_err(CMD, &err);
+			MPI_Abort(MPI_COMM_WORLD, TOOL_EXIT_USAGE);
+		}
+		MPI_Reduce(&rays, &rays_all, 1, MPI_UNSIGNED_LONG_LONG, MPI_SUM, 0, MPI_COMM_WORLD);
+		if (rank != 0) {
+			unsigned long long l = len;
+			MPI_Send(&l, 1, MPI_UNSIGNED_LONG_LONG, 0, 1, MPI_COMM_WORLD);
+			MPI_Send(buf, (int)len, MPI_BYTE, 0, 2, MPI_COMM_WORLD);
+			free(buf);
+			rc = TOOL_EXIT_OK;
+			goto out;
+		}
+		struct umb_table **parts = g_new0(struct umb_table *, size);
+		struct umb_table *merged = NULL;
+		parts[0] = t;
+		t = NULL;
+		free(buf);
+		int bad = 0;
+		for (int r = 1; r < size; r++) {
+			unsigned long long l;
+			MPI_Recv(&l, 1, MPI_UNSIGNED_LONG_LONG, r, 1, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+			void *rb = g_malloc(l ? l : 1);
+			MPI_Recv(rb, (int)l, MPI_BYTE, r, 2, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+			char name[32];
+			snprintf(name, sizeof name, "rank %d", r);
+			if (!bad && umb_table_read_mem(rb, l, name, &parts[r], &err))
+				bad = 1;
+			g_free(rb);
+		}
+		if (!bad && umb_table_merge((const struct umb_table *const *)parts, (size_t)size, &merged,
+					    &err))
+			bad = 1;
+		for (int r = 0; r < size; r++)
+			umb_table_free(parts[r]);
+		g_free(parts);
+		if (bad) {
+			rc = tool_fail_err(CMD, &err);
+			goto out;
+		}
+		t = merged;
+		stats.rays = rays_all;
+		stats.directions = umb_table_n_dirs(t);
+	}
+#endif
+	if (umb_table_write(t, op.out, &err)) {
+		rc = tool_fail_err(CMD, &err);
+		goto out;
+	}
+	if (!op.quiet)
+		printf("umbra tables: %zu directions%s, %zu rays, %.2f s, %.3g rays/s -> %s\n",
+		       stats.directions, nparts > 1 && size == 1 ? " (one shard)" : "", stats.rays, secs,
+		       secs > 0 ? (double)stats.rays / secs : 0.0, op.out);
+	rc = TOOL_EXIT_OK;
+out:
+	umb_table_free(t);
+	if (model_ok)
+		tables_model_free(&model);
+	free(az);
+	free(el);
+	g_option_context_free(ctx);
+	g_free(op.kind);
+	g_free(op.materials);
+	g_free(op.az);
+	g_free(op.el);
+	g_free(op.ref);
+	g_free(op.shard);
+	g_free(op.out);
+	g_strfreev(op.args);
+	return rc;
+}
+
+int cmd_tables(int argc, char **argv)
+{
+#if UMBRA_HAVE_MPI
+	/* initialise MPI only when started by an MPI launcher (Open MPI, MPICH/PMI) */
+	int mpi_on = getenv("OMPI_COMM_WORLD_SIZE") || getenv("PMI_SIZE") || getenv("PMIX_RANK");
+	if (mpi_on && MPI_Init(NULL, NULL) != MPI_SUCCESS)
+		return tool_fail(CMD, "MPI_Init failed");
+	int rc = tables_run(argc, argv);
+	if (mpi_on)
+		MPI_Finalize();
+	return rc;
+#else
+	return tables_run(argc, argv);
+#endif
+}
