@@ -69,6 +69,7 @@ endforeach
 
 # Benchmarks (meson benchmark(), never timed unit tests).
 bench_programs = [
+  ['atmos', [umbra_rt_dep]],
 ]
 foreach b : bench_programs
   exe = executable('bench-' + b[0], 'bench-' + b[0] + '.c', dependencies: b[1])
