@@ -30,6 +30,7 @@ rt_tests = [
   'ephem',
   'eclipse',
   'gravity',
+  'igrf',
 ]
 # preprocessing layer
 prep_tests = [

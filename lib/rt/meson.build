@@ -31,6 +31,7 @@ rt_sources = files(
   'gravity_legendre.c',
   'gravity_pines.c',
   'gravity_simple.c',
+  'igrf.c',
 )
 
 rt_deps = [m_dep, erfa_dep]
