@@ -31,6 +31,8 @@ int cmd_fix(int argc, char **argv);
 int cmd_render(int argc, char **argv);
 int cmd_tables(int argc, char **argv);
 int cmd_table(int argc, char **argv);
+/* umbra table check TABLE MESH (src/table_check.c); dispatched by src/cmd_table.c. */
+int table_check(int argc, char **argv);
 int cmd_env(int argc, char **argv);
 int cmd_sim(int argc, char **argv);
 int cmd_plot(int argc, char **argv);

@@ -47,6 +47,7 @@ render_tests = [
 ]
 # command-line tool (tests run the umbra executable)
 tool_tests = [
+  'table-cmd',
   'env-atmos',
 ]
 
