@@ -36,6 +36,7 @@ rt_tests = [
 prep_tests = [
   'scene',
   'illum',
+  'orient',
   'tablegen',
   'mesh',
   'material',
