@@ -13,6 +13,7 @@ tool_sources = files(
   'plot_util.c',
   'plot_table.c',
   'tool_mesh.c',
+  'cmd_info.c',
   'env_msis.c',
   'env_harris_priester.c',
 )

@@ -48,6 +48,7 @@ render_tests = [
 ]
 # command-line tool (tests run the umbra executable)
 tool_tests = [
+  'info',
   'table-cmd',
   'env-atmos',
 ]

@@ -638,8 +638,25 @@ enum umb_status umb_mesh_load(const char *path, const struct umb_mesh_load_optio
 				}
 			for (size_t k = 0; k < n_keep; k++)
 				keep_mat[k] = remap[keep_mat[k]];
-			st = umb_mesh_new_from_arrays(pos, b.pos->len / 3, keep_tri, n_keep, keep_mat,
+			/* and only the vertices kept facets use (dropped facets may leave some) */
+			size_t nv = b.pos->len / 3, nv_used = 0;
+			uint32_t *vmap = g_new(uint32_t, nv);
+			double *vpos = g_new(double, 3 * nv);
+			for (size_t i = 0; i < nv; i++)
+				vmap[i] = UINT32_MAX;
+			for (size_t k = 0; k < 3 * n_keep; k++)
+				vmap[keep_tri[k]] = 0;
+			for (size_t i = 0; i < nv; i++)
+				if (vmap[i] != UINT32_MAX) {
+					memcpy(vpos + 3 * nv_used, pos + 3 * i, 3 * sizeof(double));
+					vmap[i] = (uint32_t)nv_used++;
+				}
+			for (size_t k = 0; k < 3 * n_keep; k++)
+				keep_tri[k] = vmap[keep_tri[k]];
+			st = umb_mesh_new_from_arrays(vpos, nv_used, keep_tri, n_keep, keep_mat,
 						      used, n_used, &m, err);
+			g_free(vmap);
+			g_free(vpos);
 			g_free(remap);
 			g_free(used);
 		}
