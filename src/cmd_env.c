@@ -15,6 +15,11 @@ struct env_model {
 static const struct env_model models[] = {
 	{ "msis", "NRLMSISE-00 neutral atmosphere (densities, temperatures)", env_msis },
 	{ "harris-priester", "modified Harris-Priester density (Montenbruck & Gill)", env_harris_priester },
+	{ "time", "UTC/TAI/TT/UT1/TDB, MJD, day of year, decimal year, GMST (ERFA)", env_time },
+	{ "frames", "GCRF <-> ITRF (IAU 2006/2000A, EOP) <-> TEME, geodetic", env_frames },
+	{ "sun", "geocentric Sun position, GCRF (Meeus ch. 25)", env_sun },
+	{ "moon", "geocentric Moon position, GCRF (Meeus ch. 47)", env_moon },
+	{ "eclipse", "Earth/Moon shadow, lit fraction and solar radiation pressure", env_eclipse },
 	{ NULL, NULL, NULL },
 };
 

@@ -16,6 +16,12 @@ tool_sources = files(
   'cmd_info.c',
   'env_msis.c',
   'env_harris_priester.c',
+  'env_epoch.c',
+  'env_time.c',
+  'env_frames.c',
+  'env_sun.c',
+  'env_moon.c',
+  'env_eclipse.c',
 )
 
 tool_deps = [umbra_render_dep, umbra_prep_dep, umbra_rt_dep, glib_dep]

@@ -51,6 +51,7 @@ tool_tests = [
   'info',
   'table-cmd',
   'env-atmos',
+  'env-ephem-cli',
 ]
 
 foreach t : rt_tests
