@@ -13,6 +13,7 @@ test_env.set('OMPI_ALLOW_RUN_AS_ROOT_CONFIRM', '1')
 # runtime layer (libm + ERFA)
 rt_tests = [
   'vecmath',
+  'table-readers',
   'harris-priester',
   'spaceweather',
   'table',

@@ -1,0 +1,145 @@
+function t = umbra_table_read(path)
+% UMBRA_TABLE_READ  Read an Umbra table file (.utab); format in docs/table-format.md.
+%
+%   t = umbra_table_read('tables/x.utab')
+%
+%   t.kind                    'srp', 'drag' or 'area'
+%   t.az_deg, t.el_deg        axes (degrees; also t.az_rad, t.el_rad)
+%   t.names, t.units          cell arrays of the channel names and units
+%   t.values(iel, iaz, ich)   payload (a part: t.values(d - d0 + 1, ich))
+%   t.r_ref_m                 torque reference point (m, body frame)
+%   t.speed_ratio, t.temp_ratio, t.part_index, t.part_count, t.d0, t.d1
+%   t.provenance              struct array with fields key, value
+%
+% Errors name the file and the byte offset, for a wrong magic, a newer major
+% version, truncation, a CRC-32 mismatch, NaN and non-monotonic axes.
+% Works in MATLAB and GNU Octave.
+
+  fid = fopen(path, 'r', 'ieee-le');
+  if fid < 0
+    error('umbra_table_read: %s: cannot open', path);
+  end
+  b = fread(fid, Inf, 'uint8=>uint8');
+  fclose(fid);
+  b = b(:);
+  n = numel(b);
+
+  magic = uint8([137 85 84 66 13 10 26 10]);
+  if n < 8 || any(b(1:8)' ~= magic)
+    error('umbra_table_read: %s: offset 0: wrong magic bytes, not an Umbra table', path);
+  end
+  if n < 120
+    error('umbra_table_read: %s: offset %d: file truncated in the header', path, n);
+  end
+  major = u16(b, 8);
+  minor = u16(b, 10);
+  if major ~= 1
+    error('umbra_table_read: %s: offset 8: format version %d.%d is not supported', path, major, minor);
+  end
+  hlen = u32(b, 12);
+  plen = u64(b, 16);
+  total = hlen + plen + 4;
+  if n < total
+    error('umbra_table_read: %s: offset %d: file truncated (%d bytes, expected %d)', path, n, n, total);
+  end
+  if n > total
+    error('umbra_table_read: %s: offset %d: unexpected bytes after the CRC', path, total);
+  end
+  if crc32(b(1:hlen + plen)) ~= u32(b, hlen + plen)
+    error('umbra_table_read: %s: offset %d: CRC-32 mismatch, the file is damaged', path, hlen + plen);
+  end
+
+  n_az = u32(b, 24); n_el = u32(b, 28); n_ch = u32(b, 32);
+  t.part_index = u32(b, 36); t.part_count = u32(b, 40);
+  n_prov = u32(b, 44);
+  t.d0 = u64(b, 48); t.d1 = u64(b, 56);
+  t.kind = cstr(b(65:80));
+  t.r_ref_m = f64(b, 80, 3);
+  t.speed_ratio = f64(b, 104, 1);
+  t.temp_ratio = f64(b, 112, 1);
+  p = 120;
+  t.az_rad = f64(b, p, n_az); p = p + 8 * n_az;
+  t.el_rad = f64(b, p, n_el); p = p + 8 * n_el;
+  if any(~isfinite(t.az_rad)) || any(diff(t.az_rad) <= 0)
+    error('umbra_table_read: %s: offset 120: azimuth axis not strictly increasing', path);
+  end
+  if any(~isfinite(t.el_rad)) || any(diff(t.el_rad) <= 0)
+    error('umbra_table_read: %s: offset %d: elevation axis not strictly increasing', path, 120 + 8 * n_az);
+  end
+  t.az_deg = t.az_rad * 180 / pi;
+  t.el_deg = t.el_rad * 180 / pi;
+  t.names = cell(1, n_ch);
+  t.units = cell(1, n_ch);
+  for i = 1:n_ch
+    t.names{i} = cstr(b(p + 1:p + 32));
+    t.units{i} = cstr(b(p + 33:p + 48));
+    p = p + 48;
+  end
+  t.provenance = struct('key', {}, 'value', {});
+  for i = 1:n_prov
+    kl = u32(b, p); k = char(b(p + 5:p + 4 + kl)'); p = p + 4 + kl;
+    vl = u32(b, p); v = char(b(p + 5:p + 4 + vl)'); p = p + 4 + vl;
+    t.provenance(i).key = k;
+    t.provenance(i).value = v;
+  end
+  vals = f64(b, hlen, plen / 8);
+  bad = find(~isfinite(vals), 1);
+  if ~isempty(bad)
+    error('umbra_table_read: %s: offset %d: payload value %d is NaN or infinite', path, hlen + 8 * (bad - 1), bad - 1);
+  end
+  if t.part_count == 1
+    % file order is channel fastest, then azimuth, then elevation
+    t.values = permute(reshape(vals, n_ch, n_az, n_el), [3 2 1]);
+  else
+    t.values = reshape(vals, n_ch, t.d1 - t.d0)';
+  end
+end
+
+function v = u16(b, off)
+  v = double(typecast(b(off + 1:off + 2), 'uint16'));
+end
+
+function v = u32(b, off)
+  v = double(typecast(b(off + 1:off + 4), 'uint32'));
+end
+
+function v = u64(b, off)
+  v = double(typecast(b(off + 1:off + 8), 'uint64'));
+end
+
+function v = f64(b, off, count)
+  v = double(typecast(b(off + 1:off + 8 * count), 'double'));
+  v = v(:);
+end
+
+function s = cstr(bytes)
+  z = find(bytes == 0, 1);
+  if ~isempty(z)
+    bytes = bytes(1:z - 1);
+  end
+  s = char(bytes(:)');
+end
+
+function c = crc32(bytes)
+  % table-driven CRC-32 (IEEE, reflected 0xEDB88320), as in the C reader
+  persistent tab
+  if isempty(tab)
+    tab = zeros(256, 1, 'uint32');
+    for i = 0:255
+      r = uint32(i);
+      for k = 1:8
+        if bitand(r, 1)
+          r = bitxor(bitshift(r, -1), uint32(3988292384));
+        else
+          r = bitshift(r, -1);
+        end
+      end
+      tab(i + 1) = r;
+    end
+  end
+  r = uint32(4294967295);
+  for i = 1:numel(bytes)
+    r = bitxor(tab(double(bitand(bitxor(r, uint32(bytes(i))), 255)) + 1), bitshift(r, -8));
+  end
+  c = double(bitxor(r, uint32(4294967295)));
+end
