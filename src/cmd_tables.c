@@ -148,6 +148,7 @@ static int make_axes(const struct opts *op, double **az, size_t *naz, double **e
 		    : umb_table_grid_full(UMB_TABLE_AXIS_EL, op->step_deg, el, nel, &err);
 	if (st) {
 		free(*az);
+		*az = NULL;
 		umb_err_prefix(&err, "--el: ");
 		return tool_fail_err(CMD, &err);
 	}
