@@ -22,6 +22,11 @@ tool_sources = files(
   'env_sun.c',
   'env_moon.c',
   'env_eclipse.c',
+  'scenario.c',
+  'sim_build.c',
+  'sim_output.c',
+  'sim_hil.c',
+  'cmd_sim.c',
 )
 
 tool_deps = [umbra_render_dep, umbra_prep_dep, umbra_rt_dep, glib_dep]

@@ -54,6 +54,7 @@ tool_tests = [
   'table-cmd',
   'env-atmos',
   'env-ephem-cli',
+  'env-field',
 ]
 
 foreach t : rt_tests

@@ -470,10 +470,13 @@ enum umb_status umb_sim_evaluate(struct umb_sim *sim, struct umb_err *err)
 enum umb_status umb_sim_step(struct umb_sim *sim, struct umb_err *err)
 {
 	enum umb_status st = umb_sim_evaluate(sim, err);
-	double t0;
-	if (st)
-		return st;
-	t0 = tic(sim);
+	return st ? st : umb_sim_integrate(sim, err);
+}
+
+enum umb_status umb_sim_integrate(struct umb_sim *sim, struct umb_err *err)
+{
+	enum umb_status st;
+	double t0 = tic(sim);
 	for (size_t i = 0; i < sim->n_sc; i++) {
 		struct umb_sim_sc *sc = &sim->sc[i];
 		struct rhs_ctx c = { sc, { sim, sim->t_s, 0 } };

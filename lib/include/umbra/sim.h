@@ -182,6 +182,12 @@ enum umb_status umb_sim_step(struct umb_sim *sim, struct umb_err *err);
  * the current time without integrating (fills sc->out and sc->loads). */
 enum umb_status umb_sim_evaluate(struct umb_sim *sim, struct umb_err *err);
 
+/* Integrate every spacecraft over one external step with the loads of the
+ * last umb_sim_evaluate() and advance the time (umb_sim_step = evaluate +
+ * integrate; the split lets a caller record the state and the diagnostics
+ * of the same instant in between). */
+enum umb_status umb_sim_integrate(struct umb_sim *sim, struct umb_err *err);
+
 #ifdef __cplusplus
 }
 #endif

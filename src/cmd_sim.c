@@ -1,0 +1,259 @@
+/* umbra sim SCENARIO.ini: run a closed-loop simulation and write time series. */
+#include <errno.h>
+#include <math.h>
+#include <string.h>
+#include <time.h>
+
+#include <glib.h>
+#include <glib/gstdio.h>
+
+#include "json.h"
+#include "scenario.h"
+#include "sim_tool.h"
+#include "tool.h"
+
+static int write_summary(const char *path, const struct scenario *sc, const struct sim_run *run, double wall_s,
+			 long overruns, double worst_late_s, struct umb_err *err)
+{
+	char *buf = NULL;
+	size_t len = 0;
+	FILE *f = open_memstream(&buf, &len);
+	struct json j;
+	int rc;
+
+	json_init(&j, f, 1);
+	json_begin_object(&j);
+	json_kv_string(&j, "scenario", sc->path);
+	json_kv_string(&j, "config_sha256", sc->hash);
+	json_kv_double(&j, "simulated_s", run->sim.t_s);
+	json_kv_int(&j, "steps", (long long)run->sim.steps);
+	json_kv_double(&j, "wall_s", wall_s);
+	json_kv_double(&j, "speed", wall_s > 0 ? run->sim.t_s / wall_s : 0);
+	json_kv_bool(&j, "realtime", run->realtime);
+	json_kv_int(&j, "overruns", overruns);
+	json_kv_double(&j, "worst_overrun_s", worst_late_s);
+	json_key(&j, "profile_ns_per_step");
+	json_begin_object(&j);
+	for (int m = 0; m < UMB_SIMP_COUNT; m++)
+		json_kv_double(&j, umb_sim_model_name((enum umb_sim_model)m),
+			       run->sim.steps ? run->sim.profile_ns[m] / (double)run->sim.steps : 0);
+	json_end_object(&j);
+	if (run->use_hil) {
+		const struct umb_hil_link *l = &run->hil.link;
+		json_key(&j, "hil");
+		json_begin_object(&j);
+		json_kv_int(&j, "sent", (long long)l->sent);
+		json_kv_int(&j, "accepted", (long long)l->accepted);
+		json_kv_int(&j, "malformed", (long long)l->malformed);
+		json_kv_int(&j, "duplicate", (long long)l->duplicate);
+		json_kv_int(&j, "late", (long long)l->late);
+		json_kv_int(&j, "lost", (long long)l->lost);
+		json_kv_int(&j, "timeouts", (long long)l->timeouts);
+		json_end_object(&j);
+	}
+	json_end_object(&j);
+	json_finish(&j);
+	fclose(f);
+	rc = tool_write_atomic(path, buf, len, err);
+	free(buf);
+	return rc;
+}
+
+static void sleep_until(double t)
+{
+	double now = tool_now_s();
+	if (t > now) {
+		struct timespec ts;
+		double d = t - now;
+		ts.tv_sec = (time_t)d;
+		ts.tv_nsec = (long)((d - (double)ts.tv_sec) * 1e9);
+		nanosleep(&ts, NULL);
+	}
+}
+
+int cmd_sim(int argc, char **argv)
+{
+	char *outdir = NULL, *controller = NULL, **sets = NULL;
+	double duration = 0;
+	gboolean print_config = FALSE, print_schema = FALSE, realtime = FALSE, quiet = FALSE;
+	GOptionEntry entries[] = {
+		{ "output", 'o', 0, G_OPTION_ARG_FILENAME, &outdir, "Output folder (default: the current folder)", "OUTDIR" },
+		{ "duration", 0, 0, G_OPTION_ARG_DOUBLE, &duration, "Override [simulation] duration_s", "S" },
+		{ "set", 0, 0, G_OPTION_ARG_STRING_ARRAY, &sets, "Override a key: group.key=value (repeatable)", "G.K=V" },
+		{ "print-config", 0, 0, G_OPTION_ARG_NONE, &print_config, "Print the effective configuration and exit", NULL },
+		{ "print-schema", 0, 0, G_OPTION_ARG_NONE, &print_schema, "Print the scenario schema (Markdown) and exit", NULL },
+		{ "controller", 0, 0, G_OPTION_ARG_FILENAME, &controller, "Controller shared object for spacecraft (overrides [controller] path)", "PATH.so" },
+		{ "realtime", 0, 0, G_OPTION_ARG_NONE, &realtime, "Pace external steps to the wall clock", NULL },
+		{ "quiet", 'q', 0, G_OPTION_ARG_NONE, &quiet, "No progress bar or summary", NULL },
+		{ NULL },
+	};
+	GOptionContext *ctx = g_option_context_new("SCENARIO.ini - closed-loop orbit and attitude simulation");
+	GError *gerr = NULL;
+	struct scenario sc = { 0 };
+	struct sim_run run;
+	struct umb_err err = { 0 };
+	struct sim_csv csv[16];
+	struct tool_progress prog;
+	size_t n_sc = 0;
+	int rc = TOOL_EXIT_USAGE, ok = 0;
+	long steps, overruns = 0;
+	double t_start, worst_late = 0;
+	GPtrArray *ov = g_ptr_array_new_with_free_func(g_free);
+
+	memset(&run, 0, sizeof run);
+	run.hil.fd = -1;
+	memset(csv, 0, sizeof csv);
+	g_option_context_add_main_entries(ctx, entries, NULL);
+	g_option_context_set_description(ctx,
+		"The scenario is a key file with a strict schema (docs/scenario.md, or --print-schema).\n"
+		"Writes OUTDIR/<[output] file> (one per spacecraft: name-<spacecraft>.csv when several)\n"
+		"and OUTDIR/summary.json (speed, profile per model, HiL counters).\n"
+		"Example: umbra sim data/scenarios/leo-pd.ini -o out/leo");
+	if (!g_option_context_parse(ctx, &argc, &argv, &gerr)) {
+		tool_fail("sim", "%s", gerr->message);
+		g_error_free(gerr);
+		goto out;
+	}
+	if (print_schema) {
+		scenario_print_schema(stdout);
+		rc = TOOL_EXIT_OK;
+		goto out;
+	}
+	if (argc != 2) {
+		tool_fail("sim", "expected one scenario file (see --help)");
+		goto out;
+	}
+	for (int i = 0; sets && sets[i]; i++)
+		g_ptr_array_add(ov, g_strdup(sets[i]));
+	if (duration > 0)
+		g_ptr_array_add(ov, g_strdup_printf("simulation.duration_s=%.17g", duration));
+	else if (duration < 0) {
+		tool_fail("sim", "--duration must be positive");
+		goto out;
+	}
+	if (realtime)
+		g_ptr_array_add(ov, g_strdup("simulation.realtime=true"));
+	g_ptr_array_add(ov, NULL);
+	if (scenario_load(argv[1], (char *const *)ov->pdata, &sc, &err)) {
+		tool_fail_err("sim", &err);
+		goto out;
+	}
+	if (print_config) {
+		char *t = scenario_to_text(&sc);
+		printf("# effective configuration of %s\n# config_sha256 = %s\n\n%s", sc.path, sc.hash, t);
+		g_free(t);
+		rc = TOOL_EXIT_OK;
+		goto out;
+	}
+	if (sim_build(&sc, controller, &run, &err)) {
+		tool_fail_err("sim", &err);
+		goto out;
+	}
+	run.sim.clock = tool_now_s;
+	while (sc.names[n_sc])
+		n_sc++;
+	if (!outdir)
+		outdir = g_strdup(".");
+	if (g_mkdir_with_parents(outdir, 0777)) {
+		tool_fail("sim", "%s: cannot create the output folder: %s", outdir, g_strerror(errno));
+		goto out;
+	}
+	for (size_t i = 0; i < n_sc; i++) {
+		char *file = scenario_string(&sc, "output", "", "file"), *path;
+		if (n_sc > 1) {
+			char *dot = strrchr(file, '.'), *named;
+			named = dot ? g_strdup_printf("%.*s-%s%s", (int)(dot - file), file, sc.names[i], dot)
+				    : g_strdup_printf("%s-%s", file, sc.names[i]);
+			g_free(file);
+			file = named;
+		}
+		path = g_build_filename(outdir, file, NULL);
+		g_free(file);
+		if (sim_csv_open(&csv[i], path, &sc, &run, i, &err)) {
+			g_free(path);
+			tool_fail_err("sim", &err);
+			goto out;
+		}
+		g_free(path);
+	}
+
+	steps = (long)ceil(run.duration_s / run.sim.dt_s - 1e-9);
+	tool_progress_start(&prog, "sim", (double)steps, quiet || run.realtime);
+	t_start = tool_now_s();
+	for (long k = 0; k < steps; k++) {
+		if (umb_sim_evaluate(&run.sim, &err)) {
+			tool_fail_err("sim", &err);
+			goto out;
+		}
+		if (k % run.every == 0)
+			for (size_t i = 0; i < n_sc; i++)
+				sim_csv_row(&csv[i], &run, i);
+		if (umb_sim_integrate(&run.sim, &err)) {
+			tool_fail_err("sim", &err);
+			goto out;
+		}
+		if (run.realtime) {
+			double due = t_start + (double)(k + 1) * run.sim.dt_s, late = tool_now_s() - due;
+			if (late > 0) {
+				overruns++;
+				if (late > worst_late)
+					worst_late = late;
+			} else {
+				sleep_until(due);
+			}
+		}
+		tool_progress_update(&prog, (double)(k + 1));
+	}
+	/* the final state */
+	if (umb_sim_evaluate(&run.sim, &err)) {
+		tool_fail_err("sim", &err);
+		goto out;
+	}
+	for (size_t i = 0; i < n_sc; i++)
+		sim_csv_row(&csv[i], &run, i);
+	tool_progress_end(&prog);
+	{
+		double wall = tool_now_s() - t_start;
+		char *sp = g_build_filename(outdir, "summary.json", NULL);
+		for (size_t i = 0; i < n_sc; i++)
+			if (sim_csv_close(&csv[i], 1, &err)) {
+				g_free(sp);
+				tool_fail_err("sim", &err);
+				goto out;
+			}
+		if (write_summary(sp, &sc, &run, wall, overruns, worst_late, &err)) {
+			g_free(sp);
+			tool_fail_err("sim", &err);
+			goto out;
+		}
+		g_free(sp);
+		if (!quiet) {
+			fprintf(stderr, "umbra sim: %ld steps, %.1f s simulated in %.3f s wall (%.0f x real time)%s\n",
+				steps, run.sim.t_s, wall, wall > 0 ? run.sim.t_s / wall : 0, run.realtime ? ", real-time" : "");
+			if (run.realtime)
+				fprintf(stderr, "umbra sim: %ld overruns (worst %.3f ms)\n", overruns, 1e3 * worst_late);
+			if (run.use_hil) {
+				const struct umb_hil_link *l = &run.hil.link;
+				fprintf(stderr, "umbra sim: HiL sent %llu, accepted %llu, malformed %llu, duplicate %llu, late %llu, lost %llu, time-outs %llu\n",
+					(unsigned long long)l->sent, (unsigned long long)l->accepted,
+					(unsigned long long)l->malformed, (unsigned long long)l->duplicate,
+					(unsigned long long)l->late, (unsigned long long)l->lost,
+					(unsigned long long)l->timeouts);
+			}
+		}
+	}
+	ok = 1;
+	rc = TOOL_EXIT_OK;
+out:
+	for (size_t i = 0; i < G_N_ELEMENTS(csv); i++)
+		if (csv[i].f)
+			sim_csv_close(&csv[i], ok, NULL);
+	sim_run_finish(&run);
+	scenario_finish(&sc);
+	g_ptr_array_free(ov, TRUE);
+	g_strfreev(sets);
+	g_free(outdir);
+	g_free(controller);
+	g_option_context_free(ctx);
+	return rc;
+}

@@ -1,0 +1,568 @@
+/* Scenario files of `umbra sim`: the schema, strict parsing and accessors. */
+#include "scenario.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "umbra/sha256.h"
+#include "umbra/time.h"
+
+enum ktype { K_NUM, K_INT, K_BOOL, K_STR, K_ENUM, K_VEC, K_LIST, K_PATH, K_UTC };
+
+struct key {
+	const char *group;   /* base group name */
+	const char *key;
+	enum ktype type;
+	int n;               /* K_VEC: exact count; K_LIST: maximum count */
+	double min, max;     /* K_NUM / K_INT / list elements */
+	const char *def;     /* default text, NULL: required */
+	const char *unit;
+	const char *doc;     /* K_ENUM: the choices "a|b|c" come first, then ": doc" */
+};
+
+#define BIG 1e300
+/* The schema.  Keep docs short; they are printed by --print-schema. */
+static const struct key schema[] = {
+	{ "simulation", "epoch", K_UTC, 0, 0, 0, NULL, "UTC", "start epoch, ISO 8601 (2024-03-20T12:00:00)" },
+	{ "simulation", "duration_s", K_NUM, 0, 1e-9, 1e10, NULL, "s", "simulated time" },
+	{ "simulation", "step_s", K_NUM, 0, 1e-6, 86400, "0.1", "s", "external step: disturbances, sensors, controller" },
+	{ "simulation", "integrator", K_ENUM, 0, 0, 0, "rk4", "", "rk4|dopri54: fixed-step RK4 or adaptive Dormand-Prince 5(4)" },
+	{ "simulation", "internal_step_s", K_NUM, 0, 0, 86400, "0", "s", "integrator (initial) step, 0 = step_s; must not exceed step_s" },
+	{ "simulation", "rtol", K_NUM, 0, 1e-15, 1, "1e-10", "", "dopri54 relative tolerance" },
+	{ "simulation", "atol", K_NUM, 0, 0, 1e6, "1e-9", "", "dopri54 absolute tolerance (state units)" },
+	{ "simulation", "seed", K_INT, 0, 0, 2147483647, "1", "", "random seed of the sensor noise" },
+	{ "simulation", "realtime", K_BOOL, 0, 0, 0, "false", "", "pace external steps to the wall clock (also --realtime)" },
+	{ "simulation", "hil", K_ENUM, 0, 0, 0, "none", "", "none|udp: exchange sensor/actuator packets with an external computer" },
+	{ "simulation", "hil_listen", K_STR, 0, 0, 0, "127.0.0.1:47100", "", "address:port the simulator receives actuator packets on" },
+	{ "simulation", "hil_peer", K_STR, 0, 0, 0, "127.0.0.1:47101", "", "address:port sensor packets are sent to" },
+	{ "simulation", "hil_wait_s", K_NUM, 0, 0, 10, "0.05", "s", "longest wait for the actuator packet of a step" },
+	{ "simulation", "hil_timeout_s", K_NUM, 0, 0, 1e6, "0.5", "s", "time without a valid command before the safe zero command" },
+
+	{ "environment", "gravity_model", K_PATH, 0, 0, 0, "", "", "gravity field file (.gfc or n m C S); empty: point mass" },
+	{ "environment", "gravity_degree", K_INT, 0, 0, 2190, "18", "", "degree of the truncation" },
+	{ "environment", "gravity_order", K_INT, 0, 0, 2190, "18", "", "order of the truncation (<= degree)" },
+	{ "environment", "gravity_method", K_ENUM, 0, 0, 0, "pines", "", "pines|legendre" },
+	{ "environment", "gravity_gm_m3_s2", K_NUM, 0, 0, 1e16, "0", "m^3/s^2", "GM for files without a header (0: from the file)" },
+	{ "environment", "gravity_radius_m", K_NUM, 0, 0, 1e8, "0", "m", "reference radius for files without a header" },
+	{ "environment", "atmosphere", K_ENUM, 0, 0, 0, "nrlmsise00", "", "none|harris-priester|nrlmsise00" },
+	{ "environment", "f107_sfu", K_NUM, 0, 0, 1000, "150", "sfu", "F10.7 of the previous day (when no space_weather file)" },
+	{ "environment", "f107a_sfu", K_NUM, 0, 0, 1000, "150", "sfu", "81-day mean F10.7" },
+	{ "environment", "ap", K_NUM, 0, 0, 400, "15", "", "daily Ap" },
+	{ "environment", "space_weather", K_PATH, 0, 0, 0, "", "", "CelesTrak space-weather file: indices by epoch" },
+	{ "environment", "harris_priester_n", K_INT, 0, 2, 6, "6", "", "cosine exponent of the Harris-Priester bulge" },
+	{ "environment", "magnetic", K_ENUM, 0, 0, 0, "igrf", "", "none|igrf|dipole" },
+	{ "environment", "igrf_model", K_PATH, 0, 0, 0, "", "", "IGRF coefficient file (empty: data/magnetic/igrf14coeffs.txt)" },
+	{ "environment", "moon_shadow", K_BOOL, 0, 0, 0, "true", "", "the Moon can eclipse the Sun too" },
+	{ "environment", "eop", K_VEC, 3, -1e3, 1e3, "0,0,0", "s,arcsec,arcsec", "dUT1, xp, yp" },
+	{ "environment", "c2i_interval_s", K_NUM, 0, 0.001, 86400, "60", "s", "update interval of precession-nutation" },
+	{ "environment", "table_interp", K_ENUM, 0, 0, 0, "bilinear", "", "bilinear|bicubic" },
+
+	{ "output", "file", K_STR, 0, 0, 0, "sim.csv", "", "CSV file name in the output folder" },
+	{ "output", "channels", K_STR, 0, 0, 0, "time,r_i,v_i,q_bi,w_b,h_w,t_srp_b,t_drag_b,t_gg_b,t_mag_b,t_ctrl_b,f_srp_b,f_drag_b,lit_fraction,density,b_b,sun_b", "",
+	  "comma-separated channels (see docs/scenario.md)" },
+	{ "output", "every", K_INT, 0, 1, 1e9, "10", "", "write one row every N external steps" },
+
+	{ "spacecraft", "mass_kg", K_NUM, 0, 1e-9, 1e9, NULL, "kg", "mass" },
+	{ "spacecraft", "inertia_kgm2", K_LIST, 6, -1e12, 1e12, NULL, "kg m^2", "Ixx,Iyy,Izz[,Ixy,Ixz,Iyz] about the CoM, body axes, wheels included" },
+	{ "spacecraft", "com_m", K_VEC, 3, -1e4, 1e4, "0,0,0", "m", "centre of mass in mesh/body coordinates" },
+	{ "spacecraft", "srp_table", K_PATH, 0, 0, 0, "", "", "SRP table (.utab); empty: no SRP" },
+	{ "spacecraft", "drag_table", K_PATH, 0, 0, 0, "", "", "drag table (.utab); empty: no drag" },
+	{ "spacecraft", "mesh", K_PATH, 0, 0, 0, "", "", "mesh the tables were made from (provenance check)" },
+	{ "spacecraft", "dipole_Am2", K_VEC, 3, -1e6, 1e6, "0,0,0", "A m^2", "residual magnetic dipole, body axes" },
+	{ "spacecraft", "mtq_max_Am2", K_NUM, 0, 0, 1e6, "0", "A m^2", "magnetorquer limit per axis (0: none)" },
+	{ "spacecraft", "disturbances", K_STR, 0, 0, 0, "srp,drag,gg,mag,sun,moon", "", "enabled subset of srp,drag,gg,mag,sun,moon (or none)" },
+
+	{ "orbit", "type", K_ENUM, 0, 0, 0, "elements", "", "elements|state|mean-elements" },
+	{ "orbit", "a_m", K_NUM, 0, 6.4e6, 1e12, "7000000", "m", "semi-major axis (elements)" },
+	{ "orbit", "e", K_NUM, 0, 0, 0.99, "0", "", "eccentricity" },
+	{ "orbit", "i_deg", K_NUM, 0, 0, 180, "51.6", "deg", "inclination" },
+	{ "orbit", "raan_deg", K_NUM, 0, -360, 360, "0", "deg", "right ascension of the ascending node" },
+	{ "orbit", "argp_deg", K_NUM, 0, -360, 360, "0", "deg", "argument of perigee" },
+	{ "orbit", "nu_deg", K_NUM, 0, -360, 360, "0", "deg", "true anomaly (elements)" },
+	{ "orbit", "mean_motion_rev_day", K_NUM, 0, 0.01, 20, "15.5", "rev/day", "mean motion (mean-elements, TLE style)" },
+	{ "orbit", "mean_anomaly_deg", K_NUM, 0, -360, 360, "0", "deg", "mean anomaly (mean-elements)" },
+	{ "orbit", "r_m", K_VEC, 3, -1e12, 1e12, "7000000,0,0", "m", "position, GCRF (state)" },
+	{ "orbit", "v_m_s", K_VEC, 3, -1e5, 1e5, "0,7546,0", "m/s", "velocity, GCRF (state)" },
+
+	{ "attitude", "type", K_ENUM, 0, 0, 0, "lvlh", "", "lvlh|quaternion|euler: initial attitude" },
+	{ "attitude", "q_bi", K_VEC, 4, -1, 1, "1,0,0,0", "", "q_bi, Hamilton scalar first (quaternion)" },
+	{ "attitude", "euler_deg", K_VEC, 3, -360, 360, "0,0,0", "deg", "yaw, pitch, roll (3-2-1) of body w.r.t. GCRF (euler)" },
+	{ "attitude", "w_b_rad_s", K_VEC, 3, -100, 100, "0,0,0", "rad/s", "initial body rate (relative to LVLH for type lvlh)" },
+
+	{ "wheels", "count", K_INT, 0, 0, 8, "0", "", "number of reaction wheels" },
+	{ "wheels", "axes", K_LIST, 24, -1, 1, "", "", "unit spin axes, 3 numbers per wheel, body" },
+	{ "wheels", "inertia_kgm2", K_NUM, 0, 1e-9, 1e3, "0.01", "kg m^2", "spin-axis inertia of each wheel" },
+	{ "wheels", "max_torque_Nm", K_NUM, 0, 0, 1e3, "0", "N m", "motor torque limit (0: none)" },
+	{ "wheels", "max_momentum_Nms", K_NUM, 0, 0, 1e4, "0", "N m s", "momentum limit (0: none)" },
+	{ "wheels", "h0_Nms", K_LIST, 8, -1e4, 1e4, "", "N m s", "initial wheel momenta" },
+
+	{ "controller", "law", K_ENUM, 0, 0, 0, "none", "", "none|rate-damping|quaternion-pd|shared-object" },
+	{ "controller", "kp_Nm", K_NUM, 0, 0, 1e6, "0.1", "N m", "proportional gain" },
+	{ "controller", "kd_Nms", K_NUM, 0, 0, 1e6, "1", "N m s", "derivative gain" },
+	{ "controller", "max_torque_Nm", K_NUM, 0, 0, 1e6, "0", "N m", "torque demand limit (0: none)" },
+	{ "controller", "target_q_bi", K_VEC, 4, -1, 1, "1,0,0,0", "", "target attitude q_bi" },
+	{ "controller", "path", K_PATH, 0, 0, 0, "", "", "shared object (law shared-object; also --controller)" },
+	{ "controller", "config", K_STR, 0, 0, 0, "", "", "text handed to umbra_controller_init" },
+
+	{ "sensors", "gyro_noise_rad_s", K_NUM, 0, 0, 1, "0", "rad/s", "gyro white noise per sample (1 sigma)" },
+	{ "sensors", "gyro_bias_rad_s", K_VEC, 3, -1, 1, "0,0,0", "rad/s", "gyro constant bias" },
+	{ "sensors", "gyro_bias_walk", K_NUM, 0, 0, 1, "0", "rad/s/sqrt(s)", "gyro bias random walk" },
+	{ "sensors", "star_tracker_noise_rad", K_NUM, 0, 0, 1, "0", "rad", "star tracker noise per axis (1 sigma)" },
+	{ "sensors", "sun_sensor_noise_rad", K_NUM, 0, 0, 1, "0", "rad", "Sun sensor noise per axis" },
+	{ "sensors", "magnetometer_noise_T", K_NUM, 0, 0, 1, "0", "T", "magnetometer noise per axis" },
+};
+#define N_SCHEMA (sizeof schema / sizeof schema[0])
+
+static const char *const per_sc_groups[] = { "spacecraft", "orbit", "attitude", "wheels", "controller", "sensors" };
+static const char *const global_groups[] = { "simulation", "environment", "output" };
+
+static int is_per_sc(const char *base)
+{
+	for (size_t i = 0; i < G_N_ELEMENTS(per_sc_groups); i++)
+		if (!strcmp(base, per_sc_groups[i]))
+			return 1;
+	return 0;
+}
+
+static int is_global(const char *base)
+{
+	for (size_t i = 0; i < G_N_ELEMENTS(global_groups); i++)
+		if (!strcmp(base, global_groups[i]))
+			return 1;
+	return 0;
+}
+
+static const struct key *find_key(const char *base, const char *key)
+{
+	for (size_t i = 0; i < N_SCHEMA; i++)
+		if (!strcmp(schema[i].group, base) && !strcmp(schema[i].key, key))
+			return &schema[i];
+	return NULL;
+}
+
+/* Split "orbit sat2" into base "orbit" and name "sat2" (g_free both). */
+static void split_group(const char *group, char **base, char **name)
+{
+	const char *sp = strchr(group, ' ');
+	if (sp) {
+		*base = g_strndup(group, (gsize)(sp - group));
+		*name = g_strstrip(g_strdup(sp + 1));
+	} else {
+		*base = g_strdup(group);
+		*name = g_strdup("");
+	}
+}
+
+static char *group_name(const char *base, const char *name)
+{
+	return name && *name ? g_strdup_printf("%s %s", base, name) : g_strdup(base);
+}
+
+/* GLib keeps the last of duplicate keys or groups silently: find them in the text. */
+static enum umb_status check_duplicates(const char *text, const char *path, struct umb_err *err)
+{
+	GHashTable *groups = g_hash_table_new_full(g_str_hash, g_str_equal, g_free, NULL);
+	GHashTable *keys = g_hash_table_new_full(g_str_hash, g_str_equal, g_free, NULL);
+	char **lines = g_strsplit(text, "\n", -1);
+	char *cur = g_strdup("");
+	enum umb_status st = UMB_OK;
+
+	for (int i = 0; lines[i] && !st; i++) {
+		char *l = g_strstrip(g_strdup(lines[i]));
+		if (*l == '[') {
+			char *end = strchr(l, ']');
+			g_free(cur);
+			cur = end ? g_strndup(l + 1, (gsize)(end - l - 1)) : g_strdup(l + 1);
+			if (g_hash_table_contains(groups, cur))
+				st = umb_err_set(err, UMB_ERR_PARSE, "%s:%d: duplicate group [%s]", path, i + 1, cur);
+			else
+				g_hash_table_add(groups, g_strdup(cur));
+		} else if (*l && *l != '#' && *l != ';') {
+			char *eq = strchr(l, '=');
+			if (eq) {
+				char *k = g_strstrip(g_strndup(l, (gsize)(eq - l)));
+				char *full = g_strdup_printf("%s\n%s", cur, k);
+				if (g_hash_table_contains(keys, full))
+					st = umb_err_set(err, UMB_ERR_PARSE, "%s:%d: [%s] duplicate key '%s'", path, i + 1, cur, k);
+				else
+					g_hash_table_add(keys, full), full = NULL;
+				g_free(full);
+				g_free(k);
+			}
+		}
+		g_free(l);
+	}
+	g_free(cur);
+	g_strfreev(lines);
+	g_hash_table_destroy(groups);
+	g_hash_table_destroy(keys);
+	return st;
+}
+
+static int parse_num(const char *s, double *v)
+{
+	char *end;
+	errno = 0;
+	*v = g_ascii_strtod(s, &end);
+	while (*end == ' ' || *end == '\t')
+		end++;
+	return end != s && *end == '\0' && errno == 0 && isfinite(*v);
+}
+
+/* Number list "a,b,c" -> count, or -1 on a bad element. */
+static int parse_list(const char *s, double *out, int max)
+{
+	char **parts;
+	int n = 0;
+	if (!*s)
+		return 0;
+	parts = g_strsplit(s, ",", -1);
+	for (int i = 0; parts[i]; i++) {
+		double v;
+		if (n >= max || !parse_num(g_strstrip(parts[i]), &v)) {
+			g_strfreev(parts);
+			return -1;
+		}
+		out[n++] = v;
+	}
+	g_strfreev(parts);
+	return n;
+}
+
+/* Validate one value against its schema entry. */
+static enum umb_status check_value(const struct key *k, const char *group, const char *value,
+				   const char *path, struct umb_err *err)
+{
+	double v, list[64];
+	int n;
+	switch (k->type) {
+	case K_NUM:
+		if (!parse_num(value, &v))
+			return umb_err_set(err, UMB_ERR_INVALID, "%s: [%s] %s = '%s': not a number", path, group, k->key, value);
+		if (v < k->min || v > k->max)
+			return umb_err_set(err, UMB_ERR_RANGE, "%s: [%s] %s = %g: outside [%g, %g] %s", path, group, k->key,
+					   v, k->min, k->max, k->unit);
+		break;
+	case K_INT:
+		if (!parse_num(value, &v) || v != floor(v))
+			return umb_err_set(err, UMB_ERR_INVALID, "%s: [%s] %s = '%s': not an integer", path, group, k->key, value);
+		if (v < k->min || v > k->max)
+			return umb_err_set(err, UMB_ERR_RANGE, "%s: [%s] %s = %g: outside [%g, %g]", path, group, k->key, v,
+					   k->min, k->max);
+		break;
+	case K_BOOL:
+		if (strcmp(value, "true") && strcmp(value, "false"))
+			return umb_err_set(err, UMB_ERR_INVALID, "%s: [%s] %s = '%s': must be true or false", path, group,
+					   k->key, value);
+		break;
+	case K_ENUM: {
+		const char *colon = strchr(k->doc, ':');
+		char *choices = g_strndup(k->doc, colon ? (gsize)(colon - k->doc) : strlen(k->doc));
+		char **c = g_strsplit(choices, "|", -1);
+		int ok = 0;
+		for (int i = 0; c[i]; i++)
+			ok |= !strcmp(c[i], value);
+		g_strfreev(c);
+		if (!ok) {
+			enum umb_status st = umb_err_set(err, UMB_ERR_INVALID, "%s: [%s] %s = '%s': must be one of %s", path,
+							 group, k->key, value, choices);
+			g_free(choices);
+			return st;
+		}
+		g_free(choices);
+		break;
+	}
+	case K_VEC:
+	case K_LIST:
+		n = parse_list(value, list, k->type == K_VEC ? k->n : k->n);
+		if (n < 0 || (k->type == K_VEC && n != k->n))
+			return umb_err_set(err, UMB_ERR_INVALID, "%s: [%s] %s = '%s': expected %s%d comma-separated numbers",
+					   path, group, k->key, value, k->type == K_VEC ? "" : "at most ", k->n);
+		for (int i = 0; i < n; i++)
+			if (list[i] < k->min || list[i] > k->max)
+				return umb_err_set(err, UMB_ERR_RANGE, "%s: [%s] %s: element %d = %g outside [%g, %g] %s", path,
+						   group, k->key, i + 1, list[i], k->min, k->max, k->unit);
+		break;
+	case K_UTC: {
+		struct umb_utc_cal cal;
+		struct umb_err e2 = { 0 };
+		if (umb_time_parse_utc(value, &cal, &e2))
+			return umb_err_set(err, UMB_ERR_INVALID, "%s: [%s] %s = '%s': %s", path, group, k->key, value, e2.msg);
+		break;
+	}
+	case K_STR:
+	case K_PATH:
+		break;
+	}
+	return UMB_OK;
+}
+
+static enum umb_status apply_override(GKeyFile *kf, const char *ov, struct umb_err *err)
+{
+	const char *eq = strchr(ov, '='), *dot;
+	char *lhs, *group, *key;
+	if (!eq)
+		return umb_err_set(err, UMB_ERR_INVALID, "--set '%s': expected group.key=value", ov);
+	lhs = g_strndup(ov, (gsize)(eq - ov));
+	dot = strrchr(lhs, '.');
+	if (!dot || dot == lhs || !dot[1]) {
+		g_free(lhs);
+		return umb_err_set(err, UMB_ERR_INVALID, "--set '%s': expected group.key=value", ov);
+	}
+	group = g_strndup(lhs, (gsize)(dot - lhs));
+	key = g_strdup(dot + 1);
+	g_key_file_set_value(kf, group, key, eq + 1);
+	g_free(group);
+	g_free(key);
+	g_free(lhs);
+	return UMB_OK;
+}
+
+/* Collect spacecraft names from the per-spacecraft groups. */
+static char **spacecraft_names(GKeyFile *kf)
+{
+	gsize ng;
+	char **groups = g_key_file_get_groups(kf, &ng);
+	GPtrArray *names = g_ptr_array_new();
+	for (gsize i = 0; i < ng; i++) {
+		char *base, *name;
+		split_group(groups[i], &base, &name);
+		if (!strcmp(base, "spacecraft")) {
+			g_ptr_array_add(names, name);
+			name = NULL;
+		}
+		g_free(base);
+		g_free(name);
+	}
+	g_strfreev(groups);
+	g_ptr_array_add(names, NULL);
+	return (char **)g_ptr_array_free(names, FALSE);
+}
+
+enum umb_status scenario_load(const char *path, char *const *overrides, struct scenario *sc,
+			      struct umb_err *err)
+{
+	GKeyFile *in = g_key_file_new(), *eff = NULL;
+	GError *gerr = NULL;
+	char *text = NULL, **groups = NULL;
+	gsize len, ng;
+	enum umb_status st = UMB_OK;
+
+	memset(sc, 0, sizeof *sc);
+	if (!g_file_get_contents(path, &text, &len, &gerr)) {
+		st = umb_err_set(err, UMB_ERR_IO, "%s: %s", path, gerr->message);
+		goto out;
+	}
+	if ((st = check_duplicates(text, path, err)))
+		goto out;
+	if (!g_key_file_load_from_data(in, text, len, G_KEY_FILE_NONE, &gerr)) {
+		st = umb_err_set(err, UMB_ERR_PARSE, "%s: %s", path, gerr->message);
+		goto out;
+	}
+	for (int i = 0; overrides && overrides[i]; i++)
+		if ((st = apply_override(in, overrides[i], err)))
+			goto out;
+
+	/* every group and key must be known and valid */
+	groups = g_key_file_get_groups(in, &ng);
+	for (gsize g = 0; g < ng; g++) {
+		char *base, *name, **keys;
+		gsize nk;
+		split_group(groups[g], &base, &name);
+		if (!is_global(base) && !is_per_sc(base)) {
+			st = umb_err_set(err, UMB_ERR_INVALID, "%s: unknown group [%s]", path, groups[g]);
+		} else if (is_global(base) && *name) {
+			st = umb_err_set(err, UMB_ERR_INVALID, "%s: group [%s] takes no name", path, groups[g]);
+		} else if (is_per_sc(base) && strcmp(base, "spacecraft")) {
+			char *scg = group_name("spacecraft", name);
+			if (!g_key_file_has_group(in, scg))
+				st = umb_err_set(err, UMB_ERR_INVALID, "%s: group [%s] has no [%s]", path, groups[g], scg);
+			g_free(scg);
+		}
+		keys = st ? NULL : g_key_file_get_keys(in, groups[g], &nk, NULL);
+		for (gsize k = 0; keys && k < nk && !st; k++) {
+			const struct key *s = find_key(base, keys[k]);
+			char *v = g_key_file_get_value(in, groups[g], keys[k], NULL);
+			if (!s)
+				st = umb_err_set(err, UMB_ERR_INVALID, "%s: [%s] unknown key '%s'", path, groups[g], keys[k]);
+			else
+				st = check_value(s, groups[g], g_strstrip(v), path, err);
+			g_free(v);
+		}
+		g_strfreev(keys);
+		g_free(base);
+		g_free(name);
+		if (st)
+			goto out;
+	}
+
+	/* effective configuration: schema order, defaults filled in */
+	sc->names = spacecraft_names(in);
+	if (!sc->names[0]) {
+		st = umb_err_set(err, UMB_ERR_INVALID, "%s: missing group [spacecraft]", path);
+		goto out;
+	}
+	eff = g_key_file_new();
+	for (size_t i = 0; i < N_SCHEMA && !st; i++) {
+		const struct key *k = &schema[i];
+		int per = is_per_sc(k->group);
+		for (int j = 0; (per ? sc->names[j] != NULL : j == 0) && !st; j++) {
+			char *grp = group_name(k->group, per ? sc->names[j] : "");
+			char *v = g_key_file_get_value(in, grp, k->key, NULL);
+			if (v)
+				g_strstrip(v);
+			if (!v && !k->def) {
+				int need = !per || !strcmp(k->group, "spacecraft");
+				if (need)
+					st = umb_err_set(err, UMB_ERR_INVALID, "%s: [%s] missing required key '%s' (%s%s%s)", path,
+							 grp, k->key, k->doc, *k->unit ? ", " : "", k->unit);
+			}
+			if (!st)
+				g_key_file_set_value(eff, grp, k->key, v ? v : (k->def ? k->def : ""));
+			g_free(v);
+			g_free(grp);
+		}
+	}
+	if (st)
+		goto out;
+	sc->kf = eff;
+	eff = NULL;
+	sc->path = g_strdup(path);
+	sc->dir = g_path_get_dirname(path);
+	{
+		char *canon = scenario_to_text(sc);
+		uint8_t dig[32];
+		umb_sha256(canon, strlen(canon), dig);
+		umb_sha256_hex(dig, sc->hash);
+		g_free(canon);
+	}
+out:
+	if (st) {
+		g_strfreev(sc->names);
+		sc->names = NULL;
+	}
+	if (gerr)
+		g_error_free(gerr);
+	if (eff)
+		g_key_file_free(eff);
+	g_strfreev(groups);
+	g_key_file_free(in);
+	g_free(text);
+	return st;
+}
+
+void scenario_finish(struct scenario *sc)
+{
+	if (sc->kf)
+		g_key_file_free(sc->kf);
+	g_free(sc->path);
+	g_free(sc->dir);
+	g_strfreev(sc->names);
+	memset(sc, 0, sizeof *sc);
+}
+
+char *scenario_to_text(const struct scenario *sc)
+{
+	GString *s = g_string_new("");
+	gsize ng;
+	char **groups = g_key_file_get_groups(sc->kf, &ng);
+	for (gsize g = 0; g < ng; g++) {
+		char *base, *name;
+		gsize nk;
+		char **keys = g_key_file_get_keys(sc->kf, groups[g], &nk, NULL);
+		split_group(groups[g], &base, &name);
+		g_string_append_printf(s, "%s[%s]\n", g ? "\n" : "", groups[g]);
+		for (gsize k = 0; k < nk; k++) {
+			const struct key *d = find_key(base, keys[k]);
+			char *v = g_key_file_get_value(sc->kf, groups[g], keys[k], NULL);
+			g_string_append_printf(s, "%s = %s", keys[k], v);
+			if (d && *d->unit)
+				g_string_append_printf(s, "   # %s", d->unit);
+			g_string_append_c(s, '\n');
+			g_free(v);
+		}
+		g_strfreev(keys);
+		g_free(base);
+		g_free(name);
+	}
+	g_strfreev(groups);
+	return g_string_free(s, FALSE);
+}
+
+void scenario_print_schema(FILE *f)
+{
+	const char *last = "";
+	static const char *const tname[] = { "number", "integer", "true/false", "text", "choice", "numbers",
+					     "number list", "path", "UTC time" };
+	fprintf(f, "| group | key | type | range | default | unit | meaning |\n|---|---|---|---|---|---|---|\n");
+	for (size_t i = 0; i < N_SCHEMA; i++) {
+		const struct key *k = &schema[i];
+		char range[64] = "";
+		if (k->type == K_NUM || k->type == K_INT || k->type == K_VEC || k->type == K_LIST)
+			snprintf(range, sizeof range, "%g .. %g", k->min, k->max);
+		fprintf(f, "| %s | `%s` | %s%s | %s | %s | %s | %s |\n", strcmp(last, k->group) ? k->group : "", k->key,
+			tname[k->type], k->type == K_VEC ? (k->n == 3 ? " (3)" : " (4)") : "", range,
+			k->def ? (*k->def ? k->def : "(empty)") : "**required**", k->unit, k->doc);
+		last = k->group;
+	}
+}
+
+static char *value(const struct scenario *sc, const char *group, const char *name, const char *key)
+{
+	char *grp = group_name(group, is_per_sc(group) ? name : "");
+	char *v = g_key_file_get_value(sc->kf, grp, key, NULL);
+	g_free(grp);
+	return v ? v : g_strdup("");
+}
+
+double scenario_double(const struct scenario *sc, const char *group, const char *name, const char *key)
+{
+	char *v = value(sc, group, name, key);
+	double d = g_ascii_strtod(v, NULL);
+	g_free(v);
+	return d;
+}
+
+int scenario_int(const struct scenario *sc, const char *group, const char *name, const char *key)
+{
+	return (int)scenario_double(sc, group, name, key);
+}
+
+int scenario_bool(const struct scenario *sc, const char *group, const char *name, const char *key)
+{
+	char *v = value(sc, group, name, key);
+	int b = !strcmp(v, "true");
+	g_free(v);
+	return b;
+}
+
+char *scenario_string(const struct scenario *sc, const char *group, const char *name, const char *key)
+{
+	char *v = value(sc, group, name, key);
+	if (!*v) {
+		g_free(v);
+		return NULL;
+	}
+	return v;
+}
+
+char *scenario_path(const struct scenario *sc, const char *group, const char *name, const char *key)
+{
+	char *v = scenario_string(sc, group, name, key), *p;
+	if (!v || g_path_is_absolute(v))
+		return v;
+	p = g_build_filename(sc->dir, v, NULL);
+	g_free(v);
+	return p;
+}
+
+size_t scenario_doubles(const struct scenario *sc, const char *group, const char *name, const char *key,
+			double *out, size_t max)
+{
+	char *v = value(sc, group, name, key);
+	int n = parse_list(v, out, (int)max);
+	g_free(v);
+	return n < 0 ? 0 : (size_t)n;
+}

@@ -1,0 +1,57 @@
+/* Scenario files of `umbra sim` (GLib key file) with a strict schema.
+ *
+ * Every key is typed, ranged and documented with its unit (the table in
+ * scenario.c is the schema; `umbra sim --print-schema` prints it and
+ * docs/scenario.md is generated from it).  Unknown groups or keys,
+ * duplicate groups or keys, missing required keys and values out of range
+ * are errors naming the file, group and key.
+ *
+ * Groups: [simulation], [environment], [output], and per spacecraft
+ * [spacecraft], [orbit], [attitude], [wheels], [controller], [sensors];
+ * several spacecraft use named groups: [spacecraft NAME], [orbit NAME], ...
+ */
+#ifndef UMBRA_TOOL_SCENARIO_H
+#define UMBRA_TOOL_SCENARIO_H
+
+#include <stdio.h>
+
+#include <glib.h>
+
+#include "umbra/status.h"
+
+struct scenario {
+	GKeyFile *kf;          /* effective configuration: every key, defaults filled in */
+	char *path;            /* scenario file */
+	char *dir;             /* its folder: relative paths are resolved against it */
+	char **names;          /* spacecraft names ("" for the unnamed one), NULL-terminated */
+	char hash[65];         /* SHA-256 (hex) of the canonical effective configuration */
+};
+
+/* Load and validate path; overrides are "group.key=value" strings applied
+ * before validation (group may contain a space: "spacecraft sat2.mass_kg=3").
+ * Returns UMB_OK or an error naming file, group and key; *sc is then cleared. */
+enum umb_status scenario_load(const char *path, char *const *overrides, struct scenario *sc,
+			      struct umb_err *err);
+void scenario_finish(struct scenario *sc);
+
+/* Canonical text of the effective configuration (g_free). */
+char *scenario_to_text(const struct scenario *sc);
+
+/* Print the schema as Markdown (for docs/scenario.md). */
+void scenario_print_schema(FILE *f);
+
+/* Typed accessors of the validated configuration.  group is the base name
+ * ("orbit"); name the spacecraft name ("" for global groups or the unnamed
+ * spacecraft). */
+double scenario_double(const struct scenario *sc, const char *group, const char *name, const char *key);
+int scenario_int(const struct scenario *sc, const char *group, const char *name, const char *key);
+int scenario_bool(const struct scenario *sc, const char *group, const char *name, const char *key);
+/* String (g_free); NULL when the key is empty. */
+char *scenario_string(const struct scenario *sc, const char *group, const char *name, const char *key);
+/* A path resolved against the scenario folder (g_free); NULL when empty. */
+char *scenario_path(const struct scenario *sc, const char *group, const char *name, const char *key);
+/* A list of n doubles ("1,2,3"); returns the count read (0 when empty). */
+size_t scenario_doubles(const struct scenario *sc, const char *group, const char *name, const char *key,
+			double *out, size_t max);
+
+#endif

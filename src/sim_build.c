@@ -1,0 +1,539 @@
+/* umbra sim: build the simulation objects from a validated scenario. */
+#include "sim_tool.h"
+
+#include <dlfcn.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "umbra-config.h"
+#include "umbra/harris_priester.h"
+#include "umbra/orbit.h"
+#include "umbra/sha256.h"
+#include "umbra/vecmath.h"
+
+#define DEG (M_PI / 180.0)
+
+/* ---- environment providers ------------------------------------------------ */
+
+static int density_cb(void *ctx, const struct umb_sim_atmos_in *in, double *rho)
+{
+	struct sim_atmos *a = ctx;
+	if (a->model == 1) {
+		int flags = 0;
+		/* M&G use true-of-date axes; GCRF differs by precession (< 0.5 deg
+		 * for this century), negligible for the bulge's right ascension */
+		return umb_harris_priester_density(in->r_sun_i, in->r_i, a->hp_n, rho, &flags, NULL) != UMB_OK;
+	}
+	if (a->model == 2) {
+		struct umb_nrlmsise_input mi;
+		struct umb_nrlmsise_output mo;
+		double ut = a->sec0 + in->t_s;
+		double days = floor(ut / 86400.0);
+		memset(&mi, 0, sizeof mi);
+		mi.doy = (int)(((long)(a->doy0 - 1) + (long)days) % 365) + 1;
+		mi.ut_s = ut - days * 86400.0;
+		mi.alt_km = in->alt_m / 1000.0;
+		mi.lat_deg = in->lat_rad / DEG;
+		mi.lon_deg = in->lon_rad / DEG;
+		mi.lst_h = umb_nrlmsise_lst_h(mi.ut_s, mi.lon_deg);
+		if (a->sw) {
+			struct umb_sw_msis sw;
+			if (umb_sw_msis_inputs(a->sw, a->mjd_utc0 + in->t_s / 86400.0, &sw, NULL))
+				return 1;
+			mi.f107 = sw.f107;
+			mi.f107a = sw.f107a;
+			mi.ap = sw.ap;
+			memcpy(mi.ap_array, sw.ap_array, sizeof mi.ap_array);
+		} else {
+			mi.f107 = a->f107;
+			mi.f107a = a->f107a;
+			mi.ap = a->ap;
+		}
+		if (mi.alt_km > UMB_NRLMSISE_ALT_EXTRAP_KM) {
+			*rho = 0; /* far above the model: vacuum for drag purposes */
+			return 0;
+		}
+		if (umb_nrlmsise_eval(&a->msis, &mi, &mo, NULL))
+			return 1;
+		/* GTD7D effective density (anomalous O included), as NRL recommends for drag */
+		*rho = mo.rho_eff_kg_m3;
+		return 0;
+	}
+	*rho = 0;
+	return 0;
+}
+
+static int field_cb(void *ctx, double year, const double r_e[3], double b_e_T[3])
+{
+	struct sim_field *f = ctx;
+	double b[3], axis[3];
+	int extrap = 0;
+	enum umb_status st = f->model == 1 ? umb_igrf_ecef(f->igrf, year, r_e, f->igrf->nmax, b, &extrap, NULL)
+					   : umb_igrf_dipole(f->igrf, year, r_e, b, axis, NULL);
+	if (st)
+		return 1;
+	umb_v3_scale(b_e_T, b, 1e-9);
+	return 0;
+}
+
+/* A data file: the scenario's value, or data/<rel> in the source tree. */
+static char *data_path(const struct scenario *sc, const char *group, const char *key, const char *rel)
+{
+	char *p = scenario_path(sc, group, "", key);
+	return p ? p : g_build_filename(UMBRA_SOURCE_DIR, "data", rel, NULL);
+}
+
+static enum umb_status build_env(const struct scenario *sc, struct sim_run *run, struct umb_err *err)
+{
+	struct umb_sim_env *env = &run->env;
+	char *s, *path;
+	double eop[3];
+	enum umb_status st = UMB_OK;
+
+	env->gm_m3_s2 = UMB_GM_EARTH;
+	path = scenario_path(sc, "environment", "", "gravity_model");
+	if (path) {
+		struct umb_gravity_load_opts o = { scenario_double(sc, "environment", "", "gravity_gm_m3_s2"),
+						   scenario_double(sc, "environment", "", "gravity_radius_m"), 0 };
+		st = umb_gravity_model_load(path, &o, &run->gravity, err);
+		g_free(path);
+		if (st)
+			return st;
+		env->gravity = run->gravity;
+		env->gravity_degree = scenario_int(sc, "environment", "", "gravity_degree");
+		env->gravity_order = scenario_int(sc, "environment", "", "gravity_order");
+		if (env->gravity_degree > run->gravity->nmax)
+			return umb_err_set(err, UMB_ERR_INVALID, "%s: [environment] gravity_degree = %d: the model has degree %d",
+					   sc->path, env->gravity_degree, run->gravity->nmax);
+		if (env->gravity_order > env->gravity_degree)
+			return umb_err_set(err, UMB_ERR_INVALID, "%s: [environment] gravity_order = %d exceeds gravity_degree %d",
+					   sc->path, env->gravity_order, env->gravity_degree);
+		s = scenario_string(sc, "environment", "", "gravity_method");
+		env->gravity_method = !strcmp(s, "legendre") ? UMB_GRAVITY_LEGENDRE : UMB_GRAVITY_PINES;
+		g_free(s);
+	}
+
+	s = scenario_string(sc, "environment", "", "atmosphere");
+	run->atmos.model = !strcmp(s, "harris-priester") ? 1 : !strcmp(s, "nrlmsise00") ? 2 : 0;
+	g_free(s);
+	umb_nrlmsise_init(&run->atmos.msis);
+	run->atmos.f107 = scenario_double(sc, "environment", "", "f107_sfu");
+	run->atmos.f107a = scenario_double(sc, "environment", "", "f107a_sfu");
+	run->atmos.ap = scenario_double(sc, "environment", "", "ap");
+	run->atmos.hp_n = scenario_int(sc, "environment", "", "harris_priester_n");
+	path = scenario_path(sc, "environment", "", "space_weather");
+	if (path && run->atmos.model == 2) {
+		st = umb_sw_load(path, &run->atmos.sw, err);
+		if (!st) /* switch 9 = -1: use the 7-element Ap history */
+			st = umb_nrlmsise_set_switch(&run->atmos.msis, 9, -1, err);
+	}
+	g_free(path);
+	if (st)
+		return st;
+	if (run->atmos.model) {
+		env->density = density_cb;
+		env->density_ctx = &run->atmos;
+	}
+
+	s = scenario_string(sc, "environment", "", "magnetic");
+	run->field.model = !strcmp(s, "igrf") ? 1 : !strcmp(s, "dipole") ? 2 : 0;
+	g_free(s);
+	if (run->field.model) {
+		path = data_path(sc, "environment", "igrf_model", "magnetic/igrf14coeffs.txt");
+		st = umb_igrf_load(path, &run->field.igrf, err);
+		g_free(path);
+		if (st)
+			return st;
+		env->field = field_cb;
+		env->field_ctx = &run->field;
+	}
+	env->moon_shadow = scenario_bool(sc, "environment", "", "moon_shadow");
+	scenario_doubles(sc, "environment", "", "eop", eop, 3);
+	env->eop.xp_rad = eop[1] * UMB_ARCSEC_RAD;
+	env->eop.yp_rad = eop[2] * UMB_ARCSEC_RAD;
+	env->c2i_interval_s = scenario_double(sc, "environment", "", "c2i_interval_s");
+	s = scenario_string(sc, "environment", "", "table_interp");
+	env->table_interp = !strcmp(s, "bicubic") ? UMB_INTERP_BICUBIC : UMB_INTERP_BILINEAR;
+	g_free(s);
+	return UMB_OK;
+}
+
+/* ---- spacecraft ------------------------------------------------------------- */
+
+static enum umb_status load_table(const struct scenario *sc, const char *name, const char *key,
+				  const char *mesh_sha, struct sim_run *run, const struct umb_table **out,
+				  struct umb_err *err)
+{
+	char *path = scenario_path(sc, "spacecraft", name, key);
+	struct umb_table *t;
+	enum umb_status st;
+	*out = NULL;
+	if (!path)
+		return UMB_OK;
+	st = umb_table_open(path, 0, &t, err);
+	if (st) {
+		umb_err_prefix(err, "[spacecraft%s%s] %s: ", *name ? " " : "", name, key);
+		g_free(path);
+		return st;
+	}
+	if (t->part_count != 1) {
+		umb_table_free(t);
+		st = umb_err_set(err, UMB_ERR_INVALID, "%s: a part of a sharded table (merge it first)", path);
+		g_free(path);
+		return st;
+	}
+	if (mesh_sha) {
+		const char *p = umb_table_get_prov(t, "mesh.sha256");
+		if (!p || strcmp(p, mesh_sha))
+			fprintf(stderr, "umbra sim: warning: %s was not made from this mesh (table mesh.sha256 %s, mesh %s)\n",
+				path, p ? p : "(none)", mesh_sha);
+	}
+	run->tables[run->n_tables++] = t;
+	*out = t;
+	g_free(path);
+	return UMB_OK;
+}
+
+static unsigned parse_disturbances(const char *text, const char *path, const char *grp, struct umb_err *err, int *bad)
+{
+	static const struct { const char *name; unsigned bit; } d[] = {
+		{ "srp", UMB_DIST_SRP }, { "drag", UMB_DIST_DRAG }, { "gg", UMB_DIST_GG },
+		{ "mag", UMB_DIST_MAG }, { "sun", UMB_DIST_SUN }, { "moon", UMB_DIST_MOON },
+	};
+	unsigned mask = 0;
+	char **parts = g_strsplit(text ? text : "", ",", -1);
+	*bad = 0;
+	for (int i = 0; parts[i]; i++) {
+		char *p = g_strstrip(parts[i]);
+		int found = !*p || !strcmp(p, "none");
+		if (!strcmp(p, "all")) {
+			mask |= UMB_DIST_ALL;
+			found = 1;
+		}
+		for (size_t k = 0; k < G_N_ELEMENTS(d); k++)
+			if (!strcmp(p, d[k].name)) {
+				mask |= d[k].bit;
+				found = 1;
+			}
+		if (!found) {
+			umb_err_set(err, UMB_ERR_INVALID, "%s: [%s] disturbances: unknown '%s' (srp, drag, gg, mag, sun, moon, all, none)",
+				    path, grp, p);
+			*bad = 1;
+		}
+	}
+	g_strfreev(parts);
+	return mask;
+}
+
+static void euler321_to_q(const double ypr_deg[3], double q[4])
+{
+	/* dcm_bi = R1(roll) R2(pitch) R3(yaw), passive rotations */
+	double m[3][3], r3[3][3] = { { 0 } }, r2[3][3] = { { 0 } }, r1[3][3] = { { 0 } }, t[3][3];
+	double y = ypr_deg[0] * DEG, p = ypr_deg[1] * DEG, r = ypr_deg[2] * DEG;
+	r3[0][0] = cos(y); r3[0][1] = sin(y); r3[1][0] = -sin(y); r3[1][1] = cos(y); r3[2][2] = 1;
+	r2[0][0] = cos(p); r2[0][2] = -sin(p); r2[1][1] = 1; r2[2][0] = sin(p); r2[2][2] = cos(p);
+	r1[0][0] = 1; r1[1][1] = cos(r); r1[1][2] = sin(r); r1[2][1] = -sin(r); r1[2][2] = cos(r);
+	umb_m3_mul(t, r2, r3);
+	umb_m3_mul(m, r1, t);
+	umb_dcm_to_q(q, m);
+}
+
+static enum umb_status initial_state(const struct scenario *sc, const char *name, double r[3], double v[3],
+				     double q[4], double w[3], struct umb_err *err)
+{
+	char *type = scenario_string(sc, "orbit", name, "type"), *att;
+	double wrel[3];
+	enum umb_status st = UMB_OK;
+
+	if (!strcmp(type, "state")) {
+		scenario_doubles(sc, "orbit", name, "r_m", r, 3);
+		scenario_doubles(sc, "orbit", name, "v_m_s", v, 3);
+	} else {
+		struct umb_kep k;
+		k.e = scenario_double(sc, "orbit", name, "e");
+		k.i_rad = scenario_double(sc, "orbit", name, "i_deg") * DEG;
+		k.raan_rad = fmod(scenario_double(sc, "orbit", name, "raan_deg") * DEG + 4 * M_PI, 2 * M_PI);
+		k.argp_rad = fmod(scenario_double(sc, "orbit", name, "argp_deg") * DEG + 4 * M_PI, 2 * M_PI);
+		if (!strcmp(type, "mean-elements")) {
+			/* TLE-like mean elements taken as osculating two-body elements
+			 * (no SGP4 mean-to-osculating conversion; docs/scenario.md) */
+			double n = scenario_double(sc, "orbit", name, "mean_motion_rev_day") * 2 * M_PI / 86400.0, ea;
+			k.a_m = cbrt(UMB_GM_EARTH / (n * n));
+			st = umb_kepler_solve(scenario_double(sc, "orbit", name, "mean_anomaly_deg") * DEG, k.e, &ea, err);
+			k.nu_rad = st ? 0 : fmod(umb_orbit_ecc_to_true(ea, k.e) + 4 * M_PI, 2 * M_PI);
+		} else {
+			k.a_m = scenario_double(sc, "orbit", name, "a_m");
+			k.nu_rad = fmod(scenario_double(sc, "orbit", name, "nu_deg") * DEG + 4 * M_PI, 2 * M_PI);
+		}
+		if (!st)
+			st = umb_orbit_kep_to_rv(UMB_GM_EARTH, &k, r, v, err);
+		if (!st && k.a_m * (1 - k.e) < 6.4e6)
+			st = umb_err_set(err, UMB_ERR_INVALID, "%s: [orbit] perigee %.0f m is inside the Earth", sc->path,
+					 k.a_m * (1 - k.e));
+	}
+	g_free(type);
+	if (st)
+		return st;
+	att = scenario_string(sc, "attitude", name, "type");
+	scenario_doubles(sc, "attitude", name, "w_b_rad_s", wrel, 3);
+	if (!strcmp(att, "quaternion")) {
+		scenario_doubles(sc, "attitude", name, "q_bi", q, 4);
+		umb_v3_copy(w, wrel);
+	} else if (!strcmp(att, "euler")) {
+		double e[3];
+		scenario_doubles(sc, "attitude", name, "euler_deg", e, 3);
+		euler321_to_q(e, q);
+		umb_v3_copy(w, wrel);
+	} else {
+		double dcm_oi[3][3], h[3], w_i[3], w_o[3];
+		st = umb_frames_dcm_lvlh_i(r, v, dcm_oi, err);
+		if (!st) {
+			umb_dcm_to_q(q, dcm_oi);
+			/* LVLH turns at h / r^2 (orbit normal) relative to inertial */
+			umb_v3_cross(h, r, v);
+			umb_v3_scale(w_i, h, 1.0 / umb_v3_dot(r, r));
+			umb_m3_mul_v3(w_o, dcm_oi, w_i);
+			umb_v3_add(w, w_o, wrel);
+		}
+	}
+	g_free(att);
+	return st;
+}
+
+static enum umb_status build_controller(const struct scenario *sc, const char *name, size_t i,
+					const char *controller_path, struct sim_run *run, struct umb_sim_sc *cfg,
+					struct umb_err *err)
+{
+	char *law = scenario_string(sc, "controller", name, "law");
+	char *path = controller_path ? g_strdup(controller_path) : scenario_path(sc, "controller", name, "path");
+	enum umb_status st = UMB_OK;
+
+	scenario_doubles(sc, "controller", name, "target_q_bi", cfg->q_target_bi, 4);
+	if (path || !strcmp(law, "shared-object")) {
+		struct sim_so_controller *so = &run->so[i];
+		const uint32_t *abi;
+		int (*init)(const char *, void **);
+		char *config = scenario_string(sc, "controller", name, "config");
+		if (!path) {
+			st = umb_err_set(err, UMB_ERR_INVALID, "%s: [controller] law = shared-object needs path (or --controller)",
+					 sc->path);
+			goto out;
+		}
+		so->handle = dlopen(path, RTLD_NOW | RTLD_LOCAL);
+		if (!so->handle) {
+			st = umb_err_set(err, UMB_ERR_IO, "%s: cannot load controller: %s", path, dlerror());
+			g_free(config);
+			goto out;
+		}
+		abi = dlsym(so->handle, "umbra_controller_abi");
+		*(void **)&init = dlsym(so->handle, "umbra_controller_init");
+		*(void **)&so->step = dlsym(so->handle, "umbra_controller_step");
+		*(void **)&so->finish = dlsym(so->handle, "umbra_controller_finish");
+		if (!abi || !init || !so->step)
+			st = umb_err_set(err, UMB_ERR_INVALID,
+					 "%s: not an umbra controller (needs umbra_controller_abi, _init, _step)", path);
+		else if (*abi != UMB_CTRL_ABI_VERSION)
+			st = umb_err_set(err, UMB_ERR_INVALID, "%s: controller ABI %u, this simulator speaks %u", path, *abi,
+					 UMB_CTRL_ABI_VERSION);
+		else if (init(config ? config : "", &so->state))
+			st = umb_err_set(err, UMB_ERR_INVALID, "%s: umbra_controller_init failed", path);
+		g_free(config);
+		if (st) {
+			dlclose(so->handle);
+			memset(so, 0, sizeof *so);
+			goto out;
+		}
+		cfg->ctrl = so->step;
+		cfg->ctrl_state = so->state;
+	} else if (strcmp(law, "none")) {
+		struct umb_ctrl_builtin *b = &run->builtin[i];
+		b->law = !strcmp(law, "rate-damping") ? UMB_CTRL_RATE_DAMP : UMB_CTRL_QUAT_PD;
+		b->kp_Nm = scenario_double(sc, "controller", name, "kp_Nm");
+		b->kd_Nms = scenario_double(sc, "controller", name, "kd_Nms");
+		b->max_torque_Nm = scenario_double(sc, "controller", name, "max_torque_Nm");
+		cfg->ctrl = umb_ctrl_builtin_step;
+		cfg->ctrl_state = b;
+	}
+out:
+	g_free(law);
+	g_free(path);
+	return st;
+}
+
+static enum umb_status build_spacecraft(const struct scenario *sc, const char *name, size_t i,
+					const char *controller_path, struct sim_run *run, struct umb_err *err)
+{
+	struct umb_sim_sc cfg;
+	double iv[6] = { 0 }, inertia[3][3], com[3], r[3], v[3], q[4], w[3], h0[8] = { 0 };
+	struct umb_wheel wheels[UMB_RB_MAX_WHEELS];
+	int nw = scenario_int(sc, "wheels", name, "count"), bad = 0;
+	char grp[160], *dist, *mesh, mesh_sha[65] = "";
+	size_t ni, na;
+	double axes[24];
+	enum umb_status st;
+
+	memset(&cfg, 0, sizeof cfg);
+	snprintf(grp, sizeof grp, "spacecraft%s%s", *name ? " " : "", name);
+	ni = scenario_doubles(sc, "spacecraft", name, "inertia_kgm2", iv, 6);
+	if (ni != 3 && ni != 6)
+		return umb_err_set(err, UMB_ERR_INVALID, "%s: [%s] inertia_kgm2: give Ixx,Iyy,Izz or Ixx,Iyy,Izz,Ixy,Ixz,Iyz",
+				   sc->path, grp);
+	inertia[0][0] = iv[0]; inertia[1][1] = iv[1]; inertia[2][2] = iv[2];
+	inertia[0][1] = inertia[1][0] = iv[3];
+	inertia[0][2] = inertia[2][0] = iv[4];
+	inertia[1][2] = inertia[2][1] = iv[5];
+	scenario_doubles(sc, "spacecraft", name, "com_m", com, 3);
+	na = scenario_doubles(sc, "wheels", name, "axes", axes, 24);
+	if (na != (size_t)(3 * nw))
+		return umb_err_set(err, UMB_ERR_INVALID, "%s: [wheels%s%s] axes: %zu numbers for %d wheels (need 3 per wheel)",
+				   sc->path, *name ? " " : "", name, na, nw);
+	scenario_doubles(sc, "wheels", name, "h0_Nms", h0, 8);
+	for (int k = 0; k < nw; k++) {
+		double a[3] = { axes[3 * k], axes[3 * k + 1], axes[3 * k + 2] };
+		if (umb_v3_normalize(wheels[k].axis_b, a) == 0)
+			return umb_err_set(err, UMB_ERR_INVALID, "%s: [wheels] axes: wheel %d has a zero axis", sc->path, k + 1);
+		wheels[k].inertia_kgm2 = scenario_double(sc, "wheels", name, "inertia_kgm2");
+		wheels[k].max_torque_Nm = scenario_double(sc, "wheels", name, "max_torque_Nm");
+		wheels[k].max_momentum_Nms = scenario_double(sc, "wheels", name, "max_momentum_Nms");
+	}
+	st = umb_rb_body_init(&cfg.body, scenario_double(sc, "spacecraft", name, "mass_kg"), inertia, com, wheels,
+			      (size_t)nw, err);
+	if (st) {
+		umb_err_prefix(err, "%s: [%s] ", sc->path, grp);
+		return st;
+	}
+	mesh = scenario_path(sc, "spacecraft", name, "mesh");
+	if (mesh) {
+		uint8_t dig[32];
+		st = umb_sha256_file(mesh, dig, err);
+		g_free(mesh);
+		if (st)
+			return st;
+		umb_sha256_hex(dig, mesh_sha);
+	}
+	if ((st = load_table(sc, name, "srp_table", *mesh_sha ? mesh_sha : NULL, run, &cfg.srp, err)) ||
+	    (st = load_table(sc, name, "drag_table", *mesh_sha ? mesh_sha : NULL, run, &cfg.drag, err)))
+		return st;
+	scenario_doubles(sc, "spacecraft", name, "dipole_Am2", cfg.dipole_Am2, 3);
+	cfg.mtq_max_Am2 = scenario_double(sc, "spacecraft", name, "mtq_max_Am2");
+	dist = scenario_string(sc, "spacecraft", name, "disturbances");
+	cfg.dist_mask = parse_disturbances(dist, sc->path, grp, err, &bad);
+	g_free(dist);
+	if (bad)
+		return UMB_ERR_INVALID;
+	cfg.gyro.noise_rad_s = scenario_double(sc, "sensors", name, "gyro_noise_rad_s");
+	scenario_doubles(sc, "sensors", name, "gyro_bias_rad_s", cfg.gyro.bias_rad_s, 3);
+	cfg.gyro.bias_walk_rad_s2 = scenario_double(sc, "sensors", name, "gyro_bias_walk");
+	cfg.star_tracker.noise_rad = scenario_double(sc, "sensors", name, "star_tracker_noise_rad");
+	cfg.sun_sensor.noise_rad = scenario_double(sc, "sensors", name, "sun_sensor_noise_rad");
+	cfg.sun_sensor.min_lit_fraction = 0.5;
+	cfg.magnetometer.noise_T = scenario_double(sc, "sensors", name, "magnetometer_noise_T");
+	cfg.seed = (uint64_t)scenario_int(sc, "simulation", "", "seed") * 1000003u + i;
+	if ((st = build_controller(sc, name, i, controller_path, run, &cfg, err)))
+		return st;
+	if (i == 0 && run->use_hil) {
+		cfg.ctrl = sim_hil_step;
+		cfg.ctrl_state = &run->hil;
+	}
+	if ((st = initial_state(sc, name, r, v, q, w, err)))
+		return st;
+	st = umb_sim_add_spacecraft(&run->sim, &cfg, r, v, q, w, h0, NULL, err);
+	if (st)
+		umb_err_prefix(err, "%s: [%s] ", sc->path, grp);
+	return st;
+}
+
+enum umb_status sim_build(const struct scenario *sc, const char *controller_path, struct sim_run *run,
+			  struct umb_err *err)
+{
+	struct umb_utc_cal cal;
+	struct umb_time epoch;
+	char *s, *integ, *hil;
+	double eop[3], dt, h;
+	size_t n_sc = 0;
+	enum umb_status st;
+
+	memset(run, 0, sizeof *run);
+	run->hil.fd = -1;
+	while (sc->names[n_sc])
+		n_sc++;
+	if (n_sc > 16)
+		return umb_err_set(err, UMB_ERR_INVALID, "%s: at most 16 spacecraft", sc->path);
+	s = scenario_string(sc, "simulation", "", "epoch");
+	scenario_doubles(sc, "environment", "", "eop", eop, 3);
+	st = umb_time_parse_utc(s, &cal, err);
+	if (!st)
+		st = umb_time_from_utc(&cal, eop[0], &epoch, err);
+	g_free(s);
+	if (st) {
+		umb_err_prefix(err, "%s: [simulation] epoch: ", sc->path);
+		return st;
+	}
+	{
+		int doy;
+		double sec;
+		if (umb_time_doy(&epoch, &doy, &sec, NULL) == UMB_OK) {
+			run->atmos.doy0 = doy;
+			run->atmos.sec0 = sec;
+		}
+		run->atmos.mjd_utc0 = epoch.utc[0] - UMB_MJD_OFFSET + epoch.utc[1];
+	}
+	if ((st = build_env(sc, run, err)))
+		return st;
+	dt = scenario_double(sc, "simulation", "", "step_s");
+	h = scenario_double(sc, "simulation", "", "internal_step_s");
+	integ = scenario_string(sc, "simulation", "", "integrator");
+	st = umb_sim_init(&run->sim, &run->env, &epoch, dt, !strcmp(integ, "dopri54") ? UMB_ODE_DOPRI54 : UMB_ODE_RK4,
+			  h > 0 ? h : dt, scenario_double(sc, "simulation", "", "rtol"),
+			  scenario_double(sc, "simulation", "", "atol"), n_sc, err);
+	g_free(integ);
+	if (st) {
+		umb_err_prefix(err, "%s: [simulation] ", sc->path);
+		return st;
+	}
+	hil = scenario_string(sc, "simulation", "", "hil");
+	run->use_hil = !strcmp(hil, "udp");
+	g_free(hil);
+	if (run->use_hil) {
+		char *listen = scenario_string(sc, "simulation", "", "hil_listen");
+		char *peer = scenario_string(sc, "simulation", "", "hil_peer");
+		st = sim_hil_open(&run->hil, listen, peer, scenario_double(sc, "simulation", "", "hil_wait_s"),
+				  scenario_double(sc, "simulation", "", "hil_timeout_s"), err);
+		g_free(listen);
+		g_free(peer);
+		if (st)
+			return st;
+	}
+	for (size_t i = 0; i < n_sc; i++)
+		if ((st = build_spacecraft(sc, sc->names[i], i, controller_path, run, err)))
+			return st;
+	run->duration_s = scenario_double(sc, "simulation", "", "duration_s");
+	run->realtime = scenario_bool(sc, "simulation", "", "realtime");
+	run->every = scenario_int(sc, "output", "", "every");
+	s = scenario_string(sc, "output", "", "channels");
+	run->channels = g_strsplit(s ? s : "time", ",", -1);
+	for (int i = 0; run->channels[i]; i++)
+		g_strstrip(run->channels[i]);
+	g_free(s);
+	return sim_output_check_channels(run->channels, err);
+}
+
+void sim_run_finish(struct sim_run *run)
+{
+	umb_sim_finish(&run->sim);
+	for (size_t i = 0; i < G_N_ELEMENTS(run->so); i++)
+		if (run->so[i].handle) {
+			if (run->so[i].finish)
+				run->so[i].finish(run->so[i].state);
+			dlclose(run->so[i].handle);
+		}
+	for (size_t i = 0; i < run->n_tables; i++)
+		umb_table_free(run->tables[i]);
+	umb_gravity_model_free(run->gravity);
+	umb_sw_free(run->atmos.sw);
+	umb_igrf_free(run->field.igrf);
+	sim_hil_close(&run->hil);
+	g_strfreev(run->channels);
+	memset(run, 0, sizeof *run);
+}

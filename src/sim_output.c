@@ -1,0 +1,183 @@
+/* umbra sim: CSV output of selectable channels, streamed to a temporary file
+ * in the output folder and renamed into place at the end. */
+#include "sim_tool.h"
+
+#include <errno.h>
+#include <string.h>
+
+#include <glib/gstdio.h>
+
+#include "tool.h"
+#include "umbra-config.h"
+
+enum { N_WHEELS = -1 };
+
+struct channel {
+	const char *name;
+	int n;             /* values, or N_WHEELS */
+	const char *unit;
+	const char *doc;
+};
+
+static const struct channel channels[] = {
+	{ "time", 1, "s", "time since the epoch" },
+	{ "r_i", 3, "m", "position, GCRF" },
+	{ "v_i", 3, "m_s", "velocity, GCRF" },
+	{ "q_bi", 4, "", "attitude quaternion (w x y z)" },
+	{ "w_b", 3, "rad_s", "body rate" },
+	{ "h_w", N_WHEELS, "Nms", "wheel momenta (absolute, spin axis)" },
+	{ "wheel_speed", N_WHEELS, "rad_s", "wheel speeds relative to the body" },
+	{ "f_srp_b", 3, "N", "solar radiation pressure force, body" },
+	{ "t_srp_b", 3, "Nm", "SRP torque about the CoM, body" },
+	{ "f_drag_b", 3, "N", "drag force, body" },
+	{ "t_drag_b", 3, "Nm", "drag torque about the CoM, body" },
+	{ "t_gg_b", 3, "Nm", "gravity-gradient torque, body" },
+	{ "t_mag_b", 3, "Nm", "residual-dipole torque, body" },
+	{ "t_ctrl_b", 3, "Nm", "actuator torque on the body (wheels, MTQ, ideal)" },
+	{ "a_sun_i", 3, "m_s2", "third-body acceleration of the Sun, GCRF" },
+	{ "a_moon_i", 3, "m_s2", "third-body acceleration of the Moon, GCRF" },
+	{ "lit_fraction", 1, "", "visible fraction of the solar disc" },
+	{ "srp_pressure", 1, "Pa", "solar radiation pressure at the spacecraft" },
+	{ "density", 1, "kg_m3", "atmospheric density" },
+	{ "dyn_pressure", 1, "Pa", "dynamic pressure 1/2 rho v_rel^2" },
+	{ "alt", 1, "m", "geodetic altitude" },
+	{ "b_b", 3, "T", "magnetic field, body" },
+	{ "sun_b", 3, "", "unit Sun direction, body" },
+	{ "flow_b", 3, "", "unit direction the flow comes from, body" },
+};
+
+
+static const struct channel *find(const char *name)
+{
+	for (size_t i = 0; i < G_N_ELEMENTS(channels); i++)
+		if (!strcmp(channels[i].name, name))
+			return &channels[i];
+	return NULL;
+}
+
+enum umb_status sim_output_check_channels(char **names, struct umb_err *err)
+{
+	for (int i = 0; names[i]; i++)
+		if (!find(names[i])) {
+			GString *s = g_string_new("");
+			for (size_t k = 0; k < G_N_ELEMENTS(channels); k++)
+				g_string_append_printf(s, "%s%s", k ? ", " : "", channels[k].name);
+			umb_err_set(err, UMB_ERR_INVALID, "[output] channels: unknown channel '%s' (known: %s)", names[i], s->str);
+			g_string_free(s, TRUE);
+			return UMB_ERR_INVALID;
+		}
+	return UMB_OK;
+}
+
+/* Values of a channel; returns the count. */
+static int values(const struct channel *c, const struct sim_run *run, size_t isc, double *v)
+{
+	const struct umb_sim_sc *sc = &run->sim.sc[isc];
+	const struct umb_sim_out *o = &sc->out;
+	const double *y = sc->y;
+	int n = c->n == N_WHEELS ? (int)sc->body.n_wheels : c->n;
+	const char *name = c->name;
+#define CP(src) memcpy(v, (src), (size_t)n * sizeof(double))
+	if (!strcmp(name, "time")) v[0] = run->sim.t_s;
+	else if (!strcmp(name, "r_i")) CP(y + UMB_RB_R);
+	else if (!strcmp(name, "v_i")) CP(y + UMB_RB_V);
+	else if (!strcmp(name, "q_bi")) CP(y + UMB_RB_Q);
+	else if (!strcmp(name, "w_b")) CP(y + UMB_RB_W);
+	else if (!strcmp(name, "h_w")) CP(y + UMB_RB_HW);
+	else if (!strcmp(name, "wheel_speed"))
+		for (int k = 0; k < n; k++) v[k] = umb_rb_wheel_speed(&sc->body, y, (size_t)k);
+	else if (!strcmp(name, "f_srp_b")) CP(o->f_srp_b);
+	else if (!strcmp(name, "t_srp_b")) CP(o->t_srp_b);
+	else if (!strcmp(name, "f_drag_b")) CP(o->f_drag_b);
+	else if (!strcmp(name, "t_drag_b")) CP(o->t_drag_b);
+	else if (!strcmp(name, "t_gg_b")) CP(o->t_gg_b);
+	else if (!strcmp(name, "t_mag_b")) CP(o->t_mag_b);
+	else if (!strcmp(name, "t_ctrl_b")) CP(o->t_ctrl_b);
+	else if (!strcmp(name, "a_sun_i")) CP(o->a_sun_i);
+	else if (!strcmp(name, "a_moon_i")) CP(o->a_moon_i);
+	else if (!strcmp(name, "lit_fraction")) v[0] = o->lit_fraction;
+	else if (!strcmp(name, "srp_pressure")) v[0] = o->srp_pressure_Pa;
+	else if (!strcmp(name, "density")) v[0] = o->density_kg_m3;
+	else if (!strcmp(name, "dyn_pressure")) v[0] = o->dyn_pressure_Pa;
+	else if (!strcmp(name, "alt")) v[0] = o->alt_m;
+	else if (!strcmp(name, "b_b")) CP(o->b_b_T);
+	else if (!strcmp(name, "sun_b")) CP(o->sun_b);
+	else if (!strcmp(name, "flow_b")) CP(o->flow_b);
+#undef CP
+	return n;
+}
+
+enum umb_status sim_csv_open(struct sim_csv *c, const char *path, const struct scenario *sc,
+			     const struct sim_run *run, size_t isc, struct umb_err *err)
+{
+	static const char *const xyz[4] = { "x", "y", "z", "?" }, *const wxyz[4] = { "w", "x", "y", "z" };
+	const struct umb_sim_sc *s = &run->sim.sc[isc];
+	memset(c, 0, sizeof *c);
+	c->path = g_strdup(path);
+	c->tmp = tool_temp_path(path);
+	c->f = fopen(c->tmp, "w");
+	if (!c->f) {
+		umb_err_set(err, UMB_ERR_IO, "%s: cannot write: %s", path, g_strerror(errno));
+		g_free(c->path);
+		g_free(c->tmp);
+		memset(c, 0, sizeof *c);
+		return UMB_ERR_IO;
+	}
+	fprintf(c->f, "# umbra sim %s\n# scenario: %s\n# config_sha256: %s\n# spacecraft: %s\n",
+		UMBRA_VERSION, sc->path, sc->hash, *sc->names[isc] ? sc->names[isc] : "(unnamed)");
+	int first = 1;
+	for (int i = 0; run->channels[i]; i++) {
+		const struct channel *ch = find(run->channels[i]);
+		int n = ch->n == N_WHEELS ? (int)s->body.n_wheels : ch->n;
+		for (int k = 0; k < n; k++) {
+			char col[96];
+			const char *sfx = ch->n == 1 ? "" : ch->n == N_WHEELS ? NULL : ch->n == 4 ? wxyz[k] : xyz[k];
+			if (sfx)
+				snprintf(col, sizeof col, "%s%s%s", ch->name, *sfx ? "_" : "", sfx);
+			else
+				snprintf(col, sizeof col, "%s_%d", ch->name, k + 1);
+			if (*ch->unit)
+				snprintf(col + strlen(col), sizeof col - strlen(col), "_%s", ch->unit);
+			fprintf(c->f, "%s%s", first ? "" : ",", col);
+			first = 0;
+		}
+	}
+	fputc('\n', c->f);
+	return UMB_OK;
+}
+
+void sim_csv_row(struct sim_csv *c, const struct sim_run *run, size_t isc)
+{
+	int first = 1;
+	for (int i = 0; run->channels[i]; i++) {
+		double v[UMB_RB_MAX_WHEELS + 4];
+		int n = values(find(run->channels[i]), run, isc, v);
+		for (int k = 0; k < n; k++) {
+			fprintf(c->f, first ? "%.17g" : ",%.17g", v[k]);
+			first = 0;
+		}
+	}
+	fputc('\n', c->f);
+}
+
+enum umb_status sim_csv_close(struct sim_csv *c, int commit, struct umb_err *err)
+{
+	enum umb_status st = UMB_OK;
+	if (!c->f)
+		return UMB_OK;
+	if (fflush(c->f) || ferror(c->f)) {
+		st = umb_err_set(err, UMB_ERR_IO, "%s: write failed", c->path);
+		commit = 0;
+	}
+	fclose(c->f);
+	if (commit) {
+		if (tool_commit_temp(c->tmp, c->path, err))
+			st = UMB_ERR_IO;
+	} else {
+		tool_discard_temp(c->tmp);
+	}
+	g_free(c->path);
+	g_free(c->tmp);
+	memset(c, 0, sizeof *c);
+	return st;
+}

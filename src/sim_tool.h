@@ -1,0 +1,95 @@
+/* umbra sim: scenario -> simulation objects, outputs, HiL transport. */
+#ifndef UMBRA_TOOL_SIM_H
+#define UMBRA_TOOL_SIM_H
+
+#include <stdio.h>
+
+#include "umbra/hil.h"
+#include "umbra/igrf.h"
+#include "umbra/nrlmsise.h"
+#include "umbra/sim.h"
+#include "umbra/spaceweather.h"
+#include "scenario.h"
+
+/* Density provider state (NRLMSISE-00 or Harris-Priester). */
+struct sim_atmos {
+	int model;                 /* 0 none, 1 Harris-Priester, 2 NRLMSISE-00 */
+	struct umb_nrlmsise msis;
+	struct umb_sw *sw;         /* space-weather file, or NULL: fixed indices */
+	double f107, f107a, ap;
+	int hp_n;
+	double mjd_utc0;           /* epoch (MJD UTC) */
+	int doy0;                  /* day of year and seconds of the epoch */
+	double sec0;
+};
+
+/* Field provider state. */
+struct sim_field {
+	int model;                 /* 0 none, 1 IGRF, 2 dipole */
+	struct umb_igrf *igrf;
+};
+
+/* A controller loaded from a shared object. */
+struct sim_so_controller {
+	void *handle;
+	void *state;
+	umb_ctrl_step_fn step;
+	void (*finish)(void *state);
+};
+
+/* HiL over UDP: the controller callback sends the sensor packet, waits for
+ * the actuator packet and applies the link rules of umbra/hil.h. */
+struct sim_hil {
+	int fd;
+	struct umb_hil_link link;
+	double wait_s;
+	unsigned char peer[128];   /* struct sockaddr_storage */
+	unsigned int peer_len;
+};
+
+/* Everything built from a scenario. */
+struct sim_run {
+	struct umb_sim_env env;
+	struct umb_sim sim;
+	struct umb_gravity_model *gravity;
+	struct sim_atmos atmos;
+	struct sim_field field;
+	struct umb_table *tables[2 * 16];
+	size_t n_tables;
+	struct umb_ctrl_builtin builtin[16];
+	struct sim_so_controller so[16];
+	struct sim_hil hil;
+	int use_hil;
+	double duration_s;
+	int realtime;
+	int every;
+	char **channels;           /* output channel names */
+};
+
+/* Build the simulation from a validated scenario; controller_path (may be
+ * NULL) overrides [controller] path.  Warnings (provenance mismatch) go to
+ * stderr.  Returns UMB_OK or an error naming the scenario group and key. */
+enum umb_status sim_build(const struct scenario *sc, const char *controller_path, struct sim_run *run,
+			  struct umb_err *err);
+void sim_run_finish(struct sim_run *run);
+
+/* Output: CSV of the selected channels of one spacecraft. */
+struct sim_csv {
+	FILE *f;
+	char *path, *tmp;
+};
+/* Check the channel list (error names the unknown channel). */
+enum umb_status sim_output_check_channels(char **channels, struct umb_err *err);
+enum umb_status sim_csv_open(struct sim_csv *c, const char *path, const struct scenario *sc,
+			     const struct sim_run *run, size_t isc, struct umb_err *err);
+void sim_csv_row(struct sim_csv *c, const struct sim_run *run, size_t isc);
+/* Close and rename into place (commit != 0) or remove the temporary file. */
+enum umb_status sim_csv_close(struct sim_csv *c, int commit, struct umb_err *err);
+
+/* HiL transport. */
+enum umb_status sim_hil_open(struct sim_hil *h, const char *listen, const char *peer, double wait_s,
+			     double timeout_s, struct umb_err *err);
+void sim_hil_close(struct sim_hil *h);
+int sim_hil_step(void *state, const struct umb_ctrl_input *in, struct umb_ctrl_output *out);
+
+#endif
