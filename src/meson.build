@@ -22,6 +22,8 @@ tool_sources = files(
   'env_sun.c',
   'env_moon.c',
   'env_eclipse.c',
+  'env_gravity.c',
+  'env_igrf.c',
   'scenario.c',
   'sim_build.c',
   'sim_output.c',
