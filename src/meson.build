@@ -14,6 +14,8 @@ tool_sources = files(
   'plot_table.c',
   'tool_mesh.c',
   'cmd_info.c',
+  'cmd_check.c',
+  'cmd_fix.c',
   'env_msis.c',
   'env_harris_priester.c',
   'env_epoch.c',

@@ -8,6 +8,8 @@
 /* Add a subcommand here (and its prototype in tool.h). */
 static const struct tool_command commands[] = {
 	{ "info", "validation report of a mesh: facets, area, edges, components, volume, materials", cmd_info },
+	{ "check", "check a mesh: validation, six-direction illumination masks, normal orientation, check image", cmd_check },
+	{ "fix", "flip inward-facing facets (all suspects or a list) and write the corrected mesh", cmd_fix },
 	{ "table", "inspect, query, export and merge force/torque/area tables", cmd_table },
 	{ "plot", "draw a table as a colour map over azimuth/elevation (PNG)", cmd_plot },
 	{ "env", "evaluate an environment model (time, frames, gravity, atmosphere, field, Sun, Moon, eclipse)", cmd_env },
