@@ -5,12 +5,12 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <erfa.h>
 #include <glib.h>
 
 #include "umbra-config.h"
 #include "umbra/nrlmsise.h"
 #include "umbra/spaceweather.h"
+#include "umbra/time.h"
 
 #include "env.h"
 #include "json.h"
@@ -30,27 +30,6 @@ static int parse_num(const char *opt, const char *text, double *v)
 		return -1;
 	}
 	*v = x;
-	return 0;
-}
-
-/* "YYYY-MM-DDTHH:MM[:SS[.fff]][Z]" (or a space for T) -> calendar fields. */
-static int parse_utc(const char *text, int *y, int *mo, int *d, int *h, int *mi, double *s)
-{
-	char sep, tail[8] = "";
-	int n;
-	*s = 0.0;
-	if (sscanf(text, "%d-%d-%d%c%d:%d%n", y, mo, d, &sep, h, mi, &n) != 6 || (sep != 'T' && sep != ' '))
-		return -1;
-	const char *p = text + n;
-	if (*p == ':') {
-		char *end;
-		*s = strtod(p + 1, &end);
-		if (end == p + 1)
-			return -1;
-		p = end;
-	}
-	if (sscanf(p, "%7s", tail) == 1 && strcmp(tail, "Z") != 0)
-		return -1;
 	return 0;
 }
 
@@ -119,26 +98,20 @@ int env_msis(int argc, char **argv)
 		goto out;
 
 	if (o_utc) {
-		int y, mo, d, h, mi;
-		double s, d1, d2, djm0, djm, jan1;
+		struct umb_utc_cal cal;
+		struct umb_time t;
 		if (o_doy || o_sec) {
 			tool_fail(CMD, "--utc excludes --doy and --sec");
 			goto out;
 		}
-		if (parse_utc(o_utc, &y, &mo, &d, &h, &mi, &s)) {
-			tool_fail(CMD, "--utc: expected YYYY-MM-DDTHH:MM:SS, got '%s'", o_utc);
+		if (umb_time_parse_utc(o_utc, &cal, &err) != UMB_OK
+		    || umb_time_from_utc(&cal, 0.0, &t, &err) != UMB_OK
+		    || umb_time_doy(&t, &in.doy, &in.ut_s, &err) != UMB_OK) {
+			umb_err_prefix(&err, "--utc '%s': ", o_utc);
+			tool_fail_err(CMD, &err);
 			goto out;
 		}
-		/* calendar -> MJD UTC (ERFA quasi-JD); envtime's lib/rt/time.c will replace this */
-		if (eraDtf2d("UTC", y, mo, d, h, mi, s, &d1, &d2) < 0) {
-			tool_fail(CMD, "--utc: invalid date or time '%s'", o_utc);
-			goto out;
-		}
-		eraCal2jd(y, mo, d, &djm0, &djm);
-		eraCal2jd(y, 1, 1, &djm0, &jan1);
-		in.doy = (int)(djm - jan1) + 1;
-		in.ut_s = h * 3600.0 + mi * 60.0 + s;
-		double mjd = (d1 - 2400000.5) + d2;
+		double mjd = umb_time_mjd(t.utc);
 		const char *path = o_sw ? o_sw : DEFAULT_SW;
 		if (umb_sw_load(path, &sw, &err) != UMB_OK || umb_sw_msis_inputs(sw, mjd, &idx, &err) != UMB_OK) {
 			tool_fail_err(CMD, &err);

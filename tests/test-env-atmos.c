@@ -158,6 +158,10 @@ static void test_bad_input(void)
 	expect_fail("7 comma-separated", MSIS, "--f107", "150", "--alt-km", "400", "--ap-array", "1,2,3", NULL);
 	expect_fail("outside the file", "env", "msis", "--utc", "1950-01-01T00:00:00", "--alt-km", "400",
 		    "--lat", "0", "--lon", "0", NULL);
+	expect_fail("month 13", "env", "msis", "--utc", "2026-13-01T00:00:00", "--alt-km", "400",
+		    "--lat", "0", "--lon", "0", NULL);
+	expect_fail("excludes", "env", "msis", "--utc", "2026-01-01T00:00:00", "--doy", "3",
+		    "--alt-km", "400", "--lat", "0", "--lon", "0", NULL);
 	expect_fail("below the table", "env", "harris-priester", "--r-sun", "1.5e11,0,0", "--r-sat",
 		    "6400000,0,0", NULL);
 	expect_fail("exponent", "env", "harris-priester", "--r-sun", "1.5e11,0,0", "--r-sat",
