@@ -4,6 +4,7 @@ tool_sources = files(
   'tool_util.c',
   'json.c',
   'cmd_env.c',
+  'cmd_render.c',
   'cmd_table.c',
   'table_info.c',
   'table_get.c',

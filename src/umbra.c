@@ -15,6 +15,7 @@ static const struct tool_command commands[] = {
 	{ "env", "evaluate an environment model (time, frames, gravity, atmosphere, field, Sun, Moon, eclipse)", cmd_env },
 	{ "tables", "generate a force/torque/area lookup table (srp, drag, area) from a mesh", cmd_tables },
 	{ "sim", "run a closed-loop orbit and attitude simulation from a scenario file", cmd_sim },
+	{ "render", "draw check images: six-direction masks, one direction, normals (PNG)", cmd_render },
 	{ NULL, NULL, NULL },
 };
 

@@ -420,9 +420,9 @@ static void test_font(void)
 	for (const char *c = need; *c; c++) {
 		int full_box = 1;
 		for (int col = 0; col < UMB_FONT_W; col++)
-			for (int row = 0; row < UMB_FONT_H; row += UMB_FONT_H - 1)
+			for (int row = 0; row < UMB_FONT_ASCENT; row += UMB_FONT_ASCENT - 1)
 				full_box &= umb_font_pixel(*c, col, row);
-		for (int row = 1; row < UMB_FONT_H - 1; row++)
+		for (int row = 1; row < UMB_FONT_ASCENT - 1; row++)
 			full_box &= umb_font_pixel(*c, 0, row) && umb_font_pixel(*c, 4, row) &&
 				    !umb_font_pixel(*c, 2, row);
 		if (full_box)

@@ -1,13 +1,15 @@
-/* Internal: a small 5x7 bitmap font for labels composited into check images
+/* Internal: a small 5x7 (+ descenders) bitmap font for labels composited into check images
  * on the CPU (after read-back), so labels do not depend on GL text support. */
 #ifndef UMBRA_RENDER_FONT_H
 #define UMBRA_RENDER_FONT_H
 
 #include <stdint.h>
 
-/* Glyph cell: 5x7 pixels plus one column of spacing; scaled by an integer. */
+/* Glyph cell: 5x9 pixels (7 above the baseline, 2 descender rows) plus one
+ * column of spacing; scaled by an integer. */
 #define UMB_FONT_W 5
-#define UMB_FONT_H 7
+#define UMB_FONT_H 9
+#define UMB_FONT_ASCENT 7
 #define UMB_FONT_ADVANCE 6
 
 /* Width and height in pixels of text drawn at the given scale (>= 1). */

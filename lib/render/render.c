@@ -46,7 +46,7 @@ static void make_layout(int width, int height, int cols, int rows, struct layout
 	int cell_w = width / cols;
 	int fs = cell_w / 190;
 	lo->fs = fs < 1 ? 1 : fs > 6 ? 6 : fs;
-	lo->title_h = 13 * lo->fs;
+	lo->title_h = 23 * lo->fs; /* two lines: direction, counts */
 	lo->legend_h = 16 * lo->fs;
 }
 
@@ -185,6 +185,42 @@ static enum umb_status canvas_begin(struct canvas *cv, const struct umb_mesh *me
 fail:
 	canvas_finish(cv);
 	return st;
+}
+
+/* Zoom the cameras of n panels by one common factor so that the largest
+ * projected extent of the mesh fills its view (with a 7% margin): panels keep
+ * one scale, as in a figure, but an elongated model is not lost in the
+ * bounding sphere's empty space. */
+static void fit_common_zoom(const struct umb_mesh *mesh, struct umb_gl_camera *cams,
+			    const int (*views)[4], int n)
+{
+	double need = 0; /* required half-height / radius, over the panels */
+	for (int k = 0; k < n; k++) {
+		const struct umb_gl_camera *c = &cams[k];
+		double r[3] = { c->up[1] * c->eye_dir[2] - c->up[2] * c->eye_dir[1],
+				c->up[2] * c->eye_dir[0] - c->up[0] * c->eye_dir[2],
+				c->up[0] * c->eye_dir[1] - c->up[1] * c->eye_dir[0] };
+		double ex = 0, ey = 0, aspect = (double)views[k][2] / views[k][3];
+		for (size_t i = 0; i < mesh->n_vertices; i++) {
+			const double *v = mesh->vertices + 3 * i;
+			double d[3] = { v[0] - c->target[0], v[1] - c->target[1], v[2] - c->target[2] };
+			double x = fabs(r[0] * d[0] + r[1] * d[1] + r[2] * d[2]);
+			double y = fabs(c->up[0] * d[0] + c->up[1] * d[1] + c->up[2] * d[2]);
+			ex = x > ex ? x : ex;
+			ey = y > ey ? y : ey;
+		}
+		/* visible half-height for zoom 1 is R (aspect >= 1) or R / aspect */
+		double hh1 = aspect >= 1 ? c->radius_m : c->radius_m / aspect;
+		double q = fmax(ey, ex / aspect) / hh1;
+		need = q > need ? q : need;
+	}
+	if (!(need > 0))
+		return;
+	double zoom = 1.0 / (1.07 * need);
+	if (zoom < 1)
+		zoom = 1;
+	for (int k = 0; k < n; k++)
+		cams[k].zoom = zoom;
 }
 
 static void panel_style(const struct canvas *cv, const int view[4], struct umb_gl_style *st)
@@ -344,7 +380,7 @@ static int legend_bar(struct canvas *cv, int x, int y, const char *title, const 
 	int x0 = x;
 	if (draw)
 		text(cv, x, y, fs, ink, title);
-	x += umb_font_text_width(title, fs) + 3 * fs;
+	x += umb_font_text_width(title, fs) + 5 * fs;
 	if (draw)
 		text(cv, x, y, fs, ink, lo_text);
 	x += umb_font_text_width(lo_text, fs) + 2 * fs;
@@ -408,7 +444,16 @@ static void legend_normals(struct canvas *cv)
 	}
 }
 
-static void illum_title(const struct umb_illum *il, char *buf, size_t n)
+/* Two title lines centred over a cell: a bold heading, then details. */
+static void title_lines(struct canvas *cv, const int cell[4], const char *head, const char *sub)
+{
+	int fs = cv->lo.fs;
+	text_centred(cv, cell[0], cell[2], cell[1] + 3 * fs, fs, ink, head);
+	text_centred(cv, cell[0] + 1, cell[2], cell[1] + 3 * fs, fs, ink, head); /* bold */
+	text_centred(cv, cell[0], cell[2], cell[1] + 13 * fs, fs, ink, sub);
+}
+
+static void illum_title(const struct umb_illum *il, char *head, size_t nh, char *buf, size_t n)
 {
 	char d[64];
 	size_t lit = 0, sh = 0, back = 0;
@@ -421,7 +466,8 @@ static void illum_title(const struct umb_illum *il, char *buf, size_t n)
 			back++;
 	}
 	dir_label(il->dir, d, sizeof d);
-	snprintf(buf, n, "%s   lit %zu / shadowed %zu / back %zu", d, lit, sh, back);
+	snprintf(head, nh, "light from %.48s", d);
+	snprintf(buf, n, "lit %zu / shadowed %zu / back %zu", lit, sh, back);
 }
 
 static enum umb_status finish_png(struct canvas *cv, const char *path, struct umb_err *err)
@@ -451,11 +497,14 @@ static enum umb_status render_illum(const struct umb_mesh *mesh, const struct um
 		return st;
 	for (int k = 0; k < n; k++) {
 		cell_rects(&cv.lo, k, cells[k], views[k]);
+		umb_gl_camera_fit(&cams[k], mesh, il[k].dir, NULL);
+		panel_style(&cv, views[k], &styles[k]);
+	}
+	fit_common_zoom(mesh, cams, (const int (*)[4])views, n);
+	for (int k = 0; k < n; k++) {
 		st = umb_gl_set_illum(cv.gl, &il[k], err);
 		if (st)
 			goto done;
-		umb_gl_camera_fit(&cams[k], mesh, il[k].dir, NULL);
-		panel_style(&cv, views[k], &styles[k]);
 		st = draw_panel(&cv, &cams[k], &styles[k], views[k], err);
 		if (st)
 			goto done;
@@ -464,10 +513,10 @@ static enum umb_status render_illum(const struct umb_mesh *mesh, const struct um
 	if (st)
 		goto done;
 	for (int k = 0; k < n; k++) {
-		char title[160];
+		char dl[64], counts[160];
 		const int *c = cells[k];
-		illum_title(&il[k], title, sizeof title);
-		text_centred(&cv, c[0], c[2], c[1] + 3 * cv.lo.fs, cv.lo.fs, ink, title);
+		illum_title(&il[k], dl, sizeof dl, counts, sizeof counts);
+		title_lines(&cv, c, dl, counts);
 		if (n > 1) {
 			if (k % cols)
 				fill_rect(&cv, c[0], c[1] + 2 * cv.lo.fs, 1, c[3] - 4 * cv.lo.fs, faint);
@@ -523,7 +572,7 @@ enum umb_status umb_render_normals_png(const struct umb_mesh *mesh, const double
 	struct umb_gl_camera cam;
 	struct umb_gl_style style;
 	int cell[4], view[4];
-	char d[64], title[128];
+	char d[64], title[128], sub[128];
 	enum umb_status st = check_mesh(mesh, err);
 	if (!st && (!view_dir || !(view_dir[0] * view_dir[0] + view_dir[1] * view_dir[1] +
 				   view_dir[2] * view_dir[2] > 0)))
@@ -539,6 +588,7 @@ enum umb_status umb_render_normals_png(const struct umb_mesh *mesh, const double
 		return st;
 	cell_rects(&cv.lo, 0, cell, view);
 	umb_gl_camera_fit(&cam, mesh, view_dir, NULL);
+	fit_common_zoom(mesh, &cam, (const int (*)[4])&view, 1);
 	panel_style(&cv, view, &style);
 	style.mode = UMB_GL_MODE_NDOTV;
 	style.normals = 1;
@@ -548,8 +598,9 @@ enum umb_status umb_render_normals_png(const struct umb_mesh *mesh, const double
 	if (st)
 		goto done;
 	dir_label(view_dir, d, sizeof d);
-	snprintf(title, sizeof title, "normals, seen from %s   (%zu facets)", d, mesh->n_facets);
-	text_centred(&cv, cell[0], cell[2], cell[1] + 3 * cv.lo.fs, cv.lo.fs, ink, title);
+	snprintf(title, sizeof title, "normals seen from %s", d);
+	snprintf(sub, sizeof sub, "%zu facets, colour n.v", mesh->n_facets);
+	title_lines(&cv, cell, title, sub);
 	triad_labels(&cv, &cam, &style, view);
 	fill_rect(&cv, 0, cv.lo.height - cv.lo.legend_h, cv.lo.width, 1, faint);
 	legend_normals(&cv);

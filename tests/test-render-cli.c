@@ -1,0 +1,244 @@
+/* umbra render: the command line (exit status, PNG size, determinism across
+ * runs and llvmpipe thread counts, bad input leaves no file).  The pixel
+ * contents are checked in test-render.c. */
+#include <glib.h>
+#include <glib/gstdio.h>
+#include <string.h>
+#include <sys/wait.h>
+
+#include "testutil.h"
+#include "umbra-config.h"
+
+struct run {
+	int status;
+	gchar *out, *err;
+};
+
+/* Run umbra with argv (NULL-terminated, without the program), extra env
+ * "NAME=VALUE" or NULL. */
+static void run_umbra(const char *const *args, const char *env_kv, struct run *r)
+{
+	GPtrArray *argv = g_ptr_array_new();
+	GError *gerr = NULL;
+	gchar **envp = g_get_environ();
+	g_ptr_array_add(argv, (gpointer)umb_test_exe());
+	for (const char *const *a = args; *a; a++)
+		g_ptr_array_add(argv, (gpointer)*a);
+	g_ptr_array_add(argv, NULL);
+	if (env_kv) {
+		gchar **kv = g_strsplit(env_kv, "=", 2);
+		envp = g_environ_setenv(envp, kv[0], kv[1], TRUE);
+		g_strfreev(kv);
+	}
+	int wait = 0;
+	gboolean ok = g_spawn_sync(NULL, (gchar **)argv->pdata, envp, G_SPAWN_DEFAULT, NULL, NULL,
+				   &r->out, &r->err, &wait, &gerr);
+	g_assert_no_error(gerr);
+	g_assert_true(ok);
+	r->status = WIFEXITED(wait) ? WEXITSTATUS(wait) : 128 + WTERMSIG(wait);
+	g_ptr_array_free(argv, TRUE);
+	g_strfreev(envp);
+}
+
+static void run_free(struct run *r)
+{
+	g_free(r->out);
+	g_free(r->err);
+}
+
+/* Width and height from the IHDR chunk of a PNG file (-1 if not a PNG). */
+static void png_size(const char *path, int *w, int *h)
+{
+	gchar *buf = NULL;
+	gsize len = 0;
+	*w = *h = -1;
+	if (!g_file_get_contents(path, &buf, &len, NULL))
+		return;
+	const guchar *b = (const guchar *)buf;
+	if (len >= 24 && !memcmp(b, "\x89PNG\r\n\x1a\n", 8) && !memcmp(b + 12, "IHDR", 4)) {
+		*w = (int)((guint32)b[16] << 24 | (guint32)b[17] << 16 | (guint32)b[18] << 8 | b[19]);
+		*h = (int)((guint32)b[20] << 24 | (guint32)b[21] << 16 | (guint32)b[22] << 8 | b[23]);
+	}
+	g_free(buf);
+}
+
+static int same_bytes(const char *a, const char *b)
+{
+	gchar *x = NULL, *y = NULL;
+	gsize lx = 0, ly = 0;
+	int same = g_file_get_contents(a, &x, &lx, NULL) && g_file_get_contents(b, &y, &ly, NULL) &&
+		   lx == ly && memcmp(x, y, lx) == 0;
+	g_free(x);
+	g_free(y);
+	return same;
+}
+
+static int n_entries(const char *dir)
+{
+	GDir *d = g_dir_open(dir, 0, NULL);
+	int n = 0;
+	while (d && g_dir_read_name(d))
+		n++;
+	if (d)
+		g_dir_close(d);
+	return n;
+}
+
+struct fixture {
+	char *dir, *mesh, *flipped;
+};
+
+static void fx_setup(struct fixture *fx, gconstpointer data)
+{
+	GError *gerr = NULL;
+	fx->dir = g_dir_make_tmp("umbra-render-cli-XXXXXX", &gerr);
+	g_assert_no_error(gerr);
+	fx->mesh = umb_test_src_path("meshes/generated/sat.obj");
+	fx->flipped = umb_test_src_path("meshes/generated/sat_flipped.obj");
+}
+
+static void fx_teardown(struct fixture *fx, gconstpointer data)
+{
+	GDir *d = g_dir_open(fx->dir, 0, NULL);
+	const char *name;
+	while (d && (name = g_dir_read_name(d))) {
+		char *p = g_build_filename(fx->dir, name, NULL);
+		g_unlink(p);
+		g_free(p);
+	}
+	if (d)
+		g_dir_close(d);
+	g_rmdir(fx->dir);
+	g_free(fx->dir);
+	g_free(fx->mesh);
+	g_free(fx->flipped);
+}
+
+static void test_six_default(struct fixture *fx, gconstpointer data)
+{
+	struct run r;
+	int w, h;
+	char *png = g_build_filename(fx->dir, "six.png", NULL);
+	const char *args[] = { "render", fx->mesh, "-o", png, NULL };
+	run_umbra(args, NULL, &r);
+	if (r.status)
+		g_error("umbra render exited %d: %s", r.status, r.err);
+	png_size(png, &w, &h);
+	g_assert_cmpint(w, ==, 1200);
+	g_assert_cmpint(h, ==, 800);
+	g_assert_cmpint(n_entries(fx->dir), ==, 1); /* no temporary file left */
+	run_free(&r);
+	g_free(png);
+}
+
+static void test_dir_normals_size(struct fixture *fx, gconstpointer data)
+{
+	struct run r;
+	int w, h;
+	char *a = g_build_filename(fx->dir, "dir.png", NULL);
+	char *b = g_build_filename(fx->dir, "normals.png", NULL);
+	const char *args1[] = { "render", fx->flipped, "-o", a, "--dir", "1,0.5,0.2", "--size",
+				"400x300", "-q", NULL };
+	run_umbra(args1, NULL, &r);
+	g_assert_cmpint(r.status, ==, 0);
+	g_assert_cmpstr(r.err, ==, "");
+	png_size(a, &w, &h);
+	g_assert_cmpint(w, ==, 400);
+	g_assert_cmpint(h, ==, 300);
+	run_free(&r);
+	const char *args2[] = { "render", fx->flipped, "-o", b, "--normals", "--size", "320x320", NULL };
+	run_umbra(args2, NULL, &r);
+	g_assert_cmpint(r.status, ==, 0);
+	png_size(b, &w, &h);
+	g_assert_cmpint(w, ==, 320);
+	run_free(&r);
+	g_free(a);
+	g_free(b);
+}
+
+/* Same bytes twice, and with llvmpipe on one thread instead of several. */
+static void test_deterministic(struct fixture *fx, gconstpointer data)
+{
+	struct run r;
+	char *a = g_build_filename(fx->dir, "a.png", NULL);
+	char *b = g_build_filename(fx->dir, "b.png", NULL);
+	char *c = g_build_filename(fx->dir, "c.png", NULL);
+	const char *args_a[] = { "render", fx->flipped, "-o", a, "--size", "600x400", NULL };
+	const char *args_b[] = { "render", fx->flipped, "-o", b, "--size", "600x400", NULL };
+	const char *args_c[] = { "render", fx->flipped, "-o", c, "--size", "600x400", NULL };
+	run_umbra(args_a, NULL, &r);
+	g_assert_cmpint(r.status, ==, 0);
+	run_free(&r);
+	run_umbra(args_b, NULL, &r);
+	g_assert_cmpint(r.status, ==, 0);
+	run_free(&r);
+	run_umbra(args_c, "LP_NUM_THREADS=1", &r);
+	g_assert_cmpint(r.status, ==, 0);
+	run_free(&r);
+	g_assert_true(same_bytes(a, b));
+	g_assert_true(same_bytes(a, c));
+	g_free(a);
+	g_free(b);
+	g_free(c);
+}
+
+/* Bad input: exit status 2, a message naming the culprit, no output file. */
+static void test_bad_input(struct fixture *fx, gconstpointer data)
+{
+	char *png = g_build_filename(fx->dir, "bad.png", NULL);
+	char *nodir = g_build_filename(fx->dir, "missing", "x.png", NULL);
+	char *nomesh = g_build_filename(fx->dir, "nothing.obj", NULL);
+	struct {
+		const char *args[12];
+		const char *needle;
+	} cases[] = {
+		{ { "render", fx->mesh, "-o", png, "--size", "0x5", NULL }, "--size" },
+		{ { "render", fx->mesh, "-o", png, "--size", "big", NULL }, "--size" },
+		{ { "render", fx->mesh, "-o", png, "--size", "20x20", NULL }, "20x20" },
+		{ { "render", fx->mesh, "-o", png, "--dir", "0,0,0", NULL }, "--dir" },
+		{ { "render", fx->mesh, "-o", png, "--dir", "1,2", NULL }, "--dir" },
+		{ { "render", fx->mesh, "-o", png, "--six", "--dir", "1,0,0", NULL }, "one of" },
+		{ { "render", fx->mesh, "-o", png, "--spacing", "-1", NULL }, "--spacing" },
+		{ { "render", fx->mesh, NULL }, "-o" },
+		{ { "render", nomesh, "-o", png, NULL }, "nothing.obj" },
+		{ { "render", fx->mesh, "-o", nodir, NULL }, "x.png" },
+		{ { "render", fx->mesh, "-o", png, "--bogus", NULL }, "bogus" },
+	};
+	for (size_t i = 0; i < G_N_ELEMENTS(cases); i++) {
+		struct run r;
+		run_umbra(cases[i].args, NULL, &r);
+		if (r.status != 2 || !strstr(r.err, cases[i].needle))
+			g_error("case %zu: exit %d, stderr '%s' (want 2 and '%s')", i, r.status, r.err,
+				cases[i].needle);
+		g_assert_cmpint(n_entries(fx->dir), ==, 0);
+		run_free(&r);
+	}
+	g_free(png);
+	g_free(nodir);
+	g_free(nomesh);
+}
+
+static void test_help(void)
+{
+	struct run r;
+	const char *args[] = { "render", "--help", NULL };
+	run_umbra(args, NULL, &r);
+	g_assert_cmpint(r.status, ==, 0);
+	g_assert_nonnull(strstr(r.out, "--normals"));
+	g_assert_nonnull(strstr(r.out, "--materials"));
+	run_free(&r);
+}
+
+int main(int argc, char **argv)
+{
+	g_test_init(&argc, &argv, NULL);
+	g_test_add_func("/render-cli/help", test_help);
+#if UMBRA_HAVE_OSMESA
+#define ADD(path, fn) g_test_add(path, struct fixture, NULL, fx_setup, fn, fx_teardown)
+	ADD("/render-cli/six-default", test_six_default);
+	ADD("/render-cli/dir-normals-size", test_dir_normals_size);
+	ADD("/render-cli/deterministic", test_deterministic);
+	ADD("/render-cli/bad-input", test_bad_input);
+#endif
+	return g_test_run();
+}
