@@ -78,6 +78,7 @@ endforeach
 
 # Benchmarks (meson benchmark(), never timed unit tests).
 bench_programs = [
+  ['tables', [umbra_prep_dep, declare_dependency(include_directories: include_directories('../lib/prep'))]],
   ['atmos', [umbra_rt_dep]],
 ]
 foreach b : bench_programs

@@ -1,0 +1,298 @@
+/* Benchmark of table generation on the largest real mesh (meshes/nasa42/HST.obj):
+ *  (a) raw Embree throughput for the very rays the generator casts (same sample
+ *      points, origins and directions as lib/prep/illum.c), traced in 16-wide
+ *      packets in a tight loop on 2 threads: closest hit (rtcIntersect16) and
+ *      occlusion (rtcOccluded16, which illum.c uses);
+ *  (b) table generation (umb_tablegen_fill, 2 threads) rays/s on the same directions;
+ *  (c) wall time of a 5-degree full-sphere SRP table at the default spacing, and
+ *      the 1-degree estimate from it (same rays per direction on average).
+ * Arguments: [--no-full] skips (c).  Figures are printed; nothing is asserted
+ * except that the generator ran. */
+#include "embree_internal.h"
+
+#include <math.h>
+#include <pthread.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "umbra/illum.h"
+#include "umbra/material.h"
+#include "umbra/mesh.h"
+#include "umbra/table.h"
+#include "umbra/tablegen.h"
+#include "umbra/vecmath.h"
+
+#define NT 2
+
+static double now_s(void)
+{
+	struct timespec ts;
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+/* Rays of one direction, as illum.c builds them (origins in Embree's frame). */
+struct rays {
+	size_t n, cap;
+	float *org; /* [3 n] */
+	float dir[3];
+};
+
+static void rays_add(struct rays *r, const float o[3])
+{
+	if (r->n == r->cap) {
+		r->cap = r->cap ? 2 * r->cap : 1 << 16;
+		r->org = realloc(r->org, 3 * r->cap * sizeof *r->org);
+	}
+	memcpy(r->org + 3 * r->n++, o, 3 * sizeof *o);
+}
+
+static void make_rays(const struct umb_scene *s, const double u[3], double spacing, struct rays *r)
+{
+	const struct umb_mesh *m = s->mesh;
+	r->n = 0;
+	for (int c = 0; c < 3; c++)
+		r->dir[c] = (float)u[c];
+	for (size_t f = 0; f < m->n_facets; f++) {
+		const double *n = m->normals + 3 * f;
+		if (!(umb_v3_dot(n, u) > 0))
+			continue;
+		const uint32_t *t = m->indices + 3 * f;
+		const double *a = m->vertices + 3 * t[0], *b = m->vertices + 3 * t[1];
+		const double *c = m->vertices + 3 * t[2];
+		double e1[3], e2[3], e3[3], p[3], o[3];
+		umb_v3_sub(e1, b, a);
+		umb_v3_sub(e2, c, a);
+		umb_v3_sub(e3, c, b);
+		double len = fmax(umb_v3_norm(e1), fmax(umb_v3_norm(e2), umb_v3_norm(e3)));
+		double kk = ceil(len / spacing);
+		unsigned k = !(kk >= 1) ? 1 : (kk > 4096 ? 4096 : (unsigned)kk);
+		double ik = 1.0 / k;
+		for (unsigned j = 0; j < k; j++)
+			for (unsigned i = 0; i + j < k; i++)
+				for (int up = 0; up < 2; up++) {
+					if (!up && i + j + 2 > k)
+						continue;
+					double si = (i + (up ? 1.0 : 2.0) / 3.0) * ik;
+					double tj = (j + (up ? 1.0 : 2.0) / 3.0) * ik;
+					float ol[3];
+					for (int q = 0; q < 3; q++)
+						p[q] = a[q] + si * e1[q] + tj * e2[q];
+					umb_v3_axpy(o, p, s->eps_m, n);
+					umb_scene_to_local(s, o, ol);
+					rays_add(r, ol);
+				}
+	}
+}
+
+/* Trace every ray; returns the number of hits (so nothing is optimised away). */
+static size_t trace_closest(const struct umb_scene *s, const struct rays *r)
+{
+	struct RTCRayHit16 rh __attribute__((aligned(64)));
+	int valid[16] __attribute__((aligned(64)));
+	struct RTCIntersectContext ctx;
+	size_t hits = 0;
+	rtcInitIntersectContext(&ctx);
+	ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+	for (size_t base = 0; base < r->n; base += 16) {
+		int n = r->n - base < 16 ? (int)(r->n - base) : 16;
+		for (int i = 0; i < 16; i++) {
+			const float *o = r->org + 3 * (base + (i < n ? i : 0));
+			valid[i] = i < n ? -1 : 0;
+			rh.ray.org_x[i] = o[0];
+			rh.ray.org_y[i] = o[1];
+			rh.ray.org_z[i] = o[2];
+			rh.ray.dir_x[i] = r->dir[0];
+			rh.ray.dir_y[i] = r->dir[1];
+			rh.ray.dir_z[i] = r->dir[2];
+			rh.ray.tnear[i] = 0;
+			rh.ray.tfar[i] = INFINITY;
+			rh.ray.mask[i] = 0xFFFFFFFFu;
+			rh.ray.time[i] = 0;
+			rh.ray.flags[i] = 0;
+			rh.ray.id[i] = i;
+			rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+		}
+		rtcIntersect16(valid, s->rtc, &ctx, &rh);
+		for (int i = 0; i < n; i++)
+			hits += rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID;
+	}
+	return hits;
+}
+
+static size_t trace_occluded(const struct umb_scene *s, const struct rays *r)
+{
+	struct umb_occ_packet pk __attribute__((aligned(64)));
+	struct RTCIntersectContext ctx;
+	size_t hits = 0;
+	rtcInitIntersectContext(&ctx);
+	ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+	umb_occ_packet_reset(&pk, r->dir, INFINITY);
+	for (size_t i = 0; i < r->n; i++) {
+		umb_occ_packet_add(&pk, r->org + 3 * i, INFINITY);
+		if (pk.n == 16 || i + 1 == r->n) {
+			umb_occ_packet_trace(s, &pk, &ctx);
+			for (int l = 0; l < pk.n; l++)
+				hits += umb_occ_packet_hit(&pk, l);
+			umb_occ_packet_clear(&pk);
+			for (int l = 0; l < 16; l++)
+				pk.ray.tfar[l] = INFINITY;
+		}
+	}
+	return hits;
+}
+
+struct raw_job {
+	const struct umb_scene *s;
+	const struct umb_table *t;
+	double spacing;
+	pthread_barrier_t bar;
+	double t_closest, t_occ; /* wall seconds of the traced phases */
+	size_t rays, hits;
+	int id_next;
+};
+
+struct raw_arg {
+	struct raw_job *j;
+	int id;
+};
+
+/* Directions in rounds of NT: build (untimed), barrier, trace, barrier. */
+static void *raw_worker(void *arg)
+{
+	struct raw_arg *a = arg;
+	struct raw_job *j = a->j;
+	struct rays r = { 0 };
+	size_t nd = umb_table_n_dirs(j->t), rounds = (nd + NT - 1) / NT;
+	unsigned fp = umb_fp_enter();
+	for (size_t k = 0; k < rounds; k++) {
+		size_t d = k * NT + (size_t)a->id;
+		double u[3], t0 = 0;
+		r.n = 0;
+		if (d < nd) {
+			umb_table_dir(j->t, d, u, NULL, NULL);
+			make_rays(j->s, u, j->spacing, &r);
+		}
+		for (int mode = 0; mode < 2; mode++) {
+			pthread_barrier_wait(&j->bar);
+			if (a->id == 0)
+				t0 = now_s();
+			size_t h = mode == 0 ? trace_closest(j->s, &r) : trace_occluded(j->s, &r);
+			pthread_barrier_wait(&j->bar);
+			if (a->id == 0) {
+				if (mode == 0)
+					j->t_closest += now_s() - t0;
+				else
+					j->t_occ += now_s() - t0;
+			}
+			__atomic_add_fetch(&j->hits, h, __ATOMIC_RELAXED);
+		}
+		__atomic_add_fetch(&j->rays, r.n, __ATOMIC_RELAXED);
+	}
+	umb_fp_leave(fp);
+	free(r.org);
+	return NULL;
+}
+
+static struct umb_table *new_table(double az_step, double el_step, size_t stride_unused)
+{
+	double *az, *el;
+	size_t naz, nel, nch;
+	const struct umb_table_channel *ch;
+	struct umb_table *t = NULL;
+	struct umb_err err = { 0 };
+	(void)stride_unused;
+	if (umb_table_grid_full(UMB_TABLE_AXIS_AZ, az_step, &az, &naz, &err) ||
+	    umb_table_grid_full(UMB_TABLE_AXIS_EL, el_step, &el, &nel, &err))
+		return NULL;
+	umb_tablegen_channels(UMB_TABLEGEN_SRP, &ch, &nch);
+	if (umb_table_new("srp", az, naz, el, nel, ch, nch, &t, &err))
+		t = NULL;
+	free(az);
+	free(el);
+	return t;
+}
+
+int main(int argc, char **argv)
+{
+	const char *top = getenv("UMBRA_SOURCE_DIR");
+	char mesh_path[4096], mats_path[4096];
+	struct umb_mesh *m = NULL;
+	struct umb_materials *mats = NULL;
+	struct umb_scene *s = NULL;
+	struct umb_err err = { 0 };
+	int full = !(argc > 1 && !strcmp(argv[1], "--no-full"));
+	snprintf(mesh_path, sizeof mesh_path, "%s/meshes/nasa42/HST.obj", top ? top : ".");
+	snprintf(mats_path, sizeof mats_path, "%s/meshes/nasa42/HST.materials.ini", top ? top : ".");
+	if (umb_mesh_load(mesh_path, NULL, &m, NULL, &err) || umb_materials_load(mats_path, &mats, &err) ||
+	    umb_scene_new(m, &s, &err)) {
+		fprintf(stderr, "bench-tables: %s\n", err.msg);
+		return 1;
+	}
+	struct umb_surface *surf = calloc(m->n_facets, sizeof *surf);
+	umb_materials_assign(mats, m, surf, NULL);
+	double spacing = umb_illum_default_spacing(s);
+	printf("mesh %s: %zu facets, size %.3f m, default spacing %.4g m\n", mesh_path, m->n_facets,
+	       umb_mesh_size(m), spacing);
+
+	/* (a) and (b) on a 30-degree full-sphere grid (84 directions) */
+	struct umb_table *t = new_table(30, 30, 0);
+	struct raw_job j;
+	memset(&j, 0, sizeof j);
+	j.s = s;
+	j.t = t;
+	j.spacing = spacing;
+	pthread_barrier_init(&j.bar, NULL, NT);
+	pthread_t tid[NT];
+	struct raw_arg args[NT];
+	for (int i = 0; i < NT; i++) {
+		args[i].j = &j;
+		args[i].id = i;
+		pthread_create(&tid[i], NULL, raw_worker, &args[i]);
+	}
+	for (int i = 0; i < NT; i++)
+		pthread_join(tid[i], NULL);
+	pthread_barrier_destroy(&j.bar);
+	double raw_closest = j.rays / j.t_closest, raw_occ = j.rays / j.t_occ;
+	printf("(a) raw Embree, %d threads, %zu directions, %zu rays: closest hit %.4g rays/s, "
+	       "occlusion %.4g rays/s\n", NT, umb_table_n_dirs(t), j.rays, raw_closest, raw_occ);
+
+	struct umb_tablegen_options o;
+	struct umb_tablegen_stats st;
+	umb_tablegen_options_default(&o);
+	umb_tablegen_default_ref(m, o.r_ref_m);
+	o.threads = NT;
+	double t0 = now_s();
+	if (umb_tablegen_fill(s, surf, &o, t, &st, &err)) {
+		fprintf(stderr, "bench-tables: %s\n", err.msg);
+		return 1;
+	}
+	double tg = now_s() - t0, gen = st.rays / tg;
+	printf("(b) table generation, %d threads: %zu rays in %.3f s, %.4g rays/s (rays %s the raw set)\n",
+	       NT, st.rays, tg, gen, st.rays == j.rays ? "equal to" : "DIFFER from");
+	printf("    ratio (b)/(a): %.3f against closest hit, %.3f against occlusion (target >= 0.7)\n",
+	       gen / raw_closest, gen / raw_occ);
+	umb_table_free(t);
+
+	if (full) {
+		t = new_table(5, 5, 0);
+		t0 = now_s();
+		if (umb_tablegen_fill(s, surf, &o, t, &st, &err)) {
+			fprintf(stderr, "bench-tables: %s\n", err.msg);
+			return 1;
+		}
+		double w5 = now_s() - t0;
+		printf("(c) 5-degree full-sphere SRP table, default spacing, %d threads: %zu directions, "
+		       "%zu rays, %.1f s wall (%.4g rays/s)\n", NT, st.directions, st.rays, w5, st.rays / w5);
+		printf("    1-degree estimate: 65160 directions -> %.0f s (%.1f min)\n",
+		       w5 * 65160.0 / st.directions, w5 * 65160.0 / st.directions / 60);
+		umb_table_free(t);
+	}
+	free(surf);
+	umb_scene_free(s);
+	umb_materials_free(mats);
+	umb_mesh_free(m);
+	return 0;
+}
