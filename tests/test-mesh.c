@@ -8,6 +8,7 @@
 #include <glib/gstdio.h>
 
 #include "umbra/mesh.h"
+#include "umbra/mesh_export.h"
 #include "umbra/sha256.h"
 #include "testutil.h"
 
@@ -349,6 +350,74 @@ static void test_nasa42(void)
 	}
 }
 
+/* Export then load gives the same facets in the same order, with materials
+ * (and groups) where the format has them; nothing else is left in the folder. */
+static void test_export_roundtrip(void)
+{
+	static const struct { const char *name; int materials, groups; } outs[] = {
+		{ "out.obj", 1, 1 }, { "out.stl", 0, 0 }, { "out.ply", 0, 0 }, { "out.gltf", 1, 1 },
+		{ "out.glb", 1, 1 }, { "out.dae", 1, 1 }, { "out.fbx", 1, 1 }, { "out.3ds", 0, 0 },
+	};
+	struct umb_mesh *ref = load_ok("meshes/generated/sat.obj", NULL, NULL);
+	char *dir = g_dir_make_tmp("umbra-export-XXXXXX", NULL);
+
+	for (size_t i = 0; i < sizeof outs / sizeof outs[0]; i++) {
+		char *path = g_build_filename(dir, outs[i].name, NULL);
+		struct umb_mesh *m = NULL;
+		struct umb_err err = { 0 };
+		if (umb_mesh_export(ref, path, NULL, &err) != UMB_OK)
+			g_error("export %s: %s", outs[i].name, err.msg);
+		if (umb_mesh_load(path, NULL, &m, NULL, &err) != UMB_OK)
+			g_error("reload %s: %s", outs[i].name, err.msg);
+		g_test_message("%s: %zu facets, %zu materials, %zu groups", outs[i].name, m->n_facets,
+			       m->n_materials, m->n_groups);
+		g_assert_cmpuint(m->n_facets, ==, ref->n_facets);
+		for (size_t k = 0; k < m->n_facets; k++) {
+			if (!same_facet(ref, k, m, k, 1e-6))
+				g_error("%s: facet %zu differs after the round trip", outs[i].name, k);
+			if (outs[i].materials && strcmp(mat_of(m, k), mat_of(ref, k)))
+				g_error("%s: facet %zu material %s, expected %s", outs[i].name, k,
+					mat_of(m, k), mat_of(ref, k));
+			if (outs[i].groups && strcmp(m->group_names[m->facet_group[k]],
+						     ref->group_names[ref->facet_group[k]]))
+				g_error("%s: facet %zu group %s", outs[i].name, k,
+					m->group_names[m->facet_group[k]]);
+		}
+		umb_mesh_free(m);
+		g_free(path);
+	}
+	/* only the outputs (and their .mtl/.bin companions) are in the folder */
+	{
+		GDir *d = g_dir_open(dir, 0, NULL);
+		const char *name;
+		while ((name = g_dir_read_name(d))) {
+			char *p = g_build_filename(dir, name, NULL);
+			g_test_message("left: %s", name);
+			g_assert_true(g_str_has_prefix(name, "out."));
+			g_unlink(p);
+			g_free(p);
+		}
+		g_dir_close(d);
+	}
+	g_rmdir(dir);
+	g_free(dir);
+	umb_mesh_free(ref);
+}
+
+static void test_export_errors(void)
+{
+	struct umb_mesh *ref = load_ok("meshes/generated/cube.obj", NULL, NULL);
+	struct umb_err err = { 0 };
+
+	g_assert_cmpint(umb_mesh_export(ref, "/nonexistent/dir/out.obj", NULL, &err), ==, UMB_ERR_IO);
+	g_assert_nonnull(strstr(err.msg, "/nonexistent/dir/out.obj"));
+	g_assert_cmpint(umb_mesh_export(ref, "out.unknownext", NULL, &err), ==, UMB_ERR_INVALID);
+	g_assert_nonnull(strstr(err.msg, "extension"));
+	g_assert_cmpint(umb_mesh_export(ref, "out.obj", "no-such-format", &err), ==, UMB_ERR_INVALID);
+	g_assert_false(g_file_test("out.obj", G_FILE_TEST_EXISTS));
+	umb_mesh_free(ref);
+}
+
 int main(int argc, char **argv)
 {
 	g_test_init(&argc, &argv, NULL);
@@ -360,5 +429,7 @@ int main(int argc, char **argv)
 	g_test_add_func("/mesh/load/two-sided", test_two_sided);
 	g_test_add_func("/mesh/load/bad-input", test_bad_input);
 	g_test_add_func("/mesh/load/nasa42", test_nasa42);
+	g_test_add_func("/mesh/export/roundtrip", test_export_roundtrip);
+	g_test_add_func("/mesh/export/errors", test_export_errors);
 	return g_test_run();
 }

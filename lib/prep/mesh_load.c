@@ -550,6 +550,13 @@ enum umb_status umb_mesh_load(const char *path, const struct umb_mesh_load_optio
 			s = name.data;
 		b.mat_map[i] = name_index(b.mat_names, b.mat_lookup, s);
 	}
+	/* assimp's 3DS importer turns the file's Z-up axes into Y-up with a
+	 * rotation of the root node (x, y, z) -> (x, z, -y); undo it so that the
+	 * body frame is the file's frame, as for every other format */
+	if (has_ext(path, "3ds")) {
+		const struct xform undo = { { 1, 0, 0, 0, 0, 0, -1, 0, 0, 1, 0, 0 } };
+		ident = undo;
+	}
 	if ((st = walk(&b, scene->mRootNode, &ident, 0, err)))
 		goto done;
 

@@ -8,6 +8,7 @@ prep_sources = files(
   'mesh_load.c',
   'material.c',
   'mesh_validate.c',
+  'mesh_export.c',
 )
 
 prep_deps = [umbra_rt_dep, glib_dep, assimp_dep, embree_dep, thread_dep]

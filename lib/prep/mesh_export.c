@@ -1,0 +1,381 @@
+/* Mesh export through assimp (aiExportScene).
+ *
+ * The scene is built here in C: one node per run of facets of the same group
+ * (child of the root, in facet order), one aiMesh per run of the same
+ * material inside it, so that loading the file again walks the facets in the
+ * same order.  Materials carry their name (and a neutral grey colour). */
+#include "umbra/mesh_export.h"
+
+#include <errno.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <assimp/cexport.h>
+#include <assimp/cimport.h>
+#include <assimp/material.h>
+#include <assimp/scene.h>
+#include <glib.h>
+#include <glib/gstdio.h>
+
+static const struct {
+	const char *ext, *format;
+} by_ext[] = {
+	{ "obj", "obj" }, { "stl", "stlb" }, { "ply", "plyb" }, { "gltf", "gltf2" },
+	{ "glb", "glb2" }, { "dae", "collada" }, { "fbx", "fbxa" }, { "3ds", "3ds" },
+};
+
+const char *umb_mesh_export_format_for(const char *path)
+{
+	const char *dot = strrchr(path, '.');
+	const char *slash = strrchr(path, '/');
+	if (!dot || (slash && dot < slash))
+		return NULL;
+	for (size_t i = 0; i < sizeof by_ext / sizeof by_ext[0]; i++)
+		if (!g_ascii_strcasecmp(dot + 1, by_ext[i].ext))
+			return by_ext[i].format;
+	return NULL;
+}
+
+static int format_known(const char *id)
+{
+	size_t n = aiGetExportFormatCount();
+	int found = 0;
+	for (size_t i = 0; i < n && !found; i++) {
+		const struct aiExportFormatDesc *d = aiGetExportFormatDescription(i);
+		found = d && !strcmp(d->id, id);
+		aiReleaseExportFormatDescription(d);
+	}
+	return found;
+}
+
+static void set_ai_string(struct aiString *s, const char *text)
+{
+	size_t n = strlen(text);
+	if (n >= sizeof s->data)
+		n = sizeof s->data - 1;
+	memcpy(s->data, text, n);
+	s->data[n] = '\0';
+	s->length = (uint32_t)n;
+}
+
+/* Material property holding raw bytes. */
+static struct aiMaterialProperty *new_prop(const char *key, enum aiPropertyTypeInfo type,
+					   const void *data, size_t len)
+{
+	struct aiMaterialProperty *p = calloc(1, sizeof *p);
+	if (!p || !(p->mData = malloc(len))) {
+		free(p);
+		return NULL;
+	}
+	set_ai_string(&p->mKey, key);
+	p->mType = type;
+	p->mDataLength = (unsigned)len;
+	memcpy(p->mData, data, len);
+	return p;
+}
+
+/* assimp stores a string property as a 32-bit length, the bytes and a NUL. */
+static struct aiMaterialProperty *new_string_prop(const char *key, const char *value)
+{
+	size_t n = strlen(value);
+	uint32_t len32 = (uint32_t)n;
+	char *buf = malloc(4 + n + 1);
+	struct aiMaterialProperty *p;
+	if (!buf)
+		return NULL;
+	memcpy(buf, &len32, 4);
+	memcpy(buf + 4, value, n + 1);
+	p = new_prop(key, aiPTI_String, buf, 4 + n + 1);
+	free(buf);
+	return p;
+}
+
+static void free_material(struct aiMaterial *m)
+{
+	if (!m)
+		return;
+	for (unsigned i = 0; i < m->mNumProperties; i++) {
+		if (m->mProperties[i])
+			free(m->mProperties[i]->mData);
+		free(m->mProperties[i]);
+	}
+	free(m->mProperties);
+	free(m);
+}
+
+static struct aiMaterial *new_material(const char *name)
+{
+	static const float grey[4] = { 0.7f, 0.7f, 0.7f, 1.0f };
+	struct aiMaterial *m = calloc(1, sizeof *m);
+	if (!m || !(m->mProperties = calloc(2, sizeof *m->mProperties))) {
+		free(m);
+		return NULL;
+	}
+	m->mNumAllocated = 2;
+	m->mProperties[0] = new_string_prop("?mat.name", name);
+	m->mProperties[1] = new_prop("$clr.diffuse", aiPTI_Float, grey, sizeof grey);
+	m->mNumProperties = 2;
+	if (!m->mProperties[0] || !m->mProperties[1]) {
+		free_material(m);
+		return NULL;
+	}
+	return m;
+}
+
+static void free_scene(struct aiScene *s)
+{
+	if (!s)
+		return;
+	for (unsigned i = 0; i < s->mNumMeshes; i++) {
+		struct aiMesh *am = s->mMeshes[i];
+		if (!am)
+			continue;
+		for (unsigned f = 0; f < am->mNumFaces; f++)
+			free(am->mFaces[f].mIndices);
+		free(am->mFaces);
+		free(am->mVertices);
+		free(am);
+	}
+	free(s->mMeshes);
+	for (unsigned i = 0; i < s->mNumMaterials; i++)
+		free_material(s->mMaterials[i]);
+	free(s->mMaterials);
+	if (s->mRootNode) {
+		for (unsigned i = 0; i < s->mRootNode->mNumChildren; i++) {
+			free(s->mRootNode->mChildren[i]->mMeshes);
+			free(s->mRootNode->mChildren[i]);
+		}
+		free(s->mRootNode->mChildren);
+		free(s->mRootNode);
+	}
+	free(s);
+}
+
+static void identity(struct aiMatrix4x4 *m)
+{
+	memset(m, 0, sizeof *m);
+	m->a1 = m->b2 = m->c3 = m->d4 = 1;
+}
+
+/* aiMesh of facets [k0, k1), vertices renumbered locally. */
+static struct aiMesh *make_mesh(const struct umb_mesh *mesh, size_t k0, size_t k1, uint32_t *local)
+{
+	struct aiMesh *am = calloc(1, sizeof *am);
+	size_t nf = k1 - k0, nv = 0;
+	if (!am)
+		return NULL;
+	am->mPrimitiveTypes = aiPrimitiveType_TRIANGLE;
+	am->mMaterialIndex = mesh->facet_material[k0];
+	set_ai_string(&am->mName, mesh->group_names[mesh->facet_group[k0]]);
+	am->mFaces = calloc(nf, sizeof *am->mFaces);
+	am->mVertices = calloc(3 * nf, sizeof *am->mVertices);
+	if (!am->mFaces || !am->mVertices)
+		goto fail;
+	am->mNumFaces = (unsigned)nf;
+	for (size_t k = k0; k < k1; k++)
+		for (int c = 0; c < 3; c++)
+			local[mesh->indices[3 * k + c]] = UINT32_MAX;
+	for (size_t k = k0; k < k1; k++) {
+		struct aiFace *f = &am->mFaces[k - k0];
+		if (!(f->mIndices = malloc(3 * sizeof *f->mIndices)))
+			goto fail;
+		f->mNumIndices = 3;
+		for (int c = 0; c < 3; c++) {
+			uint32_t v = mesh->indices[3 * k + c];
+			if (local[v] == UINT32_MAX) {
+				const double *p = mesh->vertices + 3 * v;
+				am->mVertices[nv].x = (ai_real)p[0];
+				am->mVertices[nv].y = (ai_real)p[1];
+				am->mVertices[nv].z = (ai_real)p[2];
+				local[v] = (uint32_t)nv++;
+			}
+			f->mIndices[c] = local[v];
+		}
+	}
+	am->mNumVertices = (unsigned)nv;
+	return am;
+fail:
+	if (am->mFaces)
+		for (size_t i = 0; i < nf; i++)
+			free(am->mFaces[i].mIndices);
+	free(am->mFaces);
+	free(am->mVertices);
+	free(am);
+	return NULL;
+}
+
+/* per_run: one material per aiMesh.  The STL and PLY exporters run
+ * aiProcess_PreTransformVertices, which joins the meshes of one material and
+ * so reorders facets; distinct materials (same name) keep the order. */
+static struct aiScene *build_scene(const struct umb_mesh *mesh, int per_run)
+{
+	struct aiScene *s = calloc(1, sizeof *s);
+	uint32_t *local = malloc((mesh->n_vertices ? mesh->n_vertices : 1) * sizeof *local);
+	size_t n_runs = 0, n_groups = 0;
+
+	if (!s || !local)
+		goto fail;
+	for (size_t k = 0; k < mesh->n_facets; k++) {
+		if (k == 0 || mesh->facet_group[k] != mesh->facet_group[k - 1])
+			n_groups++;
+		if (k == 0 || mesh->facet_group[k] != mesh->facet_group[k - 1] ||
+		    mesh->facet_material[k] != mesh->facet_material[k - 1])
+			n_runs++;
+	}
+	s->mFlags = AI_SCENE_FLAGS_NON_VERBOSE_FORMAT; /* vertices are shared */
+	s->mMaterials = calloc(per_run ? n_runs : mesh->n_materials ? mesh->n_materials : 1,
+			       sizeof *s->mMaterials);
+	s->mMeshes = calloc(n_runs ? n_runs : 1, sizeof *s->mMeshes);
+	s->mRootNode = calloc(1, sizeof *s->mRootNode);
+	if (!s->mMaterials || !s->mMeshes || !s->mRootNode)
+		goto fail;
+	for (size_t i = 0; !per_run && i < mesh->n_materials; i++) {
+		if (!(s->mMaterials[i] = new_material(mesh->material_names[i])))
+			goto fail;
+		s->mNumMaterials++;
+	}
+	set_ai_string(&s->mRootNode->mName, "umbra");
+	identity(&s->mRootNode->mTransformation);
+	s->mRootNode->mChildren = calloc(n_groups ? n_groups : 1, sizeof(struct aiNode *));
+	if (!s->mRootNode->mChildren)
+		goto fail;
+	for (size_t k0 = 0; k0 < mesh->n_facets;) {
+		size_t g1 = k0, n_mesh = 0;
+		struct aiNode *node = calloc(1, sizeof *node);
+		if (!node)
+			goto fail;
+		s->mRootNode->mChildren[s->mRootNode->mNumChildren++] = node;
+		node->mParent = s->mRootNode;
+		identity(&node->mTransformation);
+		set_ai_string(&node->mName, mesh->group_names[mesh->facet_group[k0]]);
+		while (g1 < mesh->n_facets && mesh->facet_group[g1] == mesh->facet_group[k0])
+			g1++;
+		for (size_t k = k0; k < g1; k++)
+			if (k == k0 || mesh->facet_material[k] != mesh->facet_material[k - 1])
+				n_mesh++;
+		if (!(node->mMeshes = calloc(n_mesh, sizeof *node->mMeshes)))
+			goto fail;
+		for (size_t a = k0; a < g1;) {
+			size_t b = a;
+			while (b < g1 && mesh->facet_material[b] == mesh->facet_material[a])
+				b++;
+			if (!(s->mMeshes[s->mNumMeshes] = make_mesh(mesh, a, b, local)))
+				goto fail;
+			if (per_run) {
+				s->mMeshes[s->mNumMeshes]->mMaterialIndex = s->mNumMaterials;
+				if (!(s->mMaterials[s->mNumMaterials] =
+					      new_material(mesh->material_names[mesh->facet_material[a]])))
+					goto fail;
+				s->mNumMaterials++;
+			}
+			node->mMeshes[node->mNumMeshes++] = s->mNumMeshes++;
+			a = b;
+		}
+		k0 = g1;
+	}
+	free(local);
+	return s;
+fail:
+	free(local);
+	free_scene(s);
+	return NULL;
+}
+
+/* Move every file of tmpdir into dir: companions first, the main file last. */
+static enum umb_status move_out(const char *tmpdir, const char *dir, const char *main_name,
+				const char *path, struct umb_err *err)
+{
+	GDir *d = g_dir_open(tmpdir, 0, NULL);
+	const char *name;
+	enum umb_status st = UMB_OK;
+	char *src, *dst;
+
+	if (!d)
+		return umb_err_set(err, UMB_ERR_IO, "%s: cannot list the temporary export folder", path);
+	while (st == UMB_OK && (name = g_dir_read_name(d))) {
+		if (!strcmp(name, main_name))
+			continue;
+		src = g_build_filename(tmpdir, name, NULL);
+		dst = g_build_filename(dir, name, NULL);
+		if (g_rename(src, dst) != 0)
+			st = umb_err_set(err, UMB_ERR_IO, "%s: cannot rename %s into place: %s", path,
+					 name, g_strerror(errno));
+		g_free(src);
+		g_free(dst);
+	}
+	g_dir_close(d);
+	if (st)
+		return st;
+	src = g_build_filename(tmpdir, main_name, NULL);
+	if (g_rename(src, path) != 0)
+		st = umb_err_set(err, UMB_ERR_IO, "%s: cannot rename into place: %s", path,
+				 g_strerror(errno));
+	g_free(src);
+	return st;
+}
+
+static void remove_dir(const char *tmpdir)
+{
+	GDir *d = g_dir_open(tmpdir, 0, NULL);
+	const char *name;
+	if (d) {
+		while ((name = g_dir_read_name(d))) {
+			char *p = g_build_filename(tmpdir, name, NULL);
+			g_unlink(p);
+			g_free(p);
+		}
+		g_dir_close(d);
+	}
+	g_rmdir(tmpdir);
+}
+
+enum umb_status umb_mesh_export(const struct umb_mesh *mesh, const char *path, const char *format,
+				struct umb_err *err)
+{
+	char *dir = NULL, *base = NULL, *tmpl = NULL, *tmp_path = NULL;
+	struct aiScene *scene = NULL;
+	enum umb_status st;
+
+	if (!mesh || !path || !*path)
+		return umb_err_set(err, UMB_ERR_INVALID, "umb_mesh_export: no mesh or path");
+	if (mesh->n_facets == 0)
+		return umb_err_set(err, UMB_ERR_INVALID, "%s: mesh to export is empty", path);
+	if (!format && !(format = umb_mesh_export_format_for(path)))
+		return umb_err_set(err, UMB_ERR_INVALID,
+				   "%s: cannot tell the format from the extension (use .obj, .stl, "
+				   ".ply, .gltf, .glb, .dae, .fbx or .3ds)", path);
+	if (!format_known(format))
+		return umb_err_set(err, UMB_ERR_INVALID, "%s: assimp has no exporter '%s'", path, format);
+	if (!(scene = build_scene(mesh, !strncmp(format, "stl", 3) || !strncmp(format, "ply", 3))))
+		return umb_err_set(err, UMB_ERR_NOMEM, "%s: out of memory building the export scene", path);
+	dir = g_path_get_dirname(path);
+	base = g_path_get_basename(path);
+	tmpl = g_build_filename(dir, ".umbra-export-XXXXXX", NULL);
+	if (!g_mkdtemp(tmpl)) {
+		st = umb_err_set(err, UMB_ERR_IO, "%s: cannot write in %s: %s", path, dir, g_strerror(errno));
+		g_free(tmpl);
+		tmpl = NULL;
+		goto done;
+	}
+	tmp_path = g_build_filename(tmpl, base, NULL);
+	if (aiExportScene(scene, format, tmp_path, 0) != aiReturn_SUCCESS) {
+		const char *msg = aiGetErrorString();
+		st = umb_err_set(err, UMB_ERR_BACKEND, "%s: assimp export (%s) failed: %s", path, format,
+				 msg && *msg ? msg : "unknown error");
+		goto done;
+	}
+	if (!g_file_test(tmp_path, G_FILE_TEST_IS_REGULAR)) {
+		st = umb_err_set(err, UMB_ERR_BACKEND, "%s: assimp export (%s) wrote no file", path, format);
+		goto done;
+	}
+	st = move_out(tmpl, dir, base, path, err);
+done:
+	if (tmpl)
+		remove_dir(tmpl);
+	free_scene(scene);
+	g_free(dir);
+	g_free(base);
+	g_free(tmpl);
+	g_free(tmp_path);
+	return st;
+}
