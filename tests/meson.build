@@ -80,6 +80,8 @@ endforeach
 bench_programs = [
   ['tables', [umbra_prep_dep, declare_dependency(include_directories: include_directories('../lib/prep'))]],
   ['atmos', [umbra_rt_dep]],
+  ['gravity', [umbra_rt_dep]],
+  ['igrf', [umbra_rt_dep]],
 ]
 foreach b : bench_programs
   exe = executable('bench-' + b[0], 'bench-' + b[0] + '.c', dependencies: b[1])

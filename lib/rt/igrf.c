@@ -104,6 +104,15 @@ static enum umb_status alloc_model(struct umb_igrf **mp, int nmax, int nepochs, 
 		if (*p == '/')
 			base = p + 1;
 	snprintf(m->name, sizeof m->name, "%s", base);
+	for (int mm = 0; mm <= nmax; mm++) {
+		m->kd[mm] = mm <= 1 ? 1.0 : sqrt((2.0 * mm - 1.0) / (2.0 * mm));
+		for (int n = mm + 1; n <= nmax; n++) {
+			int k = NCOEF(n - 1) + mm;
+			double c = 1.0 / sqrt((double)n * n - (double)mm * mm);
+			m->ka[k] = (2.0 * n - 1.0) * c;
+			m->kb[k] = sqrt((double)(n - 1) * (n - 1) - (double)mm * mm) * c;
+		}
+	}
 	*mp = m;
 	return UMB_OK;
 }
@@ -471,14 +480,14 @@ static enum umb_status coeffs_at(const struct umb_igrf *m, double year, int nmax
  * in the geocentric north/east/down frame.  Schmidt functions by the
  * forward-column recursion with their theta derivatives and P/sin(theta),
  * so that the east component is regular at the poles. */
-static void synth(const double *g, const double *h, int nmax, double r_km, double sinlat,
-		  double coslat, double lon, double xyz[3])
+static void synth(const struct umb_igrf *md, const double *g, const double *h, int nmax,
+		  double r_km, double sinlat, double coslat, double lon, double xyz[3])
 {
 	double P[NCOEF(UMB_IGRF_NMAX)], dP[NCOEF(UMB_IGRF_NMAX)], Q[NCOEF(UMB_IGRF_NMAX)];
 	const double ct = sinlat, st = coslat; /* cos and sin of colatitude */
 	P[0] = 1; dP[0] = 0; Q[0] = 0;
 	for (int m = 1; m <= nmax; m++) {
-		double f = m == 1 ? 1.0 : sqrt((2.0 * m - 1.0) / (2.0 * m));
+		double f = md->kd[m];
 		int k = NCOEF(m - 1) + m, kp = NCOEF(m - 2) + m - 1;
 		P[k] = f * st * P[kp];
 		dP[k] = f * (ct * P[kp] + st * dP[kp]);
@@ -487,17 +496,16 @@ static void synth(const double *g, const double *h, int nmax, double r_km, doubl
 	for (int m = 0; m < nmax; m++) {
 		int k = NCOEF(m - 1) + m;         /* (m, m) */
 		int k1 = NCOEF(m) + m;            /* (m+1, m) */
-		double f = sqrt(2.0 * m + 1.0);
+		double f = md->ka[k1]; /* sqrt(2m+1) */
 		P[k1] = f * ct * P[k];
 		dP[k1] = f * (ct * dP[k] - st * P[k]);
 		Q[k1] = f * ct * Q[k];
 		for (int n = m + 2; n <= nmax; n++) {
 			int kn = NCOEF(n - 1) + m, ka = NCOEF(n - 2) + m, kb = NCOEF(n - 3) + m;
-			double a = 2.0 * n - 1.0, b = sqrt((double)(n - 1) * (n - 1) - (double)m * m);
-			double c = 1.0 / sqrt((double)n * n - (double)m * m);
-			P[kn] = (a * ct * P[ka] - b * P[kb]) * c;
-			dP[kn] = (a * (ct * dP[ka] - st * P[ka]) - b * dP[kb]) * c;
-			Q[kn] = (a * ct * Q[ka] - b * Q[kb]) * c;
+			const double a = md->ka[kn], b = md->kb[kn];
+			P[kn] = a * ct * P[ka] - b * P[kb];
+			dP[kn] = a * (ct * dP[ka] - st * P[ka]) - b * dP[kb];
+			Q[kn] = a * ct * Q[ka] - b * Q[kb];
 		}
 	}
 	double cl[UMB_IGRF_NMAX + 1], sl[UMB_IGRF_NMAX + 1];
@@ -576,7 +584,7 @@ static enum umb_status geocentric_xyz(const struct umb_igrf *m, double year, dou
 	enum umb_status st = coeffs_at(m, year, nmax, g, h, extrap, err);
 	if (st)
 		return st;
-	synth(g, h, nmax, r_m / 1000.0, sinlat, coslat, lon, xyz);
+	synth(m, g, h, nmax, r_m / 1000.0, sinlat, coslat, lon, xyz);
 	return UMB_OK;
 }
 

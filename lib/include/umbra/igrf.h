@@ -46,6 +46,11 @@ struct umb_igrf {
 	double valid_end;                  /* last epoch: later dates are extrapolated */
 	double *g, *h;                     /* nepochs x ncoef, index n(n+1)/2 + m (nT) */
 	int ncoef;
+	/* Schmidt recursion constants (filled at load), index n(n+1)/2 + m:
+	 * P_nm = ka t P_n-1,m - kb P_n-2,m; sectorial factor kd[m]. */
+	double ka[(UMB_IGRF_NMAX + 1) * (UMB_IGRF_NMAX + 2) / 2];
+	double kb[(UMB_IGRF_NMAX + 1) * (UMB_IGRF_NMAX + 2) / 2];
+	double kd[UMB_IGRF_NMAX + 1];
 };
 
 /* Load an IGRF coefficient file (format recognised from the content).
