@@ -49,6 +49,7 @@ render_tests = [
 ]
 # command-line tool (tests run the umbra executable)
 tool_tests = [
+  'check',
   'render-cli',
   'tables-cli',
   'info',
