@@ -81,6 +81,7 @@ endforeach
 bench_programs = [
   ['tables', [umbra_prep_dep, declare_dependency(include_directories: include_directories('../lib/prep'))]],
   ['atmos', [umbra_rt_dep]],
+  ['env-ephem', [umbra_rt_dep]],
   ['gravity', [umbra_rt_dep]],
   ['igrf', [umbra_rt_dep]],
 ]

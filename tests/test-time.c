@@ -4,6 +4,8 @@
 
 #include <string.h>
 
+#include <erfa.h>
+
 static struct umb_time at_utc(const char *iso, double dut1)
 {
 	struct umb_utc_cal c;
@@ -182,6 +184,23 @@ static void test_parse_errors(void)
 	g_assert_cmpint(umb_time_from_tt(NAN, 0.0, 0.0, &t, NULL), ==, UMB_ERR_INVALID);
 }
 
+/* TDB - TT against ERFA eraDtdb (Fairhead & Bretagnon 1990, the full
+ * series, geocentre) every 3.7 days 1900-2100.  Tolerance 20 us: USNO Circular
+ * 179 gives ~10 us for the truncated series. */
+static void test_tdb(void)
+{
+	double worst = 0;
+	int n = 0;
+	for (double jd = 2415020.5; jd < 2488070.5; jd += 3.7, n++) {
+		double ref = eraDtdb(jd, 0.0, 0.0, 0.0, 0.0, 0.0);
+		double d = fabs(umb_time_tdb_tt(jd, 0.0) - ref);
+		umb_assert_abs(d, 0.0, 2e-5, "TDB - TT vs eraDtdb (s)");
+		worst = fmax(worst, d);
+	}
+	g_test_message("VALIDATION|time TDB-TT|ERFA eraDtdb (Fairhead & Bretagnon) 1900-2100|%d|"
+		       "%.3g|2e-5|s", n, worst);
+}
+
 static void test_tt_roundtrip(void)
 {
 	struct umb_time a = at_utc("2023-06-15T03:04:05.5", 0.2), b;
@@ -203,5 +222,6 @@ int main(int argc, char **argv)
 	g_test_add_func("/time/add-seconds-leap", test_add_seconds_leap);
 	g_test_add_func("/time/parse-errors", test_parse_errors);
 	g_test_add_func("/time/tt-roundtrip", test_tt_roundtrip);
+	g_test_add_func("/time/tdb", test_tdb);
 	return g_test_run();
 }

@@ -21,6 +21,21 @@ static const char *cal_err_text(int status)
 	return "bad date";
 }
 
+double umb_time_tdb_tt(double tt1, double tt2)
+{
+	/* Kaplan (2005), USNO Circular 179, eq. 2.6 (Fairhead & Bretagnon 1990
+	 * truncated): about 10 us, 1600-2200.  eraDtdb's full series costs 15 us
+	 * a call, too much for a simulator step. */
+	double t = ((tt1 - UMB_JD_J2000) + tt2) / 36525.0;
+	return 0.001657 * sin(628.3076 * t + 6.2401) +
+	       0.000022 * sin(575.3385 * t + 4.2970) +
+	       0.000014 * sin(1256.6152 * t + 6.1969) +
+	       0.000005 * sin(606.9777 * t + 4.0212) +
+	       0.000005 * sin(52.9691 * t + 0.4444) +
+	       0.000002 * sin(21.3299 * t + 5.5431) +
+	       0.000010 * t * sin(628.3076 * t + 4.2490);
+}
+
 /* Fill every scale from a UTC two-part quasi-JD. */
 static enum umb_status fill_from_utc(double u1, double u2, double dut1_s,
 				     struct umb_time *t, struct umb_err *err)
@@ -38,12 +53,7 @@ static enum umb_status fill_from_utc(double u1, double u2, double dut1_s,
 	eraTaitt(o.tai[0], o.tai[1], &o.tt[0], &o.tt[1]);
 	if (eraUtcut1(u1, u2, dut1_s, &o.ut1[0], &o.ut1[1]) < 0)
 		return umb_err_set(err, UMB_ERR_RANGE, "UTC date outside ERFA's range (UT1)");
-	/* TDB - TT at the geocentre (eraDtdb with u = v = 0; the UT argument
-	 * only enters the topocentric terms). */
-	double ut_frac = fmod(o.ut1[0] - 0.5, 1.0) + o.ut1[1];
-	ut_frac -= floor(ut_frac);
-	double dtr = eraDtdb(o.tt[0], o.tt[1], ut_frac, 0.0, 0.0, 0.0);
-	eraTttdb(o.tt[0], o.tt[1], dtr, &o.tdb[0], &o.tdb[1]);
+	eraTttdb(o.tt[0], o.tt[1], umb_time_tdb_tt(o.tt[0], o.tt[1]), &o.tdb[0], &o.tdb[1]);
 	*t = o;
 	return UMB_OK;
 }

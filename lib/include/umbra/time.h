@@ -8,8 +8,9 @@
  * so they are as current as the installed liberfa.
  *
  * UT1 = UTC + dUT1 with the dUT1 (s) given at construction (0 when no EOP
- * is known: UT1 is then UTC, good to 0.9 s).  TDB - TT uses eraDtdb at the
- * geocentre (|TDB - TT| < 1.7 ms).
+ * is known: UT1 is then UTC, good to 0.9 s).  TDB - TT is the geocentric
+ * series of USNO Circular 179 eq. 2.6 (|TDB - TT| < 1.7 ms, series error
+ * about 10 us; umb_time_tdb_tt).
  *
  * All functions are pure: no globals, thread-safe, no allocation.
  */
@@ -111,6 +112,9 @@ double umb_time_gmst06(const struct umb_time *t);
 double umb_time_gmst82(const struct umb_time *t);
 /* Earth rotation angle (IAU 2000, eraEra00), radians in [0, 2pi). */
 double umb_time_era(const struct umb_time *t);
+/* TDB - TT at the geocentre (s) for a TT two-part JD (Kaplan 2005, USNO
+ * Circular 179 eq. 2.6, good to about 10 us in 1600-2200). */
+double umb_time_tdb_tt(double tt1, double tt2);
 /* Julian centuries of TT since J2000.0. */
 double umb_time_tt_centuries(const struct umb_time *t);
 
