@@ -1,0 +1,152 @@
+/* umbra sim through the executable: the example scenario runs, outputs carry
+ * the configuration hash, --print-config/--set work, a controller loads from
+ * a shared object, and bad scenarios are clear errors leaving no output. */
+#include <string.h>
+
+#include <glib.h>
+#include <glib/gstdio.h>
+
+#include "testutil.h"
+
+#define SCEN "data/scenarios/kepler-leo-pd.ini"
+
+static char *tmpdir;
+
+static int count_rows(const char *path)
+{
+	char *text;
+	int rows = 0;
+	g_assert_true(g_file_get_contents(path, &text, NULL, NULL));
+	for (char *l = text; *l; l++)
+		if (*l == '\n')
+			rows++;
+	g_free(text);
+	return rows;
+}
+
+static void test_example_runs(void)
+{
+	char *out = g_build_filename(tmpdir, "ok", NULL), *err = NULL;
+	const char *args[] = { "sim", SCEN, "-o", out, "--duration", "20", NULL };
+	g_assert_cmpint(umb_test_run_argv(NULL, &err, args), ==, 0);
+	char *csv = g_build_filename(out, "kepler.csv", NULL), *sum = g_build_filename(out, "summary.json", NULL), *text;
+	/* 20 s at 0.1 s, every 10th step + the final state: 21 rows + 5 header lines */
+	g_assert_cmpint(count_rows(csv), ==, 26);
+	g_assert_true(g_file_get_contents(csv, &text, NULL, NULL));
+	g_assert_nonnull(strstr(text, "# config_sha256: "));
+	g_assert_nonnull(strstr(text, "t_srp_b_x_Nm"));
+	g_free(text);
+	g_assert_true(g_file_get_contents(sum, &text, NULL, NULL));
+	g_assert_nonnull(strstr(text, "\"steps\": 200"));
+	g_free(text);
+	g_free(csv);
+	g_free(sum);
+	g_free(out);
+	g_free(err);
+}
+
+static void test_print_config(void)
+{
+	char *o = NULL;
+	const char *args[] = { "sim", SCEN, "--print-config", "--set", "spacecraft.mass_kg=999", NULL };
+	g_assert_cmpint(umb_test_run_argv(&o, NULL, args), ==, 0);
+	g_assert_nonnull(strstr(o, "config_sha256 = "));
+	g_assert_nonnull(strstr(o, "mass_kg = 999"));
+	g_assert_nonnull(strstr(o, "hil_timeout_s = 0.5")); /* defaults are filled in */
+	g_free(o);
+}
+
+/* Run a failing variant; stderr must contain want; nothing written. */
+static void expect_error(const char *want, const char *const *extra, const char *scenario)
+{
+	char *out = g_build_filename(tmpdir, "bad", NULL), *e = NULL;
+	const char *args[32] = { "sim", scenario ? scenario : SCEN, "-o", out, "--duration", "1" };
+	int n = 6;
+	for (int i = 0; extra && extra[i]; i++)
+		args[n++] = extra[i];
+	args[n] = NULL;
+	int rc = umb_test_run_argv(NULL, &e, args);
+	if (rc != 2 || !strstr(e, want))
+		g_error("expected exit 2 and '%s', got %d: %s", want, rc, e);
+	char *csv = g_build_filename(out, "kepler.csv", NULL);
+	g_assert_false(g_file_test(csv, G_FILE_TEST_EXISTS));
+	g_free(csv);
+	g_free(e);
+	g_free(out);
+}
+
+static void test_bad_input(void)
+{
+	const char *unknown[] = { "--set", "spacecraft.colour=red", NULL };
+	const char *mass[] = { "--set", "spacecraft.mass_kg=-5", NULL };
+	const char *inertia[] = { "--set", "spacecraft.inertia_kgm2=1,1,1,5,0,0", NULL };
+	const char *quat[] = { "--set", "attitude.type=quaternion", "--set", "attitude.q_bi=0.9,0.1,0,0", NULL };
+	const char *step[] = { "--set", "simulation.internal_step_s=1", NULL };
+	const char *table[] = { "--set", "spacecraft.srp_table=missing.utab", NULL };
+	const char *group[] = { "--set", "thrusters.count=2", NULL };
+	const char *range[] = { "--set", "orbit.e=1.5", NULL };
+	expect_error("[spacecraft] unknown key 'colour'", unknown, NULL);
+	expect_error("mass_kg = -5", mass, NULL);
+	expect_error("positive definite", inertia, NULL);
+	expect_error("unit quaternion", quat, NULL);
+	expect_error("not larger than the external step", step, NULL);
+	expect_error("missing.utab", table, NULL);
+	expect_error("unknown group [thrusters]", group, NULL);
+	expect_error("[orbit] e = 1.5: outside", range, NULL);
+
+	char *dup = g_build_filename(tmpdir, "dup.ini", NULL), *nomass = g_build_filename(tmpdir, "nomass.ini", NULL);
+	g_assert_true(g_file_set_contents(dup, "[simulation]\nepoch = 2024-01-01T00:00:00\nduration_s = 1\n"
+					  "[spacecraft]\nmass_kg = 1\nmass_kg = 2\ninertia_kgm2 = 1,1,1\n", -1, NULL));
+	g_assert_true(g_file_set_contents(nomass, "[simulation]\nepoch = 2024-01-01T00:00:00\nduration_s = 1\n"
+					     "[spacecraft]\ninertia_kgm2 = 1,1,1\n", -1, NULL));
+	expect_error("duplicate key 'mass_kg'", NULL, dup);
+	expect_error("[spacecraft] missing required key 'mass_kg'", NULL, nomass);
+	g_free(dup);
+	g_free(nomass);
+}
+
+/* A table made for another mesh: a warning, the run goes on. */
+static void test_provenance_warning(void)
+{
+	char *out = g_build_filename(tmpdir, "prov", NULL), *e = NULL;
+	const char *args[] = { "sim", SCEN, "-o", out, "--duration", "1", "--set", "spacecraft.mesh=../../meshes/nasa42/HST.obj", NULL };
+	g_assert_cmpint(umb_test_run_argv(NULL, &e, args), ==, 0);
+	g_assert_nonnull(strstr(e, "was not made from this mesh"));
+	g_free(e);
+	g_free(out);
+}
+
+/* The example flight-software controller as a shared object: it is called
+ * every step (it reports its call count on exit) and an unloadable path is
+ * a clear error. */
+static void test_shared_object_controller(void)
+{
+	const char *so = g_getenv("UMBRA_EXAMPLE_CONTROLLER");
+	char *out = g_build_filename(tmpdir, "so", NULL), *e = NULL;
+	g_assert_nonnull(so);
+	g_setenv("UMBRA_EXAMPLE_CONTROLLER_REPORT", "1", TRUE);
+	const char *args[] = { "sim", SCEN, "-o", out, "--duration", "5", "--controller", so,
+			       "--set", "controller.config=kp=20 kd=400", NULL };
+	g_assert_cmpint(umb_test_run_argv(NULL, &e, args), ==, 0);
+	g_assert_nonnull(strstr(e, "pd_controller: 51 calls")); /* 50 steps + final evaluation */
+	g_free(e);
+	const char *bad[] = { "--controller", "/nonexistent/ctrl.so", NULL };
+	expect_error("cannot load controller", bad, NULL);
+	g_free(out);
+}
+
+int main(int argc, char **argv)
+{
+	g_test_init(&argc, &argv, NULL);
+	tmpdir = g_dir_make_tmp("umbra-sim-XXXXXX", NULL);
+	g_test_add_func("/sim-cli/example-runs", test_example_runs);
+	g_test_add_func("/sim-cli/print-config", test_print_config);
+	g_test_add_func("/sim-cli/bad-input", test_bad_input);
+	g_test_add_func("/sim-cli/provenance-warning", test_provenance_warning);
+	g_test_add_func("/sim-cli/shared-object-controller", test_shared_object_controller);
+	int rc = g_test_run();
+	char *cmd = g_strdup_printf("rm -rf '%s'", tmpdir);
+	if (system(cmd)) {}
+	g_free(cmd);
+	return rc;
+}
