@@ -10,6 +10,11 @@ test_env.set('G_DEBUG', 'fatal-criticals')
 test_env.set('OMPI_ALLOW_RUN_AS_ROOT', '1')
 test_env.set('OMPI_ALLOW_RUN_AS_ROOT_CONFIRM', '1')
 
+# The example flight-software controller (examples/controller), loaded by umbra sim --controller.
+example_controller = shared_module('pd_controller', '../examples/controller/pd_controller.c',
+  include_directories: public_inc, name_prefix: '')
+test_env.set('UMBRA_EXAMPLE_CONTROLLER', example_controller.full_path())
+
 # runtime layer (libm + ERFA)
 rt_tests = [
   'vecmath',
@@ -57,6 +62,7 @@ tool_tests = [
   'env-atmos',
   'env-ephem-cli',
   'env-field',
+  'sim-cli',
 ]
 
 foreach t : rt_tests
@@ -74,7 +80,7 @@ endforeach
 foreach t : tool_tests
   exe = executable('test-' + t, 'test-' + t + '.c', dependencies: [umbra_rt_dep, glib_dep])
   test(t, exe, protocol: 'tap', args: ['--tap'], env: test_env, suite: 'tool', timeout: 600,
-    depends: umbra_exe)
+    depends: [umbra_exe, example_controller])
 endforeach
 
 # Benchmarks (meson benchmark(), never timed unit tests).
