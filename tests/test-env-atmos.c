@@ -88,6 +88,15 @@ static void test_msis_utc(void)
 	umb_assert_abs(key(out, "ap"), 6, 0, "ap");
 	umb_assert_abs(key(out, "doy"), 233, 0, "doy");
 	umb_assert_abs(key(out, "sec"), 16200, 0, "sec");
+	g_assert_null(strstr(out, "\"ap_array\""));
+	g_free(out);
+	g_free(err);
+	/* with switch 9 = -1 the Ap history of the file is used and printed */
+	rc = run(&out, &err, "env", "msis", "--utc", "2026-08-21T04:30:00", "--alt-km", "400",
+		 "--lat", "60", "--lon", "-70", "--switch", "9=-1", NULL);
+	if (rc != 0)
+		g_error("rc %d: %s", rc, err);
+	g_assert_nonnull(strstr(out, "\"ap_array\": [6,9,15,9,22,10.5,26.375]"));
 	g_free(out);
 	g_free(err);
 }
