@@ -186,7 +186,7 @@ static void test_get(void)
 		for (int m = 0; m < 2; m++) {
 			g_assert_cmpint(run(&o, &e, "table", "get", p, "--dir", dirs[i], "--method",
 					    m ? "bicubic" : "bilinear", "--json", NULL), ==, 0);
-			double u[3], want[8], f[3], tq[3], a;
+			double u[3], want[8], f[3], tq[3], a = NAN;
 			g_assert_cmpint(sscanf(dirs[i], "%lf,%lf,%lf", &u[0], &u[1], &u[2]), ==, 3);
 			g_assert_cmpint(umb_table_interp(t, u, m ? UMB_INTERP_BICUBIC : UMB_INTERP_BILINEAR, want), ==, UMB_OK);
 			g_assert_cmpint(json_array(o, "force_m2", f, 3), ==, 0);

@@ -481,6 +481,8 @@ enum umb_status umb_table_prepare(struct umb_table *t, struct umb_err *err)
 
 	t->az_uniform = axis_uniform(t->az, t->n_az, &t->az_step);
 	t->el_uniform = axis_uniform(t->el, t->n_el, &t->el_step);
+	t->az_inv_step = t->az_uniform ? 1.0 / t->az_step : 0.0;
+	t->el_inv_step = t->el_uniform ? 1.0 / t->el_step : 0.0;
 	/* The azimuth axis closes the circle when the gap from the last node
 	 * round to the first is no wider than the widest interior cell. */
 	t->az_wrap = 0;

@@ -21,9 +21,61 @@ struct axw {
 /* Tolerance (rad) below which a direction just past the end node counts as on it. */
 #define EDGE_TOL 1e-12
 
+/* atan(k / 64), k = 0 .. 64 (correctly rounded doubles). */
+static const double atan_k64[65] = {
+	0.0, 0.015623728620476831, 0.031239833430268277,
+	0.046840712915969654, 0.06241880999595735, 0.0779666338315423,
+	0.09347678115858947, 0.10894195698986579, 0.12435499454676144,
+	0.13970887428916365, 0.15499674192394097, 0.1702119252854744,
+	0.18534794999569476, 0.2003985538258785, 0.21535769969773805,
+	0.23021958727684372, 0.24497866312686414, 0.2596296294082575,
+	0.2741674511196588, 0.2885873618940774, 0.3028848683749714,
+	0.31705575320914703, 0.3310960767041321, 0.34500217720710513,
+	0.35877067027057225, 0.3723984466767542, 0.38588266939807375,
+	0.39922076957525254, 0.4124104415973873, 0.42544963737004227,
+	0.43833655985795783, 0.4510696559885235, 0.4636476090008061,
+	0.4760693303227612, 0.48833395105640554, 0.5004408131472942,
+	0.5123894603107377, 0.5241796287829132, 0.5358112379604637,
+	0.5472843809874369, 0.5585993153435624, 0.5697564534829784,
+	0.5807563535676704, 0.5915997103351114, 0.6022873461349642,
+	0.6128202021652414, 0.6231993299340659, 0.6334258829691446,
+	0.6435011087932844, 0.6534263411807619, 0.6632029927060933,
+	0.6728325475937632, 0.6823165548747481, 0.6916566218531999,
+	0.7008544078844502, 0.7099116184635249, 0.7188299996216245,
+	0.7276113326265107, 0.7362574289814281, 0.7447701257160751,
+	0.7531512809621944, 0.7614027698055784, 0.7695264804056583,
+	0.7775243103733478, 0.7853981633974483,
+};
+
+/* atan2(y, x) in [-pi, pi] within a few 1e-16 rad, faster than libm's
+ * correctly rounded one: atan(r) = atan(c) + atan((r - c) / (1 + r c)) with
+ * c = k/64 the nearest table node, so |d| <= 1/128 and the odd series to
+ * d^9 is exact to 1e-20.  (0, 0) gives 0. */
+static inline double fast_atan2(double y, double x)
+{
+	double ax = fabs(x), ay = fabs(y);
+	int swap = ay > ax;
+	double num = swap ? ax : ay, den = swap ? ay : ax;
+	if (den == 0.0)
+		return 0.0;
+	/* the node from a single-precision quotient (cheaper); any k near r works */
+	double q = den > 1e-30 && den < 1e30 ? (double)((float)num / (float)den) : num / den;
+	int k = (int)(q * 64.0 + 0.5);
+	k = k > 64 ? 64 : k < 0 ? 0 : k;
+	double c = (double)k * (1.0 / 64.0);
+	double d = (num - c * den) / (den + c * num), d2 = d * d;
+	double a = atan_k64[k] +
+		   d * (1.0 - d2 * (1.0 / 3.0 - d2 * (1.0 / 5.0 - d2 * (1.0 / 7.0 - d2 * (1.0 / 9.0)))));
+	if (swap)
+		a = M_PI_2 - a;
+	if (x < 0.0)
+		a = M_PI - a;
+	return y < 0.0 ? -a : a;
+}
+
 /* Cell j in [0, n-2] of x on a non-wrapping axis and its fraction f.
  * Returns -1 below v[0], +1 above v[n-1], 0 inside. */
-static int locate(const double *v, size_t n, int uniform, double step, double x,
+static int locate(const double *v, size_t n, int uniform, double inv_step, double x,
 		  size_t *j_out, double *f_out)
 {
 	int side = x < v[0] - EDGE_TOL ? -1 : x > v[n - 1] + EDGE_TOL ? 1 : 0;
@@ -34,7 +86,7 @@ static int locate(const double *v, size_t n, int uniform, double step, double x,
 	}
 	size_t j;
 	if (uniform) {
-		double q = (x - v[0]) / step;
+		double q = (x - v[0]) * inv_step;
 		if (!(q > 0.0))
 			j = 0;
 		else if (q >= (double)(n - 1))
@@ -57,7 +109,7 @@ static int locate(const double *v, size_t n, int uniform, double step, double x,
 		}
 		j = lo;
 	}
-	double f = (x - v[j]) / (v[j + 1] - v[j]);
+	double f = uniform ? (x - v[j]) * inv_step : (x - v[j]) / (v[j + 1] - v[j]);
 	if (side == 0)
 		f = f < 0.0 ? 0.0 : f > 1.0 ? 1.0 : f;
 	*j_out = j;
@@ -150,7 +202,7 @@ static int azimuth_weights(const struct umb_table *t, double az, int cubic, unsi
 	if (t->az_wrap) {
 		size_t j;
 		if (t->az_uniform) {
-			double q = x / t->az_step;
+			double q = x * t->az_inv_step;
 			j = q >= (double)(n - 1) ? n - 1 : (size_t)q;
 			if (j > 0 && x < t->az[j] - az0)
 				j--;
@@ -169,21 +221,25 @@ static int azimuth_weights(const struct umb_table *t, double az, int cubic, unsi
 		}
 		double x0 = t->az[j] - az0;
 		double x1 = j + 1 < n ? t->az[j + 1] - az0 : 2.0 * M_PI;
-		double f = (x - x0) / (x1 - x0);
+		double f = t->az_uniform && j + 1 < n ? (x - x0) * t->az_inv_step : (x - x0) / (x1 - x0);
 		f = f < 0.0 ? 0.0 : f > 1.0 ? 1.0 : f;
 		if (!cubic) {
 			a->k = 2;
 			a->idx[0] = j;
-			a->idx[1] = (j + 1) % n;
+			a->idx[1] = j + 1 < n ? j + 1 : 0; /* no integer division */
 			a->w[0] = 1.0 - f;
 			a->w[1] = f;
 		} else {
 			a->k = 4;
 			catmull_rom(f, a->w);
-			a->idx[0] = (j + n - 1) % n;
+			a->idx[0] = j > 0 ? j - 1 : n - 1;
 			a->idx[1] = j;
-			a->idx[2] = (j + 1) % n;
-			a->idx[3] = (j + 2) % n;
+			a->idx[2] = j + 1 < n ? j + 1 : j + 1 - n;
+			a->idx[3] = j + 2 < n ? j + 2 : j + 2 - n;
+			if (a->idx[3] >= n) /* n == 1 */
+				a->idx[3] = 0;
+			if (a->idx[2] >= n)
+				a->idx[2] = 0;
 		}
 		return 0;
 	}
@@ -195,7 +251,7 @@ static int azimuth_weights(const struct umb_table *t, double az, int cubic, unsi
 		xs = x - 2.0 * M_PI; /* nearer to the first node: below it */
 	size_t j;
 	double f;
-	int side = locate(t->az, n, t->az_uniform, t->az_step, az0 + xs, &j, &f);
+	int side = locate(t->az, n, t->az_uniform, t->az_inv_step, az0 + xs, &j, &f);
 	if (apply_policy(side, policy, n, &j, &f))
 		return -1;
 	weights_open(n, j, f, cubic, a);
@@ -218,7 +274,7 @@ static enum umb_status interp_core(const struct umb_table *t, double az, double 
 	     policy != UMB_INTERP_STRICT))
 		return UMB_ERR_INVALID;
 
-	int side = locate(t->el, t->n_el, t->el_uniform, t->el_step, el, &j, &f);
+	int side = locate(t->el, t->n_el, t->el_uniform, t->el_inv_step, el, &j, &f);
 	if (apply_policy(side, policy, t->n_el, &j, &f))
 		return UMB_ERR_RANGE;
 	weights_open(t->n_el, j, f, cubic, &we);
@@ -226,6 +282,35 @@ static enum umb_status interp_core(const struct umb_table *t, double az, double 
 		return UMB_ERR_RANGE;
 
 	const size_t nc = t->n_channels, naz = t->n_az, nel = t->n_el;
+	if (we.k == 2 && wa.k == 2) {
+		/* the common bilinear case: four nodes */
+		const double *r[2];
+		size_t stride[2];
+		for (int e = 0; e < 2; e++) {
+			size_t ie = we.idx[e];
+			if (ie == 0 && t->pole_lo) {
+				r[e] = t->pole_avg;
+				stride[e] = 0;
+			} else if (ie == nel - 1 && t->pole_hi) {
+				r[e] = t->pole_avg + nc;
+				stride[e] = 0;
+			} else {
+				r[e] = t->data + ie * naz * nc;
+				stride[e] = nc;
+			}
+		}
+		/* restrict: out never aliases the table, so the loop vectorises */
+		const double *restrict v00 = r[0] + wa.idx[0] * stride[0];
+		const double *restrict v01 = r[0] + wa.idx[1] * stride[0];
+		const double *restrict v10 = r[1] + wa.idx[0] * stride[1];
+		const double *restrict v11 = r[1] + wa.idx[1] * stride[1];
+		double *restrict o = out;
+		const double w00 = we.w[0] * wa.w[0], w01 = we.w[0] * wa.w[1];
+		const double w10 = we.w[1] * wa.w[0], w11 = we.w[1] * wa.w[1];
+		for (size_t c = 0; c < nc; c++)
+			o[c] = w00 * v00[c] + w01 * v01[c] + w10 * v10[c] + w11 * v11[c];
+		return UMB_OK;
+	}
 	memset(out, 0, nc * sizeof *out);
 	for (int e = 0; e < we.k; e++) {
 		size_t ie = we.idx[e];
@@ -262,14 +347,23 @@ enum umb_status umb_table_interp_azel(const struct umb_table *t, double az_rad, 
 enum umb_status umb_table_interp(const struct umb_table *t, const double u_b[3],
 				 enum umb_interp method, double *out_channels)
 {
-	const double x = u_b[0], y = u_b[1], z = u_b[2];
+	double x = u_b[0], y = u_b[1], z = u_b[2];
 	if (!isfinite(x) || !isfinite(y) || !isfinite(z))
 		return UMB_ERR_INVALID;
+	/* scale far from 1 so that the squares neither overflow nor underflow */
+	double ax = fabs(x), ay = fabs(y), az_ = fabs(z);
+	double m = ax > ay ? ax : ay;
+	m = m > az_ ? m : az_;
+	if (m > 1e150 || (m < 1e-150 && m > 0.0)) {
+		x /= m;
+		y /= m;
+		z /= m;
+	}
 	double rho = sqrt(x * x + y * y);
 	if (rho == 0.0 && z == 0.0)
 		return UMB_ERR_INVALID;
 	/* conventions: az = atan2(u_y, u_x), el = asin(u_z/|u|), here as atan2 (no clamp needed) */
-	double az = rho > 0.0 ? atan2(y, x) : 0.0;
-	double el = atan2(z, rho);
+	double az = fast_atan2(y, x);
+	double el = fast_atan2(z, rho);
 	return interp_core(t, az, el, method, out_channels);
 }

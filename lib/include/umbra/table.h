@@ -130,6 +130,7 @@ struct umb_table {
 	double az_step, el_step;           /* rad, when uniform */
 	int pole_lo, pole_hi;              /* el[0] == -pi/2, el[n_el-1] == +pi/2 */
 	double *pole_avg;                  /* [2][n_channels] south, north pole-row means */
+	double az_inv_step, el_inv_step;   /* 1/step (1/rad), when uniform (added in 1.0: faster lookup) */
 
 	/* Storage (private). */
 	void *map_;

@@ -1,0 +1,137 @@
+/* Benchmark: table lookup through the C API (umb_table_interp), all channels,
+ * on a 2-degree full-sphere table with the 8 channels of an SRP table
+ * (Fx Fy Fz Tx Ty Tz area_total area_lit), at random directions.  Target
+ * (issue 3): bilinear under 50 ns per call.  Also the bicubic lookup and the
+ * time to open (read + check CRC) and memory-map the file.  Times are the
+ * thread CPU time (best of several runs), so other load on a shared machine
+ * inflates them less than wall time. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "umbra/table.h"
+
+static double now_s(void)
+{
+	struct timespec ts;
+	clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* xorshift64*: reproducible directions without libc rand */
+static double uniform(unsigned long long *s)
+{
+	*s ^= *s >> 12;
+	*s ^= *s << 25;
+	*s ^= *s >> 27;
+	return (double)((*s * 2685821657736338717ull) >> 11) * (1.0 / 9007199254740992.0);
+}
+
+#define NDIR 65536
+
+/* ns per call: the best and the median of many short windows (1024 calls),
+ * since on a shared machine the best window is the one least disturbed */
+static void bench(const struct umb_table *t, const double (*u)[3], enum umb_interp m,
+		  double *sink, double *best_ns, double *median_ns)
+{
+	enum { WIN = 1024, NWIN = 1024 };
+	static double w[NWIN];
+	double out[16];
+	for (int i = 0; i < NWIN; i++) {
+		int base = (i * WIN) % NDIR;
+		double t0 = now_s();
+		for (int k = 0; k < WIN; k++) {
+			umb_table_interp(t, u[base + k], m, out);
+			*sink += out[0] + out[7];
+		}
+		w[i] = (now_s() - t0) / WIN * 1e9;
+	}
+	/* insertion sort is fine for 1024 values */
+	for (int i = 1; i < NWIN; i++)
+		for (int j = i; j > 0 && w[j] < w[j - 1]; j--) {
+			double x = w[j];
+			w[j] = w[j - 1];
+			w[j - 1] = x;
+		}
+	*best_ns = w[0];
+	*median_ns = w[NWIN / 2];
+}
+
+int main(void)
+{
+	static const struct umb_table_channel ch[8] = {
+		{ "Fx", "m^2" }, { "Fy", "m^2" }, { "Fz", "m^2" },
+		{ "Tx", "m^3" }, { "Ty", "m^3" }, { "Tz", "m^3" },
+		{ "area_total", "m^2" }, { "area_lit", "m^2" },
+	};
+	struct umb_err err = { 0 };
+	double *az, *el;
+	size_t naz, nel;
+	struct umb_table *t;
+	if (umb_table_grid_full(UMB_TABLE_AXIS_AZ, 2.0, &az, &naz, &err) ||
+	    umb_table_grid_full(UMB_TABLE_AXIS_EL, 2.0, &el, &nel, &err) ||
+	    umb_table_new("srp", az, naz, el, nel, ch, 8, &t, &err)) {
+		fprintf(stderr, "bench-table: %s\n", err.msg);
+		return 1;
+	}
+	free(az);
+	free(el);
+	for (size_t d = 0; d < umb_table_n_dirs(t); d++) {
+		double v[3];
+		umb_table_dir(t, d, v, NULL, NULL);
+		for (int c = 0; c < 8; c++)
+			umb_table_values(t, d)[c] = v[c % 3] * (1.0 + 0.1 * c);
+	}
+	umb_table_prepare(t, &err);
+
+	static double u[NDIR][3];
+	unsigned long long s = 0x9E3779B97F4A7C15ull;
+	for (int k = 0; k < NDIR; k++) {
+		double z = 2.0 * uniform(&s) - 1.0, ph = 2.0 * M_PI * uniform(&s);
+		double r = sqrt(1.0 - z * z);
+		u[k][0] = r * cos(ph);
+		u[k][1] = r * sin(ph);
+		u[k][2] = z;
+	}
+	double sink = 0.0, bl[2], bc[2];
+	bench(t, (const double (*)[3])u, UMB_INTERP_BILINEAR, &sink, &bl[0], &bl[1]);
+	bench(t, (const double (*)[3])u, UMB_INTERP_BICUBIC, &sink, &bc[0], &bc[1]);
+	printf("table 2 deg full sphere, %zu x %zu nodes, 8 channels, random directions,\n"
+	       "1024 windows of 1024 calls, thread CPU time\n", naz, nel);
+	printf("bilinear all channels: best %.1f ns, median %.1f ns per call (target < 50 ns)\n",
+	       bl[0], bl[1]);
+	printf("bicubic  all channels: best %.1f ns, median %.1f ns per call\n", bc[0], bc[1]);
+
+	/* open: read + CRC + checks, and memory map */
+	char path[] = "/tmp/umbra-bench-table-XXXXXX";
+	int fd = mkstemp(path);
+	if (fd < 0)
+		return 1;
+	close(fd);
+	if (umb_table_write(t, path, &err)) {
+		fprintf(stderr, "bench-table: %s\n", err.msg);
+		return 1;
+	}
+	for (int mode = 0; mode < 2; mode++) {
+		double best = INFINITY;
+		for (int rep = 0; rep < 5; rep++) {
+			struct umb_table *r;
+			double t0 = now_s();
+			if (umb_table_open(path, mode ? UMB_TABLE_OPEN_MMAP : 0, &r, &err)) {
+				fprintf(stderr, "bench-table: %s\n", err.msg);
+				return 1;
+			}
+			best = fmin(best, now_s() - t0);
+			umb_table_free(r);
+		}
+		printf("open %s (%zu directions, CRC and NaN checks): %.3f ms\n",
+		       mode ? "mmap" : "read", umb_table_n_dirs(t), best * 1e3);
+	}
+	unlink(path);
+	umb_table_free(t);
+	fprintf(stderr, "(checksum %g)\n", sink);
+	return 0;
+}
