@@ -85,6 +85,7 @@ endforeach
 
 # Benchmarks (meson benchmark(), never timed unit tests).
 bench_programs = [
+  ['check', [umbra_prep_dep, glib_dep]],
   ['table', [umbra_rt_dep]],
   ['tables', [umbra_prep_dep, declare_dependency(include_directories: include_directories('../lib/prep'))]],
   ['atmos', [umbra_rt_dep]],

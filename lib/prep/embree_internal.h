@@ -32,8 +32,11 @@ struct umb_scene {
 	struct umb_err dev_err;      /* last error reported by the device callback */
 };
 
-/* Width of the packets illum.c and orient.c trace (rtcOccluded16 is emulated by
- * Embree on 8-wide hardware, and was measured fastest here: see tests/bench-check.c). */
+/* Width of the packets illum.c and orient.c trace.  Parallel rays from
+ * neighbouring sample points are coherent: rtcOccluded16 packets measured ~8x
+ * the throughput of rtcOccluded1 one by one on the same rays (AVX-512 host,
+ * tests/bench-check.c).  Embree splits a 16-packet itself where its native
+ * width is smaller. */
 #define UMB_PACKET 16
 
 /* Body-frame point to Embree's local float frame. */
