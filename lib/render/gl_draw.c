@@ -36,7 +36,7 @@ struct umb_gl {
 	GLuint vao_triad, vbo_triad;
 
 	size_t n_facets;
-	size_t n_edge_verts, n_arrow_verts;
+	size_t n_edge_verts, n_arrow_verts, n_arrow_thin_verts;
 	double origin[3];            /* bbox centre: GPU positions are relative to it */
 	double radius_m;             /* bounding-sphere radius about origin */
 	struct gl_edge2 *edges2;     /* manifold smooth edges (silhouette candidates) */
@@ -590,13 +590,71 @@ nomem:
 	return umb_err_set(err, UMB_ERR_NOMEM, "umb_gl_set_mesh: out of memory (%zu facets)", nf);
 }
 
+struct arrow_rec {
+	uint64_t cell;
+	double area;
+	uint32_t facet;
+};
+
+static int cmp_arrow(const void *pa, const void *pb)
+{
+	const struct arrow_rec *x = pa, *y = pb;
+	if (x->cell != y->cell)
+		return x->cell < y->cell ? -1 : 1;
+	if (x->area != y->area)
+		return x->area > y->area ? -1 : 1;
+	return x->facet < y->facet ? -1 : x->facet > y->facet;
+}
+
+/* Order of the arrows in the buffer: first one facet per cube of side
+ * 0.1 R (the largest; a readable subset), then all the others.  slot[k] is
+ * the position of facet k's arrow; returns the size of the subset, or 0 when
+ * out of memory (then slot is the identity). */
+static size_t arrow_order(const struct umb_mesh *mesh, const double origin[3], double R,
+			  size_t *slot)
+{
+	size_t nf = mesh->n_facets, n_thin = 0, a = 0, b;
+	struct arrow_rec *r = malloc(nf * sizeof *r);
+	uint8_t *keep = calloc(nf, 1);
+	for (size_t k = 0; k < nf; k++)
+		slot[k] = k;
+	if (!r || !keep) {
+		free(r);
+		free(keep);
+		return 0;
+	}
+	double cell = 0.1 * R;
+	for (size_t k = 0; k < nf; k++) {
+		uint64_t key = 0;
+		for (int c = 0; c < 3; c++) {
+			double q = floor((mesh->centroids[3 * k + c] - origin[c]) / cell) + 1024;
+			key = key << 16 | (uint64_t)(q < 0 ? 0 : q > 65535 ? 65535 : q);
+		}
+		r[k].cell = key;
+		r[k].area = mesh->areas[k];
+		r[k].facet = (uint32_t)k;
+	}
+	qsort(r, nf, sizeof *r, cmp_arrow);
+	for (size_t i = 0; i < nf; i++)
+		if (i == 0 || r[i].cell != r[i - 1].cell) {
+			keep[r[i].facet] = 1;
+			n_thin++;
+		}
+	b = n_thin;
+	for (size_t k = 0; k < nf; k++)
+		slot[k] = keep[k] ? a++ : b++;
+	free(r);
+	free(keep);
+	return n_thin;
+}
+
 enum umb_status umb_gl_set_mesh(struct umb_gl *gl, const struct umb_mesh *mesh,
 				struct umb_err *err)
 {
 	size_t nf;
 	float *tri = NULL, *arrow = NULL, *edges = NULL;
 	uint8_t *col = NULL, *flag = NULL;
-	size_t n_edge_verts = 0;
+	size_t n_edge_verts = 0, n_thin = 0, *slot = NULL;
 	double lo[3], hi[3];
 	enum umb_status st;
 	if (!gl || !mesh || mesh->n_facets == 0 || !mesh->normals)
@@ -610,12 +668,14 @@ enum umb_status umb_gl_set_mesh(struct umb_gl *gl, const struct umb_mesh *mesh,
 	gl->radius_m = mesh_radius(mesh, gl->origin);
 	tri = malloc(nf * 18 * sizeof *tri);
 	arrow = malloc(nf * 10 * 6 * sizeof *arrow);
+	slot = malloc(nf * sizeof *slot);
 	col = malloc(nf * 12);
 	flag = calloc(nf * 3, 1);
-	if (!tri || !arrow || !col || !flag) {
+	if (!tri || !arrow || !col || !flag || !slot) {
 		st = umb_err_set(err, UMB_ERR_NOMEM, "umb_gl_set_mesh: out of memory (%zu facets)", nf);
 		goto done;
 	}
+	n_thin = arrow_order(mesh, gl->origin, gl->radius_m, slot);
 	for (size_t k = 0; k < nf; k++) {
 		const double *n = mesh->normals + 3 * k;
 		for (int j = 0; j < 3; j++) {
@@ -646,7 +706,7 @@ enum umb_status umb_gl_set_mesh(struct umb_gl *gl, const struct umb_mesh *mesh,
 			off[8][c] = n[c], off[9][c] = back - 0.14 * p2[c];
 		}
 		for (int j = 0; j < 10; j++) {
-			float *v = arrow + 60 * k + 6 * j;
+			float *v = arrow + 60 * slot[k] + 6 * j;
 			put3f(v, c0, gl->origin);
 			for (int c = 0; c < 3; c++)
 				v[3 + c] = (float)off[j][c];
@@ -700,6 +760,7 @@ enum umb_status umb_gl_set_mesh(struct umb_gl *gl, const struct umb_mesh *mesh,
 	gl->n_facets = nf;
 	gl->n_edge_verts = n_edge_verts;
 	gl->n_arrow_verts = nf * 10;
+	gl->n_arrow_thin_verts = (n_thin ? n_thin : nf) * 10;
 	st = gl_check(gl, "umb_gl_set_mesh", err);
 done:
 	free(tri);
@@ -707,6 +768,7 @@ done:
 	free(col);
 	free(flag);
 	free(edges);
+	free(slot);
 	return st;
 }
 
@@ -901,7 +963,8 @@ enum umb_status umb_gl_draw(struct umb_gl *gl, const struct umb_gl_camera *cam,
 			set_color(gl, gl->u_override, style->normal_rgb);
 			f->Uniform1f(gl->u_arrow_len, (float)len);
 			f->BindVertexArray(gl->vao_arrow);
-			f->DrawArrays(GL_LINES, 0, (GLsizei)gl->n_arrow_verts);
+			f->DrawArrays(GL_LINES, 0, (GLsizei)(style->normals == 2 ? gl->n_arrow_verts
+									 : gl->n_arrow_thin_verts));
 			f->Uniform1f(gl->u_arrow_len, 0.0f);
 		}
 		if (style->triad) {

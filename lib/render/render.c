@@ -35,6 +35,7 @@ struct layout {
 	int fs;          /* font scale */
 	int title_h;     /* title strip above each panel */
 	int legend_h;    /* legend strip at the bottom of the image */
+	int legend_lines;/* 1 or 2 lines of legend */
 };
 
 static void make_layout(int width, int height, int cols, int rows, struct layout *lo)
@@ -43,11 +44,12 @@ static void make_layout(int width, int height, int cols, int rows, struct layout
 	lo->height = height;
 	lo->cols = cols;
 	lo->rows = rows;
-	int cell_w = width / cols;
-	int fs = cell_w / 190;
+	/* about 2 at 1200x800: labels stay readable when the figure is printed small */
+	int fs = (int)(sqrt((double)width * height) / 400);
 	lo->fs = fs < 1 ? 1 : fs > 6 ? 6 : fs;
 	lo->title_h = 23 * lo->fs; /* two lines: direction, counts */
-	lo->legend_h = 16 * lo->fs;
+	lo->legend_lines = cols == 1 ? 2 : 1;
+	lo->legend_h = (lo->legend_lines == 1 ? 16 : 27) * lo->fs;
 }
 
 /* Panel cell k and its view rectangle (below the title), image pixels. */
@@ -409,39 +411,65 @@ static void ndotv_ramp(double t, uint8_t rgb[3])
 	umb_gl_ndotv_color(2 * t - 1, rgb);
 }
 
-/* Legend of the illumination code, centred in the bottom strip. */
-static void legend_illum(struct canvas *cv)
+/* Legend pieces: each draws from x0 at row y (when draw) and returns its width. */
+typedef int (*legend_piece)(struct canvas *cv, int x0, int y, int draw);
+
+static int legend_classes(struct canvas *cv, int x0, int y, int draw)
 {
 	static const uint8_t lit[3] = { UMB_GL_RGB_LIT }, sh[3] = { UMB_GL_RGB_SHADOWED },
 			     back[3] = { UMB_GL_RGB_BACK };
-	int fs = cv->lo.fs, y = cv->lo.height - cv->lo.legend_h + (cv->lo.legend_h - 7 * fs) / 2;
-	for (int pass = 0, x0 = 0; pass < 2; pass++) {
-		int x = x0;
-		x = legend_item(cv, x, y, lit, "lit", pass);
-		x = legend_item(cv, x, y, sh, "shadowed", pass);
-		x = legend_item(cv, x, y, back, "back-facing / not exposed", pass);
-		x += legend_bar(cv, x, y, "lit fraction", "0", "1", lit_ramp, pass);
-		x0 = (cv->lo.width - (x - x0)) / 2;
-		if (x0 < fs)
-			x0 = fs;
-	}
+	int x = x0;
+	x = legend_item(cv, x, y, lit, "lit", draw);
+	x = legend_item(cv, x, y, sh, "shadowed", draw);
+	x = legend_item(cv, x, y, back, "back-facing / not exposed", draw);
+	return x - x0 - 8 * cv->lo.fs;
 }
 
-static void legend_normals(struct canvas *cv)
+static int legend_fraction(struct canvas *cv, int x0, int y, int draw)
 {
-	int fs = cv->lo.fs, y = cv->lo.height - cv->lo.legend_h + (cv->lo.legend_h - 7 * fs) / 2;
-	for (int pass = 0, x0 = 0; pass < 2; pass++) {
-		int x = x0;
-		x += legend_bar(cv, x, y, "n.v", "-1", "+1", ndotv_ramp, pass);
-		x += 8 * fs;
-		const char *note = "arrows: facet normals";
-		if (pass)
-			text(cv, x, y, fs, ink, note);
-		x += umb_font_text_width(note, fs);
-		x0 = (cv->lo.width - (x - x0)) / 2;
-		if (x0 < fs)
-			x0 = fs;
+	return legend_bar(cv, x0, y, "lit fraction", "0", "1", lit_ramp, draw);
+}
+
+static int legend_ndotv(struct canvas *cv, int x0, int y, int draw)
+{
+	return legend_bar(cv, x0, y, "n.v", "-1", "+1", ndotv_ramp, draw);
+}
+
+static int legend_arrows(struct canvas *cv, int x0, int y, int draw)
+{
+	const char *note = "arrows: facet normals";
+	if (draw)
+		text(cv, x0, y, cv->lo.fs, ink, note);
+	return umb_font_text_width(note, cv->lo.fs);
+}
+
+/* Draw pieces a and b centred on one line, or on two lines when the strip
+ * has room for two, at a smaller scale if they still do not fit. */
+static void legend(struct canvas *cv, legend_piece a, legend_piece b)
+{
+	int keep = cv->lo.fs, W = cv->lo.width;
+	int two = cv->lo.legend_lines == 2;
+	for (;;) {
+		int fs = cv->lo.fs, gap = 8 * fs;
+		int wa = a(cv, 0, 0, 0), wb = b(cv, 0, 0, 0);
+		int need = two ? (wa > wb ? wa : wb) : wa + gap + wb;
+		if (need <= W - 2 * fs || fs == 1) {
+			int top = cv->lo.height - cv->lo.legend_h;
+			if (two) {
+				int y1 = top + (cv->lo.legend_h - 18 * fs) / 2;
+				a(cv, (W - wa) / 2 > fs ? (W - wa) / 2 : fs, y1, 1);
+				b(cv, (W - wb) / 2 > fs ? (W - wb) / 2 : fs, y1 + 11 * fs, 1);
+			} else {
+				int y = top + (cv->lo.legend_h - 7 * fs) / 2;
+				int x0 = (W - need) / 2 > fs ? (W - need) / 2 : fs;
+				a(cv, x0, y, 1);
+				b(cv, x0 + wa + gap, y, 1);
+			}
+			break;
+		}
+		cv->lo.fs--;
 	}
+	cv->lo.fs = keep;
 }
 
 /* Two title lines centred over a cell: a bold heading, then details. */
@@ -526,7 +554,7 @@ static enum umb_status render_illum(const struct umb_mesh *mesh, const struct um
 		triad_labels(&cv, &cams[k], &styles[k], views[k]);
 	}
 	fill_rect(&cv, 0, cv.lo.height - cv.lo.legend_h, cv.lo.width, 1, faint);
-	legend_illum(&cv);
+	legend(&cv, legend_classes, legend_fraction);
 	st = finish_png(&cv, path, err);
 done:
 	canvas_finish(&cv);
@@ -603,7 +631,7 @@ enum umb_status umb_render_normals_png(const struct umb_mesh *mesh, const double
 	title_lines(&cv, cell, title, sub);
 	triad_labels(&cv, &cam, &style, view);
 	fill_rect(&cv, 0, cv.lo.height - cv.lo.legend_h, cv.lo.width, 1, faint);
-	legend_normals(&cv);
+	legend(&cv, legend_ndotv, legend_arrows);
 	st = finish_png(&cv, path, err);
 done:
 	canvas_finish(&cv);

@@ -79,7 +79,8 @@ struct umb_gl_style {
 	enum umb_gl_mode mode;
 	int edges;               /* 0 none, 1 feature edges (creases > 25 deg and boundaries), 2 all edges */
 	uint8_t edge_rgb[3];
-	int normals;             /* non-zero: facet normals as arrows */
+	int normals;             /* facet normals as arrows: 0 none, 1 one per cube of side
+				  * 0.1 R (the largest facet in it), 2 every facet */
 	uint8_t normal_rgb[3];
 	double normal_length_m;  /* arrow length (m); <= 0: 8% of the bounding-sphere radius */
 	int triad;               /* non-zero: body axes triad in the lower-left corner */
