@@ -730,6 +730,46 @@ static void test_interp_partial(void)
 	umb_table_free(t);
 }
 
+/* The direction -> (az, el) conversion inside the lookup against libm:
+ * a table whose channels are az and el themselves (linear, so bilinear
+ * reproduces them exactly) answers atan2(u_y, u_x) and asin(u_z) anywhere. */
+static void test_interp_angles(void)
+{
+	struct umb_err err = { 0 };
+	double *az, *el;
+	size_t naz, nel;
+	const struct umb_table_channel ch[2] = { { "az", "rad" }, { "el", "rad" } };
+	struct umb_table *t;
+	g_assert_cmpint(umb_table_grid_parse("-179:1:179", UMB_TABLE_AXIS_AZ, &az, &naz, &err), ==, UMB_OK);
+	g_assert_cmpint(umb_table_grid_parse("-89:1:89", UMB_TABLE_AXIS_EL, &el, &nel, &err), ==, UMB_OK);
+	g_assert_cmpint(umb_table_new("area", az, naz, el, nel, ch, 2, &t, &err), ==, UMB_OK);
+	for (size_t d = 0; d < umb_table_n_dirs(t); d++) {
+		double *v = umb_table_values(t, d);
+		umb_table_dir(t, d, NULL, &v[0], &v[1]);
+	}
+	g_assert_cmpint(umb_table_prepare(t, &err), ==, UMB_OK);
+	GRand *rng = g_rand_new_with_seed(7);
+	double worst = 0.0;
+	int cases = 200000;
+	for (int k = 0; k < cases; k++) {
+		double a = g_rand_double_range(rng, -179.0, 179.0) * DEG;
+		double e = g_rand_double_range(rng, -89.0, 89.0) * DEG;
+		double scale = pow(10.0, g_rand_double_range(rng, -200, 200)); /* u need not be unit */
+		double u[3] = { scale * cos(e) * cos(a), scale * cos(e) * sin(a), scale * sin(e) }, o[2];
+		g_assert_cmpint(umb_table_interp(t, u, UMB_INTERP_BILINEAR | UMB_INTERP_STRICT, o), ==, UMB_OK);
+		double ra = atan2(u[1], u[0]), re = atan2(u[2], hypot(u[0], u[1]));
+		worst = fmax(worst, fmax(fabs(o[0] - ra), fabs(o[1] - re)));
+		/* 2e-15 rad: a few ulp of pi, from the interpolation weights' rounding */
+		umb_assert_abs(o[0], ra, 2e-15, "azimuth of u");
+		umb_assert_abs(o[1], re, 2e-15, "elevation of u");
+	}
+	g_test_message("VALIDATION|table lookup direction angles|libm atan2|%d|%.3g|2e-15|rad", 2 * cases, worst);
+	g_rand_free(rng);
+	free(az);
+	free(el);
+	umb_table_free(t);
+}
+
 /* Non-uniform axes: bilinear equals the hand-computed formula. */
 static void test_interp_nonuniform(void)
 {
@@ -813,5 +853,6 @@ int main(int argc, char **argv)
 	g_test_add_func("/table/interp/sphere-scan", test_interp_sphere_scan);
 	g_test_add_func("/table/interp/partial", test_interp_partial);
 	g_test_add_func("/table/interp/nonuniform", test_interp_nonuniform);
+	g_test_add_func("/table/interp/angles", test_interp_angles);
 	return g_test_run();
 }
