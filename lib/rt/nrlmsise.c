@@ -38,6 +38,18 @@ static const double AMU_G = 1.66E-24;   /* atomic mass unit used for the mass de
 /* Species order of the NRL output array d[]: */
 enum { D_HE, D_O, D_N2, D_O2, D_AR, D_RHO, D_H, D_N, D_ANOM_O, D_N_ALL };
 
+enum { SPL_MAX = 10 };  /* most spline nodes of the model */
+
+/* Inverse-temperature spline over the nodes zn[0] (top) .. zn[n-1] (bottom)
+ * with temperatures tn and end gradients tgn, in the normalised geopotential
+ * coordinate x = zeta(z, zn[0]) / zeta(zn[n-1], zn[0]) (0 at the top, 1 at
+ * the bottom). */
+struct tprofile {
+	int n;
+	double xs[SPL_MAX], ys[SPL_MAX], y2[SPL_MAX];
+	double zgdif;      /* zeta(zn[n-1], zn[0]) */
+};
+
 /* Per-evaluation workspace (the COMMON blocks of the NRL code). */
 struct msis_ws {
 	const struct umb_nrlmsise *m;
@@ -53,6 +65,12 @@ struct msis_ws {
 	 * mesosphere/stratosphere (2), stratosphere/troposphere (3) */
 	double tn1[5], tgn1[2], tn2[4], tgn2[2], tn3[5], tgn3[2];
 	double dm28;           /* fully mixed N2 density at the altitude (cm^-3) */
+	/* spline profiles below za for the (tinf, tlb, s) pairs met in this
+	 * evaluation (the main one and the isothermal anomalous-oxygen one):
+	 * dens_upper() would otherwise set up the same spline ~20 times */
+	struct tprofile prof[2];
+	double prof_key[2][3];
+	int nprof;
 };
 
 /* Gravity and effective radius vs latitude (GLATF). */
@@ -123,7 +141,6 @@ static double dnet(double dd, double dm, double zhm, double xmm, double xm)
 /* Cubic spline of (x[i], y[i]), n <= 10 nodes, x ascending: second
  * derivatives y2 for end slopes yp1, ypn (>= 1e30: natural end).
  * Numerical Recipes' algorithm, as used by the NRL code. */
-enum { SPL_MAX = 10 };
 static void spline(const double *x, const double *y, int n, double yp1, double ypn, double *y2)
 {
 	double u[SPL_MAX];
@@ -185,16 +202,6 @@ static double splini(const double *xa, const double *ya, const double *y2a, int 
 	}
 	return yi;
 }
-
-/* Inverse-temperature spline over the nodes zn[0] (top) .. zn[n-1] (bottom)
- * with temperatures tn and end gradients tgn, in the normalised geopotential
- * coordinate x = zeta(z, zn[0]) / zeta(zn[n-1], zn[0]) (0 at the top, 1 at
- * the bottom). */
-struct tprofile {
-	int n;
-	double xs[SPL_MAX], ys[SPL_MAX], y2[SPL_MAX];
-	double zgdif;      /* zeta(zn[n-1], zn[0]) */
-};
 
 static void tprofile_setup(const struct msis_ws *w, struct tprofile *p, int n,
 			   const double *zn, const double *tn, const double *tgn)
@@ -258,7 +265,7 @@ static double dens_lower(const struct msis_ws *w, double alt, double d0, double 
  * thermal diffusion coefficient alpha.  dlb: density at zlb; tinf, tlb:
  * exospheric and lower-boundary temperatures; s2: Bates shape; xm: molecular
  * weight (0: temperature only).  Returns the density; *tz the temperature. */
-static double dens_upper(const struct msis_ws *w, double alt, double dlb, double tinf,
+static double dens_upper(struct msis_ws *w, double alt, double dlb, double tinf,
 			 double tlb, double xm, double alpha, double *tz, double zlb,
 			 double s2, const double *zn1)
 {
@@ -266,19 +273,34 @@ static double dens_upper(const struct msis_ws *w, double alt, double dlb, double
 	double z = alt > za ? alt : za;
 	double zg2 = zeta(w, z, zlb);
 	double tt = tinf - (tinf - tlb) * exp(-s2 * zg2);   /* Bates temperature */
-	struct tprofile p;
+	struct tprofile local;
+	const struct tprofile *p = NULL;
 	double x = 0.0;
 
 	*tz = tt;
 	if (alt < za) {
-		/* spline below za, its top node and gradient from the Bates profile */
-		double rr = (w->re + zlb) / (w->re + za);
-		double tn[5] = { tt, w->tn1[1], w->tn1[2], w->tn1[3], w->tn1[4] };
-		double tgn[2] = { (tinf - tt) * s2 * rr * rr, w->tgn1[1] };
+		/* spline below za, its top node and gradient from the Bates profile
+		 * (tt is the Bates temperature at za here) */
+		for (int k = 0; k < w->nprof && !p; k++)
+			if (w->prof_key[k][0] == tinf && w->prof_key[k][1] == tlb && w->prof_key[k][2] == s2)
+				p = &w->prof[k];
+		if (!p) {
+			double rr = (w->re + zlb) / (w->re + za);
+			double tn[5] = { tt, w->tn1[1], w->tn1[2], w->tn1[3], w->tn1[4] };
+			double tgn[2] = { (tinf - tt) * s2 * rr * rr, w->tgn1[1] };
+			struct tprofile *np = w->nprof < 2 ? &w->prof[w->nprof] : &local;
+			tprofile_setup(w, np, 5, zn1, tn, tgn);
+			if (w->nprof < 2) {
+				w->prof_key[w->nprof][0] = tinf;
+				w->prof_key[w->nprof][1] = tlb;
+				w->prof_key[w->nprof][2] = s2;
+				w->nprof++;
+			}
+			p = np;
+		}
 		double zb = alt > zn1[4] ? alt : zn1[4];
-		tprofile_setup(w, &p, 5, zn1, tn, tgn);
-		x = zeta(w, zb, za) / p.zgdif;
-		*tz = 1.0 / splint(p.xs, p.ys, p.y2, 5, x);
+		x = zeta(w, zb, za) / p->zgdif;
+		*tz = 1.0 / splint(p->xs, p->ys, p->y2, 5, x);
 	}
 	if (xm == 0.0)
 		return *tz;
@@ -295,8 +317,8 @@ static double dens_upper(const struct msis_ws *w, double alt, double dlb, double
 
 	/* density below za */
 	glb = w->gsurf / ((1.0 + za / w->re) * (1.0 + za / w->re));
-	double gamm = xm * glb * p.zgdif / RGAS;
-	expl = gamm * splini(p.xs, p.ys, p.y2, 5, x);
+	double gamm = xm * glb * p->zgdif / RGAS;
+	expl = gamm * splini(p->xs, p->ys, p->y2, 5, x);
 	if (expl > 50.0 || *tz <= 0.0)
 		expl = 50.0;
 	return dens * pow(tt / *tz, 1.0 + alpha) * exp(-expl);
@@ -591,6 +613,7 @@ static void thermo(struct msis_ws *w, double alt, double d[D_N_ALL], double *tin
 	w->tn1[4] = ptm[4] * ptl[3][0] / (1.0 - v[4]);
 	w->tgn1[1] = ptm[8] * pma[8][0] * (1.0 + v[0]) * w->tn1[4] * w->tn1[4]
 		     / ((ptm[4] * ptl[3][0]) * (ptm[4] * ptl[3][0]));
+	w->nprof = 0;   /* the cached profiles depend on these nodes */
 
 	double zlb = ptm[5];
 	double xmm = pdm[2][4];  /* mean molecular weight of the mixed atmosphere */
