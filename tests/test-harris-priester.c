@@ -104,6 +104,37 @@ static void test_lag(void)
 	umb_assert_rel(hp(r_sun, sat, 6), ok, 1e-12, "Sun line, n = 6");
 }
 
+/* Cross-check against an independent implementation: the cross-validation
+ * table of duncaneddy/brahe (src/earth_models/harris_priester.rs, test
+ * test_harris_priester_cross_validation; M&G algorithm with n = 6, printed to
+ * 6 significant digits, so 1e-5 relative covers the rounding).  Sun at its
+ * GCRF position of MJD 60310; satellites over the south pole and along a
+ * 45 deg line, 110 .. 910 km. */
+static void test_cross_brahe(void)
+{
+	const double sun[3] = { 24622331959.580, -133060326832.922, -57688711921.833 };
+	static const double c[][4] = {
+		{ 0.000, 0.000, -6466752.314, 1.11289e-07 }, { 0.000, 0.000, -6566752.314, 2.02686e-10 },
+		{ 0.000, 0.000, -6666752.314, 1.91155e-11 }, { 0.000, 0.000, -6766752.314, 3.44149e-12 },
+		{ 0.000, 0.000, -6866752.314, 8.3078e-13 }, { 0.000, 0.000, -6966752.314, 2.39134e-13 },
+		{ 0.000, 0.000, -7066752.314, 7.85043e-14 }, { 0.000, 0.000, -7166752.314, 2.91971e-14 },
+		{ 0.000, 0.000, -7266752.314, 1.29753e-14 },
+		{ 4595372.625, 0.000, -4565130.155, 1.11289e-07 }, { 4666083.303, 0.000, -4635840.833, 2.18111e-10 },
+		{ 4736793.981, 0.000, -4706551.511, 2.35614e-11 }, { 4807504.659, 0.000, -4777262.189, 4.7302e-12 },
+		{ 4878215.337, 0.000, -4847972.867, 1.24008e-12 }, { 4948926.015, 0.000, -4918683.545, 3.78277e-13 },
+		{ 5019636.693, 0.000, -4989394.224, 1.28079e-13 }, { 5090347.372, 0.000, -5060104.902, 4.79319e-14 },
+		{ 5161058.050, 0.000, -5130815.580, 2.16372e-14 },
+	};
+	double worst = 0;
+	for (size_t i = 0; i < G_N_ELEMENTS(c); i++) {
+		double got = hp(sun, c[i], 6);
+		umb_assert_rel(got, c[i][3], 1e-5, "brahe cross-validation");
+		worst = fmax(worst, fabs(got / c[i][3] - 1));
+	}
+	g_test_message("VALIDATION|Harris-Priester|brahe cross-validation table (n = 6, 6 digits)|%d|%.2e|1e-05|rel",
+		       (int)G_N_ELEMENTS(c), worst);
+}
+
 /* Embedded table equals data/atmosphere/harris_priester_table.csv. */
 static void test_table_equals_file(void)
 {
@@ -183,6 +214,7 @@ int main(int argc, char **argv)
 	g_test_add_func("/harris-priester/known/nodes", test_nodes);
 	g_test_add_func("/harris-priester/known/between-nodes", test_between_nodes);
 	g_test_add_func("/harris-priester/known/lag", test_lag);
+	g_test_add_func("/harris-priester/known/brahe", test_cross_brahe);
 	g_test_add_func("/harris-priester/table-equals-file", test_table_equals_file);
 	g_test_add_func("/harris-priester/bad-input", test_bad_input);
 	g_test_add_func("/harris-priester/corotation", test_corotation);
