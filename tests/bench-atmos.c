@@ -1,6 +1,8 @@
 /* Benchmark: ns per call of NRLMSISE-00 (thermosphere 400 km, lower
  * thermosphere 100 km, troposphere 10 km, Ap-history mode) and Harris-Priester.
- * Prints one line per case: "BENCH|<case>|<ns per call>|ns". */
+ * Prints one line per case: "BENCH|<case>|<ns per call>|ns".  Time is the
+ * process CPU time, so a loaded machine (shared cores) inflates it less than
+ * wall-clock time would. */
 #include "umbra/harris_priester.h"
 #include "umbra/nrlmsise.h"
 
@@ -12,7 +14,7 @@
 static double now_s(void)
 {
 	struct timespec ts;
-	clock_gettime(CLOCK_MONOTONIC, &ts);
+	clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
 	return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
