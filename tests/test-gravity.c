@@ -3,6 +3,7 @@
 #include "umbra/gravity.h"
 #include "testutil.h"
 
+#include <erfa.h>
 #include <float.h>
 #include <string.h>
 
@@ -389,6 +390,54 @@ static void test_reference_360(void)
 	check_reference("data/gravity/EGM2008_to360_TideFree.txt", GM_EGM, A_EGM, 360, "EGM2008 degree 360");
 }
 
+/* Published values: the ICGEM calculation service (GFZ Potsdam) for JGM3
+ * to degree 70, |gravitation| on the WGS84 ellipsoid in mGal
+ * (tests/data/gravity/PROVENANCE.md).  Observed: 108 of 111 points within
+ * 2e-15 relative; the three pole points (lat 90) differ by 1.0e-10
+ * relative (1e-4 mGal = 1e-9 m/s^2, what a 0.3 mm difference of the polar
+ * radius gives); Legendre and Pines agree with each other there.
+ * Tolerance 2e-10 relative. */
+static void test_icgem_jgm3(void)
+{
+	struct umb_gravity_model *m = load("data/gravity/JGM3.gfc", 0, 0, 0);
+	struct umb_gravity_workspace ws;
+	umb_gravity_workspace_init(&ws, 70, NULL);
+	char *path = umb_test_src_path("tests/data/gravity/icgem_jgm3_gravitation_ell.txt"), *text = NULL;
+	if (!g_file_get_contents(path, &text, NULL, NULL))
+		g_error("cannot read %s", path);
+	char **lines = g_strsplit(text, "\n", -1);
+	double worst = 0, worst_off_pole = 0;
+	int cases = 0;
+	for (char **l = lines; *l; l++) {
+		double lon, lat, g;
+		if (**l == '#' || sscanf(*l, "%lf %lf %lf", &lon, &lat, &g) != 3)
+			continue;
+		double x[3];
+		g_assert_cmpint(eraGd2gc(1, lon * M_PI / 180, lat * M_PI / 180, 0.0, x), ==, 0);
+		for (int me = 0; me < 2; me++) {
+			struct umb_gravity_result o;
+			umb_gravity_sh(m, &ws, me ? UMB_GRAVITY_PINES : UMB_GRAVITY_LEGENDRE, 70, 70, x, 0, &o, NULL);
+			double a_mgal = norm3(o.accel_m_s2) * 1e5;
+			double e = fabs(a_mgal - g) / g;
+			worst = fmax(worst, e);
+			if (lat < 89)
+				worst_off_pole = fmax(worst_off_pole, e);
+			cases++;
+			if (!(e <= 2e-10))
+				g_error("ICGEM JGM3 lon %g lat %g: %.12f mGal, ICGEM %.12f", lon, lat, a_mgal, g);
+		}
+	}
+	g_assert_cmpint(cases, ==, 2 * 111);
+	g_test_message("ICGEM JGM3: worst %.3g relative (%.3g away from the pole)", worst, worst_off_pole);
+	g_test_message("VALIDATION|gravity SH JGM-3 deg 70 (Legendre and Pines)|ICGEM calculation service, gravitation_ell|%d|%.2g|2e-10|rel",
+		       cases, worst);
+	g_strfreev(lines);
+	g_free(text);
+	g_free(path);
+	umb_gravity_workspace_finish(&ws);
+	umb_gravity_model_free(m);
+}
+
 /* Gradient tensor: symmetric, traceless (Laplace) and equal to the
  * 4-point finite difference of the acceleration (step 1 m: truncation
  * h^4 a^(5) and rounding eps |a| / h give ~1e-9 of |T|; tolerance 1e-7). */
@@ -584,6 +633,7 @@ int main(int argc, char **argv)
 	g_test_add_func("/gravity/sh/pole-continuity", test_pole_continuity);
 	g_test_add_func("/gravity/sh/reference-120", test_reference_120);
 	g_test_add_func("/gravity/sh/reference-360", test_reference_360);
+	g_test_add_func("/gravity/sh/icgem-jgm3", test_icgem_jgm3);
 	g_test_add_func("/gravity/sh/gradient", test_gradient);
 	g_test_add_func("/gravity/torque", test_torque);
 	g_test_add_func("/gravity/readers/files", test_readers);
