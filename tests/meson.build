@@ -63,6 +63,7 @@ tool_tests = [
   'env-ephem-cli',
   'env-field',
   'sim-cli',
+  'sim-hil',
 ]
 
 foreach t : rt_tests
