@@ -45,7 +45,7 @@ static void make_layout(int width, int height, int cols, int rows, struct layout
 	lo->cols = cols;
 	lo->rows = rows;
 	/* about 2 at 1200x800: labels stay readable when the figure is printed small */
-	int fs = (int)(sqrt((double)width * height) / 400);
+	int fs = (int)lround(sqrt((double)width * height) / 450);
 	lo->fs = fs < 1 ? 1 : fs > 6 ? 6 : fs;
 	lo->title_h = 23 * lo->fs; /* two lines: direction, counts */
 	lo->legend_lines = cols == 1 ? 2 : 1;
@@ -229,8 +229,8 @@ static void panel_style(const struct canvas *cv, const int view[4], struct umb_g
 {
 	umb_gl_style_default(st);
 	st->line_width_px = cv->ss * (cv->lo.fs > 1 ? 1.5 : 1.0);
-	int tpx = (view[2] < view[3] ? view[2] : view[3]) / 5;
-	st->triad_px = tpx < 40 ? 40 : tpx > 110 ? 110 : tpx;
+	int tpx = (view[2] < view[3] ? view[2] : view[3]) / 4, fs = cv->lo.fs;
+	st->triad_px = tpx < 30 * fs ? 30 * fs : tpx > 55 * fs ? 55 * fs : tpx;
 }
 
 /* Draw into the panel whose view rectangle (image pixels) is view. */
@@ -481,21 +481,48 @@ static void title_lines(struct canvas *cv, const int cell[4], const char *head, 
 	text_centred(cv, cell[0], cell[2], cell[1] + 13 * fs, fs, ink, sub);
 }
 
-static void illum_title(const struct umb_illum *il, char *head, size_t nh, char *buf, size_t n)
+struct class_counts {
+	size_t lit, shadowed, back;
+};
+
+static void illum_title(const struct umb_illum *il, char *head, size_t nh, char *buf, size_t n,
+			struct class_counts *cc)
 {
 	char d[64];
-	size_t lit = 0, sh = 0, back = 0;
+	memset(cc, 0, sizeof *cc);
 	for (size_t k = 0; k < il->n_facets; k++) {
 		if (il->cls[k] == UMB_FACET_LIT)
-			lit++;
+			cc->lit++;
 		else if (il->cls[k] == UMB_FACET_SHADOWED)
-			sh++;
+			cc->shadowed++;
 		else
-			back++;
+			cc->back++;
 	}
 	dir_label(il->dir, d, sizeof d);
 	snprintf(head, nh, "light from %.48s", d);
-	snprintf(buf, n, "lit %zu / shadowed %zu / back %zu", lit, sh, back);
+	snprintf(buf, n, "lit %zu / shadowed %zu / back %zu", cc->lit, cc->shadowed, cc->back);
+}
+
+/* Compact second title line: a colour swatch before each count. */
+static void counts_swatches(struct canvas *cv, const int cell[4], const struct class_counts *cc)
+{
+	static const uint8_t col[3][3] = { { UMB_GL_RGB_LIT }, { UMB_GL_RGB_SHADOWED },
+					   { UMB_GL_RGB_BACK } };
+	size_t v[3] = { cc->lit, cc->shadowed, cc->back };
+	char num[3][24];
+	int fs = cv->lo.fs, sw = 7 * fs, w = 0;
+	for (int i = 0; i < 3; i++) {
+		snprintf(num[i], sizeof num[i], "%zu", v[i]);
+		w += sw + 2 * fs + umb_font_text_width(num[i], fs) + (i < 2 ? 8 * fs : 0);
+	}
+	int x = cell[0] + (cell[2] - w) / 2, y = cell[1] + 13 * fs;
+	for (int i = 0; i < 3; i++) {
+		fill_rect(cv, x, y, sw, sw, col[i]);
+		frame_rect(cv, x, y, sw, sw, ink);
+		x += sw + 2 * fs;
+		text(cv, x, y, fs, ink, num[i]);
+		x += umb_font_text_width(num[i], fs) + 8 * fs;
+	}
 }
 
 static enum umb_status finish_png(struct canvas *cv, const char *path, struct umb_err *err)
@@ -540,11 +567,23 @@ static enum umb_status render_illum(const struct umb_mesh *mesh, const struct um
 	st = canvas_resolve(&cv, err);
 	if (st)
 		goto done;
+	/* counts in words where every panel has room for them, else as swatches */
+	int words = 1;
 	for (int k = 0; k < n; k++) {
 		char dl[64], counts[160];
+		struct class_counts cc;
+		illum_title(&il[k], dl, sizeof dl, counts, sizeof counts, &cc);
+		if (umb_font_text_width(counts, cv.lo.fs) > cells[k][2] - 4)
+			words = 0;
+	}
+	for (int k = 0; k < n; k++) {
+		char dl[64], counts[160];
+		struct class_counts cc;
 		const int *c = cells[k];
-		illum_title(&il[k], dl, sizeof dl, counts, sizeof counts);
-		title_lines(&cv, c, dl, counts);
+		illum_title(&il[k], dl, sizeof dl, counts, sizeof counts, &cc);
+		title_lines(&cv, c, dl, words ? counts : "");
+		if (!words)
+			counts_swatches(&cv, c, &cc);
 		if (n > 1) {
 			if (k % cols)
 				fill_rect(&cv, c[0], c[1] + 2 * cv.lo.fs, 1, c[3] - 4 * cv.lo.fs, faint);
