@@ -391,49 +391,61 @@ static void test_reference_360(void)
 }
 
 /* Published values: the ICGEM calculation service (GFZ Potsdam) for JGM3
- * to degree 70, |gravitation| on the WGS84 ellipsoid in mGal
- * (tests/data/gravity/PROVENANCE.md).  Observed: 108 of 111 points within
- * 2e-15 relative; the three pole points (lat 90) differ by 1.0e-10
- * relative (1e-4 mGal = 1e-9 m/s^2, what a 0.3 mm difference of the polar
- * radius gives); Legendre and Pines agree with each other there.
- * Tolerance 2e-10 relative. */
-static void test_icgem_jgm3(void)
+ * to degree 70 on the WGS84 ellipsoid (tests/data/gravity/PROVENANCE.md):
+ *  - potential_ell (m^2/s^2, 14 digits printed): observed 8.8e-15 relative,
+ *    pole included; tolerance 1e-13 (print rounding 5e-14);
+ *  - gravitation_ell, |grad V| in mGal: observed 2.2e-15 off the pole.  At
+ *    the pole (lat 90) ICGEM prints the vertical component alone: it equals
+ *    our |a_z| to 1e-16, while our |a| is larger by a_h^2 / 2g = 1e-9 m/s^2
+ *    (a_h = 1.4e-4 m/s^2, confirmed by finite differences of the potential);
+ *    there |a_z| is compared.  Tolerance 1e-13 (ICGEM works in double). */
+static void icgem_file(const struct umb_gravity_model *m, struct umb_gravity_workspace *ws,
+		       const char *rel, int potential, double tol, const char *label)
 {
-	struct umb_gravity_model *m = load("data/gravity/JGM3.gfc", 0, 0, 0);
-	struct umb_gravity_workspace ws;
-	umb_gravity_workspace_init(&ws, 70, NULL);
-	char *path = umb_test_src_path("tests/data/gravity/icgem_jgm3_gravitation_ell.txt"), *text = NULL;
+	char *path = umb_test_src_path(rel), *text = NULL;
 	if (!g_file_get_contents(path, &text, NULL, NULL))
 		g_error("cannot read %s", path);
 	char **lines = g_strsplit(text, "\n", -1);
 	double worst = 0, worst_off_pole = 0;
 	int cases = 0;
 	for (char **l = lines; *l; l++) {
-		double lon, lat, g;
-		if (**l == '#' || sscanf(*l, "%lf %lf %lf", &lon, &lat, &g) != 3)
+		double lon, lat, ref;
+		if (**l == '#' || sscanf(*l, "%lf %lf %lf", &lon, &lat, &ref) != 3)
 			continue;
 		double x[3];
 		g_assert_cmpint(eraGd2gc(1, lon * M_PI / 180, lat * M_PI / 180, 0.0, x), ==, 0);
 		for (int me = 0; me < 2; me++) {
 			struct umb_gravity_result o;
-			umb_gravity_sh(m, &ws, me ? UMB_GRAVITY_PINES : UMB_GRAVITY_LEGENDRE, 70, 70, x, 0, &o, NULL);
-			double a_mgal = norm3(o.accel_m_s2) * 1e5;
-			double e = fabs(a_mgal - g) / g;
+			umb_gravity_sh(m, ws, me ? UMB_GRAVITY_PINES : UMB_GRAVITY_LEGENDRE, 70, 70, x, 0, &o, NULL);
+			double v = potential ? o.potential_m2_s2 : norm3(o.accel_m_s2) * 1e5; /* mGal */
+			if (!potential && lat > 89.999)
+				v = fabs(o.accel_m_s2[2]) * 1e5;
+			double e = fabs(v - ref) / ref;
 			worst = fmax(worst, e);
 			if (lat < 89)
 				worst_off_pole = fmax(worst_off_pole, e);
 			cases++;
-			if (!(e <= 2e-10))
-				g_error("ICGEM JGM3 lon %g lat %g: %.12f mGal, ICGEM %.12f", lon, lat, a_mgal, g);
+			if (!(e <= tol))
+				g_error("ICGEM %s lon %g lat %g: %.12g, ICGEM %.12g", label, lon, lat, v, ref);
 		}
 	}
-	g_assert_cmpint(cases, ==, 2 * 111);
-	g_test_message("ICGEM JGM3: worst %.3g relative (%.3g away from the pole)", worst, worst_off_pole);
-	g_test_message("VALIDATION|gravity SH JGM-3 deg 70 (Legendre and Pines)|ICGEM calculation service, gravitation_ell|%d|%.2g|2e-10|rel",
-		       cases, worst);
+	g_assert_cmpint(cases, >=, 2 * 73);
+	g_test_message("ICGEM JGM3 %s: worst %.3g relative (%.3g away from the pole)", label, worst,
+		       worst_off_pole);
+	g_test_message("VALIDATION|gravity SH JGM-3 deg 70 %s (Legendre and Pines)|ICGEM calculation service|%d|%.2g|%g|rel",
+		       label, cases, worst, tol);
 	g_strfreev(lines);
 	g_free(text);
 	g_free(path);
+}
+
+static void test_icgem_jgm3(void)
+{
+	struct umb_gravity_model *m = load("data/gravity/JGM3.gfc", 0, 0, 0);
+	struct umb_gravity_workspace ws;
+	umb_gravity_workspace_init(&ws, 70, NULL);
+	icgem_file(m, &ws, "tests/data/gravity/icgem_jgm3_gravitation_ell.txt", 0, 1e-13, "gravitation");
+	icgem_file(m, &ws, "tests/data/gravity/icgem_jgm3_potential_ell.txt", 1, 1e-13, "potential");
 	umb_gravity_workspace_finish(&ws);
 	umb_gravity_model_free(m);
 }
