@@ -366,6 +366,26 @@ static void test_bad_direction(void)
 	g_assert_cmpint(umb_illum_compute_many(fx.scene, 3, bad, 0, &il, &err), ==, UMB_ERR_INVALID);
 	g_assert_nonnull(strstr(err.msg, "direction 0"));
 	umb_illum_finish(&il);
+	/* a spacing that would need more than 1e10 rays (3200 facets at the
+	 * 4096^2 per-facet cap: 5.4e10) is refused before any work */
+	{
+		struct tm_build pb;
+		struct fixture px;
+		struct umb_illum pil;
+		tm_init(&pb);
+		tm_plate_z(&pb, 0, 0, 0, 1.0, 0, 1, 40, 0);
+		fixture_make(&px, &pb);
+		tm_clear(&pb);
+		g_assert_cmpint(umb_illum_init(&pil, px.mesh->n_facets, NULL), ==, UMB_OK);
+		pil.lit_fraction[0] = 0.123;
+		umb_err_clear(&err);
+		g_assert_cmpint(umb_illum_compute(px.scene, umb_six_dirs[4], 1e-9, &pil, &err), ==,
+				UMB_ERR_RANGE);
+		g_assert_nonnull(strstr(err.msg, "spacing"));
+		g_assert_true(pil.lit_fraction[0] == 0.123);
+		umb_illum_finish(&pil);
+		fixture_free(&px);
+	}
 	/* a mask sized for another mesh */
 	g_assert_cmpint(umb_illum_init(&il, 5, NULL), ==, UMB_OK);
 	g_assert_cmpint(umb_illum_compute(fx.scene, umb_six_dirs[0], 0, &il, &err), ==, UMB_ERR_INVALID);

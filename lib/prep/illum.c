@@ -37,6 +37,8 @@ const double umb_six_dirs[6][3] = {
 /* Largest subdivision per edge: 4096^2 = 16.8 million rays for one facet.
  * A spacing finer than longest edge / 4096 is clamped to it. */
 #define MAX_K 4096u
+/* Most rays one mask may cast (~10 minutes of one core). */
+#define MAX_RAYS 1e10
 
 /* Default spacing as a fraction of the bounding-box diagonal.  A straight
  * shadow edge in the worst position (parallel to a row of sample centroids)
@@ -207,6 +209,20 @@ enum umb_status umb_illum_compute(const struct umb_scene *scene, const double di
 				   m->n_facets);
 	if (!(spacing_m > 0.0) || !isfinite(spacing_m))
 		spacing_m = umb_illum_default_spacing(scene);
+	/* refuse a spacing that would take hours rather than start the work */
+	double total = 0.0;
+	for (size_t f = 0; f < m->n_facets; f++) {
+		const uint32_t *t = m->indices + 3 * f;
+		if (umb_v3_dot(m->normals + 3 * f, u) > 0.0) {
+			double k = subdivisions(longest_edge(m->vertices + 3 * t[0], m->vertices + 3 * t[1],
+							     m->vertices + 3 * t[2]), spacing_m);
+			total += k * k;
+		}
+	}
+	if (total > MAX_RAYS)
+		return umb_err_set(err, UMB_ERR_RANGE,
+				   "illumination spacing %g m would cast %.3g rays for one direction "
+				   "(limit %.0e): use a larger spacing", spacing_m, total, MAX_RAYS);
 	/* batch holds a 64-byte aligned packet */
 	b = aligned_alloc(64, (sizeof *b + 63) / 64 * 64);
 	if (!b)

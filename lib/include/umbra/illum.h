@@ -48,7 +48,9 @@ void umb_illum_finish(struct umb_illum *il);
 
 /* Compute the mask for direction dir (need not be unit; must not be zero).
  * spacing_m <= 0 selects umb_illum_default_spacing().  Thread-safe for
- * distinct il.  Returns UMB_ERR_INVALID for a zero or non-finite dir. */
+ * distinct il.  Returns UMB_ERR_INVALID for a zero or non-finite dir, and
+ * UMB_ERR_RANGE when spacing_m would need more than 1e10 rays; il is
+ * untouched on error. */
 enum umb_status umb_illum_compute(const struct umb_scene *scene, const double dir[3],
 				  double spacing_m, struct umb_illum *il, struct umb_err *err);
 
