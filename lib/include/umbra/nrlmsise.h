@@ -57,9 +57,9 @@ struct umb_nrlmsise_input {
 	double ut_s;      /* universal time, seconds of the day, 0..86400 */
 	double alt_km;    /* geodetic altitude (km), 0..1000 (see above) */
 	double lat_deg;   /* geodetic latitude (deg, north +), -90..90 */
-	double lon_deg;   /* geodetic longitude (deg, east +) */
-	double lst_h;     /* local apparent solar time (h); the NRL convention is
-			   * ut_s/3600 + lon_deg/15 (umb_nrlmsise_lst_h) */
+	double lon_deg;   /* geodetic longitude (deg, east +), -360..360 */
+	double lst_h;     /* local apparent solar time (h), -48..48; the NRL convention
+			   * is ut_s/3600 + lon_deg/15 (umb_nrlmsise_lst_h) */
 	double f107a;     /* 81-day average of F10.7 centred on the day (sfu), >= 0 */
 	double f107;      /* observed F10.7 of the previous day (sfu), >= 0 */
 	double ap;        /* daily magnetic index Ap, >= 0 (used when switch 9 != -1) */
@@ -96,8 +96,10 @@ double umb_nrlmsise_lst_h(double ut_s, double lon_deg);
 /* Evaluate the model (GTD7 with the GTD7D effective density as well).
  * m: switches; in: point (see struct); out: result, untouched on failure.
  * Returns UMB_ERR_INVALID for non-finite inputs or a NULL pointer,
- * UMB_ERR_RANGE for doy, ut_s, latitude, altitude (< 0 or > 2000 km),
- * F10.7 or Ap out of range, naming the input at fault. */
+ * UMB_ERR_RANGE for doy, ut_s, latitude, longitude, local time, altitude
+ * (< 0 or > 2000 km), F10.7 or Ap (< 0 or > 1000) out of range, naming the
+ * input at fault, and for a non-finite result (none is known; checked so that
+ * no NaN reaches the caller). */
 enum umb_status umb_nrlmsise_eval(const struct umb_nrlmsise *m,
 				  const struct umb_nrlmsise_input *in,
 				  struct umb_nrlmsise_output *out, struct umb_err *err);
