@@ -176,6 +176,37 @@ static void test_orbital_frames(void)
 	g_assert_cmpfloat(keep[0][0], ==, 9);
 }
 
+/* The ITRF velocity is the time derivative of the ITRF position of the same
+ * inertial motion: central difference over +-0.5 s of a straight-line GCRF
+ * trajectory (exact to O(dt^2): ~1e-6 m/s here).  Checks the sign and size
+ * of the Earth-rotation term independently of the book example. */
+static void test_velocity_derivative(void)
+{
+	struct umb_time t, tm, tp;
+	struct umb_eop eop = { 0 };
+	const double r_i[3] = { -4.1e6, 5.2e6, 1.9e6 }, v_i[3] = { -3.1e3, -4.4e3, 5.6e3 };
+	double re[3], ve[3], rm[3], rp[3], a[3], b[3];
+	vallado_epoch(&t, &eop);
+	tm = t;
+	tp = t;
+	g_assert_cmpint(umb_time_add_seconds(&tm, -0.5, NULL), ==, UMB_OK);
+	g_assert_cmpint(umb_time_add_seconds(&tp, 0.5, NULL), ==, UMB_OK);
+	umb_frames_gcrf_to_itrf(&t, &eop, r_i, v_i, re, ve);
+	umb_v3_axpy(a, r_i, -0.5, v_i);
+	umb_v3_axpy(b, r_i, 0.5, v_i);
+	umb_frames_gcrf_to_itrf(&tm, &eop, a, NULL, rm, NULL);
+	umb_frames_gcrf_to_itrf(&tp, &eop, b, NULL, rp, NULL);
+	for (int k = 0; k < 3; k++)
+		umb_assert_abs(ve[k], rp[k] - rm[k], 1e-4, "v_e vs d r_e / dt (m/s)");
+	/* TEME velocity likewise */
+	double vt[3], rt[3], rtm[3], rtp[3];
+	umb_frames_gcrf_to_teme(&t, &eop, r_i, v_i, rt, vt);
+	umb_frames_gcrf_to_teme(&tm, &eop, a, NULL, rtm, NULL);
+	umb_frames_gcrf_to_teme(&tp, &eop, b, NULL, rtp, NULL);
+	for (int k = 0; k < 3; k++)
+		umb_assert_abs(vt[k], rtp[k] - rtm[k], 1e-4, "v_teme vs d r_teme / dt (m/s)");
+}
+
 int main(int argc, char **argv)
 {
 	g_test_init(&argc, &argv, NULL);
@@ -183,5 +214,6 @@ int main(int argc, char **argv)
 	g_test_add_func("/frames/vallado/teme", test_vallado_teme);
 	g_test_add_func("/frames/geodetic", test_geodetic);
 	g_test_add_func("/frames/orbital", test_orbital_frames);
+	g_test_add_func("/frames/velocity-derivative", test_velocity_derivative);
 	return g_test_run();
 }

@@ -201,6 +201,20 @@ static void test_tdb(void)
 		       "%.3g|2e-5|s", n, worst);
 }
 
+/* 10^5 steps of 0.864 s (one day) land on the same epoch as one step of a
+ * day: the two-part TT keeps its precision (tolerance 1 us). */
+static void test_add_seconds_many(void)
+{
+	struct umb_time a = at_utc("2021-05-05T05:05:05", 0.0), b = a;
+	for (int k = 0; k < 100000; k++)
+		g_assert_cmpint(umb_time_add_seconds(&a, 0.864, NULL), ==, UMB_OK);
+	g_assert_cmpint(umb_time_add_seconds(&b, 86400.0, NULL), ==, UMB_OK);
+	umb_assert_abs(((a.tt[0] - b.tt[0]) + (a.tt[1] - b.tt[1])) * 86400.0, 0.0, 1e-6,
+		       "TT after many steps (s)");
+	umb_assert_abs(((a.utc[0] - b.utc[0]) + (a.utc[1] - b.utc[1])) * 86400.0, 0.0, 1e-6,
+		       "UTC after many steps (s)");
+}
+
 static void test_tt_roundtrip(void)
 {
 	struct umb_time a = at_utc("2023-06-15T03:04:05.5", 0.2), b;
@@ -223,5 +237,6 @@ int main(int argc, char **argv)
 	g_test_add_func("/time/parse-errors", test_parse_errors);
 	g_test_add_func("/time/tt-roundtrip", test_tt_roundtrip);
 	g_test_add_func("/time/tdb", test_tdb);
+	g_test_add_func("/time/add-seconds-many", test_add_seconds_many);
 	return g_test_run();
 }
