@@ -171,6 +171,27 @@ static void test_malformed(void)
 	g_unlink(p);
 	g_free(p);
 
+	/* CRLF line ends (a file saved on Windows) load the same */
+	p = g_build_filename(dir, "crlf.txt", NULL);
+	{
+		GString *t = g_string_new("DATATYPE CssiSpaceWeather\r\nNUM_OBSERVED_POINTS 5\r\nBEGIN OBSERVED\r\n");
+		for (int k = 0; k < 5; k++)
+			g_string_append_printf(t, "%s\r\n", good_rows[k]);
+		g_string_append(t, "END OBSERVED\r\n");
+		g_assert_true(g_file_set_contents(p, t->str, -1, NULL));
+		g_string_free(t, TRUE);
+	}
+	g_assert_cmpint(umb_sw_load(p, &sw, &err), ==, UMB_OK);
+	struct umb_sw_msis r;
+	double djm0, djm;
+	eraCal2jd(1957, 10, 5, &djm0, &djm);
+	g_assert_cmpint(umb_sw_msis_inputs(sw, djm + 0.5, &r, &err), ==, UMB_OK);
+	umb_assert_abs(r.f107, 238.2, 1e-12, "CRLF file: F10.7 obs of 1957-10-04");
+	umb_assert_abs(r.ap_array[1], 7, 0, "CRLF file: ap 12-15 h of 1957-10-05 (15 15 6 9 [7] 12 12 7)");
+	umb_sw_free(sw);
+	g_unlink(p);
+	g_free(p);
+
 	char trunc[80];
 	g_strlcpy(trunc, good_rows[2], 61);
 	char badnum[200], baddate[200], badap[200];
