@@ -86,6 +86,7 @@ endforeach
 
 # Benchmarks (meson benchmark(), never timed unit tests).
 bench_programs = [
+  ['render', [umbra_render_dep, glib_dep]],
   ['check', [umbra_prep_dep, glib_dep]],
   ['table', [umbra_rt_dep]],
   ['tables', [umbra_prep_dep, declare_dependency(include_directories: include_directories('../lib/prep'))]],
