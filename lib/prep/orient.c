@@ -1,7 +1,7 @@
 /* Normal-orientation check and fix (method: docs/orientation.md, summary in
  * umbra/orient.h).
  *
- * Steps: weld vertices by exact position; edge map (sorted half-edges);
+ * Steps: edge map (umb_mesh_edges_build, lib/prep/mesh_validate.c);
  * patches = facets connected through manifold edges, with a relative flip
  * bit per facet from a breadth-first walk; per patch, the outward class by
  * signed volume (closed) or by a visibility vote from far away (open); the
@@ -15,6 +15,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "umbra/validate.h"
 #include "umbra/vecmath.h"
 
 #define DEFAULT_DIRECTIONS 96
@@ -45,69 +46,11 @@ const char *umb_orient_reason_str(enum umb_orient_reason r)
 	return "?";
 }
 
-/* ---- vertex welding and the edge map ------------------------------------- */
-
-static int cmp_vertex(const void *a, const void *b, void *ctx)
-{
-	const double *v = ctx;
-	const double *p = v + 3 * *(const uint32_t *)a, *q = v + 3 * *(const uint32_t *)b;
-	for (int i = 0; i < 3; i++) {
-		if (p[i] < q[i])
-			return -1;
-		if (p[i] > q[i])
-			return 1;
-	}
-	return 0;
-}
-
-/* weld[v]: the lowest-numbered vertex at exactly the same position as v. */
-static uint32_t *weld_vertices(const struct umb_mesh *m)
-{
-	size_t n = m->n_vertices;
-	uint32_t *order = malloc(n * sizeof *order), *weld = malloc(n * sizeof *weld);
-	if (!order || !weld) {
-		free(order);
-		free(weld);
-		return NULL;
-	}
-	for (size_t i = 0; i < n; i++)
-		order[i] = (uint32_t)i;
-	qsort_r(order, n, sizeof *order, cmp_vertex, m->vertices);
-	for (size_t i = 0; i < n;) {
-		size_t j = i;
-		uint32_t lo = order[i];
-		while (j < n && cmp_vertex(&order[i], &order[j], m->vertices) == 0) {
-			if (order[j] < lo)
-				lo = order[j];
-			j++;
-		}
-		for (size_t k = i; k < j; k++)
-			weld[order[k]] = lo;
-		i = j;
-	}
-	free(order);
-	return weld;
-}
-
-struct half_edge {
-	uint32_t lo, hi;   /* welded vertices, lo < hi */
-	uint32_t facet;
-	int8_t forward;    /* the facet traverses lo -> hi */
-};
-
-static int cmp_half_edge(const void *a, const void *b)
-{
-	const struct half_edge *p = a, *q = b;
-	if (p->lo != q->lo)
-		return p->lo < q->lo ? -1 : 1;
-	if (p->hi != q->hi)
-		return p->hi < q->hi ? -1 : 1;
-	return p->facet < q->facet ? -1 : p->facet > q->facet;
-}
+/* ---- the edge map (umbra/validate.h) -------------------------------------- */
 
 /* Manifold neighbours of each facet: nb[3f + i] (UINT32_MAX: none) and
  * same[3f + i] (1: both facets traverse the shared edge the same way, so
- * their windings disagree).  open_f[f]: facet has a non-manifold or boundary
+ * their windings disagree).  open_f[f]: facet has a boundary or non-manifold
  * edge. */
 struct adjacency {
 	uint32_t *nb;
@@ -123,75 +66,37 @@ static void adjacency_free(struct adjacency *a)
 	free(a->open_f);
 }
 
-static int add_neighbour(struct adjacency *a, uint32_t f, uint32_t g, int same)
-{
-	for (int i = 0; i < 3; i++)
-		if (a->nb[3 * (size_t)f + i] == UINT32_MAX) {
-			a->nb[3 * (size_t)f + i] = g;
-			a->same[3 * (size_t)f + i] = (uint8_t)same;
-			return 1;
-		}
-	return 0;
-}
-
+/* From the validation module's edge map, which works on vertex indices:
+ * meshes from umb_mesh_load have equal positions welded already. */
 static enum umb_status build_adjacency(const struct umb_mesh *m, struct adjacency *a,
 				       struct umb_err *err)
 {
-	size_t nf = m->n_facets, ne = 0;
-	uint32_t *weld = weld_vertices(m);
-	struct half_edge *he = malloc(3 * nf * sizeof *he);
+	size_t nf = m->n_facets;
+	struct umb_mesh_edges *e = NULL;
+	enum umb_status st = umb_mesh_edges_build(m, &e, err);
 
 	memset(a, 0, sizeof *a);
+	if (st != UMB_OK)
+		return st;
 	a->nb = malloc(3 * nf * sizeof *a->nb);
-	a->same = calloc(3 * nf, 1);
+	a->same = malloc(3 * nf);
 	a->open_f = calloc(nf, 1);
-	if (!weld || !he || !a->nb || !a->same || !a->open_f) {
-		free(weld);
-		free(he);
+	if (!a->nb || !a->same || !a->open_f) {
+		umb_mesh_edges_free(e);
 		adjacency_free(a);
 		return umb_err_set(err, UMB_ERR_NOMEM, "out of memory for the edges of %zu facets", nf);
 	}
-	for (size_t i = 0; i < 3 * nf; i++)
-		a->nb[i] = UINT32_MAX;
-	for (size_t f = 0; f < nf; f++)
-		for (int i = 0; i < 3; i++) {
-			uint32_t p = weld[m->indices[3 * f + i]], q = weld[m->indices[3 * f + (i + 1) % 3]];
-			if (p == q)
-				continue; /* collapsed edge of a degenerate facet */
-			he[ne].lo = p < q ? p : q;
-			he[ne].hi = p < q ? q : p;
-			he[ne].facet = (uint32_t)f;
-			he[ne].forward = p < q;
-			ne++;
-		}
-	qsort(he, ne, sizeof *he, cmp_half_edge);
-	for (size_t i = 0; i < ne;) {
-		size_t j = i + 1;
-		while (j < ne && he[j].lo == he[i].lo && he[j].hi == he[i].hi)
-			j++;
-		if (j - i == 2 && he[i].facet != he[i + 1].facet) {
-			int same = he[i].forward == he[i + 1].forward;
-			if (!add_neighbour(a, he[i].facet, he[i + 1].facet, same) ||
-			    !add_neighbour(a, he[i + 1].facet, he[i].facet, same)) {
-				a->open_f[he[i].facet] = a->open_f[he[i + 1].facet] = 1;
-			}
-		} else {
-			if (j - i == 1)
-				a->open_edges++;
-			else
-				a->nonmanifold_edges++;
-			for (size_t k = i; k < j; k++)
-				a->open_f[he[k].facet] = 1;
-		}
-		i = j;
+	for (size_t i = 0; i < 3 * nf; i++) {
+		int manifold = e->uses[i] == 2 && e->neighbour[i] >= 0 &&
+			       (size_t)e->neighbour[i] != i / 3;
+		a->nb[i] = manifold ? (uint32_t)e->neighbour[i] : UINT32_MAX;
+		a->same[i] = manifold && !e->opposite[i];
+		if (!manifold)
+			a->open_f[i / 3] = 1;
 	}
-	/* a facet with a collapsed edge has fewer than three edges: not closed */
-	for (size_t f = 0; f < nf; f++)
-		for (int i = 0; i < 3; i++)
-			if (weld[m->indices[3 * f + i]] == weld[m->indices[3 * f + (i + 1) % 3]])
-				a->open_f[f] = 1;
-	free(weld);
-	free(he);
+	a->open_edges = e->n_boundary;
+	a->nonmanifold_edges = e->n_nonmanifold;
+	umb_mesh_edges_free(e);
 	return UMB_OK;
 }
 

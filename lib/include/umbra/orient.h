@@ -2,7 +2,8 @@
  *
  * Finds facets whose normal points into the body.  The mesh is cut into
  * patches: facets connected through manifold edges (edges with exactly two
- * facets; vertices are welded by exact position first).  Within a patch the
+ * facets, from umb_mesh_edges_build: vertex indices, which umb_mesh_load
+ * has welded by position).  Within a patch the
  * winding is made consistent by a breadth-first walk (two facets sharing an
  * edge must traverse it in opposite directions), which splits the patch into
  * two classes; one of them is outward:
