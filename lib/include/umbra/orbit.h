@@ -38,8 +38,9 @@ struct umb_kep {
 };
 
 /* Solve Kepler's equation M = E - e sin E for E (radians, same revolution as
- * M), 0 <= e < 1.  Newton-Raphson from a cubic starting guess, safeguarded by
- * bisection, to |residual| < 4 ulp.  UMB_ERR_RANGE for e outside [0, 1),
+ * M), 0 <= e < 1.  Newton-Raphson from Danby's starting guess, kept inside a
+ * bracket by bisection, until the step is below 4 ulp (residual ~1e-15 rad up to
+ * e = 0.999 in the tests).  UMB_ERR_RANGE for e outside [0, 1),
  * UMB_ERR_INVALID for non-finite input. */
 enum umb_status umb_kepler_solve(double mean_anom_rad, double e, double *ecc_anom_rad,
 				 struct umb_err *err);
