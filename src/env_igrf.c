@@ -7,6 +7,7 @@
 #include <glib.h>
 
 #include "umbra-config.h"
+#include "umbra/frames.h"
 #include "umbra/igrf.h"
 #include "umbra/time.h"
 
@@ -51,13 +52,15 @@ int env_igrf(int argc, char **argv)
 		"frame of the input), total_nT, horizontal_nT, inclination_deg, declination_deg,\n"
 		"b_ecef_nT (Earth-fixed vector), decimal_year and extrapolated (true after the\n"
 		"model's last epoch, where the secular variation is extrapolated).\n"
-		"--utc is converted to a decimal year of the UTC calendar.");
+		"--utc is converted to a decimal year of the UTC calendar and also gives\n"
+		"b_gcrf_nT (GCRF vector, IAU 2006/2000A, without EOP).");
 	g_option_context_add_main_entries(ctx, entries, NULL);
 	GError *gerr = NULL;
 	int rc = TOOL_EXIT_USAGE;
 	struct umb_igrf *model = NULL;
 	struct umb_err err = { 0 };
-	double year = 0, pos[3];
+	double year = 0, pos[3], dcm_ei[3][3];
+	int have_dcm = 0;
 
 	if (!g_option_context_parse(ctx, &argc, &argv, &gerr)) {
 		tool_fail(CMD, "%s", gerr->message);
@@ -88,6 +91,8 @@ int env_igrf(int argc, char **argv)
 			tool_fail(CMD, "--utc: %s", err.msg);
 			goto out;
 		}
+		umb_frames_dcm_ei(&t, NULL, dcm_ei); /* no EOP: UT1 = UTC, no polar motion */
+		have_dcm = 1;
 	}
 	const char *opt = o_gd ? "--geodetic" : "--geocentric";
 	if (tool_parse_doubles(o_gd ? o_gd : o_gc, pos, 3)) {
@@ -126,6 +131,13 @@ int env_igrf(int argc, char **argv)
 	json_kv_double(&j, "inclination_deg", f.inclination_rad / d2r);
 	json_kv_double(&j, "declination_deg", f.declination_rad / d2r);
 	json_kv_doubles(&j, "b_ecef_nT", f.b_ecef_nT, 3);
+	if (have_dcm) {
+		double bi[3]; /* b_i = dcm_ei^T b_e */
+		for (int i = 0; i < 3; i++)
+			bi[i] = dcm_ei[0][i] * f.b_ecef_nT[0] + dcm_ei[1][i] * f.b_ecef_nT[1] +
+				dcm_ei[2][i] * f.b_ecef_nT[2];
+		json_kv_doubles(&j, "b_gcrf_nT", bi, 3);
+	}
 	json_kv_string(&j, "frame", o_gd ? "geodetic" : "geocentric");
 	json_kv_double(&j, "decimal_year", year);
 	json_kv_bool(&j, "extrapolated", f.extrapolated);

@@ -130,6 +130,16 @@ static void test_igrf_row(void)
 	g_assert_cmpint(run(&o2, &err, "env", "igrf", "--year", "2020.5", "--geocentric", "-30,20,7000", NULL), ==, 0);
 	g_free(err);
 	umb_assert_abs(num(o1, "total_nT", 0), num(o2, "total_nT", 0), 1e-9, "--utc vs --year");
+	/* the GCRF vector is a rotation of the Earth-fixed one */
+	double bi = 0, be = 0;
+	for (int k = 0; k < 3; k++) {
+		bi += num(o1, "b_gcrf_nT", k) * num(o1, "b_gcrf_nT", k);
+		be += num(o1, "b_ecef_nT", k) * num(o1, "b_ecef_nT", k);
+	}
+	umb_assert_rel(sqrt(bi), sqrt(be), 1e-13, "|b_gcrf| = |b_ecef|");
+	umb_assert_rel(sqrt(be), num(o1, "total_nT", 0), 1e-13, "|b_ecef| = total");
+	umb_assert_abs(num(o1, "b_gcrf_nT", 2), num(o1, "b_ecef_nT", 2), 0.005 * sqrt(be), "z axis: precession since J2000 only");
+	g_assert_null(strstr(o2, "b_gcrf_nT"));
 	g_free(o1);
 	g_free(o2);
 	g_test_message("VALIDATION|umbra env igrf (CLI)|IAGA igrf14syn value (row 1)|3|%.2g|0.1|nT", worst);
