@@ -244,6 +244,38 @@ static void test_dipole(void)
 	umb_igrf_free(m);
 }
 
+/* A later generation in the same layout (epochs and SV span read from the
+ * header): a synthetic degree-1 "IGRF-15" table 2025, 2030 + SV 2030-35.
+ * Known answer: on the axis (north pole, r = a) the degree-1 field is
+ * Z = -2 g10 (X = Y = 0 for g11 = h11 = 0), with g10 linear between epochs
+ * and g10(2032) = g10(2030) + 2 SV; 2035 is the end, 2036 is flagged. */
+static void test_later_generation(void)
+{
+	const char *text =
+		"# 15th generation (synthetic test table)\n"
+		"c/s deg ord IGRF IGRF SV\n"
+		"g/h n m 2025.0 2030.0 2030-35\n"
+		"g  1  0 -29350.0 -29290.0 10.0\n"
+		"g  1  1 0 0 0\n"
+		"h  1  1 0 0 0\n";
+	struct umb_igrf *m = NULL;
+	struct umb_err err = { 0 };
+	g_assert_cmpint(umb_igrf_parse(text, strlen(text), "igrf15.txt", &m, &err), ==, UMB_OK);
+	g_assert_cmpint(m->nepochs, ==, 3);
+	g_assert_cmpfloat(m->valid_end, ==, 2035.0);
+	const double years[] = { 2025.0, 2027.5, 2030.0, 2032.0, 2035.0, 2036.0 };
+	const double g10[] = { -29350.0, -29320.0, -29290.0, -29270.0, -29240.0, -29230.0 };
+	for (int i = 0; i < 6; i++) {
+		struct umb_igrf_field f;
+		g_assert_cmpint(umb_igrf_geocentric(m, years[i], M_PI / 2, 0.0, UMB_IGRF_RADIUS_KM * 1000, 0,
+						    &f, &err), ==, UMB_OK);
+		umb_assert_abs(f.down_nT, -2 * g10[i], 1e-9, "Z on the axis = -2 g10");
+		umb_assert_abs(f.north_nT, 0, 1e-9, "X on the axis");
+		g_assert_cmpint(f.extrapolated, ==, years[i] > 2035.0);
+	}
+	umb_igrf_free(m);
+}
+
 static void expect_err(const char *text, enum umb_status st, const char *needle)
 {
 	struct umb_igrf *m = NULL;
@@ -308,6 +340,7 @@ int main(int argc, char **argv)
 	g_test_add_func("/igrf/pole", test_pole);
 	g_test_add_func("/igrf/frames", test_frames);
 	g_test_add_func("/igrf/dipole", test_dipole);
+	g_test_add_func("/igrf/later-generation", test_later_generation);
 	g_test_add_func("/igrf/errors", test_errors);
 	return g_test_run();
 }
