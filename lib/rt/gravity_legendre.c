@@ -42,20 +42,28 @@ static void sum_columns(const struct umb_gravity_model *model, struct umb_gravit
 		 * k_nm Pbar_n,m+1 part of dPbar/dphi with 1 and n+2). */
 		double p0c = 0, p0s = 0, p1c = 0, p1s = 0, p2c = 0, p2s = 0;
 		double q0c = 0, q0s = 0, q2c = 0, q2s = 0;
-		for (int n = m; n <= degree; n++) {
-			const int i = n - m;
-			const double cc = rho[n] * C[i], ss = rho[n] * S[i];
-			const double P = p[k0 + i];
-			/* index k1 + i - 1 is Pbar_n,m+1; k_mm = 0 covers n = m */
-			const double Q = kd[k0 + i] * p[k1 + i - 1];
-			const double w1 = n + 1.0;
-			p0c += P * cc; p0s += P * ss;
-			p1c += w1 * P * cc; p1s += w1 * P * ss;
-			q0c += Q * cc; q0s += Q * ss;
-			if (grad) {
-				const double w2 = w1 * (n + 2.0);
+		/* index k1 + i - 1 is Pbar_n,m+1; k_mm = 0 covers n = m */
+		if (grad) {
+			for (int n = m; n <= degree; n++) {
+				const int i = n - m;
+				const double cc = rho[n] * C[i], ss = rho[n] * S[i];
+				const double P = p[k0 + i], Q = kd[k0 + i] * p[k1 + i - 1];
+				const double w1 = n + 1.0, w2 = w1 * (n + 2.0);
+				p0c += P * cc; p0s += P * ss;
+				p1c += w1 * P * cc; p1s += w1 * P * ss;
+				q0c += Q * cc; q0s += Q * ss;
 				p2c += w2 * P * cc; p2s += w2 * P * ss;
 				q2c += (w1 + 1.0) * Q * cc; q2s += (w1 + 1.0) * Q * ss;
+			}
+		} else {
+			for (int n = m; n <= degree; n++) {
+				const int i = n - m;
+				const double cc = rho[n] * C[i], ss = rho[n] * S[i];
+				const double P = p[k0 + i], Q = kd[k0 + i] * p[k1 + i - 1];
+				const double w1 = n + 1.0;
+				p0c += P * cc; p0s += P * ss;
+				p1c += w1 * P * cc; p1s += w1 * P * ss;
+				q0c += Q * cc; q0s += Q * ss;
 			}
 		}
 		const double dm = m;

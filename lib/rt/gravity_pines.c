@@ -41,11 +41,12 @@ void umb_gravity_pines_eval(const struct umb_gravity_model *model,
 		const double *C = model->c + c0, *S = model->s + c0;
 		double a0c = 0, a0s = 0, a1c = 0, a1s = 0, a2c = 0, a2s = 0;
 		double b0c = 0, b0s = 0, b1c = 0, b1s = 0, e0c = 0, e0s = 0;
+		/* dA/du = k_nm A_n,m+1 (k_mm = 0 covers the index below the column);
+		 * d2A/du2 = k_nm k_n,m+1 A_n,m+2, zero for n < m + 2 */
 		for (int n = m; n <= degree; n++) {
 			const int i = n - m;
 			const double cc = rho[n] * C[i], ss = rho[n] * S[i];
 			const double A = p[k0 + i];
-			/* dA/du = k_nm A_n,m+1 (k_mm = 0 covers the index below the column) */
 			const double kA = kd[k0 + i];
 			const double A1 = kA * p[k1 + i - 1];
 			const double w1 = n + 1.0;
@@ -54,11 +55,12 @@ void umb_gravity_pines_eval(const struct umb_gravity_model *model,
 			b0c += A1 * cc; b0s += A1 * ss;
 			if (grad) {
 				const double w2 = w1 * (n + 2.0);
-				/* d2A/du2 = k_nm k_n,m+1 A_n,m+2 (zero for n < m + 2) */
-				const double A2 = n >= m + 2 ? kA * kd[k1 + i - 1] * p[k2 + i - 2] : 0.0;
 				a2c += w2 * A * cc; a2s += w2 * A * ss;
 				b1c += (w1 + 1.0) * A1 * cc; b1s += (w1 + 1.0) * A1 * ss;
-				e0c += A2 * cc; e0s += A2 * ss;
+				if (i >= 2) {
+					const double A2 = kA * kd[k1 + i - 1] * p[k2 + i - 2];
+					e0c += A2 * cc; e0s += A2 * ss;
+				}
 			}
 		}
 		const double dm = m, mm1 = dm * (dm - 1.0);
