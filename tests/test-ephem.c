@@ -121,6 +121,44 @@ static void test_moon_vs_de441(void)
 		       G_N_ELEMENTS(c), worst_km);
 }
 
+/* Sun and Moon at J2000.0 (2000-01-01 12:00 TDB; TT differs by < 0.1 ms)
+ * against JPL Horizons DE441 geometric state vectors, ICRF (VEC_TABLE=2,
+ * REF_PLANE=FRAME): Earth and Sun about the solar-system barycentre, Moon
+ * about the Earth.  Tolerances as above (0.01 deg Sun, 0.05 deg Moon; 1e-4
+ * relative Sun distance, 50 km Moon range). */
+static void test_j2000_vs_de441(void)
+{
+	static const double earth_km[3] = { -2.756674048281145E+07, 1.323613811535491E+08,
+					    5.741865328625385E+07 };
+	static const double sun_km[3] = { -1.067706805380953E+06, -3.960361847959462E+05,
+					  -1.380651842868809E+05 };
+	static const double moon_km[3] = { -2.916083841877129E+05, -2.667168338540655E+05,
+					   -7.610248730658794E+04 };
+	double ref[3], r[3];
+	for (int k = 0; k < 3; k++)
+		ref[k] = (sun_km[k] - earth_km[k]) * 1e3;
+	g_assert_cmpint(umb_sun_pos_gcrf(2451545.0, 0.0, r, NULL), ==, UMB_OK);
+	double as = angle_deg(r, ref), ds = fabs(umb_v3_norm(r) / umb_v3_norm(ref) - 1.0);
+	umb_assert_abs(as, 0.0, 0.01, "Sun direction vs DE441 at J2000 (deg)");
+	umb_assert_abs(ds, 0.0, 1e-4, "Sun distance vs DE441 at J2000 (rel)");
+	/* and the reference of test_sun_vs_de405 itself: eraEpv00's heliocentric
+	 * Earth agrees with DE441 to its stated few km (we allow 20 km) */
+	double pvh[2][3], pvb[2][3];
+	eraEpv00(2451545.0, 0.0, pvh, pvb);
+	for (int k = 0; k < 3; k++)
+		umb_assert_abs(-pvh[0][k] * UMB_AU_M, ref[k], 2e4, "eraEpv00 vs DE441 (m)");
+	umb_v3_scale(ref, moon_km, 1e3);
+	g_assert_cmpint(umb_moon_pos_gcrf(2451545.0, 0.0, r, NULL), ==, UMB_OK);
+	double am = angle_deg(r, ref), dm = fabs(umb_v3_norm(r) - umb_v3_norm(ref)) / 1e3;
+	umb_assert_abs(am, 0.0, 0.05, "Moon direction vs DE441 at J2000 (deg)");
+	umb_assert_abs(dm, 0.0, 50.0, "Moon range vs DE441 at J2000 (km)");
+	g_test_message("VALIDATION|Sun direction|JPL Horizons DE441 vectors J2000|1|%.3g|0.01|deg",
+		       as);
+	g_test_message("VALIDATION|Moon direction|JPL Horizons DE441 vectors J2000|1|%.3g|0.05|deg",
+		       am);
+	g_test_message("VALIDATION|Moon range|JPL Horizons DE441 vectors J2000|1|%.3g|50|km", dm);
+}
+
 static void test_range_errors(void)
 {
 	double r[3] = { 1, 2, 3 };
@@ -138,6 +176,7 @@ int main(int argc, char **argv)
 	g_test_add_func("/ephem/sun/de405", test_sun_vs_de405);
 	g_test_add_func("/ephem/moon/meeus-47a", test_moon_meeus);
 	g_test_add_func("/ephem/moon/de441", test_moon_vs_de441);
+	g_test_add_func("/ephem/j2000-de441", test_j2000_vs_de441);
 	g_test_add_func("/ephem/range-errors", test_range_errors);
 	return g_test_run();
 }
