@@ -37,6 +37,11 @@ tool_sources = files(
 tool_deps = [umbra_render_dep, umbra_prep_dep, umbra_rt_dep, glib_dep]
 if cairo_dep.found()
   tool_deps += cairo_dep
+  # umbra plot calls FcFini() at the end so that leak checkers stay quiet
+  fontconfig_dep = dependency('fontconfig', required: false)
+  if fontconfig_dep.found()
+    tool_deps += fontconfig_dep
+  endif
 endif
 if mpi_dep.found()
   tool_deps += mpi_dep

@@ -28,6 +28,13 @@ int plot_table_detect(const char *path)
 
 #if UMBRA_HAVE_CAIRO
 
+#if defined(__has_include)
+#if __has_include(<fontconfig/fontconfig.h>)
+#include <fontconfig/fontconfig.h>
+#define HAVE_FCFINI 1
+#endif
+#endif
+
 #define W 960
 #define H 540
 
@@ -230,6 +237,11 @@ out:
 	g_free(outp);
 	g_free(channel);
 	g_option_context_free(ctx);
+	/* release cairo's and fontconfig's caches (keeps leak checkers quiet) */
+	cairo_debug_reset_static_data();
+#ifdef HAVE_FCFINI
+	FcFini();
+#endif
 	return rc;
 }
 

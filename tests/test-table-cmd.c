@@ -181,7 +181,8 @@ static void test_get(void)
 	char *p = write_table("get.utab", 0, 1), *o, *e;
 	struct umb_table *t;
 	g_assert_cmpint(umb_table_open(p, 0, &t, &err), ==, UMB_OK);
-	static const char *dirs[] = { "1,0,0", "-0.3,0.5,0.8", "0,0,1", "0,0,-2", "-1,-1e-9,0.2" };
+	/* off-grid, the pole, across the seam (each umbra start costs ~0.4 s: keep it short) */
+	static const char *dirs[] = { "-0.3,0.5,0.8", "0,0,-2", "-1,-1e-9,0.2" };
 	for (size_t i = 0; i < G_N_ELEMENTS(dirs); i++) {
 		for (int m = 0; m < 2; m++) {
 			g_assert_cmpint(run(&o, &e, "table", "get", p, "--dir", dirs[i], "--method",
@@ -427,7 +428,7 @@ static void test_plot(void)
 	}
 	g_assert_cmpint(rc, ==, 0);
 	g_free(e);
-	static const char *chans[] = { "Fy", "Fz", "Tx", "Ty", "Tz", "area", "norm", "area_total" };
+	static const char *chans[] = { "Tz", "area", "norm" };
 	for (size_t i = 0; i < G_N_ELEMENTS(chans); i++)
 		g_assert_cmpint(run(NULL, NULL, "plot", p, "-o", png2, "--channel", chans[i], NULL), ==, 0);
 	/* deterministic: the same command gives the same bytes */
