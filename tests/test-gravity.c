@@ -611,6 +611,34 @@ static void test_reader_errors(void)
 	expect_parse_error("# only a comment\n", UMB_ERR_PARSE, "no coefficient rows");
 }
 
+/* Beyond the double range: Pines' derived functions overflow at the pole
+ * for degree 1500 (|Abar_nm(1)| ~ 1e314); the call must fail with
+ * UMB_ERR_RANGE, output untouched, never return NaN; Legendre stays finite. */
+static void test_overflow(void)
+{
+	const int N = 1500;
+	struct umb_gravity_model m = { .gm_m3_s2 = GM_EGM, .radius_m = A_EGM, .nmax = N };
+	size_t count = (size_t)(N + 1) * (N + 2) / 2;
+	m.c = g_new0(double, count);
+	m.s = g_new0(double, count);
+	m.c[0] = 1.0;
+	struct umb_gravity_workspace ws;
+	g_assert_cmpint(umb_gravity_workspace_init(&ws, N, NULL), ==, UMB_OK);
+	const double x[3] = { 0, 0, 7000e3 };
+	struct umb_gravity_result o, keep;
+	memset(&o, 0x7f, sizeof o);
+	keep = o;
+	struct umb_err err = { 0 };
+	g_assert_cmpint(umb_gravity_sh(&m, &ws, UMB_GRAVITY_PINES, N, N, x, 1, &o, &err), ==, UMB_ERR_RANGE);
+	g_assert_nonnull(strstr(err.msg, "Legendre"));
+	g_assert_cmpint(memcmp(&o, &keep, sizeof o), ==, 0);
+	g_assert_cmpint(umb_gravity_sh(&m, &ws, UMB_GRAVITY_LEGENDRE, N, N, x, 1, &o, &err), ==, UMB_OK);
+	umb_assert_rel(o.accel_m_s2[2], -GM_EGM / (7000e3 * 7000e3), 1e-14, "Legendre point-mass limit");
+	umb_gravity_workspace_finish(&ws);
+	g_free(m.c);
+	g_free(m.s);
+}
+
 /* Argument checks: outputs untouched on failure. */
 static void test_args(void)
 {
@@ -651,5 +679,6 @@ int main(int argc, char **argv)
 	g_test_add_func("/gravity/readers/files", test_readers);
 	g_test_add_func("/gravity/readers/errors", test_reader_errors);
 	g_test_add_func("/gravity/args", test_args);
+	g_test_add_func("/gravity/sh/overflow", test_overflow);
 	return g_test_run();
 }

@@ -136,6 +136,20 @@ enum umb_status umb_gravity_sh(const struct umb_gravity_model *model,
 	default:
 		return umb_err_set(err, UMB_ERR_INVALID, "gravity: unknown method %d", (int)method);
 	}
+	/* Without extended-range arithmetic Pines' derived functions overflow
+	 * near the poles beyond degree ~1450 (|Abar_nm(1)| ~ 1e308): refuse a
+	 * non-finite result rather than hand back NaN. */
+	int finite = isfinite(res.potential_m2_s2);
+	for (int i = 0; i < 3; i++) {
+		finite &= isfinite(res.accel_m_s2[i]);
+		for (int j = 0; j < 3; j++)
+			finite &= isfinite(res.gradient_s2[i][j]);
+	}
+	if (!finite)
+		return umb_err_set(err, UMB_ERR_RANGE,
+				   "gravity: %s evaluation of %s at degree %d overflowed (not finite)%s",
+				   method == UMB_GRAVITY_PINES ? "Pines" : "Legendre", model->name, degree,
+				   method == UMB_GRAVITY_PINES ? "; use the Legendre method at this degree" : "");
 	*out = res;
 	return UMB_OK;
 }

@@ -132,7 +132,12 @@ void umb_gravity_workspace_finish(struct umb_gravity_workspace *ws);
  * with_gradient: 0 to skip the gradient tensor (then left zero), which saves
  *      about a third of the work.
  * out: result.  Returns UMB_ERR_INVALID (NULL, NaN position, r = 0,
- * degree/order out of range, workspace too small); out untouched. */
+ * degree/order out of range, workspace too small), UMB_ERR_RANGE when the
+ * result is not finite (Pines beyond degree ~1450 near the poles: its
+ * derived functions exceed the double range); out untouched on failure.
+ * Accuracy: verified to degree 360 (tests/test-gravity.c); there is no
+ * extended-range arithmetic, so far beyond degree ~1000 terms that
+ * underflow are dropped and the result is not guaranteed. */
 enum umb_status umb_gravity_sh(const struct umb_gravity_model *model,
 			       struct umb_gravity_workspace *ws, enum umb_gravity_method method,
 			       int degree, int order, const double r_e[3], int with_gradient,
