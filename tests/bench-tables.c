@@ -3,7 +3,9 @@
  *      points, origins and directions as lib/prep/illum.c), traced in 16-wide
  *      packets in a tight loop on 2 threads: closest hit (rtcIntersect16) and
  *      occlusion (rtcOccluded16, which illum.c uses);
- *  (b) table generation (umb_tablegen_fill, 2 threads) rays/s on the same directions;
+ *  (b) table generation rays/s on the same directions: umb_tablegen_direction()
+ *      timed round by round between the raw phases (the ratio (b)/(a)), and
+ *      umb_tablegen_fill() as a whole (b');
  *  (c) wall time of a 5-degree full-sphere SRP table at the default spacing, and
  *      the 1-degree estimate from it (same rays per direction on average).
  * Arguments: [--no-full] skips (c).  Figures are printed; nothing is asserted
@@ -146,12 +148,14 @@ static size_t trace_occluded(const struct umb_scene *s, const struct rays *r)
 
 struct raw_job {
 	const struct umb_scene *s;
+	const struct umb_surface *surf;
+	const struct umb_tablegen_options *o;
 	const struct umb_table *t;
 	double spacing;
 	pthread_barrier_t bar;
-	double t_closest, t_occ; /* wall seconds of the traced phases */
-	size_t rays, hits;
-	int id_next;
+	double t_closest, t_occ, t_gen; /* wall seconds of the three phases */
+	size_t rays, hits, gen_rays;
+	int failed;
 };
 
 struct raw_arg {
@@ -159,13 +163,22 @@ struct raw_arg {
 	int id;
 };
 
-/* Directions in rounds of NT: build (untimed), barrier, trace, barrier. */
+/* Directions in rounds of NT threads, one direction per thread and round:
+ * build the rays (untimed), then three timed phases separated by barriers:
+ * closest hit, occlusion, and the generator's own umb_tablegen_direction()
+ * for the same direction.  Interleaving the phases round by round keeps
+ * their ratio meaningful on a machine whose load changes during the run. */
 static void *raw_worker(void *arg)
 {
 	struct raw_arg *a = arg;
 	struct raw_job *j = a->j;
 	struct rays r = { 0 };
 	size_t nd = umb_table_n_dirs(j->t), rounds = (nd + NT - 1) / NT;
+	struct umb_tablegen_work *w = NULL;
+	struct umb_err err = { 0 };
+	double vals[16];
+	if (umb_tablegen_work_new(j->s, &w, &err))
+		j->failed = 1;
 	unsigned fp = umb_fp_enter();
 	for (size_t k = 0; k < rounds; k++) {
 		size_t d = k * NT + (size_t)a->id;
@@ -189,9 +202,22 @@ static void *raw_worker(void *arg)
 			}
 			__atomic_add_fetch(&j->hits, h, __ATOMIC_RELAXED);
 		}
+		umb_fp_leave(fp);
+		pthread_barrier_wait(&j->bar);
+		if (a->id == 0)
+			t0 = now_s();
+		size_t gr = 0;
+		if (d < nd && w && umb_tablegen_direction(j->s, j->surf, j->o, u, w, vals, &gr, NULL, &err))
+			j->failed = 1;
+		pthread_barrier_wait(&j->bar);
+		if (a->id == 0)
+			j->t_gen += now_s() - t0;
+		fp = umb_fp_enter();
+		__atomic_add_fetch(&j->gen_rays, gr, __ATOMIC_RELAXED);
 		__atomic_add_fetch(&j->rays, r.n, __ATOMIC_RELAXED);
 	}
 	umb_fp_leave(fp);
+	umb_tablegen_work_free(w);
 	free(r.org);
 	return NULL;
 }
@@ -237,11 +263,19 @@ int main(int argc, char **argv)
 	printf("mesh %s: %zu facets, size %.3f m, default spacing %.4g m\n", mesh_path, m->n_facets,
 	       umb_mesh_size(m), spacing);
 
+	struct umb_tablegen_options o;
+	struct umb_tablegen_stats st;
+	umb_tablegen_options_default(&o);
+	umb_tablegen_default_ref(m, o.r_ref_m);
+	o.threads = NT;
+
 	/* (a) and (b) on a 30-degree full-sphere grid (84 directions) */
 	struct umb_table *t = new_table(30, 30, 0);
 	struct raw_job j;
 	memset(&j, 0, sizeof j);
 	j.s = s;
+	j.surf = surf;
+	j.o = &o;
 	j.t = t;
 	j.spacing = spacing;
 	pthread_barrier_init(&j.bar, NULL, NT);
@@ -256,24 +290,26 @@ int main(int argc, char **argv)
 		pthread_join(tid[i], NULL);
 	pthread_barrier_destroy(&j.bar);
 	double raw_closest = j.rays / j.t_closest, raw_occ = j.rays / j.t_occ;
+	if (j.failed) {
+		fprintf(stderr, "bench-tables: generation failed: %s\n", err.msg);
+		return 1;
+	}
+	double gen_i = j.gen_rays / j.t_gen;
 	printf("(a) raw Embree, %d threads, %zu directions, %zu rays: closest hit %.4g rays/s, "
 	       "occlusion %.4g rays/s\n", NT, umb_table_n_dirs(t), j.rays, raw_closest, raw_occ);
+	printf("(b) generator per direction, interleaved with (a): %zu rays, %.4g rays/s "
+	       "(rays %s the raw set)\n", j.gen_rays, gen_i, j.gen_rays == j.rays ? "equal to" : "DIFFER from");
+	printf("    ratio (b)/(a): %.3f against closest hit, %.3f against occlusion (target >= 0.7)\n",
+	       gen_i / raw_closest, gen_i / raw_occ);
 
-	struct umb_tablegen_options o;
-	struct umb_tablegen_stats st;
-	umb_tablegen_options_default(&o);
-	umb_tablegen_default_ref(m, o.r_ref_m);
-	o.threads = NT;
 	double t0 = now_s();
 	if (umb_tablegen_fill(s, surf, &o, t, &st, &err)) {
 		fprintf(stderr, "bench-tables: %s\n", err.msg);
 		return 1;
 	}
 	double tg = now_s() - t0, gen = st.rays / tg;
-	printf("(b) table generation, %d threads: %zu rays in %.3f s, %.4g rays/s (rays %s the raw set)\n",
-	       NT, st.rays, tg, gen, st.rays == j.rays ? "equal to" : "DIFFER from");
-	printf("    ratio (b)/(a): %.3f against closest hit, %.3f against occlusion (target >= 0.7)\n",
-	       gen / raw_closest, gen / raw_occ);
+	printf("(b') umb_tablegen_fill, %d threads, same directions: %zu rays in %.3f s, %.4g rays/s "
+	       "(%.3f of raw occlusion, not interleaved)\n", NT, st.rays, tg, gen, gen / raw_occ);
 	umb_table_free(t);
 
 	if (full) {

@@ -568,7 +568,8 @@ enum umb_status umb_tablegen_fill(const struct umb_scene *scene, const struct um
 	}
 	if (o->progress)
 		o->progress(o->progress_user, nd, nd);
-	if (o->kind != UMB_TABLEGEN_AREA || 1) {
+	{
+		/* a mesh lit from no direction at all is a broken input, not a table */
 		double max_lit = 0;
 		for (size_t i = 0; i < nd; i++)
 			max_lit = fmax(max_lit, j.lit[i]);
