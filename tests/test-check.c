@@ -25,9 +25,16 @@ static int run(char **out, const char *first, ...)
 		g_ptr_array_add(argv, (gpointer)a);
 	va_end(ap);
 	g_ptr_array_add(argv, NULL);
-	if (!g_spawn_sync(NULL, (gchar **)argv->pdata, NULL, G_SPAWN_DEFAULT, NULL, NULL, &sout, &serr,
+	/* in sanitizer builds, leaks inside libOSMesa (--png) are not ours */
+	char *supp = umb_test_src_path("tests/lsan-osmesa.supp");
+	char *lsan = g_strdup_printf("suppressions=%s", supp);
+	gchar **envp = g_environ_setenv(g_get_environ(), "LSAN_OPTIONS", lsan, TRUE);
+	if (!g_spawn_sync(NULL, (gchar **)argv->pdata, envp, G_SPAWN_DEFAULT, NULL, NULL, &sout, &serr,
 			  &status, &e))
 		g_error("spawn: %s", e->message);
+	g_strfreev(envp);
+	g_free(lsan);
+	g_free(supp);
 	g_ptr_array_free(argv, TRUE);
 	if (serr && *serr)
 		g_test_message("stderr: %s", serr);

@@ -391,7 +391,19 @@ static GArray *obj_vn_verdicts(const char *path)
 	GArray *out = g_array_new(FALSE, FALSE, sizeof(int));
 	if (!g_file_get_contents(path, &text, NULL, NULL))
 		g_error("%s: cannot read", path);
-	gchar **lines = g_strsplit(text, "\n", -1);
+	/* lines split in place (g_strsplit is quadratic under ASan's strstr interceptor) */
+	GPtrArray *line_list = g_ptr_array_new();
+	for (char *p = text, *start = text;; p++)
+		if (*p == '\n' || *p == '\0') {
+			int last = *p == '\0';
+			*p = '\0';
+			g_ptr_array_add(line_list, start);
+			start = p + 1;
+			if (last)
+				break;
+		}
+	g_ptr_array_add(line_list, NULL);
+	gchar **lines = (gchar **)line_list->pdata;
 	for (gchar **l = lines; *l; l++) {
 		double x[3];
 		if (sscanf(*l, "v %lf %lf %lf", &x[0], &x[1], &x[2]) == 3 && (*l)[1] == ' ')
@@ -430,7 +442,7 @@ static GArray *obj_vn_verdicts(const char *path)
 			}
 		}
 	}
-	g_strfreev(lines);
+	g_ptr_array_free(line_list, TRUE);
 	g_free(text);
 	g_array_free(v, TRUE);
 	g_array_free(vn, TRUE);
