@@ -518,6 +518,7 @@ static void test_interp_analytic(void)
 {
 	static const double steps[] = { 10.0, 5.0, 2.0 };
 	GRand *rng = g_rand_new_with_seed(12345);
+	double cubic_err[G_N_ELEMENTS(steps)];
 	for (size_t s = 0; s < G_N_ELEMENTS(steps); s++) {
 		double h = steps[s];
 		char az[64], el[64];
@@ -560,7 +561,20 @@ static void test_interp_analytic(void)
 		 * fraction of it, and the bicubic does better */
 		g_assert_cmpfloat(worst_ratio[0], >, 0.3);
 		g_assert_cmpfloat(worst_err[1], <, worst_err[0]);
+		cubic_err[s] = worst_err[1];
 		umb_table_free(t);
+	}
+	/* Catmull-Rom splines are third-order accurate (error ~ h^3 times the
+	 * third derivative) on a uniform grid; with the reflected nodes across
+	 * the poles the order holds on the whole sphere.  The observed order
+	 * between successive steps must be >= 2.7 (3 asymptotically; 0.3 of
+	 * slack for the pre-asymptotic range at 10 deg). */
+	for (size_t s = 1; s < G_N_ELEMENTS(steps); s++) {
+		double order = log(cubic_err[s - 1] / cubic_err[s]) / log(steps[s - 1] / steps[s]);
+		g_test_message("bicubic observed order %g -> %g deg: %.2f", steps[s - 1], steps[s], order);
+		g_test_message("VALIDATION|table bicubic interpolation order|Catmull-Rom third order, %g->%g deg|%d|%.3g|%.3g|rel",
+			       steps[s - 1], steps[s], 20000 * NCH, fabs(3.0 - order), 0.3);
+		g_assert_cmpfloat(order, >=, 2.7);
 	}
 	g_rand_free(rng);
 }

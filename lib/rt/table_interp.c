@@ -2,9 +2,10 @@
  *
  * Each axis yields up to four node indices and weights; the value is the
  * tensor sum over them.  Pole rows are read from pole_avg (their mean), so
- * a pole is a single node whatever the azimuth.  Beyond the ends of a
- * non-wrapping axis the bicubic stencil uses the linear ghost node
- * p[-1] = 2 p[0] - p[1] folded into the weights.
+ * a pole is a single node whatever the azimuth.  Across a pole the bicubic
+ * stencil reads the row on the other side (azimuth + 180 deg); beyond the
+ * ends of a partial axis it uses the linear ghost node p[-1] = 2 p[0] - p[1]
+ * folded into the weights.
  */
 #include "umbra/table.h"
 
@@ -172,6 +173,55 @@ static void weights_open(size_t n, size_t j, double f, int cubic, struct axw *a)
 	}
 }
 
+/* Elevation weights.  For the bicubic stencil next to a pole of a table
+ * whose azimuth closes the circle with an even number of uniform nodes, the
+ * node beyond the pole is the physical one: elevation +-(90 deg + h) at
+ * azimuth a is the node at +-(90 deg - h), azimuth a + 180 deg (shift = 1:
+ * read that row half a turn round).  Elsewhere as weights_open(). */
+static void weights_el(const struct umb_table *t, size_t j, double f, int cubic, struct axw *a,
+		       int shift[4])
+{
+	const size_t n = t->n_el;
+	int refl = cubic && t->az_wrap && t->az_uniform && t->n_az % 2 == 0 && n >= 3 &&
+		   f >= 0.0 && f <= 1.0;
+	int lo = refl && j == 0 && t->pole_lo, hi = refl && j + 2 >= n && t->pole_hi;
+	shift[0] = shift[1] = shift[2] = shift[3] = 0;
+	if (!lo && !hi) {
+		weights_open(n, j, f, cubic, a);
+		return;
+	}
+	double w[4], wl = 0.0, wr;
+	catmull_rom(f, w);
+	a->k = 0;
+	if (j > 0) {
+		a->idx[a->k] = j - 1;
+		a->w[a->k++] = w[0];
+	} else if (lo) {
+		shift[a->k] = 1;
+		a->idx[a->k] = 1;
+		a->w[a->k++] = w[0];
+	} else {
+		wl = w[0];
+	}
+	a->idx[a->k] = j;
+	a->w[a->k++] = w[1] + 2.0 * wl; /* p[-1] = 2 p[0] - p[1] when not reflected */
+	a->idx[a->k] = j + 1;
+	a->w[a->k++] = w[2] - wl;
+	if (j + 2 < n) {
+		a->idx[a->k] = j + 2;
+		a->w[a->k++] = w[3];
+	} else if (hi) {
+		shift[a->k] = 1;
+		a->idx[a->k] = n - 2;
+		a->w[a->k++] = w[3];
+	} else {
+		/* p[n] = 2 p[n-1] - p[n-2] folded into the two middle nodes */
+		wr = w[3];
+		a->w[a->k - 2] -= wr;
+		a->w[a->k - 1] += 2.0 * wr;
+	}
+}
+
 /* Apply the out-of-range policy to (j, f) of a non-wrapping axis. */
 static int apply_policy(int side, unsigned policy, size_t n, size_t *j, double *f)
 {
@@ -277,7 +327,8 @@ static enum umb_status interp_core(const struct umb_table *t, double az, double 
 	int side = locate(t->el, t->n_el, t->el_uniform, t->el_inv_step, el, &j, &f);
 	if (apply_policy(side, policy, t->n_el, &j, &f))
 		return UMB_ERR_RANGE;
-	weights_open(t->n_el, j, f, cubic, &we);
+	int shift[4];
+	weights_el(t, j, f, cubic, &we, shift);
 	if (azimuth_weights(t, az, cubic, policy, &wa))
 		return UMB_ERR_RANGE;
 
@@ -326,9 +377,13 @@ static enum umb_status interp_core(const struct umb_table *t, double az, double 
 			row = t->data + ie * naz * nc;
 			stride = nc;
 		}
+		const size_t half = shift[e] ? naz / 2 : 0;
 		for (int a = 0; a < wa.k; a++) {
 			const double w = we.w[e] * wa.w[a];
-			const double *v = row + wa.idx[a] * stride;
+			size_t ia = wa.idx[a] + half;
+			if (ia >= naz)
+				ia -= naz;
+			const double *v = row + ia * stride;
 			for (size_t c = 0; c < nc; c++)
 				out[c] += w * v[c];
 		}

@@ -89,7 +89,7 @@ struct umb_table_prov {
  * above el_last. */
 enum umb_interp {
 	UMB_INTERP_BILINEAR = 0x0,     /* bilinear in (az, el) */
-	UMB_INTERP_BICUBIC = 0x1,      /* Catmull-Rom in az and el (C1) */
+	UMB_INTERP_BICUBIC = 0x1,      /* Catmull-Rom in az and el (C1, third order, across the poles) */
 	UMB_INTERP_METHOD_MASK = 0x0f,
 
 	UMB_INTERP_CLAMP = 0x00,       /* default: use the nearest edge node value(s) */
