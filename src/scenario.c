@@ -57,6 +57,7 @@ static const struct key schema[] = {
 	{ "environment", "moon_shadow", K_BOOL, 0, 0, 0, "true", "", "the Moon can eclipse the Sun too" },
 	{ "environment", "eop", K_VEC, 3, -1e3, 1e3, "0,0,0", "s,arcsec,arcsec", "dUT1, xp, yp" },
 	{ "environment", "c2i_interval_s", K_NUM, 0, 0.001, 86400, "60", "s", "update interval of precession-nutation" },
+	{ "environment", "ephem_interval_s", K_NUM, 0, 0.001, 3600, "10", "s", "Sun/Moon node spacing (linear interpolation between)" },
 	{ "environment", "table_interp", K_ENUM, 0, 0, 0, "bilinear", "", "bilinear|bicubic" },
 
 	{ "output", "file", K_STR, 0, 0, 0, "sim.csv", "", "CSV file name in the output folder" },

@@ -28,11 +28,14 @@ static int density_cb(void *ctx, const struct umb_sim_atmos_in *in, double *rho)
 	if (a->model == 2) {
 		struct umb_nrlmsise_input mi;
 		struct umb_nrlmsise_output mo;
-		double ut = a->sec0 + in->t_s;
-		double days = floor(ut / 86400.0);
+		double mjd = a->mjd_utc0 + in->t_s / 86400.0, fd, jan1;
+		int y, mo_, d;
 		memset(&mi, 0, sizeof mi);
-		mi.doy = (int)(((long)(a->doy0 - 1) + (long)days) % 365) + 1;
-		mi.ut_s = ut - days * 86400.0;
+		/* day of year and UT of the current UTC date (leap years included) */
+		if (umb_mjd_to_cal(mjd, &y, &mo_, &d, &fd, NULL) || umb_mjd_from_cal(y, 1, 1, &jan1, NULL))
+			return 1;
+		mi.doy = (int)(floor(mjd) - jan1) + 1;
+		mi.ut_s = fd * 86400.0;
 		mi.alt_km = in->alt_m / 1000.0;
 		mi.lat_deg = in->lat_rad / DEG;
 		mi.lon_deg = in->lon_rad / DEG;
@@ -153,6 +156,7 @@ static enum umb_status build_env(const struct scenario *sc, struct sim_run *run,
 	env->eop.xp_rad = eop[1] * UMB_ARCSEC_RAD;
 	env->eop.yp_rad = eop[2] * UMB_ARCSEC_RAD;
 	env->c2i_interval_s = scenario_double(sc, "environment", "", "c2i_interval_s");
+	env->ephem_interval_s = scenario_double(sc, "environment", "", "ephem_interval_s");
 	s = scenario_string(sc, "environment", "", "table_interp");
 	env->table_interp = !strcmp(s, "bicubic") ? UMB_INTERP_BICUBIC : UMB_INTERP_BILINEAR;
 	g_free(s);
@@ -470,15 +474,7 @@ enum umb_status sim_build(const struct scenario *sc, const char *controller_path
 		umb_err_prefix(err, "%s: [simulation] epoch: ", sc->path);
 		return st;
 	}
-	{
-		int doy;
-		double sec;
-		if (umb_time_doy(&epoch, &doy, &sec, NULL) == UMB_OK) {
-			run->atmos.doy0 = doy;
-			run->atmos.sec0 = sec;
-		}
-		run->atmos.mjd_utc0 = epoch.utc[0] - UMB_MJD_OFFSET + epoch.utc[1];
-	}
+	run->atmos.mjd_utc0 = epoch.utc[0] - UMB_MJD_OFFSET + epoch.utc[1];
 	if ((st = build_env(sc, run, err)))
 		return st;
 	dt = scenario_double(sc, "simulation", "", "step_s");

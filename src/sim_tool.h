@@ -19,8 +19,6 @@ struct sim_atmos {
 	double f107, f107a, ap;
 	int hp_n;
 	double mjd_utc0;           /* epoch (MJD UTC) */
-	int doy0;                  /* day of year and seconds of the epoch */
-	double sec0;
 };
 
 /* Field provider state. */

@@ -1,4 +1,5 @@
 /* Closed-loop simulator against analytic answers (issue 5, "Done means"). */
+#include "umbra/ephem.h"
 #include "umbra/frames.h"
 #include "umbra/orbit.h"
 #include "umbra/sim.h"
@@ -260,6 +261,39 @@ static void test_srp_torque_from_table(void)
 	umb_table_free(t);
 }
 
+/* Sun and Moon interpolated between 10 s nodes agree with the series at
+ * mid-interval within a T^2/8 (0.034 m Moon, 0.074 m Sun: the accelerations
+ * 2.7e-3 and 5.9e-3 m/s^2 of their geocentric arcs) - bound 0.2 m. */
+static void test_ephemeris_interpolation(void)
+{
+	struct umb_sim_env env = { 0 };
+	struct umb_sim sim;
+	struct umb_sim_sc sc = { 0 };
+	struct umb_time ep, now;
+	const double r0[3] = { 7e6, 0, 0 }, v0[3] = { 0, 7.5e3, 0 }, q[4] = { 1, 0, 0, 0 }, w[3] = { 0 };
+	double worst = 0;
+	epoch_j2000(&ep);
+	plain_body(&sc.body);
+	env.gm_m3_s2 = UMB_GM_EARTH;
+	g_assert_cmpint(umb_sim_init(&sim, &env, &ep, 0.5, UMB_ODE_RK4, 0.5, 0, 0, 1, NULL), ==, UMB_OK);
+	g_assert_cmpint(umb_sim_add_spacecraft(&sim, &sc, r0, v0, q, w, NULL, NULL, NULL), ==, UMB_OK);
+	for (int k = 0; k < 60; k++) {
+		double sun[3], moon[3], d[3];
+		g_assert_cmpint(umb_sim_evaluate(&sim, NULL), ==, UMB_OK);
+		now = ep;
+		now.tt[1] += sim.t_s / 86400.0;
+		g_assert_cmpint(umb_sun_pos_gcrf(now.tt[0], now.tt[1], sun, NULL), ==, UMB_OK);
+		g_assert_cmpint(umb_moon_pos_gcrf(now.tt[0], now.tt[1], moon, NULL), ==, UMB_OK);
+		umb_v3_sub(d, sim.sc[0].out.r_sun_i, sun);
+		worst = fmax(worst, umb_v3_norm(d));
+		umb_v3_sub(d, sim.sc[0].out.r_moon_i, moon);
+		worst = fmax(worst, umb_v3_norm(d));
+		g_assert_cmpint(umb_sim_integrate(&sim, NULL), ==, UMB_OK);
+	}
+	umb_assert_abs(worst, 0, 0.2, "interpolated Sun/Moon position (m)");
+	umb_sim_finish(&sim);
+}
+
 static void test_bad_input(void)
 {
 	struct umb_sim_env env = { 0 };
@@ -287,6 +321,7 @@ int main(int argc, char **argv)
 	g_test_add_func("/sim/j2-raan-drift", test_j2_raan);
 	g_test_add_func("/sim/gg-libration", test_gg_libration);
 	g_test_add_func("/sim/srp-torque-from-table", test_srp_torque_from_table);
+	g_test_add_func("/sim/ephemeris-interpolation", test_ephemeris_interpolation);
 	g_test_add_func("/sim/bad-input", test_bad_input);
 	return g_test_run();
 }

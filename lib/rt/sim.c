@@ -64,6 +64,8 @@ enum umb_status umb_sim_init(struct umb_sim *sim, const struct umb_sim_env *env,
 	sim->atol = atol;
 	sim->cap_sc = cap_sc;
 	sim->rc2i_t_s = -INFINITY;
+	sim->eph_t_s[0] = INFINITY; /* no interpolation interval yet */
+	sim->eph_t_s[1] = -INFINITY;
 	if (umb_time_decimal_year(epoch, &sim->decimal_year, err))
 		sim->decimal_year = 2000.0 + (epoch->tt[0] - UMB_JD_J2000 + epoch->tt[1]) / 365.25;
 	return UMB_OK;
@@ -435,6 +437,28 @@ static enum umb_status evaluate_sc(struct umb_sim *sim, struct umb_sim_sc *sc, c
 	return UMB_OK;
 }
 
+/* Sun and Moon (GCRF) at the current time, interpolated linearly between
+ * nodes ephem_interval_s apart (the series cost microseconds; both bodies
+ * move on smooth arcs, so the chord error is a T^2 / 8). */
+static void ephemerides(struct umb_sim *sim, double r_sun_i[3], double r_moon_i[3])
+{
+	double T = sim->env->ephem_interval_s > 0 ? sim->env->ephem_interval_s : 10.0, f;
+	if (!(sim->t_s >= sim->eph_t_s[0] && sim->t_s <= sim->eph_t_s[1])) {
+		for (int k = 0; k < 2; k++) {
+			struct umb_time tk;
+			sim->eph_t_s[k] = sim->t_s + k * T;
+			epoch_at(&sim->epoch, sim->eph_t_s[k], &tk);
+			umb_sun_pos_gcrf(tk.tt[0], tk.tt[1], sim->eph_sun_i[k], NULL);
+			umb_moon_pos_gcrf(tk.tt[0], tk.tt[1], sim->eph_moon_i[k], NULL);
+		}
+	}
+	f = (sim->t_s - sim->eph_t_s[0]) / (sim->eph_t_s[1] - sim->eph_t_s[0]);
+	for (int i = 0; i < 3; i++) {
+		r_sun_i[i] = sim->eph_sun_i[0][i] + f * (sim->eph_sun_i[1][i] - sim->eph_sun_i[0][i]);
+		r_moon_i[i] = sim->eph_moon_i[0][i] + f * (sim->eph_moon_i[1][i] - sim->eph_moon_i[0][i]);
+	}
+}
+
 /* Earth orientation, Sun and Moon at the current time. */
 static void environment(struct umb_sim *sim, struct umb_time *now, double r_sun_i[3], double r_moon_i[3])
 {
@@ -446,8 +470,7 @@ static void environment(struct umb_sim *sim, struct umb_time *now, double r_sun_
 	}
 	umb_frames_dcm_ei_from_c2i(sim->rc2i, now, &sim->env->eop, sim->dcm_ei);
 	toc(sim, UMB_SIMP_FRAMES, &t0);
-	umb_sun_pos_gcrf(now->tt[0], now->tt[1], r_sun_i, NULL);
-	umb_moon_pos_gcrf(now->tt[0], now->tt[1], r_moon_i, NULL);
+	ephemerides(sim, r_sun_i, r_moon_i);
 	toc(sim, UMB_SIMP_EPHEM, &t0);
 }
 

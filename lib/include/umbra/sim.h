@@ -87,6 +87,9 @@ struct umb_sim_env {
 	void *field_ctx;
 	struct umb_eop eop;              /* polar motion (dUT1 is in the epoch) */
 	double c2i_interval_s;           /* precession-nutation update interval (default 60 s) */
+	double ephem_interval_s;         /* Sun/Moon evaluated at this spacing and interpolated
+					  * linearly in between (default 10 s: error below 0.1 m,
+					  * a T^2/8 with the Moon's a = 2.7e-3 m/s^2) */
 	int moon_shadow;                 /* include the Moon in the eclipse */
 	enum umb_interp table_interp;    /* interpolation of the tables (default bilinear, clamp) */
 };
@@ -150,6 +153,8 @@ struct umb_sim {
 	/* cached Earth orientation */
 	double rc2i[3][3], rc2i_t_s;
 	double dcm_ei[3][3];             /* at the current step start */
+	double eph_t_s[2];               /* Sun/Moon interpolation nodes (s since the epoch) */
+	double eph_sun_i[2][3], eph_moon_i[2][3];
 	double decimal_year;
 	umb_sim_clock_fn clock;
 	double profile_ns[UMB_SIMP_COUNT]; /* accumulated time per model (ns) */
