@@ -86,6 +86,7 @@ endforeach
 
 # Benchmarks (meson benchmark(), never timed unit tests).
 bench_programs = [
+  ['sim', [umbra_rt_dep, glib_dep]],
   ['render', [umbra_render_dep, glib_dep]],
   ['check', [umbra_prep_dep, glib_dep]],
   ['table', [umbra_rt_dep]],
@@ -97,5 +98,5 @@ bench_programs = [
 ]
 foreach b : bench_programs
   exe = executable('bench-' + b[0], 'bench-' + b[0] + '.c', dependencies: b[1])
-  benchmark(b[0], exe, env: test_env, timeout: 3600)
+  benchmark(b[0], exe, env: test_env, timeout: 3600, depends: umbra_exe)
 endforeach
