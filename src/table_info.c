@@ -160,8 +160,19 @@ int table_info(int argc, char **argv)
 			printf("%-16s speed ratio %.10g, temperature ratio %.10g\n", "flow",
 			       t->speed_ratio, t->temp_ratio);
 		printf("provenance\n");
-		for (size_t i = 0; i < t->n_prov; i++)
-			printf("  %-14s %s\n", t->prov[i].key, t->prov[i].value);
+		for (size_t i = 0; i < t->n_prov; i++) {
+			/* multi-line values (a materials file's text): first line and size */
+			const char *v = t->prov[i].value, *nl = strchr(v, '\n');
+			if (!nl) {
+				printf("  %-14s %s\n", t->prov[i].key, v);
+				continue;
+			}
+			size_t lines = 1;
+			for (const char *q = v; *q; q++)
+				lines += *q == '\n' && q[1];
+			printf("  %-14s %.*s ... (%zu lines, %zu bytes; all of it with --json)\n",
+			       t->prov[i].key, (int)(nl - v), v, lines, strlen(v));
+		}
 	}
 	rc = TOOL_EXIT_OK;
 out:
