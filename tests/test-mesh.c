@@ -311,6 +311,27 @@ static void test_bad_input(void)
 		remove_tmp(path);
 	}
 
+	/* PLY: assimp 5.2 hangs or aborts on these, the pre-scan names the element */
+	{
+		static const char hdr[] = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
+					  "property float y\nproperty float z\nelement face 2\n"
+					  "property list uchar int vertex_indices\nend_header\n"
+					  "0 0 0\n1 0 0\n0 1 0\n";
+		char *text = g_strconcat(hdr, "3 0 1 2\n3 0 1\n", NULL);
+		path = write_tmp("cut.ply", text, strlen(text));
+		load_fails(path, UMB_ERR_FORMAT, "cut.ply", "face 1 of 2 is incomplete");
+		remove_tmp(path);
+		g_free(text);
+		text = g_strconcat(hdr, "3 0 1 2\n3 0 1 7\n", NULL);
+		path = write_tmp("far.ply", text, strlen(text));
+		load_fails(path, UMB_ERR_INVALID, "far.ply", "face 1: vertex index 7 out of range");
+		remove_tmp(path);
+		g_free(text);
+		path = write_tmp("head.ply", hdr, 40);
+		load_fails(path, UMB_ERR_FORMAT, "head.ply", "PLY");
+		remove_tmp(path);
+	}
+
 	path = write_tmp("junk.xyz", junk, sizeof junk - 1);
 	load_fails(path, UMB_ERR_FORMAT, "junk.xyz", "cannot import");
 	remove_tmp(path);
@@ -418,6 +439,49 @@ static void test_export_errors(void)
 	umb_mesh_free(ref);
 }
 
+/* Truncated copies of every generated file: loading returns OK or an error
+ * naming the file, never crashes, and leaves the output untouched on error. */
+static void test_truncated(void)
+{
+	static const char *const files[] = {
+		"sat.obj", "sat_ascii.stl", "sat_binary.stl", "sat.ply", "sat.gltf", "sat.dae",
+		"plate_shadow.obj", "degenerate.obj",
+	};
+	char *dir = g_dir_make_tmp("umbra-trunc-XXXXXX", NULL);
+	size_t n_err = 0, n_ok = 0;
+
+	for (size_t f = 0; f < sizeof files / sizeof files[0]; f++) {
+		char *rel = g_build_filename("meshes/generated", files[f], NULL);
+		char *src = umb_test_src_path(rel), *data = NULL;
+		gsize len = 0;
+		g_assert_true(g_file_get_contents(src, &data, &len, NULL));
+		for (int cut = 1; cut < 8; cut++) {
+			char *path = g_build_filename(dir, files[f], NULL);
+			struct umb_mesh *sentinel = (struct umb_mesh *)(void *)&len, *m = sentinel;
+			struct umb_err err = { 0 };
+			g_assert_true(g_file_set_contents(path, data, (gssize)(len * cut / 8), NULL));
+			if (umb_mesh_load(path, NULL, &m, NULL, &err) == UMB_OK) {
+				n_ok++;
+				umb_mesh_free(m);
+			} else {
+				n_err++;
+				g_assert_true(m == sentinel);
+				g_assert_nonnull(strstr(err.msg, files[f]));
+			}
+			g_unlink(path);
+			g_free(path);
+		}
+		g_free(data);
+		g_free(src);
+		g_free(rel);
+	}
+	g_test_message("truncated files: %zu loaded (a prefix can be a valid mesh), %zu rejected",
+		       n_ok, n_err);
+	g_assert_cmpuint(n_err, >, 0);
+	g_rmdir(dir);
+	g_free(dir);
+}
+
 int main(int argc, char **argv)
 {
 	g_test_init(&argc, &argv, NULL);
@@ -429,6 +493,7 @@ int main(int argc, char **argv)
 	g_test_add_func("/mesh/load/two-sided", test_two_sided);
 	g_test_add_func("/mesh/load/bad-input", test_bad_input);
 	g_test_add_func("/mesh/load/nasa42", test_nasa42);
+	g_test_add_func("/mesh/load/truncated", test_truncated);
 	g_test_add_func("/mesh/export/roundtrip", test_export_roundtrip);
 	g_test_add_func("/mesh/export/errors", test_export_errors);
 	return g_test_run();

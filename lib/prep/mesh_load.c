@@ -213,6 +213,249 @@ static enum umb_status stl_prescan(const char *path, const unsigned char *b, siz
 			   "%zu bytes", path, n, (unsigned long long)(84 + 50 * (uint64_t)n), size);
 }
 
+/* ---- PLY pre-scan --------------------------------------------------------- */
+
+/* assimp 5.2's PLY reader loops forever on a truncated header, aborts the
+ * process (ai_assert) on a truncated face list and fills missing faces with
+ * zeros: so the whole file is walked here first. */
+
+enum ply_type { PLY_NONE, PLY_I8, PLY_U8, PLY_I16, PLY_U16, PLY_I32, PLY_U32, PLY_F32, PLY_F64 };
+
+static enum ply_type ply_type_of(const char *t)
+{
+	static const struct { const char *name; enum ply_type type; } names[] = {
+		{ "char", PLY_I8 }, { "int8", PLY_I8 }, { "uchar", PLY_U8 }, { "uint8", PLY_U8 },
+		{ "short", PLY_I16 }, { "int16", PLY_I16 }, { "ushort", PLY_U16 }, { "uint16", PLY_U16 },
+		{ "int", PLY_I32 }, { "int32", PLY_I32 }, { "uint", PLY_U32 }, { "uint32", PLY_U32 },
+		{ "float", PLY_F32 }, { "float32", PLY_F32 }, { "double", PLY_F64 }, { "float64", PLY_F64 },
+	};
+	for (size_t i = 0; i < sizeof names / sizeof names[0]; i++)
+		if (!strcmp(t, names[i].name))
+			return names[i].type;
+	return PLY_NONE;
+}
+
+static size_t ply_size(enum ply_type t)
+{
+	static const size_t sz[] = { 0, 1, 1, 2, 2, 4, 4, 4, 8 };
+	return sz[t];
+}
+
+struct ply_prop {
+	enum ply_type type, count_type; /* count_type != PLY_NONE: a list */
+	int role;                       /* 1..3: x, y, z of a vertex; 4: face vertex indices */
+};
+
+struct ply_elem {
+	char name[64];
+	uint64_t count;
+	size_t n_props;
+	struct ply_prop props[32];
+};
+
+/* Read one binary value as a double. */
+static double ply_read(const unsigned char *p, enum ply_type t, int big)
+{
+	unsigned char b[8];
+	size_t n = ply_size(t);
+	for (size_t i = 0; i < n; i++)
+		b[i] = big ? p[n - 1 - i] : p[i];
+	switch (t) {
+	case PLY_I8: return (double)(int8_t)b[0];
+	case PLY_U8: return (double)b[0];
+	case PLY_I16: { int16_t v; memcpy(&v, b, 2); return v; }
+	case PLY_U16: { uint16_t v; memcpy(&v, b, 2); return v; }
+	case PLY_I32: { int32_t v; memcpy(&v, b, 4); return v; }
+	case PLY_U32: { uint32_t v; memcpy(&v, b, 4); return v; }
+	case PLY_F32: { float v; memcpy(&v, b, 4); return v; }
+	case PLY_F64: { double v; memcpy(&v, b, 8); return v; }
+	case PLY_NONE: break;
+	}
+	return 0.0;
+}
+
+/* Cursor over the body: ASCII tokens or binary values. */
+struct ply_cursor {
+	const unsigned char *p, *end;
+	int ascii, big;
+};
+
+/* Next value; 0 at the end of the data or on a malformed ASCII token. */
+static int ply_next(struct ply_cursor *c, enum ply_type t, double *v)
+{
+	if (c->ascii) {
+		char tok[64], *e;
+		size_t n = 0;
+		while (c->p < c->end && (*c->p == ' ' || *c->p == '\t' || *c->p == '\r' || *c->p == '\n'))
+			c->p++;
+		while (c->p < c->end && !(*c->p == ' ' || *c->p == '\t' || *c->p == '\r' || *c->p == '\n')) {
+			if (n + 1 < sizeof tok)
+				tok[n++] = (char)*c->p;
+			c->p++;
+		}
+		if (n == 0)
+			return 0;
+		tok[n] = '\0';
+		*v = strtod(tok, &e);
+		return *e == '\0';
+	}
+	if ((size_t)(c->end - c->p) < ply_size(t))
+		return 0;
+	*v = ply_read(c->p, t, c->big);
+	c->p += ply_size(t);
+	return 1;
+}
+
+static enum umb_status ply_prescan(const char *path, const unsigned char *data, size_t size,
+				   struct umb_err *err)
+{
+	struct ply_elem *el = NULL;
+	size_t n_el = 0, line = 0;
+	const unsigned char *p = data, *end = data + size;
+	struct ply_cursor c = { 0 };
+	uint64_t n_vertex = 0;
+	enum umb_status st = UMB_OK;
+	int have_format = 0, done = 0;
+
+	if (size < 4 || memcmp(data, "ply", 3) || (data[3] != '\n' && data[3] != '\r'))
+		return umb_err_set(err, UMB_ERR_FORMAT, "%s: not a PLY file (no 'ply' magic line)", path);
+	el = g_new0(struct ply_elem, 64);
+	while (!done) {
+		char buf[256], w[4][64];
+		size_t n = 0;
+		int nw;
+		if (p >= end) {
+			st = umb_err_set(err, UMB_ERR_FORMAT, "%s: truncated PLY header (no end_header)", path);
+			goto out;
+		}
+		while (p < end && *p != '\n') {
+			if (n + 1 < sizeof buf)
+				buf[n++] = (char)*p;
+			p++;
+		}
+		if (p < end)
+			p++;
+		line++;
+		buf[n] = '\0';
+		nw = sscanf(buf, "%63s %63s %63s %63s", w[0], w[1], w[2], w[3]);
+		if (nw <= 0 || line == 1 || !strcmp(w[0], "comment") || !strcmp(w[0], "obj_info"))
+			continue;
+		if (!strcmp(w[0], "end_header")) {
+			done = 1;
+		} else if (!strcmp(w[0], "format") && nw >= 2) {
+			have_format = 1;
+			c.ascii = !strcmp(w[1], "ascii");
+			c.big = !strcmp(w[1], "binary_big_endian");
+			if (!c.ascii && !c.big && strcmp(w[1], "binary_little_endian")) {
+				st = umb_err_set(err, UMB_ERR_FORMAT, "%s:%zu: unknown PLY format '%s'", path,
+						 line, w[1]);
+				goto out;
+			}
+		} else if (!strcmp(w[0], "element") && nw >= 3) {
+			char *e;
+			if (n_el == 64) {
+				st = umb_err_set(err, UMB_ERR_FORMAT, "%s:%zu: more than 64 PLY elements", path, line);
+				goto out;
+			}
+			snprintf(el[n_el].name, sizeof el[n_el].name, "%s", w[1]);
+			el[n_el].count = strtoull(w[2], &e, 10);
+			if (*e || w[2][0] == '-') {
+				st = umb_err_set(err, UMB_ERR_FORMAT, "%s:%zu: bad PLY element count '%s'", path,
+						 line, w[2]);
+				goto out;
+			}
+			n_el++;
+		} else if (!strcmp(w[0], "property") && nw >= 3 && n_el > 0) {
+			struct ply_elem *x = &el[n_el - 1];
+			struct ply_prop *pr;
+			if (x->n_props == 32) {
+				st = umb_err_set(err, UMB_ERR_FORMAT, "%s:%zu: more than 32 PLY properties", path, line);
+				goto out;
+			}
+			pr = &x->props[x->n_props++];
+			if (!strcmp(w[1], "list")) {
+				pr->count_type = nw >= 4 ? ply_type_of(w[2]) : PLY_NONE;
+				pr->type = nw >= 4 ? ply_type_of(w[3]) : PLY_NONE;
+				if (pr->count_type == PLY_NONE || pr->type == PLY_NONE) {
+					st = umb_err_set(err, UMB_ERR_FORMAT, "%s:%zu: bad PLY list property", path, line);
+					goto out;
+				}
+				if (!strcmp(x->name, "face") && nw >= 4)
+					pr->role = 4;
+			} else {
+				pr->type = ply_type_of(w[1]);
+				if (pr->type == PLY_NONE) {
+					st = umb_err_set(err, UMB_ERR_FORMAT, "%s:%zu: unknown PLY type '%s'", path,
+							 line, w[1]);
+					goto out;
+				}
+				if (!strcmp(x->name, "vertex"))
+					pr->role = !strcmp(w[2], "x") ? 1 : !strcmp(w[2], "y") ? 2 :
+						   !strcmp(w[2], "z") ? 3 : 0;
+			}
+		} else {
+			st = umb_err_set(err, UMB_ERR_FORMAT, "%s:%zu: unexpected PLY header line '%s'",
+					 path, line, buf);
+			goto out;
+		}
+	}
+	if (!have_format) {
+		st = umb_err_set(err, UMB_ERR_FORMAT, "%s: PLY header has no format line", path);
+		goto out;
+	}
+	for (size_t i = 0; i < n_el; i++)
+		if (!strcmp(el[i].name, "vertex"))
+			n_vertex = el[i].count;
+	c.p = p;
+	c.end = end;
+	for (size_t i = 0; i < n_el; i++) {
+		for (uint64_t k = 0; k < el[i].count; k++) {
+			for (size_t j = 0; j < el[i].n_props; j++) {
+				const struct ply_prop *pr = &el[i].props[j];
+				double v, cnt = 1;
+				if (pr->count_type != PLY_NONE && !ply_next(&c, pr->count_type, &cnt))
+					goto truncated;
+				if (pr->count_type != PLY_NONE && (cnt < 0 || cnt > 1e6 || cnt != floor(cnt))) {
+					st = umb_err_set(err, UMB_ERR_FORMAT, "%s: PLY %s %llu: bad list length %g",
+							 path, el[i].name, (unsigned long long)k, cnt);
+					goto out;
+				}
+				if (pr->role == 4 && cnt < 3) {
+					st = umb_err_set(err, UMB_ERR_FORMAT, "%s: PLY face %llu has %g vertices, needs 3 or more",
+							 path, (unsigned long long)k, cnt);
+					goto out;
+				}
+				for (double m = 0; m < cnt; m++) {
+					if (!ply_next(&c, pr->type, &v))
+						goto truncated;
+					if (pr->role >= 1 && pr->role <= 3 && !isfinite(v)) {
+						st = umb_err_set(err, UMB_ERR_INVALID,
+								 "%s: PLY vertex %llu has a non-finite coordinate",
+								 path, (unsigned long long)k);
+						goto out;
+					}
+					if (pr->role == 4 && !(v >= 0 && v < (double)n_vertex)) {
+						st = umb_err_set(err, UMB_ERR_INVALID,
+								 "%s: PLY face %llu: vertex index %g out of range (%llu vertices)",
+								 path, (unsigned long long)k, v,
+								 (unsigned long long)n_vertex);
+						goto out;
+					}
+				}
+			}
+			continue;
+truncated:
+			st = umb_err_set(err, UMB_ERR_FORMAT,
+					 "%s: truncated PLY: %s %llu of %llu is incomplete", path, el[i].name,
+					 (unsigned long long)k, (unsigned long long)el[i].count);
+			goto out;
+		}
+	}
+out:
+	g_free(el);
+	return st;
+}
+
 /* ---- node walk ------------------------------------------------------------ */
 
 /* Affine transform as a 3x4 row-major matrix (double). */
@@ -480,6 +723,8 @@ static enum umb_status read_and_prescan(const char *path, uint8_t sha[32], struc
 		st = obj_prescan(path, data, err);
 	else if (has_ext(path, "stl"))
 		st = stl_prescan(path, (const unsigned char *)data, size, err);
+	else if (has_ext(path, "ply"))
+		st = ply_prescan(path, (const unsigned char *)data, size, err);
 	g_free(data);
 	return st;
 }
