@@ -410,10 +410,16 @@ static int tables_run(int argc, char **argv)
 		rc = tool_fail_err(CMD, &err);
 		goto out;
 	}
-	if (!op.quiet)
+	if (!op.quiet) {
+		char where[48] = "";
+		if (size > 1)
+			snprintf(where, sizeof where, " on %d MPI ranks", size);
+		else if (nparts > 1)
+			snprintf(where, sizeof where, " (shard %u/%u)", part, nparts);
 		printf("umbra tables: %zu directions%s, %zu rays, %.2f s, %.3g rays/s -> %s\n",
-		       stats.directions, nparts > 1 && size == 1 ? " (one shard)" : "", stats.rays, secs,
+		       stats.directions, where, stats.rays, secs,
 		       secs > 0 ? (double)stats.rays / secs : 0.0, op.out);
+	}
 	rc = TOOL_EXIT_OK;
 out:
 	umb_table_free(t);

@@ -83,6 +83,12 @@ foreach t : tool_tests
   test(t, exe, protocol: 'tap', args: ['--tap'], env: test_env, suite: 'tool', timeout: 600,
     depends: [umbra_exe, example_controller])
 endforeach
+# umbra tables under mpirun (2 ranks): only with the mpi feature
+if mpi_dep.found()
+  exe = executable('test-tables-mpi', 'test-tables-mpi.c', dependencies: [umbra_rt_dep, glib_dep])
+  test('tables-mpi', exe, protocol: 'tap', args: ['--tap'], env: test_env, suite: 'tool',
+    timeout: 600, depends: umbra_exe)
+endif
 
 # Benchmarks (meson benchmark(), never timed unit tests).
 bench_programs = [
