@@ -23,6 +23,8 @@ struct plot_kind {
 static const struct plot_kind kinds[] = {
 	{ "table", "umbra plot TABLE -o OUT.png [--channel Fx|Fy|Fz|Tx|Ty|Tz|area|norm]",
 	  plot_table_detect, plot_table },
+	{ "series", "umbra plot OUT.csv --x time --y rate_b[,CHANNEL...] -o OUT.png (umbra sim output)",
+	  plot_series_detect, plot_series },
 	{ NULL, NULL, NULL, NULL },
 };
 

@@ -17,6 +17,8 @@
  * run gets the full argv of `umbra plot` (argv[0] = "plot"). */
 int plot_table_detect(const char *path);
 int plot_table(int argc, char **argv);
+int plot_series_detect(const char *path);
+int plot_series(int argc, char **argv);
 
 #if UMBRA_HAVE_CAIRO
 #include <cairo.h>

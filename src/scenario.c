@@ -61,7 +61,7 @@ static const struct key schema[] = {
 	{ "environment", "table_interp", K_ENUM, 0, 0, 0, "bilinear", "", "bilinear|bicubic" },
 
 	{ "output", "file", K_STR, 0, 0, 0, "sim.csv", "", "CSV file name in the output folder" },
-	{ "output", "channels", K_STR, 0, 0, 0, "time,r_i,v_i,q_bi,w_b,h_w,t_srp_b,t_drag_b,t_gg_b,t_mag_b,t_ctrl_b,f_srp_b,f_drag_b,lit_fraction,density,b_b,sun_b", "",
+	{ "output", "channels", K_STR, 0, 0, 0, "time,r_i,v_i,q_bi,rate_b,h_w,t_srp_b,t_drag_b,t_gg_b,t_mag_b,t_ctrl_b,f_srp_b,f_drag_b,lit_fraction,density,b_b,sun_b", "",
 	  "comma-separated channels (see docs/scenario.md)" },
 	{ "output", "every", K_INT, 0, 1, 1e9, "10", "", "write one row every N external steps" },
 

@@ -24,7 +24,7 @@ static const struct channel channels[] = {
 	{ "r_i", 3, "m", "position, GCRF" },
 	{ "v_i", 3, "m_s", "velocity, GCRF" },
 	{ "q_bi", 4, "", "attitude quaternion (w x y z)" },
-	{ "w_b", 3, "rad_s", "body rate" },
+	{ "rate_b", 3, "rad_s", "body rate relative to inertial, body axes (alias w_b)" },
 	{ "h_w", N_WHEELS, "Nms", "wheel momenta (absolute, spin axis)" },
 	{ "wheel_speed", N_WHEELS, "rad_s", "wheel speeds relative to the body" },
 	{ "f_srp_b", 3, "N", "solar radiation pressure force, body" },
@@ -49,6 +49,8 @@ static const struct channel channels[] = {
 
 static const struct channel *find(const char *name)
 {
+	if (!strcmp(name, "w_b"))
+		name = "rate_b";
 	for (size_t i = 0; i < G_N_ELEMENTS(channels); i++)
 		if (!strcmp(channels[i].name, name))
 			return &channels[i];
@@ -82,7 +84,7 @@ static int values(const struct channel *c, const struct sim_run *run, size_t isc
 	else if (!strcmp(name, "r_i")) CP(y + UMB_RB_R);
 	else if (!strcmp(name, "v_i")) CP(y + UMB_RB_V);
 	else if (!strcmp(name, "q_bi")) CP(y + UMB_RB_Q);
-	else if (!strcmp(name, "w_b")) CP(y + UMB_RB_W);
+	else if (!strcmp(name, "rate_b")) CP(y + UMB_RB_W);
 	else if (!strcmp(name, "h_w")) CP(y + UMB_RB_HW);
 	else if (!strcmp(name, "wheel_speed"))
 		for (int k = 0; k < n; k++) v[k] = umb_rb_wheel_speed(&sc->body, y, (size_t)k);
