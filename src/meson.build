@@ -13,6 +13,7 @@ tool_sources = files(
   'cmd_plot.c',
   'plot_util.c',
   'plot_table.c',
+  'plot_series.c',
   'tool_mesh.c',
   'cmd_info.c',
   'cmd_check.c',
