@@ -335,6 +335,54 @@ static void test_six_directions(void)
 	fixture_free(&fx);
 }
 
+/* Several threads casting into one scene at once (as the table generator
+ * does) get the same bytes as one thread. */
+struct thread_job {
+	const struct fixture *fx;
+	double dir[3];
+	struct umb_illum il;
+};
+
+static gpointer thread_run(gpointer data)
+{
+	struct thread_job *j = data;
+	compute(j->fx, j->dir, 0.02, &j->il);
+	return NULL;
+}
+
+static void test_threads(void)
+{
+	struct tm_build b;
+	struct fixture fx;
+	struct thread_job jobs[4];
+	GThread *th[4];
+
+	tm_init(&b);
+	tm_plate_z(&b, 0, 0, 0, 2.0, 0, 1, 3, 0);
+	tm_plate_z(&b, 0.2, 0.1, 0.5, 1.0, 0.4, 1, 1, 0);
+	fixture_make(&fx, &b);
+	tm_clear(&b);
+	for (int i = 0; i < 4; i++) {
+		jobs[i].fx = &fx;
+		umb_v3_set(jobs[i].dir, 0.1 * (i % 2), 0.05, 1.0);
+		th[i] = g_thread_new("illum", thread_run, &jobs[i]);
+	}
+	for (int i = 0; i < 4; i++)
+		g_thread_join(th[i]);
+	for (int i = 0; i < 4; i++) {
+		struct umb_illum one;
+		compute(&fx, jobs[i].dir, 0.02, &one);
+		g_assert_true(memcmp(one.lit_fraction, jobs[i].il.lit_fraction,
+				     fx.mesh->n_facets * sizeof(double)) == 0);
+		g_assert_true(memcmp(one.lit_centroid, jobs[i].il.lit_centroid,
+				     3 * fx.mesh->n_facets * sizeof(double)) == 0);
+		g_assert_cmpuint(one.rays, ==, jobs[i].il.rays);
+		umb_illum_finish(&one);
+		umb_illum_finish(&jobs[i].il);
+	}
+	fixture_free(&fx);
+}
+
 /* Zero, NaN and infinite directions are errors; the mask is untouched. */
 static void test_bad_direction(void)
 {
@@ -404,6 +452,7 @@ int main(int argc, char **argv)
 	g_test_add_func("/illum/partial/centroid", test_partial_centroid);
 	g_test_add_func("/illum/classes-and-rays", test_classes_and_rays);
 	g_test_add_func("/illum/six-directions", test_six_directions);
+	g_test_add_func("/illum/threads", test_threads);
 	g_test_add_func("/illum/bad-direction", test_bad_direction);
 	return g_test_run();
 }
