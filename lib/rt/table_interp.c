@@ -308,6 +308,79 @@ static int azimuth_weights(const struct umb_table *t, double az, int cubic, unsi
 	return 0;
 }
 
+/* Row pointer and azimuth stride of elevation row ie (pole rows: their mean). */
+static inline const double *row_of(const struct umb_table *t, size_t ie, size_t *stride)
+{
+	const size_t nc = t->n_channels;
+	if (ie == 0 && t->pole_lo) {
+		*stride = 0;
+		return t->pole_avg;
+	}
+	if (ie == t->n_el - 1 && t->pole_hi) {
+		*stride = 0;
+		return t->pole_avg + nc;
+	}
+	*stride = nc;
+	return t->data + ie * t->n_az * nc;
+}
+
+/* Bilinear on the usual grid (uniform axes, azimuth closing the circle, the
+ * direction inside the elevation range) without the general machinery:
+ * the lookup the simulator makes every step.  Returns 0 when the general
+ * path must answer instead. */
+static int bilinear_fast(const struct umb_table *t, double az, double el, double *out)
+{
+	const size_t naz = t->n_az, nel = t->n_el, nc = t->n_channels;
+	if (!t->az_wrap || !t->az_uniform || !t->el_uniform || nel < 2)
+		return 0;
+	const double *elv = t->el;
+	if (!(el >= elv[0] && el <= elv[nel - 1]))
+		return 0;
+	double qe = (el - elv[0]) * t->el_inv_step;
+	size_t j = qe >= (double)(nel - 2) ? nel - 2 : (size_t)qe;
+	double fe = qe - (double)j;
+	fe = fe < 0.0 ? 0.0 : fe > 1.0 ? 1.0 : fe;
+
+	const double az0 = t->az[0];
+	double x = az - az0;
+	if (x < 0.0)
+		x += 2.0 * M_PI;
+	if (x < 0.0 || x >= 2.0 * M_PI)
+		return 0; /* az0 far from [-pi, pi]: the general path reduces it */
+	double qa = x * t->az_inv_step;
+	size_t i = qa >= (double)(naz - 1) ? naz - 1 : (size_t)qa;
+	double fa;
+	size_t i1;
+	if (i + 1 < naz) {
+		fa = qa - (double)i;
+		i1 = i + 1;
+	} else {
+		/* the cell that closes the circle: its own width */
+		double x0 = t->az[naz - 1] - az0;
+		fa = (x - x0) / (2.0 * M_PI - x0);
+		i1 = 0;
+	}
+	fa = fa < 0.0 ? 0.0 : fa > 1.0 ? 1.0 : fa;
+
+	size_t s0, s1;
+	const double *r0 = row_of(t, j, &s0), *r1 = row_of(t, j + 1, &s1);
+	/* restrict: out never aliases the table, so the loop may vectorise */
+	const double *restrict v00 = r0 + i * s0, *restrict v01 = r0 + i1 * s0;
+	const double *restrict v10 = r1 + i * s1, *restrict v11 = r1 + i1 * s1;
+	double *restrict o = out;
+	const double w00 = (1.0 - fe) * (1.0 - fa), w01 = (1.0 - fe) * fa;
+	const double w10 = fe * (1.0 - fa), w11 = fe * fa;
+	size_t c = 0;
+	/* pairs of channels: the compiler turns each pair into SIMD (SSE2) */
+	for (; c + 2 <= nc; c += 2) {
+		o[c] = w00 * v00[c] + w01 * v01[c] + w10 * v10[c] + w11 * v11[c];
+		o[c + 1] = w00 * v00[c + 1] + w01 * v01[c + 1] + w10 * v10[c + 1] + w11 * v11[c + 1];
+	}
+	for (; c < nc; c++)
+		o[c] = w00 * v00[c] + w01 * v01[c] + w10 * v10[c] + w11 * v11[c];
+	return 1;
+}
+
 static enum umb_status interp_core(const struct umb_table *t, double az, double el,
 				   enum umb_interp method, double *out)
 {
@@ -323,6 +396,9 @@ static enum umb_status interp_core(const struct umb_table *t, double az, double 
 	    (policy != UMB_INTERP_CLAMP && policy != UMB_INTERP_EXTRAPOLATE &&
 	     policy != UMB_INTERP_STRICT))
 		return UMB_ERR_INVALID;
+
+	if (!cubic && bilinear_fast(t, az, el, out))
+		return UMB_OK;
 
 	int side = locate(t->el, t->n_el, t->el_uniform, t->el_inv_step, el, &j, &f);
 	if (apply_policy(side, policy, t->n_el, &j, &f))
