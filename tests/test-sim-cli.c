@@ -135,6 +135,36 @@ static void test_shared_object_controller(void)
 	g_free(out);
 }
 
+/* docs/scenario.md ends with the schema table that --print-schema prints. */
+static void test_schema_doc_current(void)
+{
+	char *o = NULL, *doc = NULL, *path = umb_test_src_path("docs/scenario.md");
+	const char *args[] = { "sim", "--print-schema", NULL };
+	g_assert_cmpint(umb_test_run_argv(&o, NULL, args), ==, 0);
+	g_assert_true(g_file_get_contents(path, &doc, NULL, NULL));
+	if (!g_str_has_suffix(doc, o))
+		g_error("docs/scenario.md is out of date: regenerate its schema table with umbra sim --print-schema");
+	g_free(o);
+	g_free(doc);
+	g_free(path);
+}
+
+/* The shipped example scenarios run as they are. */
+static void test_examples_run(void)
+{
+	static const char *const ex[] = { "data/scenarios/formation-two-cubesats.ini", "data/scenarios/hst-benchmark.ini" };
+	for (size_t i = 0; i < G_N_ELEMENTS(ex); i++) {
+		char *out = g_build_filename(tmpdir, "ex", NULL), *e = NULL;
+		/* the HST scenario needs tables made by the benchmark: run it without them */
+		const char *args[] = { "sim", ex[i], "-o", out, "--duration", "60", "--quiet",
+				       "--set", i == 1 ? "spacecraft.disturbances=gg,mag,sun,moon" : "output.every=1", NULL };
+		if (umb_test_run_argv(NULL, &e, args))
+			g_error("%s: %s", ex[i], e);
+		g_free(e);
+		g_free(out);
+	}
+}
+
 int main(int argc, char **argv)
 {
 	g_test_init(&argc, &argv, NULL);
@@ -144,6 +174,8 @@ int main(int argc, char **argv)
 	g_test_add_func("/sim-cli/bad-input", test_bad_input);
 	g_test_add_func("/sim-cli/provenance-warning", test_provenance_warning);
 	g_test_add_func("/sim-cli/shared-object-controller", test_shared_object_controller);
+	g_test_add_func("/sim-cli/schema-doc-current", test_schema_doc_current);
+	g_test_add_func("/sim-cli/examples-run", test_examples_run);
 	int rc = g_test_run();
 	char *cmd = g_strdup_printf("rm -rf '%s'", tmpdir);
 	if (system(cmd)) {}
