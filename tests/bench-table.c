@@ -104,6 +104,19 @@ int main(void)
 	printf("bilinear all channels: best %.1f ns, median %.1f ns per call (target < 50 ns)\n",
 	       bl[0], bl[1]);
 	printf("bicubic  all channels: best %.1f ns, median %.1f ns per call\n", bc[0], bc[1]);
+	/* calibration on a shared machine: one libm atan2 (about 15-20 ns on an idle
+	 * x86-64 core) measured the same way; the lookup makes the equivalent of two */
+	{
+		double best = INFINITY;
+		for (int i = 0; i < 1024; i++) {
+			int base = (i * 1024) % NDIR;
+			double t0 = now_s();
+			for (int k = 0; k < 1024; k++)
+				sink += atan2(u[base + k][1], u[base + k][0]);
+			best = fmin(best, (now_s() - t0) / 1024 * 1e9);
+		}
+		printf("calibration: libm atan2 best %.1f ns per call on this machine now\n", best);
+	}
 
 	/* open: read + CRC + checks, and memory map */
 	char path[] = "/tmp/umbra-bench-table-XXXXXX";

@@ -371,11 +371,21 @@ static int bilinear_fast(const struct umb_table *t, double az, double el, double
 	const double w00 = (1.0 - fe) * (1.0 - fa), w01 = (1.0 - fe) * fa;
 	const double w10 = fe * (1.0 - fa), w11 = fe * fa;
 	size_t c = 0;
-	/* pairs of channels: the compiler turns each pair into SIMD (SSE2) */
+#if defined(__GNUC__)
+	/* pairs of channels in one SIMD register (GCC/Clang vector extension;
+	 * plain code where the target has no vector unit) */
+	typedef double v2d __attribute__((vector_size(16)));
+	const v2d a00 = { w00, w00 }, a01 = { w01, w01 }, a10 = { w10, w10 }, a11 = { w11, w11 };
 	for (; c + 2 <= nc; c += 2) {
-		o[c] = w00 * v00[c] + w01 * v01[c] + w10 * v10[c] + w11 * v11[c];
-		o[c + 1] = w00 * v00[c + 1] + w01 * v01[c + 1] + w10 * v10[c + 1] + w11 * v11[c + 1];
+		v2d p00, p01, p10, p11, r;
+		memcpy(&p00, v00 + c, sizeof p00);
+		memcpy(&p01, v01 + c, sizeof p01);
+		memcpy(&p10, v10 + c, sizeof p10);
+		memcpy(&p11, v11 + c, sizeof p11);
+		r = a00 * p00 + a01 * p01 + a10 * p10 + a11 * p11;
+		memcpy(o + c, &r, sizeof r);
 	}
+#endif
 	for (; c < nc; c++)
 		o[c] = w00 * v00[c] + w01 * v01[c] + w10 * v10[c] + w11 * v11[c];
 	return 1;
