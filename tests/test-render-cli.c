@@ -25,6 +25,12 @@ static void run_umbra(const char *const *args, const char *env_kv, struct run *r
 	for (const char *const *a = args; *a; a++)
 		g_ptr_array_add(argv, (gpointer)*a);
 	g_ptr_array_add(argv, NULL);
+	/* sanitizer builds: libOSMesa's own leak is not ours (tests/lsan-render.supp) */
+	char *supp = umb_test_src_path("tests/lsan-render.supp");
+	char *lsan = g_strdup_printf("suppressions=%s:print_suppressions=0", supp);
+	envp = g_environ_setenv(envp, "LSAN_OPTIONS", lsan, TRUE);
+	g_free(supp);
+	g_free(lsan);
 	if (env_kv) {
 		gchar **kv = g_strsplit(env_kv, "=", 2);
 		envp = g_environ_setenv(envp, kv[0], kv[1], TRUE);

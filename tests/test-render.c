@@ -13,6 +13,14 @@
 #include "umbra/gldraw.h"
 #include "umbra/render.h"
 
+/* Sanitizer builds: libOSMesa keeps a few hundred bytes per context it made
+ * current (see tests/lsan-render.supp); only its own allocations are ignored. */
+const char *__lsan_default_suppressions(void);
+const char *__lsan_default_suppressions(void)
+{
+	return "leak:libOSMesa.so\n";
+}
+
 #if UMBRA_HAVE_OSMESA
 #include "../lib/render/font.h"
 #include "../lib/render/osmesa.h"
@@ -202,7 +210,7 @@ static void test_six_flipped(struct fixture *fx, gconstpointer data)
 	il[1].cls[0] = il[1].cls[1] = UMB_FACET_SHADOWED;
 	il[1].lit_fraction[0] = il[1].lit_fraction[1] = 0;
 	char *p = out_path(fx, "flipped.png");
-	g_assert_cmpint(umb_render_six_png(fx->cube, il, 900, 600, p, &err), ==, UMB_OK);
+	g_assert_cmpint(umb_render_six_png(fx->cube, il, 600, 400, p, &err), ==, UMB_OK);
 	read_png(p, &img);
 	int x, y;
 	uint8_t px[3];
@@ -231,9 +239,9 @@ static void test_dir_partial(struct fixture *fx, gconstpointer data)
 	il->cls[8] = UMB_FACET_SHADOWED;
 	il->lit_fraction[8] = 0;
 	il->lit_fraction[9] = 0.25;
-	g_assert_cmpint(umb_render_dir_png(fx->cube, il, 500, 400, p, &err), ==, UMB_OK);
+	g_assert_cmpint(umb_render_dir_png(fx->cube, il, 300, 240, p, &err), ==, UMB_OK);
 	read_png(p, &img);
-	g_assert_cmpint(img.w, ==, 500);
+	g_assert_cmpint(img.w, ==, 300);
 	umb_render_panel_rect(img.w, img.h, 1, 0, r);
 	panel_centre(img.w, img.h, 1, 0, &x, &y);
 	/* Seen from +Z with +Y up, screen right is +X: facet 8 = corners
@@ -257,8 +265,8 @@ static void test_deterministic(struct fixture *fx, gconstpointer data)
 	char *a = out_path(fx, "a.png"), *b = out_path(fx, "b.png");
 	gchar *ba = NULL, *bb = NULL;
 	gsize la = 0, lb = 0;
-	g_assert_cmpint(umb_render_six_png(fx->cube, fx->il, 600, 400, a, &err), ==, UMB_OK);
-	g_assert_cmpint(umb_render_six_png(fx->cube, fx->il, 600, 400, b, &err), ==, UMB_OK);
+	g_assert_cmpint(umb_render_six_png(fx->cube, fx->il, 480, 320, a, &err), ==, UMB_OK);
+	g_assert_cmpint(umb_render_six_png(fx->cube, fx->il, 480, 320, b, &err), ==, UMB_OK);
 	g_assert_true(g_file_get_contents(a, &ba, &la, NULL));
 	g_assert_true(g_file_get_contents(b, &bb, &lb, NULL));
 	g_assert_cmpuint(la, ==, lb);
@@ -279,7 +287,7 @@ static void test_normals(struct fixture *fx, gconstpointer data)
 	int x, y;
 	static const double view[3] = { 1, 0, 0 };
 	char *p = out_path(fx, "normals.png");
-	g_assert_cmpint(umb_render_normals_png(fx->cube, view, 0, 0, p, &err), ==, UMB_OK);
+	g_assert_cmpint(umb_render_normals_png(fx->cube, view, 300, 300, p, &err), ==, UMB_OK);
 	read_png(p, &img);
 	panel_centre(img.w, img.h, 1, 0, &x, &y);
 	pixel_at(&img, x, y, px);
@@ -288,7 +296,7 @@ static void test_normals(struct fixture *fx, gconstpointer data)
 	g_free(img.rgba);
 	umb_mesh_flip_facet(fx->cube, 0);
 	umb_mesh_flip_facet(fx->cube, 1);
-	g_assert_cmpint(umb_render_normals_png(fx->cube, view, 0, 0, p, &err), ==, UMB_OK);
+	g_assert_cmpint(umb_render_normals_png(fx->cube, view, 300, 300, p, &err), ==, UMB_OK);
 	read_png(p, &img);
 	pixel_at(&img, x, y, px);
 	umb_gl_ndotv_color(-1.0, want);
@@ -401,6 +409,15 @@ static void test_png_roundtrip(struct fixture *fx, gconstpointer data)
 		g_assert_cmpint(img.rgba[4 * i + 3], ==, 255);
 	}
 	g_free(img.rgba);
+	/* the target is a folder: the rename fails and the temporary file is removed */
+	char *d = out_path(fx, "folder.png");
+	g_assert_cmpint(g_mkdir(d, 0755), ==, 0);
+	int before = dir_entries(fx->dir);
+	g_assert_cmpint(umb_png_write(d, W, H, 3, rgb, &err), ==, UMB_ERR_IO);
+	g_assert_nonnull(strstr(err.msg, "folder.png"));
+	g_assert_cmpint(dir_entries(fx->dir), ==, before);
+	g_rmdir(d);
+	g_free(d);
 	g_assert_true(g_file_set_contents(p, "\x89PNG\r\n\x1a\nnot really", 18, NULL));
 	int w = -1, h = -1;
 	uint8_t *px = NULL;

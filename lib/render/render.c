@@ -8,10 +8,13 @@
  * keep its exact flat colour (all the samples of the box are equal). */
 #include "umbra/render.h"
 
+#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "umbra-config.h"
 #include "umbra/gldraw.h"
@@ -138,10 +141,26 @@ static enum umb_status check_size(int *w, int *h, int dw, int dh, int min_w, int
 	return UMB_OK;
 }
 
+/* Fail before drawing when the output cannot be written: its folder is
+ * missing or not writable, or the path is a folder.  (The write itself is
+ * still checked: this only saves the work.) */
 static enum umb_status check_path(const char *path, struct umb_err *err)
 {
+	struct stat sb;
 	if (!path || !*path)
 		return umb_err_set(err, UMB_ERR_INVALID, "render: no output path");
+	if (stat(path, &sb) == 0 && S_ISDIR(sb.st_mode))
+		return umb_err_set(err, UMB_ERR_IO, "%s: is a folder, not a file", path);
+	const char *slash = strrchr(path, '/');
+	char *dir = slash ? strndup(path, slash == path ? 1 : (size_t)(slash - path)) : strdup(".");
+	if (!dir)
+		return umb_err_set(err, UMB_ERR_NOMEM, "render: out of memory");
+	int bad = access(dir, W_OK | X_OK) != 0;
+	int e = errno;
+	free(dir);
+	if (bad)
+		return umb_err_set(err, UMB_ERR_IO, "%s: cannot write in its folder: %s", path,
+				   strerror(e));
 	return UMB_OK;
 }
 
@@ -265,17 +284,30 @@ static enum umb_status canvas_resolve(struct canvas *cv, struct umb_err *err)
 		return st;
 	}
 	int n = ss * ss;
-	for (int y = 0; y < H; y++)
-		for (int x = 0; x < W; x++)
-			for (int c = 0; c < 4; c++) {
-				unsigned sum = 0;
-				for (int dy = 0; dy < ss; dy++) {
-					const uint8_t *row = big + ((size_t)(y * ss + dy) * bw + (size_t)x * ss) * 4;
-					for (int dx = 0; dx < ss; dx++)
-						sum += row[4 * dx + c];
+	unsigned *acc = malloc((size_t)W * 4 * sizeof *acc);
+	if (!acc) {
+		free(big);
+		return umb_err_set(err, UMB_ERR_NOMEM, "render: out of memory");
+	}
+	for (int y = 0; y < H; y++) {
+		memset(acc, 0, (size_t)W * 4 * sizeof *acc);
+		for (int dy = 0; dy < ss; dy++) {
+			const uint8_t *p = big + (size_t)(y * ss + dy) * bw * 4;
+			for (int x = 0; x < W; x++) {
+				unsigned *a = acc + 4 * x;
+				for (int dx = 0; dx < ss; dx++, p += 4) {
+					a[0] += p[0];
+					a[1] += p[1];
+					a[2] += p[2];
+					a[3] += p[3];
 				}
-				cv->img[((size_t)y * W + x) * 4 + c] = (uint8_t)((sum + n / 2) / n);
 			}
+		}
+		uint8_t *o = cv->img + (size_t)y * W * 4;
+		for (int i = 0; i < 4 * W; i++)
+			o[i] = (uint8_t)((acc[i] + n / 2) / n);
+	}
+	free(acc);
 	free(big);
 	return UMB_OK;
 }
