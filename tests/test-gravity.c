@@ -465,7 +465,8 @@ static void test_gradient(void)
 	for (int i = 0; i < np; i += 3)
 		for (int meth = 0; meth < 2; meth++) {
 			enum umb_gravity_method me = meth ? UMB_GRAVITY_PINES : UMB_GRAVITY_LEGENDRE;
-			const int N = 120;
+			/* degree 120 everywhere, degree 360 at every fifth point */
+			const int N = i % 15 == 0 ? 360 : 120;
 			struct umb_gravity_result o;
 			umb_gravity_sh(m, &ws, me, N, N, x[i], 1, &o, NULL);
 			double T = fro(o.gradient_s2), h = 1.0;
@@ -495,7 +496,7 @@ static void test_gradient(void)
 	g_assert_cmpfloat(worst_fd, <=, 1e-7);
 	g_assert_cmpfloat(worst_sym, <=, 1e-13);
 	g_assert_cmpfloat(worst_tr, <=, 1e-12);
-	g_test_message("VALIDATION|gravity gradient tensor EGM2008 deg 120|finite differences of the acceleration|%d|%.2g|1e-7|rel",
+	g_test_message("VALIDATION|gravity gradient tensor EGM2008 deg 120 and 360|finite differences of the acceleration|%d|%.2g|1e-7|rel",
 		       cases, worst_fd);
 	umb_gravity_workspace_finish(&ws);
 	umb_gravity_model_free(m);
@@ -611,6 +612,49 @@ static void test_reader_errors(void)
 	expect_parse_error("# only a comment\n", UMB_ERR_PARSE, "no coefficient rows");
 }
 
+/* Thread safety: one shared read-only model, one workspace per thread; the
+ * results of 4 concurrent threads equal the serial ones bit for bit. */
+struct thread_job {
+	const struct umb_gravity_model *m;
+	const double (*x)[3];
+	int n;
+	struct umb_gravity_result *out;
+};
+
+static gpointer thread_run(gpointer data)
+{
+	struct thread_job *j = data;
+	struct umb_gravity_workspace ws;
+	umb_gravity_workspace_init(&ws, 120, NULL);
+	for (int rep = 0; rep < 3; rep++)
+		for (int i = 0; i < j->n; i++)
+			umb_gravity_sh(j->m, &ws, i % 2 ? UMB_GRAVITY_PINES : UMB_GRAVITY_LEGENDRE, 120, 120,
+				       j->x[i], 1, &j->out[i], NULL);
+	umb_gravity_workspace_finish(&ws);
+	return NULL;
+}
+
+static void test_threads(void)
+{
+	struct umb_gravity_model *m = load("data/gravity/EGM2008_120.gfc", 0, 0, 0);
+	double x[100][3];
+	int np = test_points(x, 100);
+	struct umb_gravity_result serial[100], par[4][100];
+	struct thread_job jobs[4];
+	GThread *th[4];
+	for (int k = 0; k < 4; k++) {
+		jobs[k] = (struct thread_job){ m, (const double (*)[3])x, np, par[k] };
+		th[k] = g_thread_new("gravity", thread_run, &jobs[k]);
+	}
+	struct thread_job me = { m, (const double (*)[3])x, np, serial };
+	thread_run(&me);
+	for (int k = 0; k < 4; k++) {
+		g_thread_join(th[k]);
+		g_assert_cmpint(memcmp(par[k], serial, sizeof(serial[0]) * (size_t)np), ==, 0);
+	}
+	umb_gravity_model_free(m);
+}
+
 /* Beyond the double range: Pines' derived functions overflow at the pole
  * for degree 1500 (|Abar_nm(1)| ~ 1e314); the call must fail with
  * UMB_ERR_RANGE, output untouched, never return NaN; Legendre stays finite. */
@@ -680,5 +724,6 @@ int main(int argc, char **argv)
 	g_test_add_func("/gravity/readers/errors", test_reader_errors);
 	g_test_add_func("/gravity/args", test_args);
 	g_test_add_func("/gravity/sh/overflow", test_overflow);
+	g_test_add_func("/gravity/sh/threads", test_threads);
 	return g_test_run();
 }
