@@ -12,6 +12,15 @@
 #include "umbra/sha256.h"
 #include "testutil.h"
 
+/* Sanitizer builds: assimp 5.2 leaks a few objects when one of its importers
+ * gives up on a damaged file (/mesh/load/truncated); only allocations made
+ * inside libassimp are ignored. */
+const char *__lsan_default_suppressions(void);
+const char *__lsan_default_suppressions(void)
+{
+	return "leak:libassimp.so\n";
+}
+
 static struct umb_mesh *load_ok(const char *rel, const struct umb_mesh_load_options *opts,
 				struct umb_mesh_load_stats *stats)
 {
