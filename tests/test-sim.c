@@ -294,6 +294,34 @@ static void test_ephemeris_interpolation(void)
 	umb_sim_finish(&sim);
 }
 
+/* Mass properties changed between steps: the angular momentum is kept and
+ * the rate follows the new inertia; a bad inertia is refused untouched. */
+static void test_mass_change(void)
+{
+	struct umb_sim_env env = { 0 };
+	struct umb_sim sim;
+	struct umb_sim_sc sc = { 0 };
+	struct umb_time ep;
+	const double r0[3] = { 7e6, 0, 0 }, v0[3] = { 0, 7.5e3, 0 }, q[4] = { 1, 0, 0, 0 }, w[3] = { 0.01, 0, 0.02 };
+	const double I2[3][3] = { { 20, 0, 0 }, { 0, 24, 0 }, { 0, 0, 16 } }, bad[3][3] = { { -1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 } };
+	struct umb_err err = { 0 };
+	epoch_j2000(&ep);
+	plain_body(&sc.body);
+	env.gm_m3_s2 = UMB_GM_EARTH;
+	g_assert_cmpint(umb_sim_init(&sim, &env, &ep, 1, UMB_ODE_RK4, 1, 0, 0, 1, NULL), ==, UMB_OK);
+	g_assert_cmpint(umb_sim_add_spacecraft(&sim, &sc, r0, v0, q, w, NULL, NULL, NULL), ==, UMB_OK);
+	g_assert_cmpint(umb_sim_set_mass_properties(&sim, 0, 80, I2, NULL, NULL), ==, UMB_OK);
+	/* H = diag(10,12,8) w = (0.1, 0, 0.16) -> w = (0.005, 0, 0.01) */
+	umb_assert_abs(sim.sc[0].y[UMB_RB_W], 0.005, 1e-15, "w_x after the change");
+	umb_assert_abs(sim.sc[0].y[UMB_RB_W + 2], 0.01, 1e-15, "w_z after the change");
+	g_assert_cmpfloat(sim.sc[0].body.mass_kg, ==, 80);
+	double before = sim.sc[0].y[UMB_RB_W];
+	g_assert_cmpint(umb_sim_set_mass_properties(&sim, 0, 80, bad, NULL, &err), ==, UMB_ERR_INVALID);
+	g_assert_cmpfloat(sim.sc[0].y[UMB_RB_W], ==, before);
+	g_assert_cmpint(umb_sim_step(&sim, NULL), ==, UMB_OK);
+	umb_sim_finish(&sim);
+}
+
 static void test_bad_input(void)
 {
 	struct umb_sim_env env = { 0 };
@@ -322,6 +350,7 @@ int main(int argc, char **argv)
 	g_test_add_func("/sim/gg-libration", test_gg_libration);
 	g_test_add_func("/sim/srp-torque-from-table", test_srp_torque_from_table);
 	g_test_add_func("/sim/ephemeris-interpolation", test_ephemeris_interpolation);
+	g_test_add_func("/sim/mass-change", test_mass_change);
 	g_test_add_func("/sim/bad-input", test_bad_input);
 	return g_test_run();
 }

@@ -155,6 +155,30 @@ enum umb_status umb_sim_add_spacecraft(struct umb_sim *sim, const struct umb_sim
 	return UMB_OK;
 }
 
+enum umb_status umb_sim_set_mass_properties(struct umb_sim *sim, size_t index, double mass_kg,
+					    const double inertia_total_b[3][3], const double com_b[3],
+					    struct umb_err *err)
+{
+	struct umb_rb_body nb;
+	struct umb_sim_sc *sc;
+	double h[3], hw[3] = { 0, 0, 0 }, hb[3];
+	enum umb_status st;
+	if (index >= sim->n_sc)
+		return umb_err_set(err, UMB_ERR_INVALID, "no spacecraft %zu", index);
+	sc = &sim->sc[index];
+	st = umb_rb_body_init(&nb, mass_kg, inertia_total_b, com_b, sc->body.wheels, sc->body.n_wheels, err);
+	if (st)
+		return st;
+	/* keep the body's share of the angular momentum: w_new = I_new^-1 (I_old w) */
+	umb_rb_momentum_b(&sc->body, sc->y, h);
+	for (size_t k = 0; k < sc->body.n_wheels; k++)
+		umb_v3_axpy(hw, hw, sc->y[UMB_RB_HW + k], sc->body.wheels[k].axis_b);
+	umb_v3_sub(hb, h, hw);
+	umb_m3_mul_v3(sc->y + UMB_RB_W, nb.inv_inertia_b, hb);
+	sc->body = nb;
+	return UMB_OK;
+}
+
 /* Epoch advanced by t_s in TT, TAI and UT1 (the scales the models use). */
 static void epoch_at(const struct umb_time *e, double t_s, struct umb_time *t)
 {

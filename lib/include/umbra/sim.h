@@ -179,6 +179,15 @@ enum umb_status umb_sim_add_spacecraft(struct umb_sim *sim, const struct umb_sim
 				       const double w_b[3], const double *h_w, size_t *index,
 				       struct umb_err *err);
 
+/* Change the mass, inertia (whole spacecraft about the CoM, wheels included)
+ * and centre of mass of spacecraft index between steps (fuel use,
+ * deployments); the wheels stay.  The angular momentum is kept: the body
+ * rate is recomputed from H = I_old w (+ wheels) with the new inertia.
+ * Same checks as umb_rb_body_init; nothing changes on failure. */
+enum umb_status umb_sim_set_mass_properties(struct umb_sim *sim, size_t index, double mass_kg,
+					    const double inertia_total_b[3][3], const double com_b[3],
+					    struct umb_err *err);
+
 /* One external step of every spacecraft.  No allocation.  On failure the
  * state of the failing step is not applied. */
 enum umb_status umb_sim_step(struct umb_sim *sim, struct umb_err *err);
