@@ -851,6 +851,80 @@ static void test_new_errors(void)
 	umb_table_free(NULL);
 }
 
+/* Lookups from several threads at once give the same bits as one thread
+ * (the table is read-only after prepare; no hidden state). */
+struct thread_job {
+	const struct umb_table *t;
+	int method;
+	double sum[NCH];
+};
+
+static gpointer lookup_thread(gpointer data)
+{
+	struct thread_job *job = data;
+	for (int k = 0; k < 20000; k++) {
+		double a = -M_PI + 2 * M_PI * (k * 0.618033988749895 - floor(k * 0.618033988749895));
+		double e = asin(-1.0 + 2.0 * ((k * 0.7548776662466927) - floor(k * 0.7548776662466927)));
+		double u[3], o[NCH];
+		dir_azel(a, e, u);
+		g_assert_cmpint(umb_table_interp(job->t, u, job->method, o), ==, UMB_OK);
+		for (int c = 0; c < NCH; c++)
+			job->sum[c] += o[c];
+	}
+	return NULL;
+}
+
+static void test_interp_threads(void)
+{
+	struct umb_table *t = make_table("-180:5:180", "-90:5:90");
+	for (int m = 0; m < 2; m++) {
+		struct thread_job ref = { t, m, { 0 } }, jobs[4];
+		lookup_thread(&ref);
+		GThread *th[4];
+		for (int i = 0; i < 4; i++) {
+			jobs[i] = (struct thread_job){ t, m, { 0 } };
+			th[i] = g_thread_new("lookup", lookup_thread, &jobs[i]);
+		}
+		for (int i = 0; i < 4; i++) {
+			g_thread_join(th[i]);
+			g_assert_cmpmem(jobs[i].sum, sizeof jobs[i].sum, ref.sum, sizeof ref.sum);
+		}
+	}
+	umb_table_free(t);
+}
+
+static void test_write_errors(void)
+{
+	struct umb_err err = { 0 };
+	struct umb_table *t = make_table("-180:30:150", "-90:30:90");
+	/* a folder that does not exist: I/O error naming the file */
+	g_assert_cmpint(umb_table_write(t, "/nonexistent-umbra-dir/t.utab", &err), ==, UMB_ERR_IO);
+	g_assert_nonnull(strstr(err.msg, "/nonexistent-umbra-dir/t.utab"));
+	/* a part cannot be exported */
+	struct umb_table *p;
+	g_assert_cmpint(umb_table_new_part("srp", t->az, t->n_az, t->el, t->n_el, t->channels,
+					   t->n_channels, 1, 2, &p, &err), ==, UMB_OK);
+	char *dir = g_dir_make_tmp("umbra-table-XXXXXX", NULL);
+	char *csv = g_build_filename(dir, "p.csv", NULL);
+	g_assert_cmpint(umb_table_export_csv(p, csv, &err), ==, UMB_ERR_INVALID);
+	g_assert_nonnull(strstr(err.msg, "merge the parts first"));
+	/* SPAD needs a full-sphere uniform grid */
+	struct umb_table *partial = make_table("0:10:90", "-90:10:90");
+	g_assert_cmpint(umb_table_export_spad(partial, csv, &err), ==, UMB_ERR_UNSUPPORTED);
+	g_assert_nonnull(strstr(err.msg, "full-sphere"));
+	g_assert_false(g_file_test(csv, G_FILE_TEST_EXISTS));
+	/* nothing left behind in the folder */
+	GDir *gd = g_dir_open(dir, 0, NULL);
+	g_assert_null(g_dir_read_name(gd));
+	g_dir_close(gd);
+	g_rmdir(dir);
+	g_free(csv);
+	g_free(dir);
+	umb_table_free(partial);
+	umb_table_free(p);
+	umb_table_free(t);
+}
+
 int main(int argc, char **argv)
 {
 	g_test_init(&argc, &argv, NULL);
@@ -868,5 +942,7 @@ int main(int argc, char **argv)
 	g_test_add_func("/table/interp/partial", test_interp_partial);
 	g_test_add_func("/table/interp/nonuniform", test_interp_nonuniform);
 	g_test_add_func("/table/interp/angles", test_interp_angles);
+	g_test_add_func("/table/interp/threads", test_interp_threads);
+	g_test_add_func("/table/file/write-errors", test_write_errors);
 	return g_test_run();
 }
