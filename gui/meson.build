@@ -1,0 +1,13 @@
+# Umbra Studio: the GTK 3 application (GtkGLArea + epoxy; built when GTK 3 and
+# epoxy are found, see the top meson.build).
+gnome = import('gnome')
+studio_resources = gnome.compile_resources('studio-resources', 'studio.gresource.xml',
+  source_dir: meson.current_source_dir(), c_name: 'studio')
+
+studio_cairo = dependency('cairo')
+studio_exe = executable('umbra-studio',
+  'studio-main.c', 'studio-window.c', 'studio-doc.c', 'studio-jobs.c', 'studio-plot.c',
+  studio_resources,
+  include_directories: [public_inc, config_inc],
+  dependencies: [umbra_render_dep, umbra_prep_dep, gtk_dep, epoxy_dep, studio_cairo, m_dep],
+  install: true)

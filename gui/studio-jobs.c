@@ -1,0 +1,403 @@
+/* Umbra Studio: table generation in a worker thread (GTask) with progress,
+ * time left and Cancel; the dialog that sets it up. */
+#include "studio-window.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "umbra-config.h"
+
+/* What the worker owns: a copy of the mesh (the user may keep editing), the
+ * facets' surfaces, the options and the output path. */
+struct job_data {
+	struct umb_mesh *mesh;
+	struct umb_surface *surf;
+	struct studio_tablegen_request req;
+	char *mesh_path;
+	char *materials_path;
+	StudioWindow *w;          /* only for the atomic counters (the window outlives the job) */
+	GCancellable *cancel;
+	struct umb_table *table;  /* result */
+	struct umb_tablegen_stats stats;
+	struct umb_err err;
+	enum umb_status st;
+	double secs;
+};
+
+static void job_data_free(struct job_data *j)
+{
+	umb_mesh_free(j->mesh);
+	g_free(j->surf);
+	studio_tablegen_request_clear(&j->req);
+	g_free(j->mesh_path);
+	g_free(j->materials_path);
+	umb_table_free(j->table);
+	g_clear_object(&j->cancel);
+	g_free(j);
+}
+
+void studio_tablegen_request_clear(struct studio_tablegen_request *req)
+{
+	g_free(req->out_path);
+	req->out_path = NULL;
+}
+
+/* "kind=srp,step=5,spacing=0.01,bounces=0,ref=x;y;z,threads=2,out=PATH" (out last: it may hold commas) */
+gboolean studio_tablegen_request_parse(const char *text, struct studio_tablegen_request *req,
+				       GError **err)
+{
+	memset(req, 0, sizeof *req);
+	req->kind = UMB_TABLEGEN_SRP;
+	req->step_deg = 5;
+	req->ref_default = 1;
+	const char *out = strstr(text, "out=");
+	char *head = out ? g_strndup(text, (gsize)(out - text)) : g_strdup(text);
+	char **kv = g_strsplit(head, ",", -1);
+	g_free(head);
+	gboolean ok = TRUE;
+	for (char **p = kv; *p && ok; p++) {
+		if (!**p)
+			continue;
+		char *eq = strchr(*p, '=');
+		if (!eq) {
+			g_set_error(err, G_OPTION_ERROR, G_OPTION_ERROR_BAD_VALUE, "'%s': expected KEY=VALUE", *p);
+			ok = FALSE;
+			break;
+		}
+		*eq = 0;
+		const char *k = *p, *v = eq + 1;
+		char *end = NULL;
+		if (!strcmp(k, "kind")) {
+			if (umb_tablegen_kind_parse(v, &req->kind)) {
+				g_set_error(err, G_OPTION_ERROR, G_OPTION_ERROR_BAD_VALUE, "kind '%s': srp, drag or area", v);
+				ok = FALSE;
+			}
+		} else if (!strcmp(k, "step")) {
+			req->step_deg = g_ascii_strtod(v, &end);
+			ok = end != v && !*end && req->step_deg > 0 && req->step_deg <= 90;
+		} else if (!strcmp(k, "spacing")) {
+			req->spacing_m = g_ascii_strtod(v, &end);
+			ok = end != v && !*end && req->spacing_m >= 0;
+		} else if (!strcmp(k, "bounces")) {
+			req->bounces = (int)g_ascii_strtoll(v, &end, 10);
+			ok = end != v && !*end && req->bounces >= 0 && req->bounces <= UMB_TABLEGEN_MAX_BOUNCES;
+		} else if (!strcmp(k, "threads")) {
+			req->threads = (unsigned)g_ascii_strtoull(v, &end, 10);
+			ok = end != v && !*end;
+		} else if (!strcmp(k, "ref")) {
+			ok = sscanf(v, "%lf;%lf;%lf", &req->ref_m[0], &req->ref_m[1], &req->ref_m[2]) == 3;
+			req->ref_default = 0;
+		} else {
+			g_set_error(err, G_OPTION_ERROR, G_OPTION_ERROR_BAD_VALUE, "unknown key '%s'", k);
+			ok = FALSE;
+			break;
+		}
+		if (!ok && err && !*err)
+			g_set_error(err, G_OPTION_ERROR, G_OPTION_ERROR_BAD_VALUE, "bad value '%s' for %s", v, k);
+	}
+	g_strfreev(kv);
+	if (ok && out)
+		req->out_path = g_strdup(out + 4);
+	if (ok && (!req->out_path || !*req->out_path)) {
+		g_set_error(err, G_OPTION_ERROR, G_OPTION_ERROR_BAD_VALUE, "no out=PATH for the table file");
+		ok = FALSE;
+	}
+	if (!ok)
+		studio_tablegen_request_clear(req);
+	return ok;
+}
+
+static int on_progress(void *user, size_t done, size_t total)
+{
+	struct job_data *j = user;
+	g_atomic_int_set(&j->w->job.done, (gint)done);
+	g_atomic_int_set(&j->w->job.total, (gint)total);
+	g_atomic_int_inc(&j->w->job.updates);
+	return g_cancellable_is_cancelled(j->cancel);
+}
+
+static char *hex(const uint8_t *b, size_t n)
+{
+	char *s = g_malloc(2 * n + 1);
+	for (size_t i = 0; i < n; i++)
+		snprintf(s + 2 * i, 3, "%02x", b[i]);
+	return s;
+}
+
+static void worker(GTask *task, gpointer source, gpointer data, GCancellable *cancel)
+{
+	struct job_data *j = data;
+	struct umb_scene *scene = NULL;
+	struct umb_tablegen_options o;
+	double *az = NULL, *el = NULL;
+	size_t naz = 0, nel = 0, nch;
+	const struct umb_table_channel *ch;
+	struct umb_table *t = NULL;
+	gint64 t0 = g_get_monotonic_time();
+	umb_tablegen_options_default(&o);
+	o.kind = j->req.kind;
+	o.spacing_m = j->req.spacing_m;
+	o.bounces = j->req.bounces;
+	o.threads = j->req.threads;
+	o.progress = on_progress;
+	o.progress_user = j;
+	if (j->req.ref_default)
+		umb_tablegen_default_ref(j->mesh, o.r_ref_m);
+	else
+		memcpy(o.r_ref_m, j->req.ref_m, sizeof o.r_ref_m);
+	umb_tablegen_channels(o.kind, &ch, &nch);
+	if ((j->st = umb_scene_new(j->mesh, &scene, &j->err)) ||
+	    (j->st = umb_table_grid_full(UMB_TABLE_AXIS_AZ, j->req.step_deg, &az, &naz, &j->err)) ||
+	    (j->st = umb_table_grid_full(UMB_TABLE_AXIS_EL, j->req.step_deg, &el, &nel, &j->err)) ||
+	    (j->st = umb_table_new(umb_tablegen_kind_str(o.kind), az, naz, el, nel, ch, nch, &t, &j->err)))
+		goto out;
+	char *sha = hex(j->mesh->sha256, 32);
+	char *base = g_path_get_basename(j->mesh_path);
+	if ((j->st = umb_table_set_prov(t, "mesh.file", base, &j->err)) ||
+	    (j->st = umb_table_set_prov(t, "mesh.sha256", sha, &j->err)) ||
+	    (j->st = umb_table_set_prov(t, "materials.file", j->materials_path ? j->materials_path
+								   : "(none: built-in default surface)", &j->err)) ||
+	    (j->st = umb_table_set_prov(t, "umbra.version", UMBRA_VERSION, &j->err)) ||
+	    (j->st = umb_table_set_prov(t, "generator", "umbra-studio", &j->err))) {
+		g_free(sha);
+		g_free(base);
+		goto out;
+	}
+	g_free(sha);
+	g_free(base);
+	g_atomic_int_set(&j->w->job.total, (gint)umb_table_n_dirs(t));
+	if ((j->st = umb_tablegen_fill(scene, j->surf, &o, t, &j->stats, &j->err)))
+		goto out;
+	if ((j->st = umb_table_write(t, j->req.out_path, &j->err)))
+		goto out;
+	if ((j->st = umb_table_prepare(t, &j->err)))
+		goto out;
+	j->table = t;
+	t = NULL;
+out:
+	j->secs = (g_get_monotonic_time() - t0) * 1e-6;
+	umb_table_free(t);
+	free(az);
+	free(el);
+	umb_scene_free(scene);
+	g_task_return_boolean(task, j->st == UMB_OK);
+}
+
+static void fmt_time(char *buf, size_t n, double s)
+{
+	if (s < 60)
+		snprintf(buf, n, "%.0f s", s);
+	else if (s < 3600)
+		snprintf(buf, n, "%d min %02d s", (int)(s / 60), (int)fmod(s, 60));
+	else
+		snprintf(buf, n, "%d h %02d min", (int)(s / 3600), (int)fmod(s / 60, 60));
+}
+
+static gboolean on_tick(gpointer user)
+{
+	StudioWindow *w = user;
+	int done = g_atomic_int_get(&w->job.done), total = g_atomic_int_get(&w->job.total);
+	double frac = total > 0 ? (double)done / total : 0;
+	double el = (g_get_monotonic_time() - w->job.start_us) * 1e-6;
+	char txt[128], left[48];
+	if (done > 0 && done < total) {
+		fmt_time(left, sizeof left, el * (total - done) / done);
+		snprintf(txt, sizeof txt, "%d / %d directions — %s left", done, total, left);
+	} else {
+		snprintf(txt, sizeof txt, "%d / %d directions", done, total);
+	}
+	gtk_progress_bar_set_fraction(GTK_PROGRESS_BAR(w->job_progress), frac);
+	gtk_progress_bar_set_text(GTK_PROGRESS_BAR(w->job_progress), txt);
+	return G_SOURCE_CONTINUE;
+}
+
+static void job_finish_ui(StudioWindow *w)
+{
+	w->job.running = 0;
+	if (w->job.timer)
+		g_source_remove(w->job.timer);
+	w->job.timer = 0;
+	gtk_widget_hide(w->job_progress);
+	gtk_widget_hide(w->job_cancel);
+	g_clear_object(&w->job.cancel);
+	studio_window_doc_changed(w);
+}
+
+static void on_done(GObject *src, GAsyncResult *res, gpointer user)
+{
+	StudioWindow *w = STUDIO_WINDOW(src);
+	struct job_data *j = g_task_get_task_data(G_TASK(res));
+	g_free(w->job_status);
+	g_free(w->job_message);
+	if (j->st == UMB_OK) {
+		w->job_status = g_strdup("done");
+		w->job_message = g_strdup_printf("%s: %zu directions, %zu rays in %.1f s", j->req.out_path,
+						 j->stats.directions, j->stats.rays, j->secs);
+		umb_table_free(w->table);
+		w->table = j->table;
+		j->table = NULL;
+		g_free(w->table_path);
+		w->table_path = g_strdup(j->req.out_path);
+		GtkComboBoxText *c = GTK_COMBO_BOX_TEXT(w->channel_combo);
+		gtk_combo_box_text_remove_all(c);
+		for (size_t i = 0; i < w->table->n_channels; i++) {
+			char *lab = g_strdup_printf("%s (%s)", w->table->channels[i].name, w->table->channels[i].unit);
+			gtk_combo_box_text_append(c, w->table->channels[i].name, lab);
+			g_free(lab);
+		}
+		gtk_combo_box_set_active(GTK_COMBO_BOX(c), 0);
+		studio_window_plot_changed(w);
+		studio_window_status(w, "Table written: %s", w->job_message);
+	} else if (j->st == UMB_ERR_CANCELLED) {
+		w->job_status = g_strdup("cancelled");
+		w->job_message = g_strdup_printf("cancelled after %d of %d directions; %s not written",
+						 g_atomic_int_get(&w->job.done), g_atomic_int_get(&w->job.total),
+						 j->req.out_path);
+		studio_window_error(w, GTK_MESSAGE_INFO, "Table generation %s", w->job_message);
+		studio_window_status(w, "Table generation cancelled.");
+	} else {
+		w->job_status = g_strdup("error");
+		w->job_message = g_strdup(j->err.msg);
+		studio_window_error(w, GTK_MESSAGE_ERROR, "Table generation for %s failed: %s", j->mesh_path,
+				    j->err.msg);
+	}
+	job_finish_ui(w);
+}
+
+void studio_jobs_start(StudioWindow *w, const struct studio_tablegen_request *req)
+{
+	struct umb_err err = { 0 };
+	if (w->job.running) {
+		studio_window_error(w, GTK_MESSAGE_ERROR, "A table is already being generated: cancel it first");
+		return;
+	}
+	struct job_data *j = g_new0(struct job_data, 1);
+	if (umb_mesh_clone(w->doc->mesh, &j->mesh, &err)) {
+		studio_window_error(w, GTK_MESSAGE_ERROR, "Generate table: %s", err.msg);
+		g_free(j);
+		return;
+	}
+	j->surf = studio_doc_surfaces(w->doc);
+	j->req = *req;
+	j->req.out_path = g_strdup(req->out_path);
+	j->mesh_path = g_strdup(w->doc->path);
+	j->materials_path = g_strdup(w->doc->materials_path);
+	j->w = w;
+	j->cancel = g_cancellable_new();
+	w->job.cancel = g_object_ref(j->cancel);
+	g_atomic_int_set(&w->job.done, 0);
+	g_atomic_int_set(&w->job.total, 0);
+	g_atomic_int_set(&w->job.updates, 0);
+	w->job.start_us = g_get_monotonic_time();
+	w->job.running = 1;
+	g_free(w->job_status);
+	w->job_status = g_strdup("running");
+	g_free(w->job_message);
+	w->job_message = NULL;
+	gtk_widget_show(w->job_progress);
+	gtk_widget_show(w->job_cancel);
+	w->job.timer = g_timeout_add(100, on_tick, w);
+	on_tick(w);
+	studio_window_status(w, "Generating a %s table (%.3g° grid) into %s …", umb_tablegen_kind_str(req->kind),
+			     req->step_deg, req->out_path);
+	/* the window is kept alive by the task's source object reference */
+	GTask *task = g_task_new(w, NULL, on_done, NULL);
+	g_task_set_task_data(task, j, (GDestroyNotify)job_data_free);
+	g_task_run_in_thread(task, worker);
+	g_object_unref(task);
+	studio_window_doc_changed(w);
+}
+
+void studio_jobs_cancel(StudioWindow *w)
+{
+	if (w->job.running && w->job.cancel) {
+		g_cancellable_cancel(w->job.cancel);
+		studio_window_status(w, "Cancelling …");
+	}
+}
+
+/* ---- dialog ---- */
+
+void studio_jobs_dialog(StudioWindow *w)
+{
+	GtkWidget *dlg = gtk_dialog_new_with_buttons("Generate a force/torque table", GTK_WINDOW(w),
+						     GTK_DIALOG_MODAL | GTK_DIALOG_DESTROY_WITH_PARENT |
+						     GTK_DIALOG_USE_HEADER_BAR,
+						     "_Cancel", GTK_RESPONSE_CANCEL, "_Generate", GTK_RESPONSE_OK, NULL);
+	gtk_dialog_set_default_response(GTK_DIALOG(dlg), GTK_RESPONSE_OK);
+	GtkWidget *grid = gtk_grid_new();
+	gtk_grid_set_row_spacing(GTK_GRID(grid), 6);
+	gtk_grid_set_column_spacing(GTK_GRID(grid), 10);
+	gtk_container_set_border_width(GTK_CONTAINER(grid), 12);
+	gtk_container_add(GTK_CONTAINER(gtk_dialog_get_content_area(GTK_DIALOG(dlg))), grid);
+	int row = 0;
+#define LABEL(t) do { GtkWidget *l_ = gtk_label_new(t); gtk_label_set_xalign(GTK_LABEL(l_), 1); \
+	gtk_grid_attach(GTK_GRID(grid), l_, 0, row, 1, 1); } while (0)
+	LABEL("Kind");
+	GtkWidget *kind = gtk_combo_box_text_new();
+	gtk_combo_box_text_append(GTK_COMBO_BOX_TEXT(kind), "srp", "Solar radiation pressure (srp)");
+	gtk_combo_box_text_append(GTK_COMBO_BOX_TEXT(kind), "drag", "Free-molecular drag (drag)");
+	gtk_combo_box_text_append(GTK_COMBO_BOX_TEXT(kind), "area", "Cross-section area (area)");
+	gtk_combo_box_set_active_id(GTK_COMBO_BOX(kind), "srp");
+	gtk_grid_attach(GTK_GRID(grid), kind, 1, row++, 2, 1);
+	LABEL("Angle increment (deg)");
+	GtkWidget *step = gtk_spin_button_new_with_range(0.5, 45, 0.5);
+	gtk_spin_button_set_value(GTK_SPIN_BUTTON(step), 5);
+	gtk_grid_attach(GTK_GRID(grid), step, 1, row, 1, 1);
+	gtk_grid_attach(GTK_GRID(grid), gtk_label_new("azimuth −180…180, elevation −90…90"), 2, row++, 1, 1);
+	LABEL("Ray spacing (m)");
+	GtkWidget *spacing = gtk_spin_button_new_with_range(0, 10, 0.001);
+	gtk_spin_button_set_digits(GTK_SPIN_BUTTON(spacing), 4);
+	gtk_spin_button_set_value(GTK_SPIN_BUTTON(spacing), w->doc->spacing_m);
+	gtk_grid_attach(GTK_GRID(grid), spacing, 1, row, 1, 1);
+	gtk_grid_attach(GTK_GRID(grid), gtk_label_new("0: default from the model size"), 2, row++, 1, 1);
+	LABEL("Specular bounces (srp)");
+	GtkWidget *bounces = gtk_spin_button_new_with_range(0, UMB_TABLEGEN_MAX_BOUNCES, 1);
+	gtk_grid_attach(GTK_GRID(grid), bounces, 1, row++, 1, 1);
+	LABEL("Reference point (m)");
+	double ref[3];
+	int cov = umb_tablegen_default_ref(w->doc->mesh, ref);
+	GtkWidget *refe = gtk_entry_new();
+	char buf[128];
+	snprintf(buf, sizeof buf, "%.6g, %.6g, %.6g", ref[0], ref[1], ref[2]);
+	gtk_entry_set_text(GTK_ENTRY(refe), buf);
+	gtk_grid_attach(GTK_GRID(grid), refe, 1, row, 1, 1);
+	gtk_grid_attach(GTK_GRID(grid), gtk_label_new(cov ? "default: centre of volume" : "default: origin"), 2, row++, 1, 1);
+	LABEL("Materials");
+	GtkWidget *ml = gtk_label_new(w->doc->materials_path ? w->doc->materials_path : "none: built-in default surface");
+	gtk_label_set_xalign(GTK_LABEL(ml), 0);
+	gtk_grid_attach(GTK_GRID(grid), ml, 1, row++, 2, 1);
+	LABEL("Output table");
+	GtkWidget *out = gtk_entry_new();
+	char *dir = g_path_get_dirname(w->doc->path), *base = g_path_get_basename(w->doc->path), *dot = strrchr(base, '.');
+	if (dot)
+		*dot = 0;
+	char *def = g_strdup_printf("%s/%s-srp.utb", dir, base);
+	gtk_entry_set_text(GTK_ENTRY(out), def);
+	gtk_entry_set_width_chars(GTK_ENTRY(out), 48);
+	g_free(def);
+	g_free(dir);
+	g_free(base);
+	gtk_grid_attach(GTK_GRID(grid), out, 1, row++, 2, 1);
+#undef LABEL
+	gtk_widget_show_all(dlg);
+	if (gtk_dialog_run(GTK_DIALOG(dlg)) == GTK_RESPONSE_OK) {
+		struct studio_tablegen_request req = { 0 };
+		umb_tablegen_kind_parse(gtk_combo_box_get_active_id(GTK_COMBO_BOX(kind)), &req.kind);
+		req.step_deg = gtk_spin_button_get_value(GTK_SPIN_BUTTON(step));
+		req.spacing_m = gtk_spin_button_get_value(GTK_SPIN_BUTTON(spacing));
+		req.bounces = gtk_spin_button_get_value_as_int(GTK_SPIN_BUTTON(bounces));
+		req.ref_default = 0;
+		if (sscanf(gtk_entry_get_text(GTK_ENTRY(refe)), "%lf , %lf , %lf", &req.ref_m[0], &req.ref_m[1],
+			   &req.ref_m[2]) != 3) {
+			studio_window_error(w, GTK_MESSAGE_ERROR, "Reference point '%s': expected X, Y, Z in metres",
+					    gtk_entry_get_text(GTK_ENTRY(refe)));
+		} else {
+			req.out_path = g_strdup(gtk_entry_get_text(GTK_ENTRY(out)));
+			studio_jobs_start(w, &req);
+			studio_tablegen_request_clear(&req);
+		}
+	}
+	gtk_widget_destroy(dlg);
+}

@@ -1,0 +1,277 @@
+/* Umbra Studio: application entry point, command line and headless script.
+ *
+ *   umbra-studio [MESH] [--open MESH] [--materials F] [--unit U] [--scale S]
+ *                [--view six|dir:AZ,EL|litfrac:AZ,EL|normals|shaded|...]
+ *                [--action NAME[=ARG]]... [--screenshot OUT.png] [--state OUT.json]
+ *                [--probe FACET[:PANEL]] [--size WxH] [--table FILE] [--quit]
+ *
+ * The headless steps run in order once the window is shown: open, view,
+ * every --action (a window GAction, e.g. check, flip-suspects, undo, redo,
+ * generate-table-to=step=5,out=t.utb, cancel-table; plus the script-only
+ * steps wait-table, screenshot=PATH and state=PATH), then --screenshot,
+ * --state and --quit.
+ */
+#include <gtk/gtk.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "studio-window.h"
+
+struct script {
+	StudioWindow *w;
+	GtkApplication *app;
+	char **steps;
+	guint pos;
+	int waiting;          /* 1: for a frame, 2: for the table job */
+	unsigned frame_mark;
+	int settle;
+	long probe;
+	int probe_panel;
+	int failed;
+	int quit;
+};
+
+static void script_fail(struct script *s, const char *fmt, const char *arg)
+{
+	fprintf(stderr, "umbra-studio: ");
+	fprintf(stderr, fmt, arg);
+	fputc('\n', stderr);
+	s->failed = 1;
+}
+
+static gboolean script_tick(gpointer user)
+{
+	struct script *s = user;
+	StudioWindow *w = s->w;
+	if (s->waiting == 1) {
+		/* a frame drawn after the request, then one more tick so that GTK has copied it to the window */
+		if (w->render_count <= s->frame_mark && !w->gl_error)
+			return G_SOURCE_CONTINUE;
+		if (s->settle++ < 2)
+			return G_SOURCE_CONTINUE;
+		s->waiting = 0;
+	} else if (s->waiting == 2) {
+		if (w->job.running)
+			return G_SOURCE_CONTINUE;
+		s->waiting = 0;
+	}
+	while (s->steps[s->pos]) {
+		const char *step = s->steps[s->pos];
+		const char *eq = strchr(step, '=');
+		char *name = eq ? g_strndup(step, (gsize)(eq - step)) : g_strdup(step);
+		const char *arg = eq ? eq + 1 : NULL;
+		g_debug("step %u: %s (renders %u)", s->pos, step, w->render_count);
+		if (!strcmp(name, "frame") || (!strcmp(name, "screenshot") && s->waiting != 3)) {
+			/* request a redraw and wait for it before reading the pixels */
+			s->frame_mark = w->render_count;
+			s->settle = 0;
+			s->waiting = 1;
+			gtk_widget_queue_draw(GTK_WIDGET(w));
+			gtk_widget_queue_draw(w->glarea);
+			if (!strcmp(name, "screenshot"))
+				s->waiting = 1, s->steps[s->pos][0] = 'S'; /* marks: frame requested */
+			else
+				s->pos++;
+			g_free(name);
+			return G_SOURCE_CONTINUE;
+		}
+		s->pos++;
+		if (!strcmp(name, "Screenshot")) {
+			GError *ge = NULL;
+			if (!arg || !studio_window_screenshot(w, arg, &ge)) {
+				script_fail(s, "screenshot failed: %s", ge ? ge->message : "no file name");
+				g_clear_error(&ge);
+			} else {
+				printf("screenshot %s\n", arg);
+			}
+		} else if (!strcmp(name, "state")) {
+			GError *ge = NULL;
+			if (!arg || !studio_window_write_state(w, arg, s->probe, s->probe_panel, &ge)) {
+				script_fail(s, "state failed: %s", ge ? ge->message : "no file name");
+				g_clear_error(&ge);
+			}
+		} else if (!strcmp(name, "wait-table")) {
+			g_free(name);
+			s->waiting = 2;
+			return G_SOURCE_CONTINUE;
+		} else if (!strcmp(name, "quit")) {
+			g_free(name);
+			gtk_widget_destroy(GTK_WIDGET(w));
+			return G_SOURCE_REMOVE;
+		} else {
+			GAction *a = g_action_map_lookup_action(G_ACTION_MAP(w), name);
+			if (!a) {
+				script_fail(s, "unknown action '%s'", name);
+			} else if (!g_action_get_enabled(a)) {
+				script_fail(s, "action '%s' is disabled now", name);
+			} else {
+				const GVariantType *t = g_action_get_parameter_type(a);
+				if (t && !arg)
+					script_fail(s, "action '%s' needs =ARG", name);
+				else
+					g_action_activate(a, t ? g_variant_new_string(arg) : NULL);
+			}
+		}
+		g_free(name);
+		/* let GTK process the consequences (redraws) before the next step */
+		return G_SOURCE_CONTINUE;
+	}
+	return G_SOURCE_REMOVE;
+}
+
+struct app_state {
+	struct script *script;
+	int exit_status;
+};
+
+static gboolean start_script(gpointer user)
+{
+	struct script *s = user;
+	g_timeout_add(40, script_tick, s);
+	return G_SOURCE_REMOVE;
+}
+
+static void script_free(struct script *s)
+{
+	if (!s)
+		return;
+	g_strfreev(s->steps);
+	g_free(s);
+}
+
+static int on_command_line(GApplication *gapp, GApplicationCommandLine *cl, struct app_state *as)
+{
+	GVariantDict *o = g_application_command_line_get_options_dict(cl);
+	const char *open = NULL, *materials = NULL, *view = NULL, *shot = NULL, *state = NULL, *probe = NULL,
+		   *size = NULL, *unit = NULL, *table = NULL;
+	const char **actions = NULL, **rest = NULL;
+	gboolean quit = FALSE;
+	double scale = 0;
+	g_variant_dict_lookup(o, "open", "^&ay", &open);
+	g_variant_dict_lookup(o, "materials", "^&ay", &materials);
+	g_variant_dict_lookup(o, "view", "&s", &view);
+	g_variant_dict_lookup(o, "screenshot", "^&ay", &shot);
+	g_variant_dict_lookup(o, "state", "^&ay", &state);
+	g_variant_dict_lookup(o, "probe", "&s", &probe);
+	g_variant_dict_lookup(o, "size", "&s", &size);
+	g_variant_dict_lookup(o, "unit", "&s", &unit);
+	g_variant_dict_lookup(o, "table", "^&ay", &table);
+	g_variant_dict_lookup(o, "scale", "d", &scale);
+	g_variant_dict_lookup(o, "action", "^a&s", &actions);
+	g_variant_dict_lookup(o, G_OPTION_REMAINING, "^a&ay", &rest);
+	g_variant_dict_lookup(o, "quit", "b", &quit);
+	if (!open && rest && rest[0])
+		open = rest[0];
+
+	StudioWindow *w = studio_window_new(GTK_APPLICATION(gapp));
+	if (materials)
+		w->materials_arg = g_strdup(materials);
+	if (unit && umb_mesh_unit_parse(unit, &w->load_opts.unit)) {
+		g_application_command_line_printerr(cl, "umbra-studio: --unit '%s': expected mm, cm, m or in\n", unit);
+		gtk_widget_destroy(GTK_WIDGET(w));
+		g_free(actions);
+		g_free(rest);
+		return 2;
+	}
+	w->load_opts.scale = scale;
+	int W = 1280, H = 800;
+	if (size && sscanf(size, "%dx%d", &W, &H) != 2) {
+		g_application_command_line_printerr(cl, "umbra-studio: --size '%s': expected WxH\n", size);
+		gtk_widget_destroy(GTK_WIDGET(w));
+		g_free(actions);
+		g_free(rest);
+		return 2;
+	}
+	gtk_window_set_default_size(GTK_WINDOW(w), W, H);
+
+	GPtrArray *steps = g_ptr_array_new();
+	if (open)
+		g_ptr_array_add(steps, g_strconcat("open-file=", open, NULL));
+	if (table)
+		g_ptr_array_add(steps, g_strconcat("open-table-file=", table, NULL));
+	if (view)
+		g_ptr_array_add(steps, g_strconcat("view=", view, NULL));
+	for (int i = 0; actions && actions[i]; i++)
+		g_ptr_array_add(steps, g_strdup(actions[i]));
+	if (shot)
+		g_ptr_array_add(steps, g_strconcat("screenshot=", shot, NULL));
+	if (state)
+		g_ptr_array_add(steps, g_strconcat("state=", state, NULL));
+	if (quit)
+		g_ptr_array_add(steps, g_strdup("quit"));
+	g_ptr_array_add(steps, NULL);
+
+	struct script *s = g_new0(struct script, 1);
+	s->w = w;
+	s->app = GTK_APPLICATION(gapp);
+	s->steps = (char **)g_ptr_array_free(steps, FALSE);
+	s->probe = -1;
+	if (probe) {
+		s->probe = strtol(probe, NULL, 10);
+		const char *c = strchr(probe, ':');
+		s->probe_panel = c ? atoi(c + 1) : 0;
+	}
+	script_free(as->script);
+	as->script = s;
+	gtk_window_present(GTK_WINDOW(w));
+	g_idle_add(start_script, s);
+	g_free(actions);
+	g_free(rest);
+	return 0;
+}
+
+static void on_startup(GApplication *app, gpointer user)
+{
+	GtkCssProvider *css = gtk_css_provider_new();
+	gtk_css_provider_load_from_resource(css, "/org/umbra/Studio/studio.css");
+	gtk_style_context_add_provider_for_screen(gdk_screen_get_default(), GTK_STYLE_PROVIDER(css),
+						  GTK_STYLE_PROVIDER_PRIORITY_APPLICATION);
+	g_object_unref(css);
+	static const struct { const char *action; const char *accel[3]; } keys[] = {
+		{ "win.open", { "<Control>o", NULL } },
+		{ "win.save", { "<Control>s", NULL } },
+		{ "win.undo", { "<Control>z", NULL } },
+		{ "win.redo", { "<Control><Shift>z", "<Control>y", NULL } },
+		{ "win.check", { "<Control>k", NULL } },
+		{ "win.fit", { "f", NULL } },
+		{ "win.generate-table", { "<Control>t", NULL } },
+		{ "win.select-none", { "Escape", NULL } },
+	};
+	for (size_t i = 0; i < G_N_ELEMENTS(keys); i++)
+		gtk_application_set_accels_for_action(GTK_APPLICATION(app), keys[i].action, keys[i].accel);
+}
+
+int main(int argc, char **argv)
+{
+	GtkApplication *app = gtk_application_new("org.umbra.Studio",
+						  G_APPLICATION_HANDLES_COMMAND_LINE | G_APPLICATION_NON_UNIQUE);
+	static const GOptionEntry entries[] = {
+		{ "open", 0, 0, G_OPTION_ARG_FILENAME, NULL, "Mesh to open", "MESH" },
+		{ "materials", 0, 0, G_OPTION_ARG_FILENAME, NULL, "Materials file (default: <stem>.materials.ini next to the mesh)", "FILE" },
+		{ "unit", 0, 0, G_OPTION_ARG_STRING, NULL, "Unit of the mesh coordinates: mm, cm, m (default), in", "UNIT" },
+		{ "scale", 0, 0, G_OPTION_ARG_DOUBLE, NULL, "Extra scale factor after the unit", "S" },
+		{ "view", 0, 0, G_OPTION_ARG_STRING, NULL, "Display: six, dir:AZ,EL, litfrac:AZ,EL, normals, shaded, wireframe, materials", "VIEW" },
+		{ "action", 0, 0, G_OPTION_ARG_STRING_ARRAY, NULL, "Run a window action after opening (repeatable, in order): NAME or NAME=ARG", "ACTION" },
+		{ "screenshot", 0, 0, G_OPTION_ARG_FILENAME, NULL, "Save the window as PNG after the actions", "OUT.png" },
+		{ "state", 0, 0, G_OPTION_ARG_FILENAME, NULL, "Write the model state as JSON after the actions", "OUT.json" },
+		{ "probe", 0, 0, G_OPTION_ARG_STRING, NULL, "Add the window pixel of a facet's centroid to --state (six view: in PANEL 0..5)", "FACET[:PANEL]" },
+		{ "size", 0, 0, G_OPTION_ARG_STRING, NULL, "Window size (default 1280x800)", "WxH" },
+		{ "table", 0, 0, G_OPTION_ARG_FILENAME, NULL, "Table file to show in the force-map tab", "FILE" },
+		{ "quit", 0, 0, G_OPTION_ARG_NONE, NULL, "Quit after the steps above", NULL },
+		{ G_OPTION_REMAINING, 0, 0, G_OPTION_ARG_FILENAME_ARRAY, NULL, NULL, "[MESH]" },
+		{ NULL, 0, 0, 0, NULL, NULL, NULL },
+	};
+	g_application_add_main_option_entries(G_APPLICATION(app), entries);
+	g_application_set_option_context_summary(G_APPLICATION(app),
+		"Umbra Studio: check and condition a spacecraft mesh (six-direction illumination check,\n"
+		"normal orientation, materials) and generate its force/torque tables.");
+	struct app_state as = { 0 };
+	g_signal_connect(app, "startup", G_CALLBACK(on_startup), NULL);
+	g_signal_connect(app, "command-line", G_CALLBACK(on_command_line), &as);
+	int rc = g_application_run(G_APPLICATION(app), argc, argv);
+	if (rc == 0 && as.script && as.script->failed)
+		rc = 1;
+	script_free(as.script);
+	g_object_unref(app);
+	return rc;
+}

@@ -1,0 +1,47 @@
+/* Umbra Studio: force-distribution plots of a table (HPS Figure 5), cairo.
+ *
+ * A colour map of one channel over azimuth x elevation of the direction
+ * towards the source (body frame, degrees), or a line plot of the channel
+ * along azimuth at a fixed elevation (or along elevation at a fixed
+ * azimuth), with axes, units and a colour bar.  The same function draws on
+ * the screen and into PNG/SVG files.
+ */
+#ifndef STUDIO_PLOT_H
+#define STUDIO_PLOT_H
+
+#include <cairo.h>
+
+#include "umbra/status.h"
+#include "umbra/table.h"
+
+enum studio_plot_kind {
+	STUDIO_PLOT_MAP = 0,   /* colour map over (az, el) */
+	STUDIO_PLOT_ALONG_AZ,  /* channel vs azimuth at elevation cut_deg */
+	STUDIO_PLOT_ALONG_EL,  /* channel vs elevation at azimuth cut_deg */
+};
+
+struct studio_plot {
+	const struct umb_table *table;  /* whole, prepared */
+	int channel;
+	enum studio_plot_kind kind;
+	double cut_deg;
+	const char *title;              /* e.g. the table file name, or NULL */
+	int cursor;                     /* non-zero: draw a cross-hair at cursor_az/el */
+	double cursor_az_deg, cursor_el_deg;
+};
+
+/* Draw into a width x height (user units) area of cr. */
+void studio_plot_draw(const struct studio_plot *p, cairo_t *cr, double width, double height);
+
+/* Map a point of the plot area (same width x height) to the data under it:
+ * for the map, *az_deg, *el_deg and the interpolated *value; for the line
+ * plots the abscissa angle (the cut angle fills the other) and the value.
+ * Returns 0 if the point is outside the data frame. */
+int studio_plot_probe(const struct studio_plot *p, double width, double height, double x,
+		      double y, double *az_deg, double *el_deg, double *value);
+
+/* Write the plot to a PNG or SVG file (by extension), width x height px/pt. */
+enum umb_status studio_plot_export(const struct studio_plot *p, const char *path, int width,
+				   int height, struct umb_err *err);
+
+#endif

@@ -1,0 +1,136 @@
+/* Umbra Studio: the main window (private to gui/).
+ *
+ * The window owns the document (studio-doc.h), the GL drawing module
+ * (gldraw.h, created in the GtkGLArea's realize handler), the table being
+ * shown in the force-map tab and the running table-generation job.  Every
+ * user command is a GAction of the window ("win.check", "win.flip-suspects",
+ * ...), so menus, buttons, keyboard shortcuts and the headless --action
+ * script run the same code.
+ */
+#ifndef STUDIO_WINDOW_H
+#define STUDIO_WINDOW_H
+
+#include <gtk/gtk.h>
+
+#include "studio-doc.h"
+#include "studio-plot.h"
+#include "umbra/gldraw.h"
+#include "umbra/table.h"
+#include "umbra/tablegen.h"
+
+G_BEGIN_DECLS
+
+#define STUDIO_TYPE_WINDOW (studio_window_get_type())
+G_DECLARE_FINAL_TYPE(StudioWindow, studio_window, STUDIO, WINDOW, GtkApplicationWindow)
+
+enum studio_mode {
+	STUDIO_MODE_SHADED = 0,
+	STUDIO_MODE_WIREFRAME,
+	STUDIO_MODE_NORMALS,
+	STUDIO_MODE_MATERIALS,
+	STUDIO_MODE_SIX,
+	STUDIO_MODE_DIR,
+	STUDIO_MODE_LITFRAC,
+};
+
+/* Table-generation request (dialog or script). */
+struct studio_tablegen_request {
+	enum umb_tablegen_kind kind;
+	double step_deg;        /* full-sphere grid step (deg) */
+	double spacing_m;       /* ray spacing (m), <= 0: library default */
+	int bounces;            /* srp specular bounces */
+	int ref_default;        /* 1: umb_tablegen_default_ref, else ref_m */
+	double ref_m[3];
+	unsigned threads;       /* 0: all processors */
+	char *out_path;         /* table file to write */
+};
+
+/* Job state shared with the worker thread (fields marked atomic). */
+struct studio_job {
+	GCancellable *cancel;
+	gint done, total;       /* atomic: directions finished / all */
+	gint updates;           /* atomic: progress callbacks seen */
+	gint64 start_us;
+	guint timer;
+	int running;
+};
+
+struct _StudioWindow {
+	GtkApplicationWindow parent;
+
+	/* template children */
+	GtkWidget *header, *infobar, *info_label, *report_label, *check_label, *facet_label;
+	GtkWidget *material_combo, *assign_button, *selmat_button, *notebook, *mode_combo;
+	GtkWidget *overlay, *glarea, *hud, *dir_box, *az_scale, *el_scale;
+	GtkWidget *channel_combo, *plot_combo, *cut_spin, *plot_readout, *plot_area;
+	GtkWidget *status_label, *job_progress, *job_cancel;
+	GtkAdjustment *az_adj, *el_adj, *cut_adj;
+
+	struct studio_doc *doc;
+	unsigned doc_gen, uploaded_gen;  /* bumped on every change of the mesh */
+	struct umb_mesh_load_options load_opts;
+	char *materials_arg;             /* --materials */
+
+	struct umb_gl *gl;
+	struct umb_gl_camera cam;
+	enum studio_mode mode;
+	long picked;                     /* facet shown in the side panel, or -1 */
+	int picked_panel;                /* six-direction panel of the pick, or -1 */
+	unsigned render_count;
+	char *gl_error;
+
+	/* mouse */
+	int dragging, drag_button, drag_moved;
+	double drag_x, drag_y, press_x, press_y;
+	GdkModifierType drag_state;
+
+	/* force map */
+	struct umb_table *table;
+	char *table_path;
+	struct studio_plot plot;
+
+	/* table generation */
+	struct studio_job job;
+	char *job_status;                /* "none", "running", "done", "cancelled", "error" */
+	char *job_message;
+	char *job_out;
+
+	/* last error shown in the info bar, for the headless state dump */
+	char *last_error;
+	guint n_errors;
+};
+
+StudioWindow *studio_window_new(GtkApplication *app);
+
+/* Show an error in the info bar (and remember it); also used for warnings. */
+void studio_window_error(StudioWindow *w, GtkMessageType type, const char *fmt, ...)
+	G_GNUC_PRINTF(3, 4);
+void studio_window_status(StudioWindow *w, const char *fmt, ...) G_GNUC_PRINTF(2, 3);
+
+/* Open a mesh; errors go to the info bar and the previous model stays. */
+gboolean studio_window_open(StudioWindow *w, const char *path);
+gboolean studio_window_open_table(StudioWindow *w, const char *path);
+void studio_window_set_mode(StudioWindow *w, enum studio_mode mode);
+void studio_window_doc_changed(StudioWindow *w);
+
+/* Write the window's pixels to a PNG file; FALSE (and err) on failure. */
+gboolean studio_window_screenshot(StudioWindow *w, const char *path, GError **err);
+
+/* Headless state dump (JSON); probe_facet >= 0 adds its pixel position. */
+gboolean studio_window_write_state(StudioWindow *w, const char *path, long probe_facet,
+				   int probe_panel, GError **err);
+
+/* Table generation (studio-jobs.c). */
+void studio_jobs_start(StudioWindow *w, const struct studio_tablegen_request *req);
+void studio_jobs_cancel(StudioWindow *w);
+void studio_jobs_dialog(StudioWindow *w);
+gboolean studio_tablegen_request_parse(const char *text, struct studio_tablegen_request *req,
+				       GError **err);
+void studio_tablegen_request_clear(struct studio_tablegen_request *req);
+
+/* Force-map tab. */
+void studio_window_plot_changed(StudioWindow *w);
+
+G_END_DECLS
+
+#endif
