@@ -1,16 +1,15 @@
 /* umbra fix MESH -o OUT: flip the facets judged inward-facing (or a chosen
  * list), re-run the check, write the corrected mesh atomically. */
-#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 
 #include <glib.h>
-#include <glib/gstdio.h>
 
 #include "json.h"
 #include "tool.h"
 #include "tool_mesh.h"
+#include "umbra/mesh_export.h"
 #include "umbra/orient.h"
 #include "umbra/scene.h"
 
@@ -25,54 +24,12 @@ static int check_mesh(const struct umb_mesh *m, struct umb_orient_report *r, str
 	return rc;
 }
 
-/* Write m as Wavefront OBJ (groups and usemtl names kept, facets in mesh
- * order) to the temporary file tmp.  Until lib/prep exports meshes itself
- * (assimp export), this is the only output format. */
-static int write_obj(const struct umb_mesh *m, const char *tmp, const char *path,
-		     struct umb_err *err)
-{
-	FILE *f = g_fopen(tmp, "wb");
-	uint32_t group = UINT32_MAX, mat = UINT32_MAX;
-	if (!f) {
-		umb_err_set(err, UMB_ERR_IO, "%s: cannot write: %s", path, g_strerror(errno));
-		return -1;
-	}
-	fprintf(f, "# written by umbra fix: %zu vertices, %zu triangles, metres, counter-clockwise "
-		   "seen from outside\n", m->n_vertices, m->n_facets);
-	for (size_t v = 0; v < m->n_vertices; v++)
-		fprintf(f, "v %.17g %.17g %.17g\n", m->vertices[3 * v], m->vertices[3 * v + 1],
-			m->vertices[3 * v + 2]);
-	for (size_t k = 0; k < m->n_facets; k++) {
-		if (m->facet_group[k] != group) {
-			group = m->facet_group[k];
-			fprintf(f, "g %s\n", m->group_names[group]);
-		}
-		if (m->facet_material[k] != mat) {
-			mat = m->facet_material[k];
-			fprintf(f, "usemtl %s\n", m->material_names[mat]);
-		}
-		fprintf(f, "f %u %u %u\n", m->indices[3 * k] + 1, m->indices[3 * k + 1] + 1,
-			m->indices[3 * k + 2] + 1);
-	}
-	if (ferror(f) | (fflush(f) != 0) | (fclose(f) != 0)) {
-		umb_err_set(err, UMB_ERR_IO, "%s: write failed: %s", path, g_strerror(errno));
-		return -1;
-	}
-	return 0;
-}
-
-static int has_suffix_ci(const char *s, const char *suffix)
-{
-	size_t a = strlen(s), b = strlen(suffix);
-	return a >= b && g_ascii_strcasecmp(s + a - b, suffix) == 0;
-}
-
 int cmd_fix(int argc, char **argv)
 {
 	gchar *out = NULL, *only = NULL;
 	gboolean json = FALSE, quiet = FALSE;
 	GOptionEntry entries[] = {
-		{ "output", 'o', 0, G_OPTION_ARG_FILENAME, &out, "corrected mesh to write (atomically; .obj)", "OUT" },
+		{ "output", 'o', 0, G_OPTION_ARG_FILENAME, &out, "corrected mesh to write (atomically; format from the extension: .obj .stl .ply .gltf .glb .dae .fbx .3ds)", "OUT" },
 		{ "only", 0, 0, G_OPTION_ARG_STRING, &only, "flip only these facets (file triangle indices) instead of every suspect", "I,J,..." },
 		{ "json", 0, 0, G_OPTION_ARG_NONE, &json, "print one JSON object on stdout", NULL },
 		{ "quiet", 'q', 0, G_OPTION_ARG_NONE, &quiet, "no warnings on stderr", NULL },
@@ -85,7 +42,6 @@ int cmd_fix(int argc, char **argv)
 	struct tool_mesh tm = { 0 };
 	struct umb_orient_report before = { 0 }, after = { 0 };
 	size_t *list = NULL, n_list = 0, *flip = NULL, n_flip = 0;
-	char *tmp = NULL;
 	int rc = TOOL_EXIT_USAGE;
 
 	g_option_context_add_main_entries(ctx, entries, NULL);
@@ -95,6 +51,7 @@ int cmd_fix(int argc, char **argv)
 		"check is then run again on the result.  Facet indices count triangles in file\n"
 		"order after triangulation; the output keeps the facet order, groups and material\n"
 		"names (degenerate or duplicate triangles dropped on load are not written).\n"
+		"Coordinates are written in single precision (assimp export).\n"
 		"Exit status: 0 written and nothing left to fix, 1 written but suspects remain,\n"
 		"2 bad input (nothing written).");
 	if (!g_option_context_parse(ctx, &argc, &argv, &gerr)) {
@@ -109,8 +66,9 @@ int cmd_fix(int argc, char **argv)
 		rc = tool_fail(CMD, "missing -o OUT");
 		goto done;
 	}
-	if (!has_suffix_ci(out, ".obj")) {
-		rc = tool_fail(CMD, "%s: only .obj output is supported", out);
+	if (!umb_mesh_export_format_for(out)) {
+		rc = tool_fail(CMD, "%s: unknown output format (use .obj, .stl, .ply, .gltf, .glb, "
+				    ".dae, .fbx or .3ds)", out);
 		goto done;
 	}
 	if (only && tool_parse_index_list(only, &list, &n_list)) {
@@ -145,9 +103,8 @@ int cmd_fix(int argc, char **argv)
 		rc = tool_fail_err(CMD, &err);
 		goto done;
 	}
-	tmp = tool_temp_path(out);
-	if (write_obj(tm.mesh, tmp, out, &err) || tool_commit_temp(tmp, out, &err)) {
-		tool_discard_temp(tmp);
+	/* umb_mesh_export writes atomically (temporary folder, then rename) */
+	if (umb_mesh_export(tm.mesh, out, NULL, &err)) {
 		rc = tool_fail_err(CMD, &err);
 		goto done;
 	}
@@ -184,7 +141,6 @@ done:
 	umb_orient_report_finish(&after);
 	tool_mesh_finish(&tm);
 	tool_mesh_opts_finish(&mo);
-	g_free(tmp);
 	g_free(list);
 	g_free(flip);
 	g_free(out);

@@ -413,9 +413,9 @@ static void test_bad_input(void)
 	g_assert_cmpint(run(NULL, "fix", sat, "-o", o, "--only", "36", NULL), ==, 2); /* no facet 36 */
 	g_assert_cmpint(run(NULL, "fix", sat, "-o", o, "--only", "1,x", NULL), ==, 2);
 	g_assert_cmpint(run(NULL, "fix", empty, "-o", o, NULL), ==, 2);
-	char *stl = g_build_filename(d, "out.stl", NULL);
-	g_assert_cmpint(run(NULL, "fix", sat, "-o", stl, NULL), ==, 2);
-	g_free(stl);
+	char *xyz = g_build_filename(d, "out.xyz", NULL);
+	g_assert_cmpint(run(NULL, "fix", sat, "-o", xyz, NULL), ==, 2);          /* unknown format */
+	g_free(xyz);
 	g_assert_cmpint(count_files(d), ==, 1); /* only empty.obj: nothing written or left behind */
 	/* --only on a correct model flips those facets: exit 1, they are now suspects */
 	char *out = NULL;
