@@ -44,8 +44,10 @@ static int read_rows(const char *rel, double (*row)[8], int max)
  * project tests against it with 0.3 nT).  Observed: geocentric within
  * 0.011 nT, geodetic within 0.063 nT.  The geodetic residual is systematic
  * in the reference table and is NOT the ellipsoid (re-doing igrf14syn's own
- * a2/b2 conversion leaves it unchanged); its cause (probably single-precision
- * arithmetic in the generator) is not identified.  Tolerances: 0.02 nT
+ * a2/b2 conversion leaves it unchanged, nor single-precision arithmetic in
+ * that conversion, which moves r by < 0.4 m); it behaves like a height
+ * offset of about +2.5 m in the reference (evaluating at h + 2.5 m brings
+ * the worst down to 0.017 nT).  Cause not identified.  Tolerances: 0.02 nT
  * geocentric, 0.1 nT geodetic, both well under 1 nT. */
 static void check_syn(struct umb_igrf *m, const char *rel, int geodetic, double tol, const char *label)
 {
