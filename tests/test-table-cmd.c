@@ -326,6 +326,56 @@ static void test_export(void)
 	g_free(p);
 }
 
+/* HDF5 content: every channel dataset equals the table, bit for bit (read
+ * back with h5dump from hdf5-tools when it is installed). */
+static void test_export_hdf5(void)
+{
+	struct umb_err err = { 0 };
+	char *p = write_table("h5.utab", 0, 1), *h5 = tpath("h5.h5"), *e = NULL;
+	int rc = run(NULL, &e, "table", "export", p, "--hdf5", h5, NULL);
+	if (rc == 2 && strstr(e, "without HDF5")) {
+		g_test_skip("umbra built without HDF5");
+		goto out;
+	}
+	g_assert_cmpint(rc, ==, 0);
+	char *h5dump = g_find_program_in_path("h5dump");
+	if (!h5dump) {
+		g_test_skip("h5dump (hdf5-tools) not installed: only the HDF5 signature was checked");
+		goto out;
+	}
+	struct umb_table *t;
+	g_assert_cmpint(umb_table_open(p, 0, &t, &err), ==, UMB_OK);
+	char *bin = tpath("h5.bin");
+	for (size_t c = 0; c < t->n_channels; c++) {
+		char *ds = g_strdup_printf("/channels/%s", t->channels[c].name);
+		char *argv[] = { h5dump, "-b", "LE", "-d", ds, "-o", bin, h5, NULL };
+		int status;
+		g_assert_true(g_spawn_sync(NULL, argv, NULL, G_SPAWN_STDOUT_TO_DEV_NULL, NULL, NULL, NULL,
+					   NULL, &status, NULL));
+		g_assert_true(g_spawn_check_wait_status(status, NULL));
+		gchar *b;
+		gsize len;
+		g_assert_true(g_file_get_contents(bin, &b, &len, NULL));
+		g_assert_cmpuint(len, ==, 8 * umb_table_n_dirs(t));
+		for (size_t d = 0; d < umb_table_n_dirs(t); d++) {
+			double v;
+			memcpy(&v, b + 8 * d, 8);
+			g_assert_cmpfloat(v, ==, umb_table_values_const(t, d)[c]);
+		}
+		g_free(b);
+		g_free(ds);
+	}
+	g_unlink(bin);
+	g_free(bin);
+	g_free(h5dump);
+	umb_table_free(t);
+out:
+	g_free(e);
+	g_unlink(h5);
+	g_free(h5);
+	g_free(p);
+}
+
 static void test_merge(void)
 {
 	char *whole = write_table("whole.utab", 0, 1);
@@ -464,6 +514,7 @@ int main(int argc, char **argv)
 	g_test_add_func("/table-cmd/info", test_info);
 	g_test_add_func("/table-cmd/get", test_get);
 	g_test_add_func("/table-cmd/export", test_export);
+	g_test_add_func("/table-cmd/export-hdf5", test_export_hdf5);
 	g_test_add_func("/table-cmd/merge", test_merge);
 	g_test_add_func("/table-cmd/bad-files", test_bad_files);
 	g_test_add_func("/table-cmd/plot", test_plot);
