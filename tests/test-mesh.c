@@ -143,6 +143,7 @@ static void test_formats(void)
 	static const char *const files[] = {
 		"meshes/generated/sat_ascii.stl", "meshes/generated/sat_binary.stl",
 		"meshes/generated/sat.ply", "meshes/generated/sat.gltf", "meshes/generated/sat.dae",
+		"meshes/generated/sat_mirror.gltf",
 	};
 	struct umb_mesh *ref = load_ok("meshes/generated/sat.obj", NULL, NULL);
 	size_t n_files = sizeof files / sizeof files[0];
@@ -160,7 +161,8 @@ static void test_formats(void)
 		}
 		worst = fmax(worst, fabs(total_area(m) - 16.24) / 16.24);
 		if (strstr(files[f], ".gltf") || strstr(files[f], ".dae")) {
-			/* formats with materials keep them per facet */
+			/* formats with materials keep them per facet; the mirrored node
+			 * gives the same corners in the same order (winding undone) */
 			for (size_t k = 0; k < m->n_facets; k++)
 				g_assert_cmpstr(mat_of(m, k), ==, mat_of(ref, k));
 			g_assert_cmpstr(m->group_names[m->facet_group[12]], ==, "array_py");
@@ -168,7 +170,7 @@ static void test_formats(void)
 		umb_mesh_free(m);
 	}
 	/* float32 storage in STL/glTF: 1e-6 relative */
-	g_test_message("VALIDATION|mesh import|sat model in 6 formats vs exact area 16.24 m^2|%zu|%.3g|1e-6|rel",
+	g_test_message("VALIDATION|mesh import|sat model in 7 files vs exact area 16.24 m^2|%zu|%.3g|1e-6|rel",
 		       n_files, worst);
 	g_assert_cmpfloat(worst, <=, 1e-6);
 	umb_mesh_free(ref);

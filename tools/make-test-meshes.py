@@ -220,11 +220,15 @@ def runs(tris, key):
     return out
 
 
-def gltf(m, translate_groups):
+def gltf(m, translate_groups, mirror_groups=()):
     """glTF 2.0, one node per group, one primitive per material run, embedded buffer.
 
     Groups in translate_groups are stored in local coordinates with the node's
-    translation taking them back to the body frame (tests the node-transform walk)."""
+    translation taking them back to the body frame (tests the node-transform walk).
+    Groups in mirror_groups are stored mirrored (y -> -y) with a node scale (1, -1, 1);
+    their local triangles are wound counter-clockwise in local coordinates, so, as the
+    glTF specification says for a negative-determinant transform, they appear clockwise
+    in the body frame and the loader must reverse them back."""
     mats = m.materials()
     blob = bytearray()
     views, accessors, meshes, nodes = [], [], [], []
@@ -234,6 +238,9 @@ def gltf(m, translate_groups):
         used = sorted({i for t in group_tris for i in t[:3]})
         local = {v: n for n, v in enumerate(used)}
         pts = [[m.v[v][c] - offset[c] for c in range(3)] for v in used]
+        mirrored = g in mirror_groups
+        if mirrored:
+            pts = [[p[0], -p[1], p[2]] for p in pts]
         pos_off = len(blob)
         for p in pts:
             blob += struct.pack('<3f', *p)
@@ -248,7 +255,8 @@ def gltf(m, translate_groups):
         for run in runs(group_tris, lambda t: t[3]):
             idx_off = len(blob)
             for t in run:
-                blob += struct.pack('<3H', *(local[i] for i in t[:3]))
+                order = (t[0], t[2], t[1]) if mirrored else t[:3]
+                blob += struct.pack('<3H', *(local[i] for i in order))
             while len(blob) % 4:
                 blob += b'\0'
             views.append({'buffer': 0, 'byteOffset': idx_off, 'byteLength': 6 * len(run),
@@ -261,6 +269,8 @@ def gltf(m, translate_groups):
         node = {'name': g, 'mesh': len(meshes) - 1}
         if g in translate_groups:
             node['translation'] = list(offset)
+        if mirrored:
+            node['scale'] = [1.0, -1.0, 1.0]
         nodes.append(node)
     doc = {
         'asset': {'version': '2.0', 'generator': 'umbra tools/make-test-meshes.py'},
@@ -351,6 +361,7 @@ def main():
     write(p('sat.ply'), ply_ascii(s, hdr))
     write(p('sat.gltf'), gltf(s, {'array_py': (0.0, 1.6, 0.0), 'array_my': (0.0, -1.6, 0.0)}))
     write(p('sat.dae'), collada(s))
+    write(p('sat_mirror.gltf'), gltf(s, {'array_py': (0.0, 1.6, 0.0)}, ('array_my',)))
 
     ps = plate_shadow()
     write(p('plate_shadow.obj'), obj_text(ps, 'plate_shadow.mtl', hdr))
