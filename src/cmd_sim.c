@@ -215,12 +215,21 @@ int cmd_sim(int argc, char **argv)
 	{
 		double wall = tool_now_s() - t_start;
 		char *sp = g_build_filename(outdir, "summary.json", NULL);
-		for (size_t i = 0; i < n_sc; i++)
-			if (sim_csv_close(&csv[i], 1, &err)) {
+		for (size_t i = 0; i < n_sc; i++) {
+			char *csv_path = g_strdup(csv[i].path);
+			int rc_csv = sim_csv_close(&csv[i], 1, &err);
+			if (!rc_csv && scenario_bool(&sc, "output", "", "hdf5")) {
+				char *h5 = g_strdup_printf("%.*s.h5", (int)(strlen(csv_path) - (g_str_has_suffix(csv_path, ".csv") ? 4 : 0)), csv_path);
+				rc_csv = sim_hdf5_from_csv(csv_path, h5, &sc, i, &err);
+				g_free(h5);
+			}
+			g_free(csv_path);
+			if (rc_csv) {
 				g_free(sp);
 				tool_fail_err("sim", &err);
 				goto out;
 			}
+		}
 		if (write_summary(sp, &sc, &run, wall, overruns, worst_late, &err)) {
 			g_free(sp);
 			tool_fail_err("sim", &err);

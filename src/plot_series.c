@@ -8,6 +8,7 @@
 
 #include <glib.h>
 
+#include "csv_read.h"
 #include "tool.h"
 
 #define CMD "plot"
@@ -52,71 +53,6 @@ static int matches(const char *col, const char *name)
 {
 	size_t k = strlen(name);
 	return !strcmp(col, name) || (!strncmp(col, name, k) && col[k] == '_');
-}
-
-struct csv {
-	char **cols;
-	int ncols;
-	GArray *v; /* rows x ncols doubles */
-	size_t rows;
-};
-
-static int read_csv(const char *path, struct csv *c)
-{
-	char *text;
-	GError *ge = NULL;
-	char **lines;
-	memset(c, 0, sizeof *c);
-	if (!g_file_get_contents(path, &text, NULL, &ge)) {
-		tool_fail(CMD, "%s", ge->message);
-		g_error_free(ge);
-		return -1;
-	}
-	lines = g_strsplit(text, "\n", -1);
-	g_free(text);
-	c->v = g_array_new(FALSE, FALSE, sizeof(double));
-	for (int i = 0; lines[i]; i++) {
-		char *l = g_strstrip(lines[i]);
-		if (!*l || *l == '#')
-			continue;
-		char **f = g_strsplit(l, ",", -1);
-		int n = (int)g_strv_length(f);
-		if (!c->cols) {
-			c->cols = f;
-			c->ncols = n;
-			continue;
-		}
-		if (n != c->ncols) {
-			tool_fail(CMD, "%s:%d: %d fields, the header has %d", path, i + 1, n, c->ncols);
-			g_strfreev(f);
-			g_strfreev(lines);
-			return -1;
-		}
-		for (int k = 0; k < n; k++) {
-			char *end;
-			double d = g_ascii_strtod(f[k], &end);
-			if (end == f[k]) {
-				tool_fail(CMD, "%s:%d: field %d ('%s') is not a number", path, i + 1, k + 1, f[k]);
-				g_strfreev(f);
-				g_strfreev(lines);
-				return -1;
-			}
-			g_array_append_val(c->v, d);
-		}
-		c->rows++;
-		g_strfreev(f);
-	}
-	g_strfreev(lines);
-	if (!c->cols || c->rows == 0)
-		return tool_fail(CMD, "%s: no header or no data rows", path), -1;
-	return 0;
-}
-
-static void csv_free(struct csv *c)
-{
-	g_strfreev(c->cols);
-	if (c->v)
-		g_array_free(c->v, TRUE);
 }
 
 #if UMBRA_HAVE_CAIRO
@@ -249,7 +185,7 @@ int plot_series(int argc, char **argv)
 		tool_fail(CMD, "expected INPUT.csv, --y CHANNELS and -o OUT.png (see --help)");
 		goto out;
 	}
-	if (read_csv(argv[1], &c))
+	if (csv_read(argv[1], &c, CMD))
 		goto out;
 	for (int k = 0; k < c.ncols && xcol < 0; k++)
 		if (matches(c.cols[k], x ? x : "time"))

@@ -63,6 +63,7 @@ static const struct key schema[] = {
 	{ "output", "file", K_STR, 0, 0, 0, "sim.csv", "", "CSV file name in the output folder" },
 	{ "output", "channels", K_STR, 0, 0, 0, "time,r_i,v_i,q_bi,rate_b,h_w,t_srp_b,t_drag_b,t_gg_b,t_mag_b,t_ctrl_b,f_srp_b,f_drag_b,lit_fraction,density,b_b,sun_b", "",
 	  "comma-separated channels (see docs/scenario.md)" },
+	{ "output", "hdf5", K_BOOL, 0, 0, 0, "false", "", "also write <file>.h5 (one dataset per column; needs the hdf5 feature)" },
 	{ "output", "every", K_INT, 0, 1, 1e9, "10", "", "write one row every N external steps" },
 
 	{ "spacecraft", "mass_kg", K_NUM, 0, 1e-9, 1e9, NULL, "kg", "mass" },

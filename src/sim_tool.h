@@ -84,6 +84,11 @@ void sim_csv_row(struct sim_csv *c, const struct sim_run *run, size_t isc);
 /* Close and rename into place (commit != 0) or remove the temporary file. */
 enum umb_status sim_csv_close(struct sim_csv *c, int commit, struct umb_err *err);
 
+/* HDF5 copy of a finished CSV (one dataset per column); UMB_ERR_UNSUPPORTED
+ * without the hdf5 feature. */
+enum umb_status sim_hdf5_from_csv(const char *csv_path, const char *h5_path, const struct scenario *sc,
+				  size_t isc, struct umb_err *err);
+
 /* HiL transport. */
 enum umb_status sim_hil_open(struct sim_hil *h, const char *listen, const char *peer, double wait_s,
 			     double timeout_s, struct umb_err *err);

@@ -6,6 +6,7 @@
 #include <glib.h>
 #include <glib/gstdio.h>
 
+#include "umbra-config.h"
 #include "testutil.h"
 
 #define SCEN "data/scenarios/kepler-leo-pd.ini"
@@ -165,6 +166,39 @@ static void test_examples_run(void)
 	}
 }
 
+/* [output] hdf5 = true writes an HDF5 copy (signature checked; with h5dump
+ * on the PATH, a column is read back), or a clear error without the feature. */
+static void test_hdf5_output(void)
+{
+	char *out = g_build_filename(tmpdir, "h5", NULL), *e = NULL;
+	const char *args[] = { "sim", SCEN, "-o", out, "--duration", "2", "--set", "output.hdf5=true", "--quiet", NULL };
+	int rc = umb_test_run_argv(NULL, &e, args);
+#if UMBRA_HAVE_HDF5
+	char *h5 = g_build_filename(out, "kepler.h5", NULL), *data = NULL;
+	gsize len = 0;
+	g_assert_cmpint(rc, ==, 0);
+	g_assert_true(g_file_get_contents(h5, &data, &len, NULL));
+	g_assert_cmpint(len, >, 8);
+	g_assert_cmpint(memcmp(data, "\x89HDF\r\n\x1a\n", 8), ==, 0);
+	g_free(data);
+	char *dump = g_find_program_in_path("h5dump");
+	if (dump) {
+		char *o = NULL, *cmd = g_strdup_printf("%s -d time_s %s", dump, h5);
+		g_assert_true(g_spawn_command_line_sync(cmd, &o, NULL, NULL, NULL));
+		g_assert_nonnull(strstr(o, "(0): 0, 1, 2"));
+		g_free(o);
+		g_free(cmd);
+		g_free(dump);
+	}
+	g_free(h5);
+#else
+	g_assert_cmpint(rc, ==, 2);
+	g_assert_nonnull(strstr(e, "without HDF5"));
+#endif
+	g_free(e);
+	g_free(out);
+}
+
 int main(int argc, char **argv)
 {
 	g_test_init(&argc, &argv, NULL);
@@ -175,6 +209,7 @@ int main(int argc, char **argv)
 	g_test_add_func("/sim-cli/provenance-warning", test_provenance_warning);
 	g_test_add_func("/sim-cli/shared-object-controller", test_shared_object_controller);
 	g_test_add_func("/sim-cli/schema-doc-current", test_schema_doc_current);
+	g_test_add_func("/sim-cli/hdf5-output", test_hdf5_output);
 	g_test_add_func("/sim-cli/examples-run", test_examples_run);
 	int rc = g_test_run();
 	char *cmd = g_strdup_printf("rm -rf '%s'", tmpdir);
