@@ -33,6 +33,8 @@ tool_sources = files(
   'sim_output.c',
   'sim_hil.c',
   'cmd_sim.c',
+  'sim_hdf5.c',
+  'csv_read.c',
 )
 
 tool_deps = [umbra_render_dep, umbra_prep_dep, umbra_rt_dep, glib_dep]
