@@ -564,6 +564,7 @@ static void test_threads_shards(void)
 	umb_tablegen_options_default(&o);
 	umb_tablegen_default_ref(m, o.r_ref_m);
 	o.bounces = 1;
+	o.spacing_m = 0.03; /* coarse (quick), still with partly shadowed facets */
 	GBytes *ref = NULL;
 	const unsigned threads[3] = { 1, 2, 5 };
 	for (int k = 0; k < 3; k++) {
@@ -691,6 +692,7 @@ static void test_check_bound(void)
 	umb_tablegen_options_default(&o);
 	umb_tablegen_default_ref(m, o.r_ref_m);
 	o.threads = 2;
+	o.spacing_m = 0.02; /* coarse (quick), still with partly shadowed facets */
 	struct umb_table *t = make_table(sc, surf, &o, 30, 0, 1);
 	g_assert_cmpint(umb_table_prepare(t, &err), ==, UMB_OK);
 	if (umb_tablegen_check(sc, surf, &o, t, 0, UMB_INTERP_BILINEAR, &res, &err))
