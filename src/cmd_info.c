@@ -18,6 +18,17 @@ static const char *group_of(const struct tool_mesh *tm, const char *material)
 	return g >= 0 ? tm->mats->names[g] : NULL;
 }
 
+/* Non-zero if materials group g applies to some material of the mesh (a
+ * group that matches nothing is often a typo; it is listed, not an error:
+ * one materials file may serve several meshes). */
+static int group_used(const struct tool_mesh *tm, size_t g)
+{
+	for (size_t i = 0; i < tm->mesh->n_materials; i++)
+		if (umb_materials_find(tm->mats, tm->mesh->material_names[i]) == (long)g)
+			return 1;
+	return 0;
+}
+
 static void print_json(const char *path, const struct tool_mesh *tm, const struct umb_validation *v)
 {
 	struct json j;
@@ -96,6 +107,12 @@ static void print_json(const char *path, const struct tool_mesh *tm, const struc
 		if (tm->mats && v->materials[i].facets && !group_of(tm, v->materials[i].name))
 			json_string(&j, v->materials[i].name);
 	json_end_array(&j);
+	json_key(&j, "unused_groups");
+	json_begin_array(&j);
+	for (size_t i = 0; tm->mats && i < tm->mats->n; i++)
+		if (!group_used(tm, i))
+			json_string(&j, tm->mats->names[i]);
+	json_end_array(&j);
 	for (size_t k = 0; k < tm->mesh->n_facets; k++)
 		group_facets[tm->mesh->facet_group[k]]++;
 	json_key(&j, "groups");
@@ -156,8 +173,13 @@ static void print_text(const char *path, const struct tool_mesh *tm, const struc
 		       v->materials[i].facets, v->materials[i].area_m2,
 		       g ? "[" : tm->mats ? "UNMATCHED" : "", g ? g : "", g ? "]" : "");
 	}
-	if (tm->mats)
+	if (tm->mats) {
 		printf("%-18s %zu\n", "unmatched facets", v->unmatched_facets);
+		for (size_t i = 0; i < tm->mats->n; i++)
+			if (!group_used(tm, i))
+				printf("%-18s [%s] matches no material of this mesh\n", "unused group",
+				       tm->mats->names[i]);
+	}
 	printf("%-18s %s\n", "result", umb_validation_has_problems(v) ? "problems found" : "ok");
 }
 

@@ -81,6 +81,8 @@ static void test_sat(void)
 	umb_assert_abs(json_num(r.out, "unmatched_facets"), 0, 0, "unmatched");
 	has(r.out, "\"closed\": true");
 	has(r.out, "\"name\": \"solar_cell\"");
+	/* the shared file's [plate_*] group has nothing to match in sat.obj */
+	has(r.out, "\"unused_groups\": [\n    \"plate_*\"\n  ]");
 	run_free(&r);
 
 	r = run_info("meshes/generated/sat.obj", NULL);
