@@ -209,19 +209,22 @@ fail:
 }
 
 /* Zoom the cameras of n panels by one common factor so that the largest
- * projected extent of the mesh fills its view (with a 7% margin): panels keep
- * one scale, as in a figure, but an elongated model is not lost in the
- * bounding sphere's empty space. */
+ * projected extent of the mesh (plus extra_m, e.g. normal arrows) fills its
+ * view with a 7% margin: panels keep one scale, as in a figure, but an
+ * elongated model is not lost in the bounding sphere's empty space.  The
+ * scale is reduced further, where needed, so that the model's projected box
+ * stays clear of the axes triad in the lower-left corner. */
 static void fit_common_zoom(const struct umb_mesh *mesh, struct umb_gl_camera *cams,
-			    const int (*views)[4], int n)
+			    const int (*views)[4], const struct umb_gl_style *styles, int n,
+			    double extra_m)
 {
-	double need = 0; /* required half-height / radius, over the panels */
+	double s_min = INFINITY; /* pixels per metre, over the panels */
 	for (int k = 0; k < n; k++) {
 		const struct umb_gl_camera *c = &cams[k];
 		double r[3] = { c->up[1] * c->eye_dir[2] - c->up[2] * c->eye_dir[1],
 				c->up[2] * c->eye_dir[0] - c->up[0] * c->eye_dir[2],
 				c->up[0] * c->eye_dir[1] - c->up[1] * c->eye_dir[0] };
-		double ex = 0, ey = 0, aspect = (double)views[k][2] / views[k][3];
+		double ex = 0, ey = 0;
 		for (size_t i = 0; i < mesh->n_vertices; i++) {
 			const double *v = mesh->vertices + 3 * i;
 			double d[3] = { v[0] - c->target[0], v[1] - c->target[1], v[2] - c->target[2] };
@@ -230,18 +233,30 @@ static void fit_common_zoom(const struct umb_mesh *mesh, struct umb_gl_camera *c
 			ex = x > ex ? x : ex;
 			ey = y > ey ? y : ey;
 		}
-		/* visible half-height for zoom 1 is R (aspect >= 1) or R / aspect */
-		double hh1 = aspect >= 1 ? c->radius_m : c->radius_m / aspect;
-		double q = fmax(ey, ex / aspect) / hh1;
-		need = q > need ? q : need;
+		ex += extra_m;
+		ey += extra_m;
+		if (!(ex > 0) || !(ey > 0))
+			continue;
+		double hw = 0.5 * views[k][2], hh = 0.5 * views[k][3];
+		double fit = fmin(hw / ex, hh / ey) / 1.07;
+		double sk = fit;
+		if (styles[k].triad) {
+			/* the triad's square, its letters and a gap */
+			int t = styles[k].triad_px + styles[k].triad_px / 8 + styles[k].triad_px / 6;
+			double avoid = fmax((hw - t) / ex, (hh - t) / ey);
+			if (avoid > 0.5 * fit && avoid < fit)
+				sk = avoid;
+		}
+		s_min = sk < s_min ? sk : s_min;
 	}
-	if (!(need > 0))
+	if (!isfinite(s_min))
 		return;
-	double zoom = 1.0 / (1.07 * need);
-	if (zoom < 1)
-		zoom = 1;
-	for (int k = 0; k < n; k++)
-		cams[k].zoom = zoom;
+	for (int k = 0; k < n; k++) {
+		/* visible half-height at zoom 1 is R (aspect >= 1) or R / aspect */
+		double aspect = (double)views[k][2] / views[k][3];
+		double hh1 = aspect >= 1 ? cams[k].radius_m : cams[k].radius_m / aspect;
+		cams[k].zoom = s_min * hh1 / (0.5 * views[k][3]);
+	}
 }
 
 static void panel_style(const struct canvas *cv, const int view[4], struct umb_gl_style *st)
@@ -587,7 +602,7 @@ static enum umb_status render_illum(const struct umb_mesh *mesh, const struct um
 		umb_gl_camera_fit(&cams[k], mesh, il[k].dir, NULL);
 		panel_style(&cv, views[k], &styles[k]);
 	}
-	fit_common_zoom(mesh, cams, (const int (*)[4])views, n);
+	fit_common_zoom(mesh, cams, (const int (*)[4])views, styles, n, 0);
 	for (int k = 0; k < n; k++) {
 		st = umb_gl_set_illum(cv.gl, &il[k], err);
 		if (st)
@@ -687,10 +702,11 @@ enum umb_status umb_render_normals_png(const struct umb_mesh *mesh, const double
 		return st;
 	cell_rects(&cv.lo, 0, cell, view);
 	umb_gl_camera_fit(&cam, mesh, view_dir, NULL);
-	fit_common_zoom(mesh, &cam, (const int (*)[4])&view, 1);
 	panel_style(&cv, view, &style);
 	style.mode = UMB_GL_MODE_NDOTV;
 	style.normals = 1;
+	style.normal_length_m = 0.08 * cam.radius_m;
+	fit_common_zoom(mesh, &cam, (const int (*)[4])&view, &style, 1, style.normal_length_m);
 	st = draw_panel(&cv, &cam, &style, view, err);
 	if (!st)
 		st = canvas_resolve(&cv, err);
