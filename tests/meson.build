@@ -92,6 +92,7 @@ endif
 
 # Benchmarks (meson benchmark(), never timed unit tests).
 bench_programs = [
+  ['mesh', [umbra_prep_dep, glib_dep]],
   ['sim', [umbra_rt_dep, glib_dep]],
   ['render', [umbra_render_dep, glib_dep]],
   ['check', [umbra_prep_dep, glib_dep]],
