@@ -390,6 +390,94 @@ static void test_gldraw_pick(struct fixture *fx, gconstpointer data)
 	umb_osmesa_free(ctx);
 }
 
+/* Draw modes against their formulas: SHADED is colour x (0.35 + 0.65 |n.v|),
+ * NDOTV is umb_gl_ndotv_color(n.v), edges 2 draws the face diagonals.  Tolerance
+ * 1 count (8-bit rounding of a float product); flat colours are exact. */
+static void test_gldraw_modes(struct fixture *fx, gconstpointer data)
+{
+	struct umb_err err = { 0 };
+	struct umb_osmesa *ctx = NULL;
+	struct umb_gl *gl = NULL;
+	struct umb_gl_camera cam;
+	struct umb_gl_style st;
+	enum { W = 240, H = 200 };
+	uint8_t rgb[12 * 3], px[4], want[3];
+	for (int i = 0; i < 12; i++)
+		rgb[3 * i] = 200, rgb[3 * i + 1] = 100, rgb[3 * i + 2] = 50;
+	g_assert_cmpint(umb_osmesa_new(W, H, &ctx, &err), ==, UMB_OK);
+	g_assert_cmpint(umb_gl_new(umb_osmesa_get_proc, &gl, &err), ==, UMB_OK);
+	g_assert_cmpint(umb_gl_set_mesh(gl, fx->cube, &err), ==, UMB_OK);
+	g_assert_cmpint(umb_gl_set_facet_colors(gl, rgb, &err), ==, UMB_OK);
+	umb_gl_style_default(&st);
+	st.triad = 0;
+
+	/* from (1, 1, 0): the +X face is left of centre with n.v = cos 45 deg */
+	static const double eye[3] = { 1, 1, 0 };
+	umb_gl_camera_fit(&cam, fx->cube, eye, NULL);
+	const double f45 = 0.35 + 0.65 * sqrt(0.5);
+	st.mode = UMB_GL_MODE_SHADED;
+	umb_gl_clear(gl, st.background);
+	g_assert_cmpint(umb_gl_draw(gl, &cam, &st, 0, 0, W, H, &err), ==, UMB_OK);
+	g_assert_cmpint(umb_gl_read_rgba(gl, W / 2 - W / 10, H / 2, 1, 1, px, &err), ==, UMB_OK);
+	umb_assert_abs(px[0], 200 * f45, 1.0, "shaded red at 45 deg");
+	umb_assert_abs(px[1], 100 * f45, 1.0, "shaded green at 45 deg");
+	umb_assert_abs(px[2], 50 * f45, 1.0, "shaded blue at 45 deg");
+
+	st.mode = UMB_GL_MODE_NDOTV;
+	umb_gl_clear(gl, st.background);
+	g_assert_cmpint(umb_gl_draw(gl, &cam, &st, 0, 0, W, H, &err), ==, UMB_OK);
+	g_assert_cmpint(umb_gl_read_rgba(gl, W / 2 + W / 10, H / 2, 1, 1, px, &err), ==, UMB_OK);
+	umb_gl_ndotv_color(sqrt(0.5), want);
+	for (int c = 0; c < 3; c++)
+		umb_assert_abs(px[c], want[c], 1.0, "n.v false colour at 45 deg");
+
+	/* head-on: flat colours exact, every edge drawn puts the diagonal on the centre */
+	umb_gl_camera_fit(&cam, fx->cube, six[0], NULL);
+	st.mode = UMB_GL_MODE_COLORS;
+	umb_gl_clear(gl, st.background);
+	g_assert_cmpint(umb_gl_draw(gl, &cam, &st, 0, 0, W, H, &err), ==, UMB_OK);
+	g_assert_cmpint(umb_gl_read_rgba(gl, W / 2, H / 2, 1, 1, px, &err), ==, UMB_OK);
+	assert_rgb(px, rgb, "flat colour, feature edges only");
+	st.edges = 2;
+	st.edge_rgb[0] = st.edge_rgb[1] = st.edge_rgb[2] = 0;
+	st.line_width_px = 3;
+	umb_gl_clear(gl, st.background);
+	g_assert_cmpint(umb_gl_draw(gl, &cam, &st, 0, 0, W, H, &err), ==, UMB_OK);
+	g_assert_cmpint(umb_gl_read_rgba(gl, W / 2, H / 2, 1, 1, px, &err), ==, UMB_OK);
+	static const uint8_t black[3] = { 0, 0, 0 };
+	assert_rgb(px, black, "wireframe diagonal through the centre");
+	umb_gl_free(gl);
+	umb_osmesa_free(ctx);
+}
+
+/* Perspective projection: a point at height a in the target plane maps to
+ * h/2 (1 - a / (d tan(fov/2))) with d the eye distance R / sin(fov/2). */
+static void test_camera_perspective(void)
+{
+	struct umb_gl_camera cam;
+	memset(&cam, 0, sizeof cam);
+	cam.eye_dir[0] = 1;
+	cam.up[2] = 1;
+	cam.radius_m = 2.0;
+	cam.zoom = 1.0;
+	cam.perspective = 1;
+	cam.fov_rad = 0.5;
+	const int w = 400, h = 300;
+	double d = cam.radius_m / sin(0.25), q[2];
+	const double p[3] = { 0, 0, 0.7 };
+	g_assert_true(umb_gl_project(&cam, w, h, p, q));
+	umb_assert_abs(q[1], h / 2.0 * (1 - 0.7 / (d * tan(0.25))), 1e-9, "perspective row");
+	umb_assert_abs(q[0], w / 2.0, 1e-9, "perspective column");
+	/* a point nearer the eye at the same height appears higher */
+	const double p2[3] = { 1.0, 0, 0.7 };
+	double q2[2];
+	g_assert_true(umb_gl_project(&cam, w, h, p2, q2));
+	umb_assert_abs(q2[1], h / 2.0 * (1 - 0.7 / ((d - 1.0) * tan(0.25))), 1e-9, "nearer point");
+	/* behind the eye: not projected */
+	const double p3[3] = { d + 1, 0, 0 };
+	g_assert_false(umb_gl_project(&cam, w, h, p3, q2));
+}
+
 /* PNG round trip is exact and a damaged file is an error. */
 static void test_png_roundtrip(struct fixture *fx, gconstpointer data)
 {
@@ -473,6 +561,8 @@ int main(int argc, char **argv)
 	ADD("/render/errors/bad-input", test_bad_input);
 	ADD("/render/gldraw/pick-highlight", test_gldraw_pick);
 	ADD("/render/png/roundtrip", test_png_roundtrip);
+	ADD("/render/gldraw/modes", test_gldraw_modes);
+	g_test_add_func("/render/camera/perspective", test_camera_perspective);
 	g_test_add_func("/render/font/glyphs", test_font);
 #else
 	g_test_add_func("/render/unsupported", test_unsupported);
