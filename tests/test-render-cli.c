@@ -224,6 +224,34 @@ static void test_bad_input(struct fixture *fx, gconstpointer data)
 	g_free(nomesh);
 }
 
+/* The real models render (a small image each); all of them with -m slow. */
+static void test_real_models(struct fixture *fx, gconstpointer data)
+{
+	static const char *const quick[] = { "Kepler.obj", "Cubesat_3U.obj", NULL };
+	static const char *const all[] = { "Kepler.obj", "Cubesat_1U.obj", "Cubesat_3U.obj",
+					   "Cubesat_6U.obj", "HST.obj", "ISS_SimpleMainBody.obj",
+					   NULL };
+	char *png = g_build_filename(fx->dir, "model.png", NULL);
+	for (const char *const *m = g_test_slow() ? all : quick; *m; m++) {
+		char *rel = g_build_filename("meshes", "nasa42", *m, NULL);
+		char *mesh = umb_test_src_path(rel);
+		const char *args[] = { "render", mesh, "-o", png, "--size", "480x320", "-q", NULL };
+		struct run r;
+		int w, h;
+		run_umbra(args, NULL, &r);
+		if (r.status)
+			g_error("%s: exit %d: %s", *m, r.status, r.err);
+		png_size(png, &w, &h);
+		g_assert_cmpint(w, ==, 480);
+		g_assert_cmpint(h, ==, 320);
+		g_unlink(png);
+		run_free(&r);
+		g_free(mesh);
+		g_free(rel);
+	}
+	g_free(png);
+}
+
 static void test_help(void)
 {
 	struct run r;
@@ -245,6 +273,7 @@ int main(int argc, char **argv)
 	ADD("/render-cli/dir-normals-size", test_dir_normals_size);
 	ADD("/render-cli/deterministic", test_deterministic);
 	ADD("/render-cli/bad-input", test_bad_input);
+	ADD("/render-cli/real-models", test_real_models);
 #endif
 	return g_test_run();
 }
