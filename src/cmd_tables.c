@@ -402,6 +402,11 @@ static int tables_run(int argc, char **argv)
 			goto out;
 		}
 		t = merged;
+		if (!umb_tablegen_any_lit(t)) {
+			tool_fail(CMD, "%s: no lit facets in any of the %zu directions (facet normals "
+				  "pointing inwards? see umbra check)", op.args[0], umb_table_n_dirs(t));
+			goto out;
+		}
 		stats.rays = rays_all;
 		stats.directions = umb_table_n_dirs(t);
 	}

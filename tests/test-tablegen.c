@@ -634,6 +634,41 @@ static void test_no_lit(void)
 	umb_mesh_free(m);
 }
 
+/* A single-sided plate facing +z seen from a part holding only southern
+ * directions: the part is valid (nothing lit there is not an error for a
+ * part), and the merged parts equal the whole table byte for byte. */
+static void test_unlit_part(void)
+{
+	struct builder b;
+	const double c[3] = { 0, 0, 0 };
+	struct umb_err err = { 0 };
+	b_init(&b);
+	b_square(&b, c, 1.0, 0.2, 0);
+	struct umb_mesh *m = b_mesh(&b);
+	struct umb_scene *sc = scene_of(m);
+	struct umb_surface *surf = uniform_surf(m, 0.1, 0.1);
+	struct umb_tablegen_options o;
+	umb_tablegen_options_default(&o);
+	o.threads = 2;
+	struct umb_table *whole = make_table(sc, surf, &o, 30, 0, 1);
+	struct umb_table *parts[2] = { make_table(sc, surf, &o, 30, 0, 2), make_table(sc, surf, &o, 30, 1, 2) };
+	g_assert_false(umb_tablegen_any_lit(parts[0]));
+	g_assert_true(umb_tablegen_any_lit(parts[1]));
+	struct umb_table *merged = NULL;
+	g_assert_cmpint(umb_table_merge((const struct umb_table *const *)parts, 2, &merged, &err), ==, UMB_OK);
+	GBytes *x = encode(whole), *y = encode(merged);
+	g_assert_true(g_bytes_equal(x, y));
+	g_bytes_unref(x);
+	g_bytes_unref(y);
+	umb_table_free(merged);
+	umb_table_free(parts[0]);
+	umb_table_free(parts[1]);
+	umb_table_free(whole);
+	g_free(surf);
+	umb_scene_free(sc);
+	umb_mesh_free(m);
+}
+
 static int cancel_at_3(void *user, size_t done, size_t total)
 {
 	(void)total;
@@ -741,6 +776,7 @@ int main(int argc, char **argv)
 	g_test_add_func("/tablegen/srp/bounce", test_bounce);
 	g_test_add_func("/tablegen/determinism/threads-shards", test_threads_shards);
 	g_test_add_func("/tablegen/check/bound", test_check_bound);
+	g_test_add_func("/tablegen/determinism/unlit-part", test_unlit_part);
 	g_test_add_func("/tablegen/errors/no-lit", test_no_lit);
 	g_test_add_func("/tablegen/errors/cancel", test_cancel);
 	return g_test_run();

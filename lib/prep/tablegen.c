@@ -568,8 +568,10 @@ enum umb_status umb_tablegen_fill(const struct umb_scene *scene, const struct um
 	}
 	if (o->progress)
 		o->progress(o->progress_user, nd, nd);
-	{
-		/* a mesh lit from no direction at all is a broken input, not a table */
+	if (t->part_count == 1) {
+		/* a mesh lit from no direction at all is a broken input, not a table;
+		 * a part may legitimately see only unlit directions (checked after
+		 * the merge by the MPI path of umbra tables) */
 		double max_lit = 0;
 		for (size_t i = 0; i < nd; i++)
 			max_lit = fmax(max_lit, j.lit[i]);
@@ -601,6 +603,17 @@ done:
 	free(j.vals);
 	free(j.lit);
 	return st;
+}
+
+int umb_tablegen_any_lit(const struct umb_table *t)
+{
+	int c = umb_table_channel_index(t, UMB_TABLE_CH_AREA_LIT);
+	if (c < 0)
+		return 0;
+	for (size_t d = t->d0; d < t->d1; d++)
+		if (umb_table_values_const(t, d)[c] > 0)
+			return 1;
+	return 0;
 }
 
 /* ---- interpolation error ------------------------------------------------- */

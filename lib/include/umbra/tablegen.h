@@ -112,13 +112,18 @@ struct umb_tablegen_stats {
  * created with the channels of o->kind, in o->threads threads, and set
  * t->r_ref_m, speed_ratio, temp_ratio and the provenance of every option
  * that affects the values (kind, spacing, bounces, reference point, flow).
- * Errors: UMB_ERR_INVALID (bad options, channels that do not match, or no
- * facet lit in any direction: "no lit facets", e.g. inward normals),
+ * Errors: UMB_ERR_INVALID (bad options, channels that do not match, or, for
+ * a whole table, no facet lit in any direction: "no lit facets", e.g.
+ * inward normals; a part is not checked, see umb_tablegen_any_lit),
  * UMB_ERR_CANCELLED, errors of umb_illum_compute.  The payload is
  * untouched on failure.  stats may be NULL. */
 enum umb_status umb_tablegen_fill(const struct umb_scene *scene, const struct umb_surface *surf,
 				  const struct umb_tablegen_options *o, struct umb_table *t,
 				  struct umb_tablegen_stats *stats, struct umb_err *err);
+
+/* Non-zero when the area_lit channel of the directions [t->d0, t->d1) of t
+ * is positive somewhere (some facet is lit in some direction). */
+int umb_tablegen_any_lit(const struct umb_table *t);
 
 /* ---- interpolation error of a table (umbra table check) ------------------ */
 
