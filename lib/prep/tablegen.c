@@ -809,6 +809,15 @@ enum umb_status umb_tablegen_check(const struct umb_scene *scene, const struct u
 			r.scale[c] = fmax(r.scale[c], s);
 		}
 	}
+	/* torques: at least max |F| times half the model size, so that the
+	 * rounding-level torques of a symmetric body do not read as 100 % errors */
+	double fmax_all = 0;
+	for (size_t c = 0; c < nch; c++)
+		if (is_force(t->channels[c].name))
+			fmax_all = fmax(fmax_all, r.scale[c]);
+	for (size_t c = 0; c < nch; c++)
+		if (is_torque(t->channels[c].name))
+			r.scale[c] = fmax(r.scale[c], 0.5 * fmax_all * umb_mesh_size(umb_scene_mesh(scene)));
 	*res = r;
 	st = UMB_OK;
 done:

@@ -135,9 +135,10 @@ struct umb_tablegen_check {
 	size_t n_channels;
 	double max_abs[UMB_TABLEGEN_CHECK_MAX_CHANNELS];  /* max |interp - direct| (channel unit) */
 	double rms[UMB_TABLEGEN_CHECK_MAX_CHANNELS];      /* RMS of interp - direct */
-	double scale[UMB_TABLEGEN_CHECK_MAX_CHANNELS];    /* max |F| (force channels), max |T|
-							     (torques), max |value| (others) over
-							     the nodes */
+	double scale[UMB_TABLEGEN_CHECK_MAX_CHANNELS];    /* over the nodes: max |F| (force
+							     channels), max(max |T|, max |F| x half
+							     the model size) (torques), max |value|
+							     (others) */
 	double worst_az_rad[UMB_TABLEGEN_CHECK_MAX_CHANNELS]; /* where max_abs occurs */
 	double worst_el_rad[UMB_TABLEGEN_CHECK_MAX_CHANNELS];
 	size_t rays;
