@@ -73,7 +73,7 @@ static void compare_dump(const char *dump, const char *path)
 			g_error("value %zu: reader %.17g, C %.17g", k, got, want);
 		worst++;
 	}
-	g_test_message("VALIDATION|table user reader|C writer/reader, bit-identical|%zu|0|0|exact", worst);
+	g_test_message("VALIDATION|table user reader|C writer/reader, bit-identical|%zu|0|0|1", worst);
 	g_strfreev(lines);
 	umb_table_free(t);
 }

@@ -130,7 +130,7 @@ static void test_crc32(void)
 	/* chaining equals one pass */
 	g_assert_cmphex(umb_crc32(umb_crc32(0, "1234", 4), "56789", 5), ==, 0xCBF43926u);
 	g_assert_cmphex(umb_crc32(0, "", 0), ==, 0u);
-	g_test_message("VALIDATION|CRC-32|CRC catalogue check value 123456789|2|0|0|exact");
+	g_test_message("VALIDATION|CRC-32|CRC catalogue check value 123456789|2|0|0|1");
 }
 
 static void test_grid_parse(void)
