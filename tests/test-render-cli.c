@@ -169,9 +169,9 @@ static void test_deterministic(struct fixture *fx, gconstpointer data)
 	char *a = g_build_filename(fx->dir, "a.png", NULL);
 	char *b = g_build_filename(fx->dir, "b.png", NULL);
 	char *c = g_build_filename(fx->dir, "c.png", NULL);
-	const char *args_a[] = { "render", fx->flipped, "-o", a, "--size", "600x400", NULL };
-	const char *args_b[] = { "render", fx->flipped, "-o", b, "--size", "600x400", NULL };
-	const char *args_c[] = { "render", fx->flipped, "-o", c, "--size", "600x400", NULL };
+	const char *args_a[] = { "render", fx->flipped, "-o", a, "--size", "360x240", NULL };
+	const char *args_b[] = { "render", fx->flipped, "-o", b, "--size", "360x240", NULL };
+	const char *args_c[] = { "render", fx->flipped, "-o", c, "--size", "360x240", NULL };
 	run_umbra(args_a, NULL, &r);
 	g_assert_cmpint(r.status, ==, 0);
 	run_free(&r);
