@@ -540,6 +540,26 @@ out:
 	g_free(script);
 }
 
+/* Collinear is relative to the model size (threshold 1e-7 of it): in a 14.1 m
+ * model a sliver 1e-7 m high (7e-9 of the size) is degenerate, one 1e-4 m high
+ * (7e-6) is a thin but real facet. */
+static void test_sliver(void)
+{
+	static const char obj[] = "v 0 0 0\nv 10 0 0\nv 0 10 0\nv 5 1e-7 0\nv 5 -1e-4 0\n"
+				  "f 1 2 3\nf 1 4 2\nf 1 2 5\n";
+	char *path = write_tmp("sliver.obj", obj, sizeof obj - 1);
+	struct umb_mesh_load_stats stats;
+	struct umb_mesh *m = NULL;
+
+	g_assert_cmpint(umb_mesh_load(path, NULL, &m, &stats, NULL), ==, UMB_OK);
+	g_assert_cmpuint(stats.degenerate_dropped, ==, 1);
+	g_assert_cmpuint(stats.first_degenerate, ==, 1);
+	g_assert_cmpuint(m->n_facets, ==, 2);
+	g_assert_cmpuint(m->orig_index[1], ==, 2);
+	umb_mesh_free(m);
+	remove_tmp(path);
+}
+
 int main(int argc, char **argv)
 {
 	g_test_init(&argc, &argv, NULL);
@@ -549,6 +569,7 @@ int main(int argc, char **argv)
 	g_test_add_func("/mesh/load/obj-order", test_obj_order);
 	g_test_add_func("/mesh/load/degenerate", test_degenerate);
 	g_test_add_func("/mesh/load/two-sided", test_two_sided);
+	g_test_add_func("/mesh/load/sliver", test_sliver);
 	g_test_add_func("/mesh/load/bad-input", test_bad_input);
 	g_test_add_func("/mesh/load/nasa42", test_nasa42);
 	g_test_add_func("/mesh/load/truncated", test_truncated);
