@@ -157,11 +157,71 @@ static void test_sentman_alpha(void)
 	umb_assert_rel(-f1[2], ok, 1e-12, "alpha = 0 plate");
 }
 
+/* Independent check of the Sentman and Schaaf-Chambre panel laws at any
+ * incidence, lift included: the momentum a drifting Maxwellian delivers to one side of a
+ * plate, integrated numerically over the normal velocity component, plus the
+ * recoil of diffuse re-emission at T_w (full accommodation).  Units: thermal
+ * speed sqrt(2kT/m) = 1, number density x mass = 1, so V = s, q = s^2/2.
+ * With w = c.n (< 0 for molecules arriving) distributed as
+ * pi^{-1/2} exp(-(w + s gamma)^2):
+ *   N   = int_{-inf}^0 (-w) f(w) dw            (arriving flux)
+ *   M_n = int_{-inf}^0 w (-w) f(w) dw          (normal momentum, along n)
+ *   F/q = [ M_n n + s N (e + gamma n) - N (sqrt(pi)/2) sqrt(T_w/T) n ] / q.
+ * Simpson with 40000 intervals over 14 thermal widths: error < 1e-12; 1e-9 rel. */
+static void test_sentman_quadrature(void)
+{
+	const double gammas[5] = { 0.95, 0.6, 0.2, 0.0, -0.4 }, ss[3] = { 0.6, 2.0, 7.5 }, R = 0.3;
+	const double n[3] = { 0, 0, 1 };
+	double worst = 0;
+	for (int i = 0; i < 5; i++)
+		for (int k = 0; k < 3; k++) {
+			double g = gammas[i], s = ss[k], l = sqrt(1 - g * g);
+			double u[3] = { l, 0, g }, e[3] = { -l, 0, -g }, f[3];
+			double lo = fmin(-s * g - 7.0, -1e-3), N = 0, Mn = 0;
+			const int m = 40000;
+			for (int j = 0; j <= m; j++) {
+				double w = lo * (1.0 - (double)j / m); /* lo .. 0 */
+				double fw = exp(-(w + s * g) * (w + s * g)) / sqrt(M_PI);
+				double c = (j == 0 || j == m) ? 1 : (j % 2 ? 4 : 2);
+				N += c * -w * fw;
+				Mn += c * w * -w * fw;
+			}
+			N *= -lo / m / 3;
+			Mn *= -lo / m / 3;
+			double q = 0.5 * s * s, ok[3];
+			for (int c = 0; c < 3; c++)
+				ok[c] = (Mn * n[c] + s * N * (e[c] + g * n[c]) - N * sqrt(M_PI) / 2 * sqrt(R) * n[c]) / q;
+			umb_drag_sentman(u, n, 1.0, s, R, 1.0, f);
+			double scale = sqrt(ok[0] * ok[0] + ok[2] * ok[2]);
+			for (int c = 0; c < 3; c++) {
+				umb_assert_abs(f[c], ok[c], 1e-9 * scale, "Sentman vs Maxwellian quadrature");
+				worst = fmax(worst, fabs(f[c] - ok[c]) / scale);
+			}
+			/* Schaaf-Chambre, sigma_n = 0.4, sigma_t = 0.7: a fraction 1 - sigma_n
+			 * of the normal momentum comes back specularly (adds M_n again), sigma_n
+			 * re-emitted diffusely at T_w; a fraction sigma_t of the tangential
+			 * momentum is kept by the plate */
+			const double sn = 0.4, st = 0.7;
+			for (int c = 0; c < 3; c++)
+				ok[c] = ((2 - sn) * Mn * n[c] - sn * N * sqrt(M_PI) / 2 * sqrt(R) * n[c]
+					 + st * s * N * (e[c] + g * n[c])) / q;
+			umb_drag_schaaf_chambre(u, n, 1.0, s, R, sn, st, f);
+			scale = sqrt(ok[0] * ok[0] + ok[2] * ok[2]);
+			for (int c = 0; c < 3; c++) {
+				umb_assert_abs(f[c], ok[c], 1e-9 * scale, "Schaaf-Chambre vs Maxwellian quadrature");
+				worst = fmax(worst, fabs(f[c] - ok[c]) / scale);
+			}
+		}
+	g_test_message("VALIDATION|FMF drag Sentman, Schaaf-Chambre|drifting-Maxwellian momentum quadrature, 5 incidences x 3 s x 2 models|30|%.2g|1e-9|rel",
+		       worst);
+}
+
 int main(int argc, char **argv)
 {
 	g_test_init(&argc, &argv, NULL);
 	g_test_add_func("/drag/sentman/flat-plate", test_sentman_plate);
 	g_test_add_func("/drag/sentman/alpha", test_sentman_alpha);
+	g_test_add_func("/drag/sentman/maxwellian-quadrature", test_sentman_quadrature);
 	g_test_add_func("/drag/fmf/sphere", test_sphere);
 	g_test_add_func("/drag/schaaf-chambre/specular", test_specular);
 	g_test_add_func("/drag/fmf/leeward", test_leeward);
