@@ -14,8 +14,8 @@ static const struct tool_command commands[] = {
 	{ "plot", "draw a table as a colour map over azimuth/elevation (PNG)", cmd_plot },
 	{ "env", "evaluate an environment model (time, frames, gravity, atmosphere, field, Sun, Moon, eclipse)", cmd_env },
 	{ "tables", "generate a force/torque/area lookup table (srp, drag, area) from a mesh", cmd_tables },
-	{ "sim", "run a closed-loop orbit and attitude simulation from a scenario file", cmd_sim },
 	{ "render", "draw check images: six-direction masks, one direction, normals (PNG)", cmd_render },
+	{ "sim", "run a closed-loop orbit and attitude simulation from a scenario file", cmd_sim },
 	{ NULL, NULL, NULL },
 };
 

@@ -1,12 +1,12 @@
 # Runtime library: libm + ERFA only.  One idea per file; add new files here.
 rt_sources = files(
   'status.c',
+  'nrlmsise.c',
+  'nrlmsise_coeffs.c',
   'harris_priester.c',
   'harris_priester_table.c',
   'atmos.c',
   'spaceweather.c',
-  'nrlmsise.c',
-  'nrlmsise_coeffs.c',
   'ode.c',
   'rigidbody.c',
   'controller.c',
