@@ -421,8 +421,8 @@ static int tables_run(int argc, char **argv)
 			snprintf(where, sizeof where, " on %d MPI ranks", size);
 		else if (nparts > 1)
 			snprintf(where, sizeof where, " (shard %u/%u)", part, nparts);
-		printf("umbra tables: %zu directions%s, %zu rays, %.2f s, %.3g rays/s -> %s\n",
-		       stats.directions, where, stats.rays, secs,
+		printf("umbra tables: %zu direction%s%s, %zu rays, %.2f s, %.3g rays/s -> %s\n",
+		       stats.directions, stats.directions == 1 ? "" : "s", where, stats.rays, secs,
 		       secs > 0 ? (double)stats.rays / secs : 0.0, op.out);
 	}
 	rc = TOOL_EXIT_OK;

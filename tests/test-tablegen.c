@@ -228,6 +228,33 @@ static void test_plate(void)
 	umb_mesh_free(m);
 }
 
+/* Torque arm: a plate centred at c, reference point r: T = (c - r) x F
+ * exactly (no shadow: the force acts at the exact centroid); 1e-12. */
+static void test_torque_arm(void)
+{
+	struct builder b;
+	const double c[3] = { 1.5, -0.7, 2.0 };
+	b_init(&b);
+	b_square(&b, c, 0.8, 0.1, 0);
+	struct umb_mesh *m = b_mesh(&b);
+	struct umb_scene *sc = scene_of(m);
+	struct umb_surface *surf = uniform_surf(m, 0.3, 0.4);
+	struct umb_tablegen_options o;
+	umb_tablegen_options_default(&o);
+	umb_v3_set(o.r_ref_m, 0.2, 0.3, -0.4);
+	double u[3], v[7], arm[3], t_ok[3];
+	const double d0[3] = { 0.3, -0.4, 0.8 };
+	umb_v3_normalize(u, d0);
+	direct(sc, surf, &o, u, v);
+	umb_v3_sub(arm, c, o.r_ref_m);
+	umb_v3_cross(t_ok, arm, v);
+	for (int i = 0; i < 3; i++)
+		umb_assert_abs(v[3 + i], t_ok[i], 1e-12, "plate torque about r_ref");
+	g_free(surf);
+	umb_scene_free(sc);
+	umb_mesh_free(m);
+}
+
 /* Cube of edge a (issue 3): face-on F = a^2 (1 + c_s + 2 c_d/3), body diagonal
  * a^2 [sqrt(3)(1-c_s) + 2 c_s/sqrt(3) + 2 c_d/3], zero torque about the
  * centre (the default reference point of a closed mesh), 1e-9. */
@@ -768,6 +795,7 @@ int main(int argc, char **argv)
 {
 	g_test_init(&argc, &argv, NULL);
 	g_test_add_func("/tablegen/srp/plate", test_plate);
+	g_test_add_func("/tablegen/srp/torque-arm", test_torque_arm);
 	g_test_add_func("/tablegen/srp/cube", test_cube);
 	g_test_add_func("/tablegen/srp/sphere", test_sphere_srp);
 	g_test_add_func("/tablegen/area/plate-shadow", test_plate_shadow);
