@@ -160,6 +160,20 @@ static void test_octave(void)
 	g_free(out);
 	g_free(errs);
 	g_free(code);
+	/* the damaged copy is refused with the file name and "CRC" */
+	char *bad = write_sample(dir, 1);
+	code = g_strdup_printf("addpath('%s'); try, umbra_table_read('%s'); exit(0); "
+			       "catch e, disp(e.message); exit(3); end", tools, bad);
+	argv[4] = code;
+	g_assert_true(g_spawn_sync(NULL, argv, NULL, G_SPAWN_DEFAULT, NULL, NULL, &out, &errs, &status, NULL));
+	g_assert_false(g_spawn_check_wait_status(status, NULL));
+	g_assert_nonnull(strstr(out, "damaged.utab"));
+	g_assert_nonnull(strstr(out, "CRC"));
+	g_free(out);
+	g_free(errs);
+	g_free(code);
+	g_unlink(bad);
+	g_free(bad);
 	g_unlink(path);
 	g_rmdir(dir);
 	g_free(path);

@@ -1,7 +1,11 @@
-function t = umbra_table_read(path)
+function t = umbra_table_read(path, check_crc)
 % UMBRA_TABLE_READ  Read an Umbra table file (.utab); format in docs/table-format.md.
 %
 %   t = umbra_table_read('tables/x.utab')
+%   t = umbra_table_read('tables/x.utab', false)   % skip the CRC-32 check
+%
+% The CRC-32 check loops over every byte: fast in MATLAB, about 15 s per MB
+% in GNU Octave; pass false to skip it (the other checks still run).
 %
 %   t.kind                    'srp', 'drag' or 'area'
 %   t.az_deg, t.el_deg        axes (degrees; also t.az_rad, t.el_rad)
@@ -45,7 +49,10 @@ function t = umbra_table_read(path)
   if n > total
     error('umbra_table_read: %s: offset %d: unexpected bytes after the CRC', path, total);
   end
-  if crc32(b(1:hlen + plen)) ~= u32(b, hlen + plen)
+  if nargin < 2
+    check_crc = true;
+  end
+  if check_crc && crc32(b(1:hlen + plen)) ~= u32(b, hlen + plen)
     error('umbra_table_read: %s: offset %d: CRC-32 mismatch, the file is damaged', path, hlen + plen);
   end
 
