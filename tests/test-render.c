@@ -18,10 +18,15 @@
 const char *__lsan_default_suppressions(void);
 const char *__lsan_default_suppressions(void)
 {
-	return "leak:libOSMesa.so\n";
+	return "leak:libOSMesa.so\nleak:libEGL_mesa.so\nleak:swrast_dri.so\nleak:libglapi.so\n";
 }
 
 #if UMBRA_HAVE_OSMESA
+#include <dlfcn.h>
+#include <EGL/egl.h>
+#include <EGL/eglext.h>
+#include <GL/glcorearb.h>
+
 #include "../lib/render/font.h"
 #include "../lib/render/osmesa.h"
 #include "../lib/render/png_io.h"
@@ -450,6 +455,158 @@ static void test_gldraw_modes(struct fixture *fx, gconstpointer data)
 	umb_osmesa_free(ctx);
 }
 
+/* GL loader of the GUI's kind (EGL, as Umbra Studio may use under Wayland);
+ * looked up on every call so that it needs no global. */
+static void *egl_get_proc(const char *name)
+{
+	void *h = dlopen("libEGL.so.1", RTLD_NOW | RTLD_NOLOAD), *r = NULL;
+	if (!h)
+		return NULL;
+	void *sym = dlsym(h, "eglGetProcAddress");
+	if (sym) {
+		PFNEGLGETPROCADDRESSPROC gpa;
+		memcpy(&gpa, &sym, sizeof gpa);
+		__eglMustCastToProperFunctionPointerType fp = gpa(name);
+		memcpy(&r, &fp, sizeof r);
+	}
+	dlclose(h);
+	return r;
+}
+
+static void *egl_sym(void *h, const char *name)
+{
+	return dlsym(h, name);
+}
+
+/* Draw the cube with the module under OSMesa, then under an EGL surfaceless
+ * context into a framebuffer object: the same drawing code through two
+ * loaders must give the same pixels (both are llvmpipe here).  Skipped where
+ * EGL or its surfaceless platform is missing. */
+static void test_gldraw_egl(struct fixture *fx, gconstpointer data)
+{
+	struct umb_err err = { 0 };
+	enum { W = 160, H = 120 };
+	uint8_t *a = g_malloc(4 * W * H), *b = g_malloc(4 * W * H);
+	struct umb_gl_camera cam;
+	struct umb_gl_style st;
+	static const double eye[3] = { 1, 0.6, 0.4 };
+	umb_gl_camera_fit(&cam, fx->cube, eye, NULL);
+	umb_gl_style_default(&st);
+	st.line_width_px = 2;
+
+	struct umb_osmesa *ctx = NULL;
+	struct umb_gl *gl = NULL;
+	g_assert_cmpint(umb_osmesa_new(W, H, &ctx, &err), ==, UMB_OK);
+	g_assert_cmpint(umb_gl_new(umb_osmesa_get_proc, &gl, &err), ==, UMB_OK);
+	g_assert_cmpint(umb_gl_set_mesh(gl, fx->cube, &err), ==, UMB_OK);
+	g_assert_cmpint(umb_gl_set_illum(gl, &fx->il[0], &err), ==, UMB_OK);
+	umb_gl_clear(gl, st.background);
+	g_assert_cmpint(umb_gl_draw(gl, &cam, &st, 0, 0, W, H, &err), ==, UMB_OK);
+	g_assert_cmpint(umb_gl_read_rgba(gl, 0, 0, W, H, a, &err), ==, UMB_OK);
+	umb_gl_free(gl);
+	umb_osmesa_free(ctx);
+
+	void *h = dlopen("libEGL.so.1", RTLD_NOW);
+	if (!h) {
+		g_test_skip("no libEGL.so.1");
+		goto out;
+	}
+	PFNEGLGETPLATFORMDISPLAYEXTPROC get_display;
+	PFNEGLINITIALIZEPROC initialize;
+	PFNEGLBINDAPIPROC bind_api;
+	PFNEGLCREATECONTEXTPROC create_context;
+	PFNEGLMAKECURRENTPROC make_current;
+	PFNEGLDESTROYCONTEXTPROC destroy_context;
+	PFNEGLTERMINATEPROC terminate;
+	void *p;
+	p = egl_get_proc("eglGetPlatformDisplayEXT"), memcpy(&get_display, &p, sizeof p);
+	p = egl_sym(h, "eglInitialize"), memcpy(&initialize, &p, sizeof p);
+	p = egl_sym(h, "eglBindAPI"), memcpy(&bind_api, &p, sizeof p);
+	p = egl_sym(h, "eglCreateContext"), memcpy(&create_context, &p, sizeof p);
+	p = egl_sym(h, "eglMakeCurrent"), memcpy(&make_current, &p, sizeof p);
+	p = egl_sym(h, "eglDestroyContext"), memcpy(&destroy_context, &p, sizeof p);
+	p = egl_sym(h, "eglTerminate"), memcpy(&terminate, &p, sizeof p);
+	EGLDisplay dpy = get_display ? get_display(EGL_PLATFORM_SURFACELESS_MESA,
+						   EGL_DEFAULT_DISPLAY, NULL) : EGL_NO_DISPLAY;
+	EGLint major, minor;
+	if (dpy == EGL_NO_DISPLAY || !initialize(dpy, &major, &minor) || !bind_api(EGL_OPENGL_API)) {
+		g_test_skip("no EGL surfaceless platform");
+		goto out;
+	}
+	static const EGLint attrs[] = {
+		EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 3,
+		EGL_CONTEXT_OPENGL_PROFILE_MASK, EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE,
+	};
+	EGLContext ec = create_context(dpy, (EGLConfig)0, EGL_NO_CONTEXT, attrs);
+	if (ec == EGL_NO_CONTEXT || !make_current(dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, ec)) {
+		g_test_skip("no EGL 3.3 core surfaceless context");
+		terminate(dpy);
+		goto out;
+	}
+	/* the GUI's GtkGLArea binds its own framebuffer object; so do we */
+	PFNGLGENFRAMEBUFFERSPROC gen_fb;
+	PFNGLBINDFRAMEBUFFERPROC bind_fb;
+	PFNGLGENRENDERBUFFERSPROC gen_rb;
+	PFNGLBINDRENDERBUFFERPROC bind_rb;
+	PFNGLRENDERBUFFERSTORAGEPROC rb_storage;
+	PFNGLFRAMEBUFFERRENDERBUFFERPROC fb_rb;
+	PFNGLCHECKFRAMEBUFFERSTATUSPROC fb_status;
+	PFNGLDELETEFRAMEBUFFERSPROC del_fb;
+	PFNGLDELETERENDERBUFFERSPROC del_rb;
+	p = egl_get_proc("glGenFramebuffers"), memcpy(&gen_fb, &p, sizeof p);
+	p = egl_get_proc("glBindFramebuffer"), memcpy(&bind_fb, &p, sizeof p);
+	p = egl_get_proc("glGenRenderbuffers"), memcpy(&gen_rb, &p, sizeof p);
+	p = egl_get_proc("glBindRenderbuffer"), memcpy(&bind_rb, &p, sizeof p);
+	p = egl_get_proc("glRenderbufferStorage"), memcpy(&rb_storage, &p, sizeof p);
+	p = egl_get_proc("glFramebufferRenderbuffer"), memcpy(&fb_rb, &p, sizeof p);
+	p = egl_get_proc("glCheckFramebufferStatus"), memcpy(&fb_status, &p, sizeof p);
+	p = egl_get_proc("glDeleteFramebuffers"), memcpy(&del_fb, &p, sizeof p);
+	p = egl_get_proc("glDeleteRenderbuffers"), memcpy(&del_rb, &p, sizeof p);
+	GLuint fbo, rb[2];
+	gen_fb(1, &fbo);
+	gen_rb(2, rb);
+	bind_fb(GL_FRAMEBUFFER, fbo);
+	bind_rb(GL_RENDERBUFFER, rb[0]);
+	rb_storage(GL_RENDERBUFFER, GL_RGBA8, W, H);
+	fb_rb(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, rb[0]);
+	bind_rb(GL_RENDERBUFFER, rb[1]);
+	rb_storage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, W, H);
+	fb_rb(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, rb[1]);
+	g_assert_cmpint(fb_status(GL_FRAMEBUFFER), ==, GL_FRAMEBUFFER_COMPLETE);
+
+	g_assert_cmpint(umb_gl_new(egl_get_proc, &gl, &err), ==, UMB_OK);
+	g_test_message("EGL %d.%d: GL %s on %s", major, minor, umb_gl_version(gl),
+		       umb_gl_renderer(gl));
+	g_assert_cmpint(umb_gl_set_mesh(gl, fx->cube, &err), ==, UMB_OK);
+	g_assert_cmpint(umb_gl_set_illum(gl, &fx->il[0], &err), ==, UMB_OK);
+	umb_gl_clear(gl, st.background);
+	g_assert_cmpint(umb_gl_draw(gl, &cam, &st, 0, 0, W, H, &err), ==, UMB_OK);
+	g_assert_cmpint(umb_gl_read_rgba(gl, 0, 0, W, H, b, &err), ==, UMB_OK);
+	umb_gl_free(gl);
+	del_fb(1, &fbo);
+	del_rb(2, rb);
+	make_current(dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+	destroy_context(dpy, ec);
+	/* No eglTerminate / dlclose: Mesa's driver keeps a few allocations that
+	 * LeakSanitizer can only attribute (and suppress) while it is mapped. */
+	(void)terminate;
+
+	size_t diff = 0;
+	for (size_t i = 0; i < 4u * W * H; i++)
+		diff += a[i] != b[i];
+	if (diff)
+		g_error("OSMesa and EGL images differ in %zu bytes", diff);
+	/* and the picture is not empty: the +X face (lit) is in it */
+	static const uint8_t yellow[3] = { UMB_GL_RGB_LIT };
+	size_t lit = 0;
+	for (size_t i = 0; i < (size_t)W * H; i++)
+		lit += memcmp(a + 4 * i, yellow, 3) == 0;
+	g_assert_cmpuint(lit, >, (size_t)W * H / 20);
+out:
+	g_free(a);
+	g_free(b);
+}
+
 /* Perspective projection: a point at height a in the target plane maps to
  * h/2 (1 - a / (d tan(fov/2))) with d the eye distance R / sin(fov/2). */
 static void test_camera_perspective(void)
@@ -562,6 +719,7 @@ int main(int argc, char **argv)
 	ADD("/render/gldraw/pick-highlight", test_gldraw_pick);
 	ADD("/render/png/roundtrip", test_png_roundtrip);
 	ADD("/render/gldraw/modes", test_gldraw_modes);
+	ADD("/render/gldraw/egl-same-pixels", test_gldraw_egl);
 	g_test_add_func("/render/camera/perspective", test_camera_perspective);
 	g_test_add_func("/render/font/glyphs", test_font);
 #else
