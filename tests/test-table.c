@@ -738,6 +738,13 @@ static void test_interp_partial(void)
 	g_assert_cmpint(umb_table_interp(t, zero, UMB_INTERP_BILINEAR, &o), ==, UMB_ERR_INVALID);
 	g_assert_cmpint(umb_table_interp(t, bad, UMB_INTERP_BILINEAR, &o), ==, UMB_ERR_INVALID);
 	g_assert_cmpint(umb_table_interp(t, u, (enum umb_interp)7, &o), ==, UMB_ERR_INVALID);
+	g_assert_cmpint(umb_table_interp_azel(t, 0.1, 2.0, UMB_INTERP_BILINEAR, &o), ==, UMB_ERR_INVALID);
+	/* a huge azimuth is reduced, not looped over */
+	double o1, o2;
+	g_assert_cmpint(umb_table_interp_azel(t, 0.5 + 2e6 * M_PI, 0.3, UMB_INTERP_BILINEAR, &o1), ==, UMB_OK);
+	g_assert_cmpint(umb_table_interp_azel(t, 0.5, 0.3, UMB_INTERP_BILINEAR, &o2), ==, UMB_OK);
+	umb_assert_abs(o1, o2, 1e-6, "azimuth + 1e6 turns");
+	g_assert_cmpint(umb_table_interp_azel(t, 1e300, 0.3, UMB_INTERP_BILINEAR, &o1), ==, UMB_OK);
 	g_assert_cmpfloat(o, ==, -42.0);
 	free(az);
 	free(el);

@@ -244,6 +244,8 @@ static int azimuth_weights(const struct umb_table *t, double az, int cubic, unsi
 	const size_t n = t->n_az;
 	const double az0 = t->az[0];
 	double x = az - az0; /* offset in [0, 2 pi) */
+	if (fabs(x) > 8.0 * M_PI) /* any azimuth from umb_table_interp_azel */
+		x = fmod(x, 2.0 * M_PI);
 	while (x < 0.0)
 		x += 2.0 * M_PI;
 	while (x >= 2.0 * M_PI)
