@@ -607,6 +607,27 @@ out:
 	g_free(b);
 }
 
+/* The cells of a panel grid tile the surface exactly (every pixel in one cell). */
+static void test_grid_cells(void)
+{
+	enum { W = 301, H = 203 };
+	static unsigned char hits[W * H];
+	memset(hits, 0, sizeof hits);
+	for (int k = 0; k < 6; k++) {
+		int vp[4];
+		umb_gl_grid_cell(W, H, 3, 2, k, vp);
+		for (int y = vp[1]; y < vp[1] + vp[3]; y++)
+			for (int x = vp[0]; x < vp[0] + vp[2]; x++)
+				hits[y * W + x]++;
+		if (k == 0) { /* top-left cell: GL origin is bottom-left */
+			g_assert_cmpint(vp[0], ==, 0);
+			g_assert_cmpint(vp[1] + vp[3], ==, H);
+		}
+	}
+	for (int i = 0; i < W * H; i++)
+		g_assert_cmpint(hits[i], ==, 1);
+}
+
 /* Perspective projection: a point at height a in the target plane maps to
  * h/2 (1 - a / (d tan(fov/2))) with d the eye distance R / sin(fov/2). */
 static void test_camera_perspective(void)
@@ -721,6 +742,7 @@ int main(int argc, char **argv)
 	ADD("/render/gldraw/modes", test_gldraw_modes);
 	ADD("/render/gldraw/egl-same-pixels", test_gldraw_egl);
 	g_test_add_func("/render/camera/perspective", test_camera_perspective);
+	g_test_add_func("/render/gldraw/grid-cells", test_grid_cells);
 	g_test_add_func("/render/font/glyphs", test_font);
 #else
 	g_test_add_func("/render/unsupported", test_unsupported);
