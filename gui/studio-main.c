@@ -45,7 +45,8 @@ static gboolean script_tick(gpointer user)
 	StudioWindow *w = s->w;
 	if (s->waiting == 1) {
 		/* a frame drawn after the request, then one more tick so that GTK has copied it to the window */
-		if (w->render_count <= s->frame_mark && !w->gl_error)
+		/* (the GL view draws nothing while another notebook page is shown) */
+		if (w->render_count <= s->frame_mark && !w->gl_error && gtk_widget_is_drawable(w->glarea))
 			return G_SOURCE_CONTINUE;
 		if (s->settle++ < 2)
 			return G_SOURCE_CONTINUE;

@@ -90,6 +90,17 @@ if mpi_dep.found()
     timeout: 600, depends: umbra_exe)
 endif
 
+# Umbra Studio under its own Xvfb (suite 'gui'): only with the gui feature
+if have_gui and is_variable('studio_exe')
+  studio_test_env = test_env
+  studio_test_env.set('UMBRA_STUDIO_EXE', studio_exe.full_path())
+  foreach t : ['studio']
+    exe = executable('test-' + t, 'test-' + t + '.c', dependencies: [umbra_prep_dep, glib_dep, gtk_dep])
+    test(t, exe, protocol: 'tap', args: ['--tap'], env: studio_test_env, suite: 'gui', timeout: 300,
+      depends: studio_exe)
+  endforeach
+endif
+
 # Benchmarks (meson benchmark(), never timed unit tests).
 bench_programs = [
   ['mesh', [umbra_prep_dep, glib_dep]],

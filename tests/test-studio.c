@@ -1,0 +1,468 @@
+/* Umbra Studio under Xvfb + Mesa llvmpipe, driven through its GActions
+ * (--action), checked through its state dump (--state) and the pixels of its
+ * screenshots (--screenshot / screenshot= steps).
+ *
+ * The test starts its own X server (Xvfb -displayfd) and skips every case,
+ * saying why, when Xvfb is not installed.  Colours: the six-direction view
+ * draws facets flat in the HPS Figure 4 code (gldraw.h: UMB_GL_RGB_*), so a
+ * pixel at a facet's centroid has exactly the facet's class colour; the
+ * tolerance of 3 per channel only allows for a different GL rasteriser
+ * rounding. */
+#include <errno.h>
+#include <fcntl.h>
+#include <gdk-pixbuf/gdk-pixbuf.h>
+#include <glib.h>
+#include <glib/gstdio.h>
+#include <poll.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "testutil.h"
+#include "umbra/illum.h"
+#include "umbra/mesh.h"
+#include "umbra/scene.h"
+
+struct ctx {
+	char display[32];
+	GPid xvfb;
+	char *tmp;       /* scratch folder */
+	char *skip;      /* reason to skip, or NULL */
+};
+
+static const uint8_t rgb_lit[3] = { 255, 212, 0 }, rgb_back[3] = { 31, 94, 196 };
+
+static int start_xvfb(struct ctx *c)
+{
+	char *xvfb = g_find_program_in_path("Xvfb");
+	if (!xvfb) {
+		c->skip = g_strdup("Xvfb not found (install xvfb to run the Umbra Studio tests)");
+		return -1;
+	}
+	int fds[2];
+	if (pipe(fds)) {
+		c->skip = g_strdup_printf("pipe: %s", g_strerror(errno));
+		g_free(xvfb);
+		return -1;
+	}
+	char fdarg[16];
+	snprintf(fdarg, sizeof fdarg, "%d", fds[1]);
+	char *argv[] = { xvfb, "-displayfd", fdarg, "-screen", "0", "1600x1000x24", "-nolisten", "tcp", NULL };
+	GError *ge = NULL;
+	if (!g_spawn_async(NULL, argv, NULL,
+			   G_SPAWN_LEAVE_DESCRIPTORS_OPEN | G_SPAWN_DO_NOT_REAP_CHILD |
+			   G_SPAWN_STDOUT_TO_DEV_NULL | G_SPAWN_STDERR_TO_DEV_NULL,
+			   NULL, NULL, &c->xvfb, &ge)) {
+		c->skip = g_strdup_printf("cannot start Xvfb: %s", ge->message);
+		g_error_free(ge);
+		g_free(xvfb);
+		close(fds[0]);
+		close(fds[1]);
+		return -1;
+	}
+	g_free(xvfb);
+	close(fds[1]);
+	struct pollfd p = { .fd = fds[0], .events = POLLIN };
+	char buf[32] = { 0 };
+	size_t n = 0;
+	while (n < sizeof buf - 1 && poll(&p, 1, 15000) > 0) {
+		ssize_t r = read(fds[0], buf + n, sizeof buf - 1 - n);
+		if (r <= 0)
+			break;
+		n += (size_t)r;
+		if (strchr(buf, '\n'))
+			break;
+	}
+	close(fds[0]);
+	if (!n) {
+		c->skip = g_strdup("Xvfb did not report a display number within 15 s");
+		kill(c->xvfb, SIGTERM);
+		waitpid(c->xvfb, NULL, 0);
+		c->xvfb = 0;
+		return -1;
+	}
+	snprintf(c->display, sizeof c->display, ":%d", atoi(buf));
+	return 0;
+}
+
+static const char *studio_exe(void)
+{
+	const char *e = g_getenv("UMBRA_STUDIO_EXE");
+	return e ? e : "umbra-studio";
+}
+
+/* Run umbra-studio with args (NULL-terminated) and --quit; returns the exit status. */
+static int run_studio(const struct ctx *c, const char *const *args, char **err_out)
+{
+	GPtrArray *argv = g_ptr_array_new();
+	/* a hung GUI must fail the test, not stall the suite: coreutils timeout */
+	char *timeout = g_find_program_in_path("timeout");
+	if (timeout) {
+		g_ptr_array_add(argv, timeout);
+		g_ptr_array_add(argv, "120");
+	}
+	g_ptr_array_add(argv, (gpointer)studio_exe());
+	for (int i = 0; args[i]; i++)
+		g_ptr_array_add(argv, (gpointer)args[i]);
+	g_ptr_array_add(argv, "--quit");
+	g_ptr_array_add(argv, NULL);
+	char **env = g_get_environ();
+	env = g_environ_setenv(env, "DISPLAY", c->display, TRUE);
+	env = g_environ_setenv(env, "GDK_BACKEND", "x11", TRUE);
+	env = g_environ_setenv(env, "LIBGL_ALWAYS_SOFTWARE", "1", TRUE);
+	env = g_environ_setenv(env, "GSETTINGS_BACKEND", "memory", TRUE);
+	env = g_environ_setenv(env, "NO_AT_BRIDGE", "1", TRUE);
+	env = g_environ_setenv(env, "XDG_DATA_HOME", c->tmp, TRUE);
+	env = g_environ_setenv(env, "XDG_CONFIG_HOME", c->tmp, TRUE);
+	env = g_environ_unsetenv(env, "WAYLAND_DISPLAY");
+	char *top = umb_test_src_path(".");
+	int status = -1;
+	char *o = NULL, *e = NULL;
+	GError *ge = NULL;
+	if (!g_spawn_sync(top, (char **)argv->pdata, env, G_SPAWN_DEFAULT, NULL, NULL, &o, &e, &status, &ge))
+		g_error("cannot run %s: %s", studio_exe(), ge->message);
+	g_test_message("umbra-studio stderr: %s", e);
+	g_free(top);
+	g_strfreev(env);
+	g_ptr_array_free(argv, TRUE);
+	g_free(timeout);
+	g_free(o);
+	if (err_out)
+		*err_out = e;
+	else
+		g_free(e);
+	return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
+}
+
+static char *tmp_path(const struct ctx *c, const char *name)
+{
+	return g_build_filename(c->tmp, name, NULL);
+}
+
+static char *read_text(const char *path)
+{
+	char *s = NULL;
+	GError *ge = NULL;
+	if (!g_file_get_contents(path, &s, NULL, &ge))
+		g_error("cannot read %s: %s", path, ge->message);
+	return s;
+}
+
+/* Integer value of the first "key": N after position `after` (or the start). */
+static long json_int(const char *json, const char *key, const char *after)
+{
+	const char *p = after ? strstr(json, after) : json;
+	g_assert_nonnull(p);
+	char *k = g_strdup_printf("\"%s\": ", key);
+	const char *q = strstr(p, k);
+	if (!q)
+		g_error("no %s in state: %s", key, json);
+	long v = strtol(q + strlen(k), NULL, 10);
+	g_free(k);
+	return v;
+}
+
+/* The text of the list "key": [...] */
+static char *json_list(const char *json, const char *key)
+{
+	char *k = g_strdup_printf("\"%s\": [", key);
+	const char *q = strstr(json, k);
+	if (!q)
+		g_error("no %s in state: %s", key, json);
+	q += strlen(k);
+	const char *e = strchr(q, ']');
+	g_free(k);
+	return g_strndup(q, (gsize)(e - q));
+}
+
+static void pixel(const char *png, int x, int y, uint8_t rgb[3])
+{
+	GError *ge = NULL;
+	GdkPixbuf *pb = gdk_pixbuf_new_from_file(png, &ge);
+	if (!pb)
+		g_error("cannot read %s: %s", png, ge->message);
+	g_assert_cmpint(x, >=, 0);
+	g_assert_cmpint(y, >=, 0);
+	g_assert_cmpint(x, <, gdk_pixbuf_get_width(pb));
+	g_assert_cmpint(y, <, gdk_pixbuf_get_height(pb));
+	const guchar *p = gdk_pixbuf_get_pixels(pb) + y * gdk_pixbuf_get_rowstride(pb) +
+			  x * gdk_pixbuf_get_n_channels(pb);
+	memcpy(rgb, p, 3);
+	g_object_unref(pb);
+}
+
+static void assert_color(const char *png, int x, int y, const uint8_t want[3], const char *what)
+{
+	uint8_t got[3];
+	pixel(png, x, y, got);
+	for (int i = 0; i < 3; i++)
+		if (abs(got[i] - want[i]) > 3)
+			g_error("%s: pixel (%d, %d) of %s is (%d, %d, %d), expected (%d, %d, %d)", what, x, y, png,
+				got[0], got[1], got[2], want[0], want[1], want[2]);
+}
+
+#define SKIP_IF_NEEDED(c) do { if ((c)->skip) { g_test_skip((c)->skip); return; } } while (0)
+
+/* The HPS Figure 4 case: the bus +x face (triangles 2 and 3) wound inwards is
+ * blue (back-facing) in the "Sun from +X" panel, found by the check, yellow
+ * after the flip, blue again after undo and yellow after redo. */
+static void test_figure4(gconstpointer data)
+{
+	const struct ctx *c = data;
+	SKIP_IF_NEEDED(c);
+	char *s0 = tmp_path(c, "f4-0.png"), *s1 = tmp_path(c, "f4-1.png"), *s2 = tmp_path(c, "f4-2.png"),
+	     *s3 = tmp_path(c, "f4-3.png");
+	char *j0 = tmp_path(c, "f4-0.json"), *j1 = tmp_path(c, "f4-1.json"), *j2 = tmp_path(c, "f4-2.json"),
+	     *j3 = tmp_path(c, "f4-3.json");
+	char *a0 = g_strconcat("screenshot=", s0, NULL), *b0 = g_strconcat("state=", j0, NULL);
+	char *a1 = g_strconcat("screenshot=", s1, NULL), *b1 = g_strconcat("state=", j1, NULL);
+	char *a2 = g_strconcat("screenshot=", s2, NULL), *b2 = g_strconcat("state=", j2, NULL);
+	const char *args[] = { "--open", "meshes/generated/sat_flipped.obj", "--view", "six", "--probe", "2:0",
+			       "--action", a0, "--action", "check", "--action", b0,
+			       "--action", "flip-suspects", "--action", a1, "--action", b1,
+			       "--action", "undo", "--action", a2, "--action", b2,
+			       "--action", "redo", "--screenshot", s3, "--state", j3, NULL };
+	g_assert_cmpint(run_studio(c, args, NULL), ==, 0);
+
+	char *st = read_text(j0);
+	char *sus = json_list(st, "suspects");
+	g_assert_cmpstr(sus, ==, "2, 3"); /* the two triangles of the flipped face */
+	g_assert_cmpint(json_int(st, "checked", NULL), ==, 1);
+	int x = (int)json_int(st, "x", "\"probe\""), y = (int)json_int(st, "y", "\"probe\"");
+	assert_color(s0, x, y, rgb_back, "flipped face before the fix");
+	g_free(sus);
+	g_free(st);
+
+	st = read_text(j1);
+	sus = json_list(st, "suspects");
+	g_assert_cmpstr(sus, ==, ""); /* re-checked after the flip */
+	g_assert_cmpint(json_int(st, "undo", NULL), ==, 1);
+	g_assert_cmpint(json_int(st, "dirty", NULL), ==, 1);
+	assert_color(s1, x, y, rgb_lit, "face after the fix");
+	g_free(sus);
+	g_free(st);
+
+	st = read_text(j2);
+	sus = json_list(st, "suspects");
+	g_assert_cmpstr(sus, ==, "2, 3");
+	g_assert_cmpint(json_int(st, "undo", NULL), ==, 0);
+	g_assert_cmpint(json_int(st, "redo", NULL), ==, 1);
+	assert_color(s2, x, y, rgb_back, "face after undo");
+	g_free(sus);
+	g_free(st);
+
+	st = read_text(j3);
+	g_assert_cmpint(json_int(st, "undo", NULL), ==, 1);
+	g_assert_cmpint(json_int(st, "redo", NULL), ==, 0);
+	g_assert_cmpint(json_int(st, "errors", NULL), ==, 0);
+	assert_color(s3, x, y, rgb_lit, "face after redo");
+	g_free(st);
+	for (char **p = (char *[]){ s0, s1, s2, s3, j0, j1, j2, j3, a0, a1, a2, b0, b1, b2, NULL }; *p; p++)
+		g_free(*p);
+}
+
+/* A real model (NASA 42 1U CubeSat): flip its largest facet lit from +X on
+ * purpose, see it turn blue in the +X panel, let the check find it, fix it. */
+static void test_cubesat(gconstpointer data)
+{
+	const struct ctx *c = data;
+	SKIP_IF_NEEDED(c);
+	const char *mesh_rel = "meshes/nasa42/Cubesat_1U.obj";
+	char *mesh_path = umb_test_src_path(mesh_rel);
+	struct umb_mesh *m = NULL;
+	struct umb_scene *sc = NULL;
+	struct umb_illum il;
+	struct umb_err err = { 0 };
+	g_assert_cmpint(umb_mesh_load(mesh_path, NULL, &m, NULL, &err), ==, UMB_OK);
+	g_assert_cmpint(umb_scene_new(m, &sc, &err), ==, UMB_OK);
+	g_assert_cmpint(umb_illum_init(&il, m->n_facets, &err), ==, UMB_OK);
+	g_assert_cmpint(umb_illum_compute(sc, umb_six_dirs[0], 0, &il, &err), ==, UMB_OK);
+	size_t best = SIZE_MAX;
+	for (size_t k = 0; k < m->n_facets; k++)
+		if (il.cls[k] == UMB_FACET_LIT && il.lit_fraction[k] == 1 &&
+		    (best == SIZE_MAX || m->areas[k] > m->areas[best]))
+			best = k;
+	g_assert_cmpuint(best, !=, SIZE_MAX);
+	umb_illum_finish(&il);
+	umb_scene_free(sc);
+	umb_mesh_free(m);
+	g_free(mesh_path);
+
+	char probe[32], flip[48];
+	snprintf(probe, sizeof probe, "%zu:0", best);
+	snprintf(flip, sizeof flip, "flip=%zu", best);
+	char *s0 = tmp_path(c, "cs-0.png"), *s1 = tmp_path(c, "cs-1.png"), *s2 = tmp_path(c, "cs-2.png");
+	char *j1 = tmp_path(c, "cs-1.json"), *j2 = tmp_path(c, "cs-2.json");
+	char *a0 = g_strconcat("screenshot=", s0, NULL), *a1 = g_strconcat("screenshot=", s1, NULL);
+	char *b1 = g_strconcat("state=", j1, NULL);
+	const char *args[] = { "--open", mesh_rel, "--view", "six", "--probe", probe,
+			       "--action", a0, "--action", flip, "--action", "check",
+			       "--action", a1, "--action", b1, "--action", "flip-suspects",
+			       "--screenshot", s2, "--state", j2, NULL };
+	g_assert_cmpint(run_studio(c, args, NULL), ==, 0);
+	char *st = read_text(j1);
+	int x = (int)json_int(st, "x", "\"probe\""), y = (int)json_int(st, "y", "\"probe\"");
+	assert_color(s0, x, y, rgb_lit, "CubeSat facet before the deliberate flip");
+	assert_color(s1, x, y, rgb_back, "CubeSat facet after the deliberate flip");
+	char *sus = json_list(st, "suspects");
+	char want[32];
+	snprintf(want, sizeof want, "%zu", best);
+	g_assert_cmpstr(sus, ==, want); /* exactly the flipped facet is suspect */
+	g_free(sus);
+	g_free(st);
+	st = read_text(j2);
+	sus = json_list(st, "suspects");
+	g_assert_cmpstr(sus, ==, "");
+	g_assert_cmpint(json_int(st, "undo", NULL), ==, 2);
+	assert_color(s2, x, y, rgb_lit, "CubeSat facet after flip-suspects");
+	g_free(sus);
+	g_free(st);
+	for (char **p = (char *[]){ s0, s1, s2, j1, j2, a0, a1, b1, NULL }; *p; p++)
+		g_free(*p);
+}
+
+/* Broken files give an error in the window naming the file; the session
+ * stays usable (the next open works). */
+static void test_broken(gconstpointer data)
+{
+	const struct ctx *c = data;
+	SKIP_IF_NEEDED(c);
+	char *j0 = tmp_path(c, "br-0.json"), *j1 = tmp_path(c, "br-1.json"), *s1 = tmp_path(c, "br.png");
+	char *b0 = g_strconcat("state=", j0, NULL), *a1 = g_strconcat("screenshot=", s1, NULL);
+	const char *args[] = { "--open", "meshes/generated/nan_vertex.obj", "--action", a1, "--action", b0,
+			       "--action", "open-file=meshes/generated/no-such-file.obj",
+			       "--action", "open-file=meshes/generated/sat.obj", "--view", "shaded",
+			       "--state", j1, NULL };
+	g_assert_cmpint(run_studio(c, args, NULL), ==, 0);
+	char *st = read_text(j0);
+	g_assert_nonnull(strstr(st, "\"model\": null"));
+	g_assert_cmpint(json_int(st, "errors", NULL), ==, 1);
+	g_assert_nonnull(strstr(st, "nan_vertex.obj"));
+	g_free(st);
+	st = read_text(j1);
+	g_assert_cmpint(json_int(st, "errors", NULL), ==, 2);
+	g_assert_nonnull(strstr(st, "no-such-file.obj"));
+	g_assert_cmpint(json_int(st, "facets", NULL), ==, 36); /* sat.obj opened after the errors */
+	g_free(st);
+	g_assert_true(g_file_test(s1, G_FILE_TEST_EXISTS));
+	for (char **p = (char *[]){ j0, j1, s1, b0, a1, NULL }; *p; p++)
+		g_free(*p);
+}
+
+/* A 5-degree SRP table generated in the worker (progress reported), shown as
+ * a force map and exported; a second, slow one is cancelled and writes nothing. */
+static void test_table(gconstpointer data)
+{
+	const struct ctx *c = data;
+	SKIP_IF_NEEDED(c);
+	char *t = tmp_path(c, "sat.utb"), *tc = tmp_path(c, "cancelled.utb"), *png = tmp_path(c, "map.png"),
+	     *svg = tmp_path(c, "map.svg"), *j0 = tmp_path(c, "tb-0.json"), *j1 = tmp_path(c, "tb-1.json"),
+	     *shot = tmp_path(c, "tb.png");
+	char *g0 = g_strdup_printf("generate-table-to=kind=srp,step=5,spacing=0.05,threads=2,out=%s", t);
+	char *g1 = g_strdup_printf("generate-table-to=kind=srp,step=1,spacing=0.01,threads=2,out=%s", tc);
+	char *b0 = g_strconcat("state=", j0, NULL), *e0 = g_strconcat("export-plot=", png, NULL),
+	     *e1 = g_strconcat("export-plot=", svg, NULL);
+	const char *args[] = { "--open", "meshes/generated/sat.obj", "--action", g0, "--action", "wait-table",
+			       "--action", b0, "--action", "plot=Fx:map", "--action", e0, "--action", e1,
+			       "--action", g1, "--action", "frame", "--action", "cancel-table",
+			       "--action", "wait-table", "--screenshot", shot, "--state", j1, NULL };
+	g_assert_cmpint(run_studio(c, args, NULL), ==, 0);
+	char *st = read_text(j0);
+	g_assert_nonnull(strstr(st, "\"status\": \"done\""));
+	g_assert_cmpint(json_int(st, "progress_updates", NULL), >=, 1);
+	g_assert_cmpint(json_int(st, "n_az", NULL), ==, 72);
+	g_assert_cmpint(json_int(st, "n_el", NULL), ==, 37);
+	g_assert_cmpint(json_int(st, "done", NULL), ==, 72 * 37);
+	g_free(st);
+	g_assert_true(g_file_test(t, G_FILE_TEST_EXISTS));
+	g_assert_true(g_file_test(png, G_FILE_TEST_EXISTS));
+	g_assert_true(g_file_test(svg, G_FILE_TEST_EXISTS));
+	st = read_text(j1);
+	g_assert_nonnull(strstr(st, "\"status\": \"cancelled\""));
+	g_assert_cmpint(json_int(st, "done", NULL), <, json_int(st, "total", NULL));
+	g_free(st);
+	g_assert_false(g_file_test(tc, G_FILE_TEST_EXISTS));
+	for (char **p = (char *[]){ t, tc, png, svg, j0, j1, shot, g0, g1, b0, e0, e1, NULL }; *p; p++)
+		g_free(*p);
+}
+
+/* Assign a new material to two facets, save mesh + materials, reload the
+ * saved mesh: the facets carry it, the materials file has its group; undo
+ * restores the old material. */
+static void test_material_save(gconstpointer data)
+{
+	const struct ctx *c = data;
+	SKIP_IF_NEEDED(c);
+	char *out = tmp_path(c, "sat-fixed.obj"), *mats = tmp_path(c, "sat-fixed.materials.ini"),
+	     *j0 = tmp_path(c, "ms-0.json");
+	char *sv = g_strconcat("save-to=", out, NULL), *b0 = g_strconcat("state=", j0, NULL);
+	const char *args[] = { "--open", "meshes/generated/sat.obj", "--view", "materials",
+			       "--action", "select=0,1", "--action", "assign-material=gold_foil",
+			       "--action", sv, "--action", b0, "--action", "undo", NULL };
+	g_assert_cmpint(run_studio(c, args, NULL), ==, 0);
+	char *st = read_text(j0);
+	g_assert_cmpint(json_int(st, "undo", NULL), ==, 1);
+	g_assert_cmpint(json_int(st, "dirty", NULL), ==, 0); /* saved */
+	g_assert_nonnull(strstr(st, "\"gold_foil\""));
+	g_free(st);
+	struct umb_mesh *m = NULL;
+	struct umb_err err = { 0 };
+	g_assert_cmpint(umb_mesh_load(out, NULL, &m, NULL, &err), ==, UMB_OK);
+	g_assert_cmpuint(m->n_facets, ==, 36);
+	g_assert_cmpstr(m->material_names[m->facet_material[0]], ==, "gold_foil");
+	g_assert_cmpstr(m->material_names[m->facet_material[1]], ==, "gold_foil");
+	g_assert_cmpstr(m->material_names[m->facet_material[2]], ==, "bus_mli");
+	umb_mesh_free(m);
+	char *ini = read_text(mats);
+	g_assert_nonnull(strstr(ini, "[gold_foil]"));
+	g_assert_nonnull(strstr(ini, "[bus_mli]"));
+	g_free(ini);
+	for (char **p = (char *[]){ out, mats, j0, sv, b0, NULL }; *p; p++)
+		g_free(*p);
+}
+
+static void rm_rf(const char *dir)
+{
+	GDir *d = g_dir_open(dir, 0, NULL);
+	const char *n;
+	while (d && (n = g_dir_read_name(d))) {
+		char *p = g_build_filename(dir, n, NULL);
+		if (g_file_test(p, G_FILE_TEST_IS_DIR))
+			rm_rf(p);
+		else
+			g_unlink(p);
+		g_free(p);
+	}
+	if (d)
+		g_dir_close(d);
+	g_rmdir(dir);
+}
+
+int main(int argc, char **argv)
+{
+	g_test_init(&argc, &argv, NULL);
+	struct ctx c = { 0 };
+	GError *ge = NULL;
+	c.tmp = g_dir_make_tmp("umbra-studio-test-XXXXXX", &ge);
+	if (!c.tmp)
+		g_error("tmp dir: %s", ge->message);
+	start_xvfb(&c);
+	g_test_add_data_func("/studio/figure4-check-flip-undo-redo", &c, test_figure4);
+	g_test_add_data_func("/studio/cubesat-flip-check-fix", &c, test_cubesat);
+	g_test_add_data_func("/studio/broken-file-error-in-window", &c, test_broken);
+	g_test_add_data_func("/studio/table-progress-cancel-force-map", &c, test_table);
+	g_test_add_data_func("/studio/material-assign-save", &c, test_material_save);
+	int rc = g_test_run();
+	if (c.xvfb) {
+		kill(c.xvfb, SIGTERM);
+		waitpid(c.xvfb, NULL, 0);
+	}
+	if (!g_getenv("UMBRA_KEEP_TMP"))
+		rm_rf(c.tmp);
+	g_free(c.tmp);
+	g_free(c.skip);
+	return rc;
+}
