@@ -932,6 +932,54 @@ static void test_write_errors(void)
 	umb_table_free(t);
 }
 
+/* Damaged headers with a recomputed CRC reach every structural check: the
+ * reader must answer OK or UMB_ERR_FORMAT, never read out of bounds (run
+ * under ASan in CI), and a table it accepts must interpolate without NaN. */
+static void test_fuzz_header(void)
+{
+	struct umb_table *t = make_table("-180:45:135", "-90:45:90");
+	umb_table_set_prov(t, "k", "v", NULL);
+	size_t len;
+	unsigned char *good = encode(t, &len);
+	unsigned char *b = g_malloc(len);
+	uint32_t hlen = get_u32le(good + 12);
+	GRand *rng = g_rand_new_with_seed(99);
+	int accepted = 0, refused = 0;
+	for (int it = 0; it < 3000; it++) {
+		memcpy(b, good, len);
+		int flips = 1 + g_rand_int_range(rng, 0, 4);
+		for (int k = 0; k < flips; k++) {
+			size_t at = 8 + (size_t)g_rand_int_range(rng, 0, (gint32)(hlen - 8));
+			b[at] = (unsigned char)g_rand_int_range(rng, 0, 256);
+		}
+		size_t l = len;
+		if (it % 7 == 0)
+			l -= (size_t)g_rand_int_range(rng, 0, (gint32)len);
+		if (l >= 4)
+			fix_crc(b, l);
+		struct umb_err err = { 0 };
+		struct umb_table *r = NULL;
+		enum umb_status st = umb_table_read_mem(b, l, "fuzz.utab", &r, &err);
+		if (st == UMB_OK) {
+			double u[3] = { 0.3, -0.2, 0.9 }, o[NCH];
+			if (umb_table_interp(r, u, UMB_INTERP_BICUBIC, o) == UMB_OK)
+				for (int c = 0; c < NCH && c < (int)r->n_channels; c++)
+					g_assert_true(isfinite(o[c]));
+			umb_table_free(r);
+			accepted++;
+		} else {
+			g_assert_cmpint(st, ==, UMB_ERR_FORMAT);
+			g_assert_nonnull(strstr(err.msg, "fuzz.utab"));
+			refused++;
+		}
+	}
+	g_test_message("fuzzed headers: %d accepted, %d refused", accepted, refused);
+	g_rand_free(rng);
+	g_free(b);
+	free(good);
+	umb_table_free(t);
+}
+
 int main(int argc, char **argv)
 {
 	g_test_init(&argc, &argv, NULL);
@@ -940,6 +988,7 @@ int main(int argc, char **argv)
 	g_test_add_func("/table/new/errors", test_new_errors);
 	g_test_add_func("/table/file/roundtrip", test_roundtrip);
 	g_test_add_func("/table/file/bad", test_bad_files);
+	g_test_add_func("/table/file/fuzz-header", test_fuzz_header);
 	g_test_add_func("/table/merge/parts", test_merge);
 	g_test_add_func("/table/interp/nodes", test_interp_nodes);
 	g_test_add_func("/table/interp/analytic", test_interp_analytic);

@@ -461,9 +461,11 @@ static enum umb_status decode(const unsigned char *b, size_t len, const char *na
 		t->prov[i].value = s[1];
 		t->n_prov = i + 1;
 		if (i > 0 && strcmp(t->prov[i - 1].key, s[0]) >= 0) {
+			/* message first: s[0] belongs to t */
+			FMT_ERR("%s: offset %zu: provenance keys not sorted or repeated ('%.64s')",
+				name, (size_t)(p - b), s[0]);
 			umb_table_free(t);
-			return FMT_ERR("%s: offset %zu: provenance keys not sorted or repeated ('%s')",
-				       name, (size_t)(p - b), s[0]);
+			return UMB_ERR_FORMAT;
 		}
 	}
 	if (keep_payload && host_is_le()) {
