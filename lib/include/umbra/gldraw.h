@@ -77,7 +77,9 @@ struct umb_gl_camera {
 /* Line/overlay options of one draw call. */
 struct umb_gl_style {
 	enum umb_gl_mode mode;
-	int edges;               /* 0 none, 1 feature edges (creases > 25 deg and boundaries), 2 all edges */
+	int edges;               /* 0 none; 1 feature edges (creases > 25 deg, open and
+				  * non-manifold edges) plus silhouettes (orthographic views);
+				  * 2 every triangle edge */
 	uint8_t edge_rgb[3];
 	int normals;             /* facet normals as arrows: 0 none, 1 one per cube of side
 				  * 0.1 R (the largest facet in it), 2 every facet */
