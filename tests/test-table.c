@@ -920,6 +920,15 @@ static void test_write_errors(void)
 	g_assert_cmpint(umb_table_export_spad(partial, csv, &err), ==, UMB_ERR_UNSUPPORTED);
 	g_assert_nonnull(strstr(err.msg, "full-sphere"));
 	g_assert_false(g_file_test(csv, G_FILE_TEST_EXISTS));
+	/* SPAD needs the force channels */
+	{
+		const struct umb_table_channel ach[1] = { { "area_lit", "m^2" } };
+		struct umb_table *a;
+		g_assert_cmpint(umb_table_new("area", t->az, t->n_az, t->el, t->n_el, ach, 1, &a, &err), ==, UMB_OK);
+		g_assert_cmpint(umb_table_export_spad(a, csv, &err), ==, UMB_ERR_UNSUPPORTED);
+		g_assert_nonnull(strstr(err.msg, "needs the force channels"));
+		umb_table_free(a);
+	}
 	/* nothing left behind in the folder */
 	GDir *gd = g_dir_open(dir, 0, NULL);
 	g_assert_null(g_dir_read_name(gd));
