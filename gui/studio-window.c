@@ -258,12 +258,43 @@ void studio_window_doc_changed(StudioWindow *w)
 
 /* ---- camera ---- */
 
+/* Zoom so that the model's projection fills `fill` of a w x h viewport
+ * (orthographic: the camera shows radius_m / zoom over half the shorter side). */
+static void camera_fit_extent(struct umb_gl_camera *cam, const struct umb_mesh *m, int w, int h,
+			      double fill)
+{
+	double right[3], mx = 0, my = 0;
+	right[0] = cam->up[1] * cam->eye_dir[2] - cam->up[2] * cam->eye_dir[1];
+	right[1] = cam->up[2] * cam->eye_dir[0] - cam->up[0] * cam->eye_dir[2];
+	right[2] = cam->up[0] * cam->eye_dir[1] - cam->up[1] * cam->eye_dir[0];
+	for (size_t i = 0; i < m->n_vertices; i++) {
+		const double *v = &m->vertices[3 * i];
+		double d[3] = { v[0] - cam->target[0], v[1] - cam->target[1], v[2] - cam->target[2] };
+		mx = fmax(mx, fabs(d[0] * right[0] + d[1] * right[1] + d[2] * right[2]));
+		my = fmax(my, fabs(d[0] * cam->up[0] + d[1] * cam->up[1] + d[2] * cam->up[2]));
+	}
+	if (w < 1 || h < 1 || (mx <= 0 && my <= 0))
+		return;
+	double s = w < h ? w : h, z = 1e9;
+	if (mx > 0)
+		z = fmin(z, fill * cam->radius_m * w / (s * mx));
+	if (my > 0)
+		z = fmin(z, fill * cam->radius_m * h / (s * my));
+	cam->zoom = z;
+}
+
+static void view_rect(StudioWindow *w, int W, int H, int k, int r[4]);
+
 static void camera_from(StudioWindow *w, const double eye[3], const double *up)
 {
 	if (!w->doc)
 		return;
+	int r[4];
 	umb_gl_camera_fit(&w->cam, w->doc->mesh, eye, up);
 	w->cam.zoom = 0.92;
+	view_rect(w, gtk_widget_get_allocated_width(w->glarea), gtk_widget_get_allocated_height(w->glarea), -1, r);
+	if (r[2] > 10 && r[3] > 10)
+		camera_fit_extent(&w->cam, w->doc->mesh, r[2], r[3], 0.85);
 }
 
 static void camera_iso(StudioWindow *w)
@@ -355,8 +386,11 @@ static void view_rect(StudioWindow *w, int W, int H, int k, int r[4])
 static void panel_camera(StudioWindow *w, int k, struct umb_gl_camera *cam)
 {
 	if (w->mode == STUDIO_MODE_SIX && k >= 0) {
+		int r[4];
 		umb_gl_camera_fit(cam, w->doc->mesh, umb_six_dirs[k], NULL);
 		cam->zoom = 0.9;
+		view_rect(w, gtk_widget_get_allocated_width(w->glarea), gtk_widget_get_allocated_height(w->glarea), k, r);
+		camera_fit_extent(cam, w->doc->mesh, r[2], r[3], 0.88);
 	} else {
 		*cam = w->cam;
 	}
@@ -622,13 +656,17 @@ static gboolean on_hud_draw(GtkWidget *hud, cairo_t *cr, StudioWindow *w)
 			int r[4];
 			view_rect(w, W, H, k, r);
 			const struct umb_illum_summary *s = &d->six_sum[k];
+			cairo_save(cr);
+			cairo_rectangle(cr, r[0], r[1] - TITLE_PX, r[2], TITLE_PX);
+			cairo_clip(cr);
 			cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
 			snprintf(buf, sizeof buf, "Sun from %s", pname[k]);
 			hud_text(cr, r[0] + 6, r[1] - 8, buf, 1, 13);
 			double x = r[0] + 6 + hud_width(cr, buf) + 12;
-			snprintf(buf, sizeof buf, "lit %zu · shadowed %zu · back %zu", s->lit, s->shadowed, s->back);
+			snprintf(buf, sizeof buf, r[2] > 330 ? "lit %zu · shadowed %zu · back %zu" : "lit %zu · shad. %zu · back %zu", s->lit, s->shadowed, s->back);
 			cairo_set_source_rgb(cr, 0.3, 0.3, 0.3);
 			hud_text(cr, x, r[1] - 8, buf, 0, 11);
+			cairo_restore(cr);
 			cairo_set_source_rgb(cr, 0.8, 0.8, 0.8);
 			cairo_set_line_width(cr, 1);
 			cairo_rectangle(cr, r[0] - 2.5, r[1] - TITLE_PX + 2.5, r[2] + 5, r[3] + TITLE_PX - 2);
