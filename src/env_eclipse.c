@@ -30,28 +30,22 @@ int env_eclipse(int argc, char **argv)
 		{ NULL },
 	};
 	GOptionContext *ctx = g_option_context_new("- eclipse and solar radiation pressure");
+	g_option_context_set_description(ctx, "Exit status: 0 ok, 2 bad input.\n"
+						 "Example: umbra env eclipse --utc 2020-03-20T00:00:00 --r-gcrf 7000000,0,0");
 	g_option_context_set_summary(ctx,
 		"Prints lit_fraction (visible fraction of the solar disc), type (none, partial,\n"
 		"annular, total) and srp_pressure_Pa = 1361 W/m^2 / c * (1 AU / d)^2 * lit_fraction,\n"
 		"d the spacecraft-Sun distance.  Conical shadows of the Earth (sphere, WGS84 a) and\n"
 		"the Moon, Sun and Moon from the Meeus series.");
 	g_option_context_add_main_entries(ctx, entries, NULL);
-	GError *gerr = NULL;
 	int rc = TOOL_EXIT_USAGE;
 	struct umb_time t;
 	struct umb_err err = { 0 };
 	struct umb_eclipse e;
 	double r[3], sun[3], moon[3];
 
-	if (!g_option_context_parse(ctx, &argc, &argv, &gerr)) {
-		tool_fail(CMD, "%s", gerr->message);
-		g_error_free(gerr);
+	if (env_parse_options(CMD, ctx, &argc, &argv))
 		goto out;
-	}
-	if (argc > 1) {
-		tool_fail(CMD, "unexpected argument '%s'", argv[1]);
-		goto out;
-	}
 	if (!o_r) {
 		tool_fail(CMD, "--r-gcrf is required (see --help)");
 		goto out;

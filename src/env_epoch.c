@@ -1,4 +1,4 @@
-/* Epoch options shared by the umbra env time/frames/sun/moon/eclipse calculators. */
+/* Options shared by the umbra env calculators (the epoch: time/frames/sun/moon/eclipse). */
 #include "env_epoch.h"
 
 #include <math.h>
@@ -7,6 +7,20 @@
 #include "umbra/frames.h"
 
 #include "tool.h"
+
+int env_parse_options(const char *cmd, GOptionContext *ctx, int *argc, char ***argv)
+{
+	GError *gerr = NULL;
+
+	if (!g_option_context_parse(ctx, argc, argv, &gerr)) {
+		tool_fail(cmd, "%s", gerr->message);
+		g_error_free(gerr);
+		return TOOL_EXIT_USAGE;
+	}
+	if (*argc > 1)
+		return tool_fail(cmd, "unexpected argument '%s'", (*argv)[1]);
+	return 0;
+}
 
 int env_epoch_parse(const char *cmd, const char *utc, const char *mjd_tt, const char *dut1,
 		    struct umb_time *t)

@@ -1,11 +1,18 @@
-/* Shared option handling of the time/frames/sun/moon/eclipse calculators:
- * an epoch from --utc ISO-8601 or --mjd-tt, with an optional dUT1. */
+/* Shared option handling of the umbra env calculators: the command line
+ * (options only, no positional argument) and, for time/frames/sun/moon/
+ * eclipse, an epoch from --utc ISO-8601 or --mjd-tt with an optional dUT1. */
 #ifndef UMBRA_TOOL_ENV_EPOCH_H
 #define UMBRA_TOOL_ENV_EPOCH_H
 
 #include <stddef.h>
 
+#include <glib.h>
+
 #include "umbra/time.h"
+
+/* Parse the options of ctx from *argc / *argv; a parse error or a positional
+ * argument prints "umbra <cmd>: ..." and returns TOOL_EXIT_USAGE; 0 on success. */
+int env_parse_options(const char *cmd, GOptionContext *ctx, int *argc, char ***argv);
 
 /* Build t from exactly one of utc ("YYYY-MM-DDTHH:MM:SS[.fff][Z]") or
  * mjd_tt (decimal text) and dut1 text (seconds, NULL = 0).  mjd_tt may be

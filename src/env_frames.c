@@ -37,28 +37,22 @@ int env_frames(int argc, char **argv)
 		{ NULL },
 	};
 	GOptionContext *ctx = g_option_context_new("- transform a position between GCRF, ITRF and TEME");
+	g_option_context_set_description(ctx, "Exit status: 0 ok, 2 bad input.\n"
+						 "Example: umbra env frames --utc 2004-04-06T07:51:28.386009 --itrf -1033479.383,7901295.2754,6380356.5958");
 	g_option_context_set_summary(ctx,
 		"Give exactly one of --itrf, --gcrf, --teme.  Prints r_gcrf_m, r_itrf_m, r_teme_m\n"
 		"(and v_*_m_s with --velocity) and the WGS84 geodetic latitude/longitude (deg) and\n"
 		"height (m) of the point.  GCRF <-> ITRF: IAU 2006/2000A CIO based (ERFA), with the\n"
 		"EOP when given; TEME: GMST 1982 (Vallado et al. 2006).");
 	g_option_context_add_main_entries(ctx, entries, NULL);
-	GError *gerr = NULL;
 	int rc = TOOL_EXIT_USAGE, nin;
 	struct umb_time t;
 	struct umb_eop eop = { 0 };
 	double dut1 = 0.0, r[3], v[3], ri[3], re[3], rt[3], vi[3], ve[3], vt[3];
 	const char *which;
 
-	if (!g_option_context_parse(ctx, &argc, &argv, &gerr)) {
-		tool_fail(CMD, "%s", gerr->message);
-		g_error_free(gerr);
+	if (env_parse_options(CMD, ctx, &argc, &argv))
 		goto out;
-	}
-	if (argc > 1) {
-		tool_fail(CMD, "unexpected argument '%s'", argv[1]);
-		goto out;
-	}
 	nin = (o_itrf != NULL) + (o_gcrf != NULL) + (o_teme != NULL);
 	if (nin != 1) {
 		tool_fail(CMD, "give exactly one of --itrf, --gcrf, --teme (see --help)");

@@ -7,6 +7,7 @@
 #include "umbra/gravity.h"
 
 #include "env.h"
+#include "env_epoch.h"
 #include "json.h"
 #include "tool.h"
 
@@ -34,6 +35,8 @@ int env_gravity(int argc, char **argv)
 		{ NULL },
 	};
 	GOptionContext *ctx = g_option_context_new("- spherical-harmonic gravity field");
+	g_option_context_set_description(ctx, "Exit status: 0 ok, 2 bad input.\n"
+						 "Example: umbra env gravity --model data/gravity/JGM3.gfc --degree 8 --ecef 7000000,0,0");
 	g_option_context_set_summary(ctx,
 		"Prints accel_m_s2 (grad U, Earth-fixed axes), potential_m2_s2 (U, positive,\n"
 		"GM/r for a point mass) and gradient_s2 (grad grad U, 3x3) of a fully normalised\n"
@@ -42,7 +45,6 @@ int env_gravity(int argc, char **argv)
 		"--gm 3.986004415e14 --radius 6378136.3 (EGM2008) or --gm 3.986004418e14\n"
 		"--radius 6378136.3 (EGM96).");
 	g_option_context_add_main_entries(ctx, entries, NULL);
-	GError *gerr = NULL;
 	int rc = TOOL_EXIT_USAGE;
 	struct umb_gravity_model *model = NULL;
 	struct umb_gravity_workspace ws;
@@ -51,15 +53,8 @@ int env_gravity(int argc, char **argv)
 	enum umb_gravity_method method = UMB_GRAVITY_PINES;
 
 	memset(&ws, 0, sizeof ws);
-	if (!g_option_context_parse(ctx, &argc, &argv, &gerr)) {
-		tool_fail(CMD, "%s", gerr->message);
-		g_error_free(gerr);
+	if (env_parse_options(CMD, ctx, &argc, &argv))
 		goto out;
-	}
-	if (argc > 1) {
-		tool_fail(CMD, "unexpected argument '%s'", argv[1]);
-		goto out;
-	}
 	if (!o_model || !o_ecef || o_degree < 0) {
 		tool_fail(CMD, "--model, --degree and --ecef are required (see --help)");
 		goto out;

@@ -7,6 +7,7 @@
 #include "umbra/harris_priester.h"
 
 #include "env.h"
+#include "env_epoch.h"
 #include "json.h"
 #include "tool.h"
 
@@ -26,25 +27,19 @@ int env_harris_priester(int argc, char **argv)
 		{ NULL },
 	};
 	GOptionContext *ctx = g_option_context_new("- modified Harris-Priester atmosphere density");
+	g_option_context_set_description(ctx, "Exit status: 0 ok, 2 bad input.\n"
+						 "Example: umbra env harris-priester --r-sun 1.496e11,0,0 --r-sat 6778137,0,0");
 	g_option_context_set_summary(ctx,
 		"Prints rho_kg_m3 (kg/m^3) from the Montenbruck & Gill table 3.8 (mean solar activity,\n"
 		"100..1000 km geodetic height; above 1000 km the density is 0 and above_table is true).");
 	g_option_context_add_main_entries(ctx, entries, NULL);
-	GError *gerr = NULL;
 	int rc = TOOL_EXIT_USAGE;
 	double r_sun[3], r_sat[3], rho;
 	int flags = 0;
 	struct umb_err err = { 0 };
 
-	if (!g_option_context_parse(ctx, &argc, &argv, &gerr)) {
-		tool_fail(CMD, "%s", gerr->message);
-		g_error_free(gerr);
+	if (env_parse_options(CMD, ctx, &argc, &argv))
 		goto out;
-	}
-	if (argc > 1) {
-		tool_fail(CMD, "unexpected argument '%s'", argv[1]);
-		goto out;
-	}
 	if (!o_sun || !o_sat) {
 		tool_fail(CMD, "--r-sun and --r-sat are required (see --help)");
 		goto out;

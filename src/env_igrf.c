@@ -12,6 +12,7 @@
 #include "umbra/time.h"
 
 #include "env.h"
+#include "env_epoch.h"
 #include "json.h"
 #include "tool.h"
 
@@ -47,6 +48,8 @@ int env_igrf(int argc, char **argv)
 		{ NULL },
 	};
 	GOptionContext *ctx = g_option_context_new("- IGRF geomagnetic field");
+	g_option_context_set_description(ctx, "Exit status: 0 ok, 2 bad input.\n"
+						 "Example: umbra env igrf --year 2020.5 --geodetic 45,10,400");
 	g_option_context_set_summary(ctx,
 		"Prints north_nT, east_nT, down_nT (X, Y, Z in the geodetic or geocentric local\n"
 		"frame of the input), total_nT, horizontal_nT, inclination_deg, declination_deg,\n"
@@ -55,22 +58,14 @@ int env_igrf(int argc, char **argv)
 		"--utc is converted to a decimal year of the UTC calendar and also gives\n"
 		"b_gcrf_nT (GCRF vector, IAU 2006/2000A, without EOP).");
 	g_option_context_add_main_entries(ctx, entries, NULL);
-	GError *gerr = NULL;
 	int rc = TOOL_EXIT_USAGE;
 	struct umb_igrf *model = NULL;
 	struct umb_err err = { 0 };
 	double year = 0, pos[3], dcm_ei[3][3];
 	int have_dcm = 0;
 
-	if (!g_option_context_parse(ctx, &argc, &argv, &gerr)) {
-		tool_fail(CMD, "%s", gerr->message);
-		g_error_free(gerr);
+	if (env_parse_options(CMD, ctx, &argc, &argv))
 		goto out;
-	}
-	if (argc > 1) {
-		tool_fail(CMD, "unexpected argument '%s'", argv[1]);
-		goto out;
-	}
 	if (!o_utc == !o_year) {
 		tool_fail(CMD, "give exactly one of --utc or --year (see --help)");
 		goto out;

@@ -13,6 +13,7 @@
 #include "umbra/time.h"
 
 #include "env.h"
+#include "env_epoch.h"
 #include "json.h"
 #include "tool.h"
 
@@ -63,13 +64,14 @@ int env_msis(int argc, char **argv)
 		{ NULL },
 	};
 	GOptionContext *ctx = g_option_context_new("- NRLMSISE-00 neutral atmosphere at one point");
+	g_option_context_set_description(ctx, "Exit status: 0 ok, 2 bad input.\n"
+						 "Example: umbra env msis --utc 2026-08-21T04:30:00 --alt-km 400 --lat 60 --lon -70");
 	g_option_context_set_summary(ctx,
 		"Prints rho_kg_m3 (GTD7), rho_eff_kg_m3 (GTD7D, with anomalous O), t_exo_K, t_K and the\n"
 		"number densities n_he_m3, n_o_m3, n_n2_m3, n_o2_m3, n_ar_m3, n_h_m3, n_n_m3, n_anom_o_m3.\n"
 		"Either --doy --sec --f107a --f107 --ap (or --ap-array), or --utc with the indices from the\n"
 		"space-weather file (explicit --f107a/--f107/--ap/--ap-array override them).");
 	g_option_context_add_main_entries(ctx, entries, NULL);
-	GError *gerr = NULL;
 	int rc = TOOL_EXIT_USAGE;
 	struct umb_sw *sw = NULL;
 	struct umb_err err = { 0 };
@@ -80,15 +82,8 @@ int env_msis(int argc, char **argv)
 
 	memset(&in, 0, sizeof in);
 	umb_nrlmsise_init(&m);
-	if (!g_option_context_parse(ctx, &argc, &argv, &gerr)) {
-		tool_fail(CMD, "%s", gerr->message);
-		g_error_free(gerr);
+	if (env_parse_options(CMD, ctx, &argc, &argv))
 		goto out;
-	}
-	if (argc > 1) {
-		tool_fail(CMD, "unexpected argument '%s'", argv[1]);
-		goto out;
-	}
 	if (!o_alt || !o_lat || !o_lon) {
 		tool_fail(CMD, "--alt-km, --lat and --lon are required (see --help)");
 		goto out;

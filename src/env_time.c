@@ -25,26 +25,20 @@ int env_time(int argc, char **argv)
 		{ NULL },
 	};
 	GOptionContext *ctx = g_option_context_new("- time scales of a UTC epoch");
+	g_option_context_set_description(ctx, "Exit status: 0 ok, 2 bad input.\n"
+						 "Example: umbra env time --utc 2020-01-01T12:00:00 --dut1 -0.177");
 	g_option_context_set_summary(ctx,
 		"Prints the epoch as MJD in UTC, TAI, TT, UT1 (UTC + dUT1) and TDB, two-part Julian\n"
 		"dates (ERFA style), TAI-UTC (leap seconds from ERFA), day of year, seconds of day,\n"
 		"decimal year, GMST (IAU 2006 and IAU 1982) and the Earth rotation angle in radians.");
 	g_option_context_add_main_entries(ctx, entries, NULL);
-	GError *gerr = NULL;
 	int rc = TOOL_EXIT_USAGE, doy;
 	struct umb_time t;
 	double sod, dy;
 	char iso[64];
 
-	if (!g_option_context_parse(ctx, &argc, &argv, &gerr)) {
-		tool_fail(CMD, "%s", gerr->message);
-		g_error_free(gerr);
+	if (env_parse_options(CMD, ctx, &argc, &argv))
 		goto out;
-	}
-	if (argc > 1) {
-		tool_fail(CMD, "unexpected argument '%s'", argv[1]);
-		goto out;
-	}
 	if (!o_utc) {
 		tool_fail(CMD, "--utc is required (see --help)");
 		goto out;

@@ -10,44 +10,6 @@
 
 #include "testutil.h"
 
-/* Run umbra with args (NULL-terminated); returns the exit status, stdout in *out. */
-static int run(char **out, const char *first, ...)
-{
-	GPtrArray *argv = g_ptr_array_new();
-	va_list ap;
-	gchar *sout = NULL, *serr = NULL;
-	gint status = -1;
-	GError *e = NULL;
-
-	g_ptr_array_add(argv, (gpointer)umb_test_exe());
-	va_start(ap, first);
-	for (const char *a = first; a; a = va_arg(ap, const char *))
-		g_ptr_array_add(argv, (gpointer)a);
-	va_end(ap);
-	g_ptr_array_add(argv, NULL);
-	/* in sanitizer builds, leaks inside libOSMesa (--png) are not ours */
-	char *supp = umb_test_src_path("tests/lsan-osmesa.supp");
-	char *lsan = g_strdup_printf("suppressions=%s", supp);
-	gchar **envp = g_environ_setenv(g_get_environ(), "LSAN_OPTIONS", lsan, TRUE);
-	if (!g_spawn_sync(NULL, (gchar **)argv->pdata, envp, G_SPAWN_DEFAULT, NULL, NULL, &sout, &serr,
-			  &status, &e))
-		g_error("spawn: %s", e->message);
-	g_strfreev(envp);
-	g_free(lsan);
-	g_free(supp);
-	g_ptr_array_free(argv, TRUE);
-	if (serr && *serr)
-		g_test_message("stderr: %s", serr);
-	g_free(serr);
-	if (out)
-		*out = sout;
-	else
-		g_free(sout);
-	if (!WIFEXITED(status))
-		g_error("umbra did not exit normally (crash?)");
-	return WEXITSTATUS(status);
-}
-
 /* Integers of the JSON array after "key": (first occurrence from p). */
 static GArray *json_ints(const char *p, const char *key)
 {
@@ -154,7 +116,7 @@ static void test_fig4(void)
 	char *png1 = g_build_filename(d, "flipped.png", NULL), *png2 = g_build_filename(d, "fixed.png", NULL);
 	char *out = NULL;
 
-	g_assert_cmpint(run(&out, "check", flipped, "--json", "--png", png1, "-q", NULL), ==, 1);
+	g_assert_cmpint(umb_test_run(&out, NULL, "check", flipped, "--json", "--png", png1, "-q", NULL), ==, 1);
 	GArray *inward = json_ints(out, "inward");
 	g_assert_cmpuint(inward->len, ==, 2);
 	g_assert_cmpint(g_array_index(inward, long, 0), ==, 2);
@@ -166,7 +128,7 @@ static void test_fig4(void)
 	g_assert_true(is_png(png1));
 	g_free(out);
 
-	g_assert_cmpint(run(&out, "fix", flipped, "-o", fixed, "--json", "-q", NULL), ==, 0);
+	g_assert_cmpint(umb_test_run(&out, NULL, "fix", flipped, "-o", fixed, "--json", "-q", NULL), ==, 0);
 	GArray *fl = json_ints(out, "flipped");
 	g_assert_cmpuint(fl->len, ==, 2);
 	g_assert_cmpint(g_array_index(fl, long, 0) + g_array_index(fl, long, 1), ==, 5);
@@ -174,8 +136,8 @@ static void test_fig4(void)
 	g_free(out);
 
 	char *ref = NULL;
-	g_assert_cmpint(run(&ref, "check", good, "--json", "-q", NULL), ==, 0);
-	g_assert_cmpint(run(&out, "check", fixed, "--json", "--png", png2, "-q", NULL), ==, 0);
+	g_assert_cmpint(umb_test_run(&ref, NULL, "check", good, "--json", "-q", NULL), ==, 0);
+	g_assert_cmpint(umb_test_run(&out, NULL, "check", fixed, "--json", "--png", png2, "-q", NULL), ==, 0);
 	g_assert_cmpuint(json_len(out, "inward"), ==, 0);
 	for (int dir = 0; dir < 6; dir++) {
 		g_assert_cmpint((int)json_num(out, "lit", dir), ==, (int)json_num(ref, "lit", dir));
@@ -205,7 +167,7 @@ static void test_json_contract(void)
 		"\"dir\":", "\"lit\":", "\"shadowed\":", "\"back\":", "\"lit_area_m2\":",
 		"\"facet_list\":", "\"index\":", "\"normal\":", "\"material\":", "\"class\":",
 		"\"lit_fraction\":", "\"lit_centroid\":" };
-	g_assert_cmpint(run(&out, "check", path, "--json", "--facets", "-q", NULL), ==, 0);
+	g_assert_cmpint(umb_test_run(&out, NULL, "check", path, "--json", "--facets", "-q", NULL), ==, 0);
 	for (size_t i = 0; i < G_N_ELEMENTS(keys); i++)
 		g_assert_nonnull(strstr(out, keys[i]));
 	g_assert_cmpint((int)json_num(out, "facets", 0), ==, 36);
@@ -247,7 +209,7 @@ static void test_plate_shadow(void)
 {
 	char *path = umb_test_src_path("meshes/generated/plate_shadow.obj");
 	char *out = NULL;
-	g_assert_cmpint(run(&out, "check", path, "--dir", "0,0,1", "--json", "--facets", "-q", NULL),
+	g_assert_cmpint(umb_test_run(&out, NULL, "check", path, "--dir", "0,0,1", "--json", "--facets", "-q", NULL),
 			==, 1 /* open edges: single-sided plates */);
 	const char *fl = strstr(out, "\"facet_list\":");
 	double f0 = json_num(fl, "lit_fraction", 0), f1 = json_num(fl, "lit_fraction", 1);
@@ -351,14 +313,14 @@ static void test_real_model_restored(void)
 	g_assert_true(g_file_set_contents(bad, s->str, (gssize)s->len, NULL));
 	g_string_free(s, TRUE);
 
-	g_assert_cmpint(run(&out, "check", bad, "--json", "-q", NULL), ==, 1);
+	g_assert_cmpint(umb_test_run(&out, NULL, "check", bad, "--json", "-q", NULL), ==, 1);
 	GArray *in = json_ints(out, "inward");
 	g_assert_cmpuint(in->len, ==, G_N_ELEMENTS(want));
 	for (size_t i = 0; i < G_N_ELEMENTS(want); i++)
 		g_assert_cmpint(g_array_index(in, long, i), ==, want[i]);
 	g_array_free(in, TRUE);
 	g_free(out);
-	g_assert_cmpint(run(&out, "fix", bad, "-o", fixed, "--json", "-q", NULL), ==, 0);
+	g_assert_cmpint(umb_test_run(&out, NULL, "fix", bad, "-o", fixed, "--json", "-q", NULL), ==, 0);
 	GArray *fl = json_ints(out, "flipped");
 	g_assert_cmpuint(fl->len, ==, G_N_ELEMENTS(want));
 	g_array_free(fl, TRUE);
@@ -378,7 +340,7 @@ static void test_real_model_restored(void)
 	}
 	g_array_free(t0, TRUE);
 	g_array_free(t1, TRUE);
-	g_assert_cmpint(run(NULL, "check", fixed, "-q", NULL), ==, 0);
+	g_assert_cmpint(umb_test_run(NULL, NULL, "check", fixed, "-q", NULL), ==, 0);
 	g_free(bad);
 	g_free(fixed);
 	rm_dir(d);
@@ -394,32 +356,32 @@ static void test_bad_input(void)
 	char *deep = g_build_filename(d, "no", "such", "dir", "out.obj", NULL);
 
 	g_assert_true(g_file_set_contents(empty, "", 0, NULL));
-	g_assert_cmpint(run(NULL, "check", NULL), ==, 2);
-	g_assert_cmpint(run(NULL, "check", sat, "--dir", "0,0,0", NULL), ==, 2);
-	g_assert_cmpint(run(NULL, "check", sat, "--dir", "1,2", NULL), ==, 2);
-	g_assert_cmpint(run(NULL, "check", sat, "--dir", "nan,0,1", NULL), ==, 2);
-	g_assert_cmpint(run(NULL, "check", sat, "--spacing", "-1", NULL), ==, 2);
-	g_assert_cmpint(run(NULL, "check", sat, "--facets", NULL), ==, 2);
-	g_assert_cmpint(run(NULL, "check", missing, NULL), ==, 2);
-	g_assert_cmpint(run(NULL, "check", empty, NULL), ==, 2);
-	g_assert_cmpint(run(NULL, "check", sat, "--png", deep, NULL), ==, 2);
-	g_assert_cmpint(run(NULL, "check", "--help", NULL), ==, 0);
-	g_assert_cmpint(run(NULL, "fix", "--help", NULL), ==, 0);
+	g_assert_cmpint(umb_test_run(NULL, NULL, "check", NULL), ==, 2);
+	g_assert_cmpint(umb_test_run(NULL, NULL, "check", sat, "--dir", "0,0,0", NULL), ==, 2);
+	g_assert_cmpint(umb_test_run(NULL, NULL, "check", sat, "--dir", "1,2", NULL), ==, 2);
+	g_assert_cmpint(umb_test_run(NULL, NULL, "check", sat, "--dir", "nan,0,1", NULL), ==, 2);
+	g_assert_cmpint(umb_test_run(NULL, NULL, "check", sat, "--spacing", "-1", NULL), ==, 2);
+	g_assert_cmpint(umb_test_run(NULL, NULL, "check", sat, "--facets", NULL), ==, 2);
+	g_assert_cmpint(umb_test_run(NULL, NULL, "check", missing, NULL), ==, 2);
+	g_assert_cmpint(umb_test_run(NULL, NULL, "check", empty, NULL), ==, 2);
+	g_assert_cmpint(umb_test_run(NULL, NULL, "check", sat, "--png", deep, NULL), ==, 2);
+	g_assert_cmpint(umb_test_run(NULL, NULL, "check", "--help", NULL), ==, 0);
+	g_assert_cmpint(umb_test_run(NULL, NULL, "fix", "--help", NULL), ==, 0);
 	g_assert_cmpint(count_files(d), ==, 1);
 
-	g_assert_cmpint(run(NULL, "fix", sat, NULL), ==, 2);                     /* no -o */
-	g_assert_cmpint(run(NULL, "fix", sat, "-o", deep, NULL), ==, 2);         /* unwritable */
-	g_assert_cmpint(run(NULL, "fix", sat, "-o", d, NULL), ==, 2);            /* a directory */
-	g_assert_cmpint(run(NULL, "fix", sat, "-o", o, "--only", "36", NULL), ==, 2); /* no facet 36 */
-	g_assert_cmpint(run(NULL, "fix", sat, "-o", o, "--only", "1,x", NULL), ==, 2);
-	g_assert_cmpint(run(NULL, "fix", empty, "-o", o, NULL), ==, 2);
+	g_assert_cmpint(umb_test_run(NULL, NULL, "fix", sat, NULL), ==, 2);                     /* no -o */
+	g_assert_cmpint(umb_test_run(NULL, NULL, "fix", sat, "-o", deep, NULL), ==, 2);         /* unwritable */
+	g_assert_cmpint(umb_test_run(NULL, NULL, "fix", sat, "-o", d, NULL), ==, 2);            /* a directory */
+	g_assert_cmpint(umb_test_run(NULL, NULL, "fix", sat, "-o", o, "--only", "36", NULL), ==, 2); /* no facet 36 */
+	g_assert_cmpint(umb_test_run(NULL, NULL, "fix", sat, "-o", o, "--only", "1,x", NULL), ==, 2);
+	g_assert_cmpint(umb_test_run(NULL, NULL, "fix", empty, "-o", o, NULL), ==, 2);
 	char *xyz = g_build_filename(d, "out.xyz", NULL);
-	g_assert_cmpint(run(NULL, "fix", sat, "-o", xyz, NULL), ==, 2);          /* unknown format */
+	g_assert_cmpint(umb_test_run(NULL, NULL, "fix", sat, "-o", xyz, NULL), ==, 2);          /* unknown format */
 	g_free(xyz);
 	g_assert_cmpint(count_files(d), ==, 1); /* only empty.obj: nothing written or left behind */
 	/* --only on a correct model flips those facets: exit 1, they are now suspects */
 	char *out = NULL;
-	g_assert_cmpint(run(&out, "fix", sat, "-o", o, "--only", "5,7", "--json", "-q", NULL), ==, 1);
+	g_assert_cmpint(umb_test_run(&out, NULL, "fix", sat, "-o", o, "--only", "5,7", "--json", "-q", NULL), ==, 1);
 	g_assert_cmpuint(json_len(out, "remaining"), ==, 2);
 	g_free(out);
 	g_free(o);

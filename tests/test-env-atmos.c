@@ -5,26 +5,6 @@
 #include <string.h>
 #include <glib/gstdio.h>
 
-/* Run umbra with the NULL-terminated args; returns the exit status. */
-static int run(char **out, char **errout, const char *first, ...)
-{
-	GPtrArray *a = g_ptr_array_new();
-	va_list ap;
-	g_ptr_array_add(a, (gpointer)umb_test_exe());
-	va_start(ap, first);
-	for (const char *s = first; s; s = va_arg(ap, const char *))
-		g_ptr_array_add(a, (gpointer)s);
-	va_end(ap);
-	g_ptr_array_add(a, NULL);
-	int status = -1;
-	GError *gerr = NULL;
-	if (!g_spawn_sync(NULL, (char **)a->pdata, NULL, G_SPAWN_DEFAULT, NULL, NULL, out, errout,
-			  &status, &gerr))
-		g_error("spawn: %s", gerr->message);
-	g_ptr_array_free(a, TRUE);
-	return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
 /* Number after "key": in the JSON text. */
 static double key(const char *json, const char *k)
 {
@@ -52,10 +32,10 @@ static void test_msis_dist17(void)
 	for (size_t i = 0; i < G_N_ELEMENTS(c); i++) {
 		char *out = NULL, *err = NULL;
 		int rc = c[i].extra
-			 ? run(&out, &err, "env", "msis", "--doy", "172", "--sec", "29000", "--alt-km", c[i].alt,
+			 ? umb_test_run(&out, &err, "env", "msis", "--doy", "172", "--sec", "29000", "--alt-km", c[i].alt,
 			       "--lat", "60", "--lon", "-70", "--lst", "16", "--f107a", "150", "--f107", "150",
 			       "--ap", "4", "--ap-array", c[i].extra, NULL)
-			 : run(&out, &err, "env", "msis", "--doy", "172", "--sec", "29000", "--alt-km", c[i].alt,
+			 : umb_test_run(&out, &err, "env", "msis", "--doy", "172", "--sec", "29000", "--alt-km", c[i].alt,
 			       "--lat", "60", "--lon", "-70", "--lst", "16", "--f107a", "150", "--f107", "150",
 			       "--ap", "4", "--json", NULL);
 		if (rc != 0)
@@ -79,7 +59,7 @@ static void test_msis_dist17(void)
 static void test_msis_utc(void)
 {
 	char *out = NULL, *err = NULL;
-	int rc = run(&out, &err, "env", "msis", "--utc", "2026-08-21T04:30:00", "--alt-km", "400",
+	int rc = umb_test_run(&out, &err, "env", "msis", "--utc", "2026-08-21T04:30:00", "--alt-km", "400",
 		     "--lat", "60", "--lon", "-70", NULL);
 	if (rc != 0)
 		g_error("rc %d: %s", rc, err);
@@ -92,7 +72,7 @@ static void test_msis_utc(void)
 	g_free(out);
 	g_free(err);
 	/* with switch 9 = -1 the Ap history of the file is used and printed */
-	rc = run(&out, &err, "env", "msis", "--utc", "2026-08-21T04:30:00", "--alt-km", "400",
+	rc = umb_test_run(&out, &err, "env", "msis", "--utc", "2026-08-21T04:30:00", "--alt-km", "400",
 		 "--lat", "60", "--lon", "-70", "--switch", "9=-1", NULL);
 	if (rc != 0)
 		g_error("rc %d: %s", rc, err);
@@ -109,12 +89,12 @@ static void test_hp(void)
 	const double au = 1.495978707e11, lag = 0.523599;
 	char *sun = g_strdup_printf("%.17g,%.17g,0", au * cos(-lag), au * sin(-lag));
 	char *out = NULL, *err = NULL;
-	g_assert_cmpint(run(&out, &err, "env", "harris-priester", "--r-sun", sun, "--r-sat", "6778137,0,0",
+	g_assert_cmpint(umb_test_run(&out, &err, "env", "harris-priester", "--r-sun", sun, "--r-sat", "6778137,0,0",
 			    "--n", "6", NULL), ==, 0);
 	umb_assert_rel(key(out, "rho_kg_m3"), 7.492e-12, 1e-12, "apex");
 	g_free(out);
 	g_free(err);
-	g_assert_cmpint(run(&out, &err, "env", "harris-priester", "--r-sun", sun, "--r-sat", "-6778137,0,0",
+	g_assert_cmpint(umb_test_run(&out, &err, "env", "harris-priester", "--r-sun", sun, "--r-sat", "-6778137,0,0",
 			    NULL), ==, 0);
 	umb_assert_rel(key(out, "rho_kg_m3"), 2.249e-12, 1e-12, "antapex");
 	g_free(out);
@@ -134,20 +114,10 @@ static void expect_fail(const char *needle, ...)
 	va_end(ap);
 	args[n] = NULL;
 	char *out = NULL, *err = NULL;
-	char **argv = g_new0(char *, n + 2);
-	argv[0] = (char *)umb_test_exe();
-	for (int i = 0; i < n; i++)
-		argv[i + 1] = (char *)args[i];
-	int status;
-	GError *gerr = NULL;
-	if (!g_spawn_sync(NULL, argv, NULL, G_SPAWN_DEFAULT, NULL, NULL, &out, &err, &status, &gerr))
-		g_error("spawn: %s", gerr->message);
-	g_assert_true(WIFEXITED(status));
-	g_assert_cmpint(WEXITSTATUS(status), ==, 2);
+	g_assert_cmpint(umb_test_run_argv(&out, &err, args), ==, 2);
 	if (!strstr(err, needle))
 		g_error("stderr '%s' lacks '%s'", err, needle);
 	g_assert_cmpstr(out, ==, "");
-	g_free(argv);
 	g_free(out);
 	g_free(err);
 }
@@ -193,11 +163,11 @@ static void test_bad_input(void)
 static void test_help(void)
 {
 	char *out = NULL, *err = NULL;
-	g_assert_cmpint(run(&out, &err, "env", "msis", "--help", NULL), ==, 0);
+	g_assert_cmpint(umb_test_run(&out, &err, "env", "msis", "--help", NULL), ==, 0);
 	g_assert_nonnull(strstr(out, "--ap-array"));
 	g_free(out);
 	g_free(err);
-	g_assert_cmpint(run(&out, &err, "env", "harris-priester", "--help", NULL), ==, 0);
+	g_assert_cmpint(umb_test_run(&out, &err, "env", "harris-priester", "--help", NULL), ==, 0);
 	g_assert_nonnull(strstr(out, "--r-sun"));
 	g_free(out);
 	g_free(err);

@@ -15,22 +15,11 @@ struct run {
 	char *out, *err;
 };
 
+/* umb_test_run_argv into a struct run (a crash fails the test). */
 static struct run run_umbra(const char *const *args)
 {
 	struct run r = { 0 };
-	GPtrArray *argv = g_ptr_array_new();
-	GError *e = NULL;
-	int wait;
-	g_ptr_array_add(argv, (char *)umb_test_exe());
-	for (const char *const *a = args; *a; a++)
-		g_ptr_array_add(argv, (char *)*a);
-	g_ptr_array_add(argv, NULL);
-	if (!g_spawn_sync(NULL, (char **)argv->pdata, NULL, G_SPAWN_DEFAULT, NULL, NULL, &r.out,
-			  &r.err, &wait, &e))
-		g_error("cannot run %s: %s", umb_test_exe(), e->message);
-	r.status = g_spawn_check_wait_status(wait, NULL) ? 0 :
-		   (WIFEXITED(wait) ? WEXITSTATUS(wait) : -1);
-	g_ptr_array_free(argv, TRUE);
+	r.status = umb_test_run_argv(&r.out, &r.err, args);
 	return r;
 }
 

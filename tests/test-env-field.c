@@ -5,25 +5,6 @@
 #include <string.h>
 #include <glib/gstdio.h>
 
-static int run(char **out, char **errout, const char *first, ...)
-{
-	GPtrArray *a = g_ptr_array_new();
-	va_list ap;
-	g_ptr_array_add(a, (gpointer)umb_test_exe());
-	va_start(ap, first);
-	for (const char *s = first; s; s = va_arg(ap, const char *))
-		g_ptr_array_add(a, (gpointer)s);
-	va_end(ap);
-	g_ptr_array_add(a, NULL);
-	int status = -1;
-	GError *gerr = NULL;
-	if (!g_spawn_sync(NULL, (char **)a->pdata, NULL, G_SPAWN_DEFAULT, NULL, NULL, out, errout,
-			  &status, &gerr))
-		g_error("spawn: %s", gerr->message);
-	g_ptr_array_free(a, TRUE);
-	return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
 /* i-th number of the value after "key": (a number or a possibly nested array). */
 static double num(const char *json, const char *k, int i)
 {
@@ -82,7 +63,7 @@ static void test_gravity_j2(void)
 	const char *methods[] = { "legendre", "pines" };
 	for (int m = 0; m < 2; m++) {
 		char *out = NULL, *err = NULL;
-		int rc = run(&out, &err, "env", "gravity", "--model", path, "--degree", "2", "--order", "0",
+		int rc = umb_test_run(&out, &err, "env", "gravity", "--model", path, "--degree", "2", "--order", "0",
 			     "--ecef", "3000e3,-4000e3,5000e3", "--gm", "3.986004418e14", "--radius", "6378136.3",
 			     "--method", methods[m], NULL);
 		g_assert_cmpint(rc, ==, 0);
@@ -109,7 +90,7 @@ static void test_gravity_j2(void)
 static void test_igrf_row(void)
 {
 	char *out = NULL, *err = NULL;
-	int rc = run(&out, &err, "env", "igrf", "--year", "1900.0", "--geodetic", "22.0,165.11,232.32", NULL);
+	int rc = umb_test_run(&out, &err, "env", "igrf", "--year", "1900.0", "--geodetic", "22.0,165.11,232.32", NULL);
 	g_assert_cmpint(rc, ==, 0);
 	const double ok[3] = { 27505.75351, 3089.91355, 16985.87684 };
 	const char *keys[3] = { "north_nT", "east_nT", "down_nT" };
@@ -124,10 +105,10 @@ static void test_igrf_row(void)
 	g_free(err);
 	/* --utc gives the same as the equivalent decimal year (2020-07-02T00:00 = 2020.5) */
 	char *o1 = NULL, *o2 = NULL;
-	g_assert_cmpint(run(&o1, &err, "env", "igrf", "--utc", "2020-07-02T00:00:00", "--geocentric",
+	g_assert_cmpint(umb_test_run(&o1, &err, "env", "igrf", "--utc", "2020-07-02T00:00:00", "--geocentric",
 			    "-30,20,7000", NULL), ==, 0);
 	g_free(err);
-	g_assert_cmpint(run(&o2, &err, "env", "igrf", "--year", "2020.5", "--geocentric", "-30,20,7000", NULL), ==, 0);
+	g_assert_cmpint(umb_test_run(&o2, &err, "env", "igrf", "--year", "2020.5", "--geocentric", "-30,20,7000", NULL), ==, 0);
 	g_free(err);
 	umb_assert_abs(num(o1, "total_nT", 0), num(o2, "total_nT", 0), 1e-9, "--utc vs --year");
 	/* the GCRF vector is a rotation of the Earth-fixed one */
@@ -159,36 +140,36 @@ static void test_bad_input(void)
 	char *bad = g_build_filename(g_get_tmp_dir(), "umbra-test-bad-gravity.gfc", NULL);
 	g_file_set_contents(bad, "end_of_head\ngfc 2 0 -4.8e-4 0\ngfc 2 1 nan 0\n", -1, NULL);
 	int rc;
-	rc = run(&out, &err, "env", "gravity", "--model", jgm, "--degree", "71", "--ecef", "7e6,0,0", NULL);
+	rc = umb_test_run(&out, &err, "env", "gravity", "--model", jgm, "--degree", "71", "--ecef", "7e6,0,0", NULL);
 	expect_usage("degree too high", rc, out, err, "exceeds");
-	rc = run(&out, &err, "env", "gravity", "--model", bad, "--degree", "2", "--ecef", "7e6,0,0",
+	rc = umb_test_run(&out, &err, "env", "gravity", "--model", bad, "--degree", "2", "--ecef", "7e6,0,0",
 		 "--gm", "3.986e14", "--radius", "6378136.3", NULL);
 	expect_usage("NaN coefficient", rc, out, err, ":3:");
-	rc = run(&out, &err, "env", "gravity", "--model", jgm, "--degree", "4", "--ecef", "7e6,0", NULL);
+	rc = umb_test_run(&out, &err, "env", "gravity", "--model", jgm, "--degree", "4", "--ecef", "7e6,0", NULL);
 	expect_usage("short position", rc, out, err, "--ecef");
-	rc = run(&out, &err, "env", "gravity", "--model", jgm, "--degree", "4", "--ecef", "0,0,0", NULL);
+	rc = umb_test_run(&out, &err, "env", "gravity", "--model", jgm, "--degree", "4", "--ecef", "0,0,0", NULL);
 	expect_usage("origin", rc, out, err, "origin");
-	rc = run(&out, &err, "env", "igrf", "--year", "2020", "--geodetic", "95,0,0", NULL);
+	rc = umb_test_run(&out, &err, "env", "igrf", "--year", "2020", "--geodetic", "95,0,0", NULL);
 	expect_usage("latitude", rc, out, err, "latitude");
-	rc = run(&out, &err, "env", "igrf", "--year", "1850", "--geodetic", "45,0,0", NULL);
+	rc = umb_test_run(&out, &err, "env", "igrf", "--year", "1850", "--geodetic", "45,0,0", NULL);
 	expect_usage("date", rc, out, err, "1900");
-	rc = run(&out, &err, "env", "igrf", "--year", "2020", "--geocentric", "45,0,5000", NULL);
+	rc = umb_test_run(&out, &err, "env", "igrf", "--year", "2020", "--geocentric", "45,0,5000", NULL);
 	expect_usage("radius", rc, out, err, "below");
-	rc = run(&out, &err, "env", "igrf", "--utc", "2020-13-01T00:00:00", "--geodetic", "45,0,0", NULL);
+	rc = umb_test_run(&out, &err, "env", "igrf", "--utc", "2020-13-01T00:00:00", "--geodetic", "45,0,0", NULL);
 	expect_usage("bad utc", rc, out, err, "--utc");
-	rc = run(&out, &err, "env", "igrf", "--year", "2020", "--geodetic", "45,0,0", "--model", bad, NULL);
+	rc = umb_test_run(&out, &err, "env", "igrf", "--year", "2020", "--geodetic", "45,0,0", "--model", bad, NULL);
 	expect_usage("malformed igrf file", rc, out, err, "--model");
 	/* after the model end: flagged, not refused */
-	rc = run(&out, &err, "env", "igrf", "--year", "2032.5", "--geodetic", "45,0,0", NULL);
+	rc = umb_test_run(&out, &err, "env", "igrf", "--year", "2032.5", "--geodetic", "45,0,0", NULL);
 	g_assert_cmpint(rc, ==, 0);
 	g_assert_true(flag(out, "extrapolated"));
 	g_assert_nonnull(strstr(err, "extrapolated"));
 	g_free(out);
 	g_free(err);
-	g_assert_cmpint(run(&out, &err, "env", "gravity", "--help", NULL), ==, 0);
+	g_assert_cmpint(umb_test_run(&out, &err, "env", "gravity", "--help", NULL), ==, 0);
 	g_free(out);
 	g_free(err);
-	g_assert_cmpint(run(&out, &err, "env", "igrf", "--help", NULL), ==, 0);
+	g_assert_cmpint(umb_test_run(&out, &err, "env", "igrf", "--help", NULL), ==, 0);
 	g_free(out);
 	g_free(err);
 	g_remove(bad);

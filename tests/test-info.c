@@ -1,47 +1,19 @@
 /* umbra info: report values, exit status 0/1/2, and bad input (each case a
  * clear message naming the file and element, exit 2, never a crash). */
-#include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include <glib.h>
 #include <glib/gstdio.h>
-#include <sys/wait.h>
 
 #include "testutil.h"
 
+/* One run of "umbra info ARGS..." (umb_test_run: relative mesh paths are under
+ * the source tree, a crash fails the test). */
 struct run {
 	char *out, *err;
 	int rc;
 };
-
-/* Run "umbra info ARGS..." (NULL-terminated); relative mesh paths are under the source tree. */
-static struct run run_info(const char *first, ...)
-{
-	GPtrArray *argv = g_ptr_array_new_with_free_func(g_free);
-	struct run r = { 0 };
-	GError *gerr = NULL;
-	int status = 0;
-	va_list ap;
-	char *top = umb_test_src_path(".");
-
-	g_ptr_array_add(argv, g_strdup(umb_test_exe()));
-	g_ptr_array_add(argv, g_strdup("info"));
-	va_start(ap, first);
-	for (const char *a = first; a; a = va_arg(ap, const char *))
-		g_ptr_array_add(argv, g_strdup(a));
-	va_end(ap);
-	g_ptr_array_add(argv, NULL);
-	if (!g_spawn_sync(top, (char **)argv->pdata, NULL, G_SPAWN_DEFAULT, NULL, NULL, &r.out, &r.err,
-			  &status, &gerr))
-		g_error("spawn: %s", gerr->message);
-	g_assert_true(WIFEXITED(status)); /* no crash, no signal */
-	r.rc = WEXITSTATUS(status);
-	g_test_message("rc %d, stderr: %s", r.rc, r.err);
-	g_ptr_array_free(argv, TRUE);
-	g_free(top);
-	return r;
-}
 
 static void run_free(struct run *r)
 {
@@ -70,8 +42,9 @@ static void has(const char *text, const char *frag)
 /* The generated satellite: exact geometry (meshes/generated/PROVENANCE.md). */
 static void test_sat(void)
 {
-	struct run r = run_info("meshes/generated/sat.obj", "--json", "--materials",
-				"meshes/generated/sat.materials.ini", NULL);
+	struct run r;
+	r.rc = umb_test_run(&r.out, &r.err, "info", "meshes/generated/sat.obj", "--json", "--materials",
+			    "meshes/generated/sat.materials.ini", NULL);
 	g_assert_cmpint(r.rc, ==, 0);
 	umb_assert_abs(json_num(r.out, "facets"), 36, 0, "facets");
 	umb_assert_abs(json_num(r.out, "components"), 3, 0, "components");
@@ -85,17 +58,17 @@ static void test_sat(void)
 	has(r.out, "\"unused_groups\": [\n    \"plate_*\"\n  ]");
 	run_free(&r);
 
-	r = run_info("meshes/generated/sat.obj", NULL);
+	r.rc = umb_test_run(&r.out, &r.err, "info", "meshes/generated/sat.obj", NULL);
 	g_assert_cmpint(r.rc, ==, 0);
 	has(r.out, "closed");
 	has(r.out, "1.58 m^3");
 	run_free(&r);
 
-	r = run_info("meshes/generated/sat.obj", "--json", "--unit", "mm", NULL);
+	r.rc = umb_test_run(&r.out, &r.err, "info", "meshes/generated/sat.obj", "--json", "--unit", "mm", NULL);
 	umb_assert_rel(json_num(r.out, "area_m2"), 16.24e-6, 1e-7, "area in mm");
 	run_free(&r);
 
-	r = run_info("--help", NULL);
+	r.rc = umb_test_run(&r.out, &r.err, "info", "--help", NULL);
 	g_assert_cmpint(r.rc, ==, 0);
 	has(r.out, "--materials");
 	run_free(&r);
@@ -108,19 +81,19 @@ static void test_problems(void)
 	char *ini = g_build_filename(dir, "partial.ini", NULL);
 	struct run r;
 
-	r = run_info("meshes/generated/box_open.obj", "--json", NULL);
+	r.rc = umb_test_run(&r.out, &r.err, "info", "meshes/generated/box_open.obj", "--json", NULL);
 	g_assert_cmpint(r.rc, ==, 1);
 	umb_assert_abs(json_num(r.out, "open_edges"), 4, 0, "open edges");
 	has(r.out, "\"closed\": false");
 	has(r.out, "\"volume_m3\": null");
 	run_free(&r);
 
-	r = run_info("meshes/generated/sat_flipped.obj", "--json", NULL);
+	r.rc = umb_test_run(&r.out, &r.err, "info", "meshes/generated/sat_flipped.obj", "--json", NULL);
 	g_assert_cmpint(r.rc, ==, 1);
 	umb_assert_abs(json_num(r.out, "inconsistent_edges"), 4, 0, "inconsistent edges");
 	run_free(&r);
 
-	r = run_info("meshes/generated/degenerate.obj", "--json", NULL);
+	r.rc = umb_test_run(&r.out, &r.err, "info", "meshes/generated/degenerate.obj", "--json", NULL);
 	g_assert_cmpint(r.rc, ==, 1);
 	umb_assert_abs(json_num(r.out, "degenerate"), 2, 0, "degenerate");
 	umb_assert_abs(json_num(r.out, "duplicate"), 1, 0, "duplicate");
@@ -128,14 +101,14 @@ static void test_problems(void)
 	has(r.err, "2 degenerate");
 	run_free(&r);
 
-	r = run_info("meshes/generated/degenerate.obj", "--strict", NULL);
+	r.rc = umb_test_run(&r.out, &r.err, "info", "meshes/generated/degenerate.obj", "--strict", NULL);
 	g_assert_cmpint(r.rc, ==, 2);
 	has(r.err, "triangle 12 is degenerate");
 	run_free(&r);
 
 	/* a materials file that misses "radiator" (2 facets) */
 	g_assert_true(g_file_set_contents(ini, "[bus_mli]\nspecular = 0.1\n[*_*]\ndiffuse = 0.2\n", -1, NULL));
-	r = run_info("meshes/generated/sat.obj", "--json", "--materials", ini, NULL);
+	r.rc = umb_test_run(&r.out, &r.err, "info", "meshes/generated/sat.obj", "--json", "--materials", ini, NULL);
 	g_assert_cmpint(r.rc, ==, 1);
 	umb_assert_abs(json_num(r.out, "unmatched_facets"), 2, 0, "unmatched");
 	has(r.out, "\"unmatched_materials\": [\n    \"radiator\"\n  ]");
@@ -167,52 +140,52 @@ static void test_bad_input(void)
 	g_assert_true(g_file_set_contents(junk, "\x01\x02\x03 not a mesh", -1, NULL));
 	g_assert_true(g_file_set_contents(ini, "[bus_mli]\nspecular = 0.1\nshininess = 3\n", -1, NULL));
 
-	r = run_info(empty, NULL);
+	r.rc = umb_test_run(&r.out, &r.err, "info", empty, NULL);
 	g_assert_cmpint(r.rc, ==, 2);
 	has(r.err, "empty.stl: file is empty");
 	run_free(&r);
-	r = run_info(cut, NULL);
+	r.rc = umb_test_run(&r.out, &r.err, "info", cut, NULL);
 	g_assert_cmpint(r.rc, ==, 2);
 	has(r.err, "cut.stl: truncated binary STL");
 	has(r.err, "facet 1 is incomplete");
 	run_free(&r);
-	r = run_info(zero, NULL);
+	r.rc = umb_test_run(&r.out, &r.err, "info", zero, NULL);
 	g_assert_cmpint(r.rc, ==, 2);
 	has(r.err, "zero.obj:4");
 	has(r.err, "index 0");
 	run_free(&r);
-	r = run_info(far, NULL);
+	r.rc = umb_test_run(&r.out, &r.err, "info", far, NULL);
 	g_assert_cmpint(r.rc, ==, 2);
 	has(r.err, "far.obj:5");
 	has(r.err, "index 4 out of range");
 	run_free(&r);
-	r = run_info("meshes/generated/nan_vertex.obj", NULL);
+	r.rc = umb_test_run(&r.out, &r.err, "info", "meshes/generated/nan_vertex.obj", NULL);
 	g_assert_cmpint(r.rc, ==, 2);
 	has(r.err, "nan_vertex.obj:10: vertex 7 has a non-finite coordinate");
 	run_free(&r);
-	r = run_info(junk, NULL);
+	r.rc = umb_test_run(&r.out, &r.err, "info", junk, NULL);
 	g_assert_cmpint(r.rc, ==, 2);
 	has(r.err, "model.xyz: cannot import");
 	run_free(&r);
-	r = run_info("/nonexistent/model.obj", NULL);
+	r.rc = umb_test_run(&r.out, &r.err, "info", "/nonexistent/model.obj", NULL);
 	g_assert_cmpint(r.rc, ==, 2);
 	has(r.err, "/nonexistent/model.obj");
 	run_free(&r);
-	r = run_info("meshes/generated/sat.obj", "--materials", ini, NULL);
+	r.rc = umb_test_run(&r.out, &r.err, "info", "meshes/generated/sat.obj", "--materials", ini, NULL);
 	g_assert_cmpint(r.rc, ==, 2);
 	has(r.err, "bad.ini:3: group [bus_mli]: unknown key 'shininess'");
 	run_free(&r);
-	r = run_info("meshes/generated/sat.obj", "--unit", "furlong", NULL);
+	r.rc = umb_test_run(&r.out, &r.err, "info", "meshes/generated/sat.obj", "--unit", "furlong", NULL);
 	g_assert_cmpint(r.rc, ==, 2);
 	has(r.err, "furlong");
 	run_free(&r);
-	r = run_info("meshes/generated/sat.obj", "--scale", "-2", NULL);
+	r.rc = umb_test_run(&r.out, &r.err, "info", "meshes/generated/sat.obj", "--scale", "-2", NULL);
 	g_assert_cmpint(r.rc, ==, 2);
 	run_free(&r);
-	r = run_info(NULL);
+	r.rc = umb_test_run(&r.out, &r.err, "info", NULL);
 	g_assert_cmpint(r.rc, ==, 2);
 	run_free(&r);
-	r = run_info("meshes/generated/sat.obj", "--bogus", NULL);
+	r.rc = umb_test_run(&r.out, &r.err, "info", "meshes/generated/sat.obj", "--bogus", NULL);
 	g_assert_cmpint(r.rc, ==, 2);
 	run_free(&r);
 
@@ -234,7 +207,9 @@ static void test_nasa42(void)
 		{ "meshes/nasa42/ISS_SimpleMainBody.obj", "meshes/nasa42/ISS_SimpleMainBody.materials.ini", 4672 },
 	};
 	for (size_t i = 0; i < sizeof models / sizeof models[0]; i++) {
-		struct run r = run_info(models[i].mesh, "--json", "--materials", models[i].ini, NULL);
+		struct run r;
+		r.rc = umb_test_run(&r.out, &r.err, "info", models[i].mesh, "--json", "--materials",
+				    models[i].ini, NULL);
 		g_assert_cmpint(r.rc, <=, 1);
 		umb_assert_abs(json_num(r.out, "triangles_read"), models[i].triangles, 0, models[i].mesh);
 		umb_assert_abs(json_num(r.out, "facets") + json_num(r.out, "degenerate") +

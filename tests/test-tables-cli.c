@@ -11,38 +11,6 @@
 
 static char *tmpdir;
 
-/* Run umbra with args (NULL-terminated) in the source tree; returns the
- * exit status, fills *out / *errout (g_free) when not NULL. */
-static int run_umbra(char **out, char **errout, const char *first, ...)
-{
-	GPtrArray *argv = g_ptr_array_new();
-	va_list ap;
-	int status = -1;
-	GError *ge = NULL;
-	char *o = NULL, *e = NULL;
-	g_ptr_array_add(argv, (gpointer)umb_test_exe());
-	va_start(ap, first);
-	for (const char *a = first; a; a = va_arg(ap, const char *))
-		g_ptr_array_add(argv, (gpointer)a);
-	va_end(ap);
-	g_ptr_array_add(argv, NULL);
-	char *top = umb_test_src_path(".");
-	if (!g_spawn_sync(top, (char **)argv->pdata, NULL, G_SPAWN_DEFAULT, NULL, NULL, &o, &e,
-			  &status, &ge))
-		g_error("cannot run %s: %s", umb_test_exe(), ge->message);
-	g_free(top);
-	g_ptr_array_free(argv, TRUE);
-	if (out)
-		*out = o;
-	else
-		g_free(o);
-	if (errout)
-		*errout = e;
-	else
-		g_free(e);
-	return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
-}
-
 static char *tmp(const char *name)
 {
 	return g_build_filename(tmpdir, name, NULL);
@@ -82,21 +50,16 @@ static void test_regenerate(void)
 			continue;
 		char **w = g_strsplit_set(line, " \t", -1);
 		GPtrArray *args = g_ptr_array_new();
-		g_ptr_array_add(args, (gpointer)umb_test_exe());
 		g_ptr_array_add(args, "tables");
 		for (char **p = w + 1; *p; p++)
 			if (**p)
 				g_ptr_array_add(args, *p);
-		char *out = tmp(w[0]);
+		char *out = tmp(w[0]), *err = NULL;
 		g_ptr_array_add(args, "--quiet");
 		g_ptr_array_add(args, "-o");
 		g_ptr_array_add(args, out);
 		g_ptr_array_add(args, NULL);
-		int status;
-		char *top = umb_test_src_path("."), *err = NULL;
-		g_assert_true(g_spawn_sync(top, (char **)args->pdata, NULL, G_SPAWN_DEFAULT, NULL, NULL,
-					   NULL, &err, &status, &ge));
-		if (!g_spawn_check_wait_status(status, NULL))
+		if (umb_test_run_argv(NULL, &err, (const char *const *)args->pdata) != 0)
 			g_error("umbra tables for %s failed: %s", w[0], err);
 		char *rel = g_build_filename("tables", w[0], NULL), *committed = umb_test_src_path(rel);
 		assert_same_file(out, committed);
@@ -104,7 +67,6 @@ static void test_regenerate(void)
 		n++;
 		g_free(rel);
 		g_free(committed);
-		g_free(top);
 		g_free(err);
 		g_free(out);
 		g_ptr_array_free(args, TRUE);
@@ -122,10 +84,10 @@ static void test_threads_shards(void)
 	char *a = tmp("t1.utab"), *b = tmp("t2.utab"), *m = tmp("merged.utab");
 	char *p[3];
 	const char *mesh = "meshes/nasa42/Cubesat_3U.obj", *mats = "meshes/nasa42/Cubesat.materials.ini";
-	g_assert_cmpint(run_umbra(NULL, NULL, "tables", mesh, "--materials", mats, "--step-deg", "30",
+	g_assert_cmpint(umb_test_run(NULL, NULL, "tables", mesh, "--materials", mats, "--step-deg", "30",
 				  "--rays-across", "60", "--bounces", "1", "--threads", "1", "--quiet",
 				  "-o", a, NULL), ==, 0);
-	g_assert_cmpint(run_umbra(NULL, NULL, "tables", mesh, "--materials", mats, "--step-deg", "30",
+	g_assert_cmpint(umb_test_run(NULL, NULL, "tables", mesh, "--materials", mats, "--step-deg", "30",
 				  "--rays-across", "60", "--bounces", "1", "--threads", "2", "--quiet",
 				  "-o", b, NULL), ==, 0);
 	assert_same_file(a, b);
@@ -134,12 +96,12 @@ static void test_threads_shards(void)
 		snprintf(name, sizeof name, "part%d.utab", i);
 		snprintf(shard, sizeof shard, "%d/3", i);
 		p[i] = tmp(name);
-		g_assert_cmpint(run_umbra(NULL, NULL, "tables", mesh, "--materials", mats, "--step-deg",
+		g_assert_cmpint(umb_test_run(NULL, NULL, "tables", mesh, "--materials", mats, "--step-deg",
 					  "30", "--rays-across", "60", "--bounces", "1", "--shard", shard,
 					  "--quiet", "-o", p[i], NULL), ==, 0);
 	}
 	/* parts in any order */
-	g_assert_cmpint(run_umbra(NULL, NULL, "table", "merge", p[2], p[0], p[1], "-o", m, NULL), ==, 0);
+	g_assert_cmpint(umb_test_run(NULL, NULL, "table", "merge", p[2], p[0], p[1], "-o", m, NULL), ==, 0);
 	assert_same_file(a, m);
 	for (int i = 0; i < 3; i++)
 		g_free(p[i]);
@@ -154,18 +116,18 @@ static void test_check(void)
 {
 	char *t = tmp("check.utab"), *out = NULL, *err = NULL;
 	const char *mesh = "meshes/nasa42/Cubesat_1U.obj";
-	g_assert_cmpint(run_umbra(NULL, NULL, "tables", mesh, "--kind", "srp", "--step-deg", "30",
+	g_assert_cmpint(umb_test_run(NULL, NULL, "tables", mesh, "--kind", "srp", "--step-deg", "30",
 				  "--rays-across", "40", "--quiet", "-o", t, NULL), ==, 0);
-	g_assert_cmpint(run_umbra(&out, NULL, "table", "check", t, mesh, "--samples", "40", "--quiet",
+	g_assert_cmpint(umb_test_run(&out, NULL, "table", "check", t, mesh, "--samples", "40", "--quiet",
 				  "--json", NULL), ==, 0);
 	g_assert_nonnull(strstr(out, "\"max_rel_error\""));
 	g_assert_nonnull(strstr(out, "\"Fx\""));
 	g_free(out);
-	g_assert_cmpint(run_umbra(&out, NULL, "table", "check", t, mesh, "--samples", "40", "--quiet",
+	g_assert_cmpint(umb_test_run(&out, NULL, "table", "check", t, mesh, "--samples", "40", "--quiet",
 				  "--max-rel-error", "1e-12", NULL), ==, 1);
 	g_assert_nonnull(strstr(out, "above --max-rel-error"));
 	g_free(out);
-	g_assert_cmpint(run_umbra(NULL, &err, "table", "check", t, "meshes/nasa42/Kepler.obj",
+	g_assert_cmpint(umb_test_run(NULL, &err, "table", "check", t, "meshes/nasa42/Kepler.obj",
 				  "--quiet", NULL), ==, 2);
 	g_assert_nonnull(strstr(err, "not the mesh"));
 	g_free(err);
@@ -186,13 +148,13 @@ static void test_bad_input(void)
 		{ "--bounces", "99", "bounces", "" },
 	};
 	for (size_t k = 0; k < G_N_ELEMENTS(cases); k++) {
-		g_assert_cmpint(run_umbra(NULL, &err, "tables", mesh, cases[k][0], cases[k][1], "-o", o,
+		g_assert_cmpint(umb_test_run(NULL, &err, "tables", mesh, cases[k][0], cases[k][1], "-o", o,
 					  NULL), ==, 2);
 		g_assert_nonnull(strstr(err, cases[k][2]));
 		g_assert_false(g_file_test(o, G_FILE_TEST_EXISTS));
 		g_free(err);
 	}
-	g_assert_cmpint(run_umbra(NULL, &err, "tables", "no-such-mesh.obj", "-o", o, NULL), ==, 2);
+	g_assert_cmpint(umb_test_run(NULL, &err, "tables", "no-such-mesh.obj", "-o", o, NULL), ==, 2);
 	g_assert_nonnull(strstr(err, "no-such-mesh.obj"));
 	g_free(err);
 	/* a closed mesh with every normal inwards: nothing is ever lit */
@@ -201,7 +163,7 @@ static void test_bad_input(void)
 			  "f 1 4 3\nf 1 2 4\nf 5 8 6\nf 5 7 8\nf 1 6 2\nf 1 5 6\n"
 			  "f 3 8 7\nf 3 4 8\nf 1 7 5\nf 1 3 7\nf 2 8 4\nf 2 6 8\n";
 	g_assert_true(g_file_set_contents(inv, obj, -1, NULL));
-	g_assert_cmpint(run_umbra(NULL, &err, "tables", inv, "--step-deg", "45", "-o", o, NULL), ==, 2);
+	g_assert_cmpint(umb_test_run(NULL, &err, "tables", inv, "--step-deg", "45", "-o", o, NULL), ==, 2);
 	g_assert_nonnull(strstr(err, "no lit facets"));
 	g_assert_false(g_file_test(o, G_FILE_TEST_EXISTS));
 	g_free(err);

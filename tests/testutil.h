@@ -4,6 +4,7 @@
 
 #include <glib.h>
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <sys/wait.h>
 
@@ -38,26 +39,60 @@ static inline const char *umb_test_exe(void)
 	return exe ? exe : "umbra";
 }
 
-/* Run the umbra executable with argv (NULL-terminated, without the program
- * name) in the source tree; returns the exit status (128 when killed) and
- * fills *out / *err_out with stdout / stderr when not NULL (g_free). */
+/* Run the umbra executable with args (NULL-terminated, without the program
+ * name) in the source tree; returns the exit status and fills *out / *err_out
+ * with stdout / stderr when not NULL (g_free).  A process that cannot be
+ * started or that ends on a signal (a crash) fails the test: no caller
+ * accepts a crash as an outcome.  stderr, when not empty, is logged as a
+ * TAP comment.  In sanitizer builds LSAN_OPTIONS (when not set already)
+ * suppresses the leaks inside libOSMesa (--png), which are not ours. */
 static inline int umb_test_run_argv(char **out, char **err_out, const char *const *args)
 {
 	GPtrArray *argv = g_ptr_array_new();
 	GError *ge = NULL;
 	int status = -1;
 	char *o = NULL, *e = NULL, *top = umb_test_src_path(".");
+	char *supp = umb_test_src_path("tests/lsan-osmesa.supp");
+	char *lsan = g_strdup_printf("suppressions=%s", supp);
+	char **envp = g_environ_setenv(g_get_environ(), "LSAN_OPTIONS", lsan, FALSE);
 	g_ptr_array_add(argv, (gpointer)umb_test_exe());
 	for (int i = 0; args[i]; i++)
 		g_ptr_array_add(argv, (gpointer)args[i]);
 	g_ptr_array_add(argv, NULL);
-	if (!g_spawn_sync(top, (char **)argv->pdata, NULL, G_SPAWN_DEFAULT, NULL, NULL, &o, &e, &status, &ge))
+	if (!g_spawn_sync(top, (char **)argv->pdata, envp, G_SPAWN_DEFAULT, NULL, NULL, &o, &e, &status, &ge))
 		g_error("cannot run %s: %s", umb_test_exe(), ge->message);
+	if (!WIFEXITED(status))
+		g_error("umbra %s did not exit normally (signal %d: a crash?); stderr: %s",
+			args[0] ? args[0] : "", WIFSIGNALED(status) ? WTERMSIG(status) : -1, e ? e : "");
+	if (e && *e)
+		g_test_message("umbra %s: exit %d, stderr: %s", args[0] ? args[0] : "",
+			       WEXITSTATUS(status), e);
+	g_strfreev(envp);
+	g_free(lsan);
+	g_free(supp);
 	g_free(top);
 	g_ptr_array_free(argv, TRUE);
 	if (out) *out = o; else g_free(o);
 	if (err_out) *err_out = e; else g_free(e);
-	return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
+	return WEXITSTATUS(status);
+}
+
+/* The same with the arguments listed: umb_test_run(&out, &err, "info",
+ * path, "--json", NULL).  The list ends with NULL. */
+static inline int umb_test_run(char **out, char **err_out, const char *first, ...)
+	__attribute__((sentinel));
+static inline int umb_test_run(char **out, char **err_out, const char *first, ...)
+{
+	GPtrArray *args = g_ptr_array_new();
+	va_list ap;
+	va_start(ap, first);
+	for (const char *a = first; a; a = va_arg(ap, const char *))
+		g_ptr_array_add(args, (gpointer)a);
+	va_end(ap);
+	g_ptr_array_add(args, NULL);
+	int rc = umb_test_run_argv(out, err_out, (const char *const *)args->pdata);
+	g_ptr_array_free(args, TRUE);
+	return rc;
 }
 
 #endif
