@@ -8,6 +8,7 @@
 #include "testmesh.h"
 #include "testutil.h"
 #include "umbra/illum.h"
+#include "umbra/mesh.h"
 #include "umbra/vecmath.h"
 
 struct fixture {
@@ -442,6 +443,112 @@ static void test_bad_direction(void)
 	fixture_free(&fx);
 }
 
+/* Directions for the comparisons: the six axes (coplanar faces of the
+ * CubeSats at grazing incidence), near-axis grazing ones, and a Fibonacci
+ * spiral of n over the sphere. */
+static size_t compare_dirs(double (*d)[3], size_t n)
+{
+	size_t c = 0;
+	for (int i = 0; i < 6; i++, c++)
+		umb_v3_copy(d[c], umb_six_dirs[i]);
+	umb_v3_set(d[c++], 1, 1e-9, 0);
+	umb_v3_set(d[c++], 1e-7, 1, 1e-7);
+	umb_v3_set(d[c++], 0.3, -0.2, 1e-6);
+	for (size_t i = 0; i < n; i++, c++) {
+		double z = 1.0 - (2.0 * i + 1.0) / n, r = sqrt(1.0 - z * z);
+		double ph = 2.399963229728653 * i;
+		umb_v3_set(d[c], r * cos(ph), r * sin(ph), z);
+	}
+	return c;
+}
+
+struct cmp_job {
+	const struct umb_scene *scene;
+	const double (*dirs)[3];
+	size_t n_dirs, n_facets;
+	double spacing;
+	struct umb_illum *il;
+	enum umb_illum_method method;
+};
+
+static gpointer cmp_run(gpointer data)
+{
+	struct cmp_job *j = data;
+	for (size_t d = 0; d < j->n_dirs; d++) {
+		struct umb_err err = { 0 };
+		g_assert_cmpint(umb_illum_init(&j->il[d], j->n_facets, &err), ==, UMB_OK);
+		if (umb_illum_compute_method(j->scene, j->dirs[d], j->spacing, j->method, &j->il[d],
+					     &err) != UMB_OK)
+			g_error("illum: %s", err.msg);
+	}
+	return NULL;
+}
+
+/* Projection culling (the default) against tracing every sample on the real
+ * NASA 42 models: the masks must be bit-identical (classes, lit fractions,
+ * lit centroids, ray counts), also when the culled masks are computed by
+ * two threads at once.  Spacing diag/100 keeps the regular run short; the
+ * benchmark bench-illum compares at the default spacing. */
+static void test_culled_identical(void)
+{
+	static const char *const models[] = { "Cubesat_1U", "Cubesat_3U", "Cubesat_6U", "Kepler",
+					      "ISS_SimpleMainBody", "HST" };
+	size_t cases = 0, traced = 0, total = 0;
+
+	for (size_t mi = 0; mi < G_N_ELEMENTS(models); mi++) {
+		char rel[256];
+		struct umb_mesh *m = NULL;
+		struct umb_scene *s = NULL;
+		struct umb_err err = { 0 };
+		double dirs[64][3];
+		snprintf(rel, sizeof rel, "meshes/nasa42/%s.obj", models[mi]);
+		char *path = umb_test_src_path(rel);
+		if (umb_mesh_load(path, NULL, &m, NULL, &err) || umb_scene_new(m, &s, &err))
+			g_error("%s: %s", path, err.msg);
+		g_free(path);
+		size_t nd = compare_dirs(dirs, 16);
+		double spacing = umb_illum_default_spacing(s) * 4.0;
+		struct umb_illum *reg = g_new0(struct umb_illum, nd), *cul = g_new0(struct umb_illum, nd);
+		struct cmp_job jr = { s, (const double (*)[3])dirs, nd, m->n_facets, spacing, reg,
+				      UMB_ILLUM_REGULAR };
+		struct cmp_job jc[2];
+		GThread *th[2];
+		cmp_run(&jr);
+		/* culled: two threads, each half of the directions, at the same time */
+		for (int t = 0; t < 2; t++) {
+			size_t d0 = t ? nd / 2 : 0, d1 = t ? nd : nd / 2;
+			jc[t] = (struct cmp_job){ s, (const double (*)[3])(dirs + d0), d1 - d0, m->n_facets,
+						  spacing, cul + d0, UMB_ILLUM_CULLED };
+			th[t] = g_thread_new("culled", cmp_run, &jc[t]);
+		}
+		for (int t = 0; t < 2; t++)
+			g_thread_join(th[t]);
+		for (size_t d = 0; d < nd; d++) {
+			g_assert_true(memcmp(reg[d].cls, cul[d].cls, m->n_facets) == 0);
+			g_assert_true(memcmp(reg[d].lit_fraction, cul[d].lit_fraction,
+					     m->n_facets * sizeof(double)) == 0);
+			g_assert_true(memcmp(reg[d].lit_centroid, cul[d].lit_centroid,
+					     3 * m->n_facets * sizeof(double)) == 0);
+			g_assert_cmpuint(reg[d].rays, ==, cul[d].rays);
+			g_assert_cmpuint(reg[d].rays_traced, ==, reg[d].rays);
+			g_assert_cmpuint(cul[d].rays_traced, <=, cul[d].rays);
+			traced += cul[d].rays_traced;
+			total += cul[d].rays;
+			cases++;
+			umb_illum_finish(&reg[d]);
+			umb_illum_finish(&cul[d]);
+		}
+		g_free(reg);
+		g_free(cul);
+		umb_scene_free(s);
+		umb_mesh_free(m);
+	}
+	/* the culling must actually save rays (else it is not doing its job) */
+	g_assert_cmpuint(traced * 10, <, total);
+	g_test_message("culled vs regular: %zu masks bit-identical; %zu of %zu sample rays traced (%.2f %%)",
+		       cases, traced, total, 100.0 * traced / total);
+}
+
 int main(int argc, char **argv)
 {
 	g_test_init(&argc, &argv, NULL);
@@ -454,5 +561,6 @@ int main(int argc, char **argv)
 	g_test_add_func("/illum/six-directions", test_six_directions);
 	g_test_add_func("/illum/threads", test_threads);
 	g_test_add_func("/illum/bad-direction", test_bad_direction);
+	g_test_add_func("/illum/culled/nasa42-identical", test_culled_identical);
 	return g_test_run();
 }

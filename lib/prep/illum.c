@@ -186,17 +186,508 @@ static void sample_facet(struct batch *b, size_t f, double spacing_m)
 	}
 }
 
+/* ---- projection culling (UMB_ILLUM_CULLED) -------------------------------
+ *
+ * The ray of a sample point o (already offset eps along the facet normal)
+ * towards the source is o + t u, t >= 0.  Project everything along u onto
+ * the plane spanned by ex, ey (perpendicular to u): the ray is a single
+ * point q(o) there, and it meets a triangle g iff q(o) lies in g's projected
+ * triangle and g's plane is crossed at t >= 0.  Embree decides the same
+ * question in float: its vertices, the ray origin and direction carry
+ * rounding errors below ~1e-6 of the model size (scene.c), so with a margin
+ * delta (CULL_DELTA_PER_SIZE, 10x larger) a sample is
+ *  - certainly lit when q(o) is more than delta outside the projection of
+ *    every triangle that could be in front (or its crossing is at t < -delta),
+ *  - certainly occluded when q(o) is more than delta inside the projection of
+ *    one triangle whose crossing is at t > delta,
+ * and only the samples in between (within delta of a shadow edge or of an
+ * edge between two occluders, a fraction ~ delta / spacing of the samples
+ * along those edges) are traced with Embree.  The decisions are the ones the
+ * rays would take, so the lit counts, and therefore the lit fractions and,
+ * summed in the same order, the lit centroids, are bit-identical to the
+ * regular sampling (tests/test-illum.c compares both on the NASA 42 models).
+ *
+ * Candidate occluders of a facet f come from a uniform grid over the
+ * projected bounding boxes of all facets (front- and back-facing: Embree does
+ * not cull back faces), filtered by (1) bounding boxes overlapping within
+ * delta, (2) some vertex of g ahead of f's rearmost vertex along u (minus
+ * delta), and (3) some vertex of g strictly above f's plane: a ray leaves f
+ * at height eps above its plane and climbs (n.u > 0), so a triangle with no
+ * vertex above the plane can only be touched through rounding errors, which
+ * eps exceeds by construction (the same argument that excludes self-hits,
+ * see the top of this file).  A facet with no candidate left is exactly 1
+ * without any sampling. */
+
+/* Decision margin, as a fraction of the model diagonal, on top of twice the
+ * ray offset eps (itself >= 2e-6 of the diagonal, scene.c). */
+#define CULL_DELTA_PER_SIZE 1e-5
+/* Facets whose projected box covers more grid cells go to a list that every
+ * query scans. */
+#define CULL_BIG_CELLS 64u
+#define CULL_MAX_GRID 1024
+
+/* per-sample state bits */
+#define S_POSSIBLE 1u /* within delta of some candidate's shadow */
+#define S_CERTAIN 2u  /* more than delta inside some candidate's shadow, t > delta */
+#define S_HIT 4u      /* traced and occluded */
+
+struct cull {
+	const struct umb_mesh *m;
+	double u[3], ex[3], ey[3], delta, size;
+	double *vq;          /* [3 n_vertices]: x, y, depth along u */
+	double *box;         /* [4 n_facets]: projected xmin, xmax, ymin, ymax */
+	double *dmax;        /* [n_facets]: largest depth of the facet's vertices */
+	int gn;              /* grid cells per side */
+	double g0[2], ginv[2];
+	uint32_t *cell_start; /* [gn^2 + 1] */
+	uint32_t *cell_item;
+	uint32_t *big;
+	size_t n_big;
+	uint32_t *stamp;     /* [n_facets]: last facet (+1) that looked at it */
+	uint32_t *cand;      /* [n_facets] candidates of the current facet */
+	size_t n_cand;
+	uint8_t *state;      /* [2 k^2] per-sample state of the current facet */
+	size_t state_cap;
+};
+
+static void cull_free(struct cull *c)
+{
+	free(c->vq);
+	free(c->box);
+	free(c->dmax);
+	free(c->cell_start);
+	free(c->cell_item);
+	free(c->big);
+	free(c->stamp);
+	free(c->cand);
+	free(c->state);
+}
+
+static void cell_range(const struct cull *c, const double *bx, double pad, int r[4])
+{
+	double lo[2] = { bx[0] - pad, bx[2] - pad }, hi[2] = { bx[1] + pad, bx[3] + pad };
+	for (int a = 0; a < 2; a++) {
+		double l = floor((lo[a] - c->g0[a]) * c->ginv[a]);
+		double h = floor((hi[a] - c->g0[a]) * c->ginv[a]);
+		l = fmin(fmax(l, 0.0), c->gn - 1.0);
+		h = fmin(fmax(h, 0.0), c->gn - 1.0);
+		r[2 * a] = (int)l;
+		r[2 * a + 1] = (int)h;
+	}
+}
+
+/* Project the mesh along u and bin the facets; returns 0 when out of memory. */
+static int cull_build(struct cull *c, const struct umb_scene *scene, const double u[3],
+		      size_t max_states)
+{
+	const struct umb_mesh *m = scene->mesh;
+	size_t nf = m->n_facets, nv = m->n_vertices;
+	double a[3] = { 1, 0, 0 };
+
+	memset(c, 0, sizeof *c);
+	c->m = m;
+	umb_v3_copy(c->u, u);
+	if (fabs(u[0]) > 0.6)
+		umb_v3_set(a, 0, 1, 0);
+	umb_v3_cross(c->ex, a, u);
+	umb_v3_normalize(c->ex, c->ex);
+	umb_v3_cross(c->ey, u, c->ex);
+	c->size = scene->size_m;
+	c->delta = CULL_DELTA_PER_SIZE * scene->size_m + 2.0 * scene->eps_m;
+	c->vq = malloc(3 * (nv ? nv : 1) * sizeof(double));
+	c->box = malloc(4 * (nf ? nf : 1) * sizeof(double));
+	c->dmax = malloc((nf ? nf : 1) * sizeof(double));
+	c->stamp = calloc(nf ? nf : 1, sizeof(uint32_t));
+	c->cand = malloc((nf ? nf : 1) * sizeof(uint32_t));
+	c->big = malloc((nf ? nf : 1) * sizeof(uint32_t));
+	c->state_cap = max_states ? max_states : 1;
+	c->state = malloc(c->state_cap);
+	if (!c->vq || !c->box || !c->dmax || !c->stamp || !c->cand || !c->big || !c->state)
+		return 0;
+	for (size_t v = 0; v < nv; v++) {
+		const double *p = m->vertices + 3 * v;
+		c->vq[3 * v + 0] = umb_v3_dot(p, c->ex);
+		c->vq[3 * v + 1] = umb_v3_dot(p, c->ey);
+		c->vq[3 * v + 2] = umb_v3_dot(p, u);
+	}
+	double glo[2] = { INFINITY, INFINITY }, ghi[2] = { -INFINITY, -INFINITY };
+	for (size_t f = 0; f < nf; f++) {
+		const uint32_t *t = m->indices + 3 * f;
+		double *bx = c->box + 4 * f;
+		bx[0] = bx[2] = INFINITY;
+		bx[1] = bx[3] = c->dmax[f] = -INFINITY;
+		for (int i = 0; i < 3; i++) {
+			const double *q = c->vq + 3 * t[i];
+			bx[0] = fmin(bx[0], q[0]);
+			bx[1] = fmax(bx[1], q[0]);
+			bx[2] = fmin(bx[2], q[1]);
+			bx[3] = fmax(bx[3], q[1]);
+			c->dmax[f] = fmax(c->dmax[f], q[2]);
+		}
+		glo[0] = fmin(glo[0], bx[0]);
+		ghi[0] = fmax(ghi[0], bx[1]);
+		glo[1] = fmin(glo[1], bx[2]);
+		ghi[1] = fmax(ghi[1], bx[3]);
+	}
+	double gn = ceil(sqrt((double)nf));
+	c->gn = gn < 1 ? 1 : gn > CULL_MAX_GRID ? CULL_MAX_GRID : (int)gn;
+	for (int i = 0; i < 2; i++) {
+		double w = nf ? ghi[i] - glo[i] : 0.0;
+		c->g0[i] = nf ? glo[i] : 0.0;
+		c->ginv[i] = w > 0 ? c->gn / w : 0.0;
+	}
+	size_t ncell = (size_t)c->gn * (size_t)c->gn, nitems = 0;
+	c->cell_start = calloc(ncell + 1, sizeof(uint32_t));
+	if (!c->cell_start)
+		return 0;
+	for (size_t f = 0; f < nf; f++) {
+		int r[4];
+		cell_range(c, c->box + 4 * f, 0.0, r);
+		size_t cells = (size_t)(r[1] - r[0] + 1) * (size_t)(r[3] - r[2] + 1);
+		if (cells > CULL_BIG_CELLS) {
+			c->big[c->n_big++] = (uint32_t)f;
+			continue;
+		}
+		for (int y = r[2]; y <= r[3]; y++)
+			for (int x = r[0]; x <= r[1]; x++)
+				c->cell_start[(size_t)y * c->gn + x + 1]++;
+		nitems += cells;
+	}
+	for (size_t i = 0; i < ncell; i++)
+		c->cell_start[i + 1] += c->cell_start[i];
+	c->cell_item = malloc((nitems ? nitems : 1) * sizeof(uint32_t));
+	uint32_t *fill = malloc((ncell ? ncell : 1) * sizeof(uint32_t));
+	if (!c->cell_item || !fill) {
+		free(fill);
+		return 0;
+	}
+	memcpy(fill, c->cell_start, ncell * sizeof(uint32_t));
+	for (size_t f = 0, b = 0; f < nf; f++) {
+		int r[4];
+		if (b < c->n_big && c->big[b] == f) {
+			b++;
+			continue;
+		}
+		cell_range(c, c->box + 4 * f, 0.0, r);
+		for (int y = r[2]; y <= r[3]; y++)
+			for (int x = r[0]; x <= r[1]; x++)
+				c->cell_item[fill[(size_t)y * c->gn + x]++] = (uint32_t)f;
+	}
+	free(fill);
+	return 1;
+}
+
+/* Is facet g (not f) a possible occluder of front-facing facet f? */
+static int cull_keep(const struct cull *c, size_t f, size_t g, const double fb[4], double fdmin)
+{
+	const struct umb_mesh *m = c->m;
+	const double *gb = c->box + 4 * g, *n = m->normals + 3 * f;
+	const double *va = m->vertices + 3 * m->indices[3 * f];
+	if (gb[0] > fb[1] || gb[1] < fb[0] || gb[2] > fb[3] || gb[3] < fb[2])
+		return 0;
+	if (!(c->dmax[g] > fdmin - c->delta))
+		return 0;
+	for (int i = 0; i < 3; i++) {
+		const double *v = m->vertices + 3 * m->indices[3 * g + i];
+		double d[3];
+		umb_v3_sub(d, v, va);
+		if (umb_v3_dot(d, n) > 0.0)
+			return 1;
+	}
+	return 0;
+}
+
+/* Candidates of facet f into c->cand; fb is f's projected box padded by delta. */
+static void cull_candidates(struct cull *c, size_t f, const double fb[4], double fdmin)
+{
+	int r[4];
+	uint32_t mark = (uint32_t)f + 1;
+	c->n_cand = 0;
+	c->stamp[f] = mark;
+	for (size_t i = 0; i < c->n_big; i++) {
+		uint32_t g = c->big[i];
+		if (c->stamp[g] != mark) {
+			c->stamp[g] = mark;
+			if (cull_keep(c, f, g, fb, fdmin))
+				c->cand[c->n_cand++] = g;
+		}
+	}
+	cell_range(c, fb, 0.0, r);
+	for (int y = r[2]; y <= r[3]; y++)
+		for (int x = r[0]; x <= r[1]; x++) {
+			size_t cell = (size_t)y * c->gn + x;
+			for (uint32_t i = c->cell_start[cell]; i < c->cell_start[cell + 1]; i++) {
+				uint32_t g = c->cell_item[i];
+				if (c->stamp[g] != mark) {
+					c->stamp[g] = mark;
+					if (cull_keep(c, f, g, fb, fdmin))
+						c->cand[c->n_cand++] = g;
+				}
+			}
+		}
+}
+
+/* An affine function w + ws s + wt t of f's barycentric parameters. */
+struct lin {
+	double w, ws, wt;
+};
+
+/* The sample interval [*i0, *i1] (empty when *i0 > *i1) of a row of samples
+ * s_i = (i + off) / k, i in [0, imax], at parameter tau, on which every
+ * constraint l(s, tau) >= 0 holds. */
+static void row_interval(const struct lin *l, int nl, double tau, unsigned k, double off,
+			 int imax, int *i0, int *i1)
+{
+	double lo = -INFINITY, hi = INFINITY;
+	for (int i = 0; i < nl; i++) {
+		double b = l[i].w + l[i].wt * tau, a = l[i].ws;
+		if (a > 0)
+			lo = fmax(lo, -b / a);
+		else if (a < 0)
+			hi = fmin(hi, -b / a);
+		else if (b < 0) {
+			*i0 = 1;
+			*i1 = 0;
+			return;
+		}
+	}
+	double x0 = ceil(lo * k - off), x1 = floor(hi * k - off);
+	x0 = fmax(x0, 0.0);
+	x1 = fmin(x1, (double)imax);
+	if (!(x0 <= x1)) {
+		*i0 = 1;
+		*i1 = 0;
+		return;
+	}
+	*i0 = (int)x0;
+	*i1 = (int)x1;
+}
+
+/* Mark in c->state the samples of facet f (k per edge, origin A = vertex a +
+ * offset, edges e1, e2) that candidate g possibly / certainly occludes.
+ * Returns whether any sample was marked possible. */
+static int cull_mark(struct cull *c, size_t g, const double A[3], const double e1[3],
+		     const double e2[3], unsigned k)
+{
+	const struct umb_mesh *m = c->m;
+	const uint32_t *t = m->indices + 3 * g;
+	const double *gq[3], *gv[3];
+	const double dl = c->delta;
+	struct lin X, Y, P[8], C[4];
+	int np = 0, nc = 0, any = 0;
+
+	for (int i = 0; i < 3; i++) {
+		gq[i] = c->vq + 3 * t[i];
+		gv[i] = m->vertices + 3 * t[i];
+	}
+	/* projected position of the sample origin as a function of (s, t) */
+	X.w = umb_v3_dot(A, c->ex);
+	X.ws = umb_v3_dot(e1, c->ex);
+	X.wt = umb_v3_dot(e2, c->ex);
+	Y.w = umb_v3_dot(A, c->ey);
+	Y.ws = umb_v3_dot(e1, c->ey);
+	Y.wt = umb_v3_dot(e2, c->ey);
+	const double *gb = c->box + 4 * g;
+	P[np++] = (struct lin){ X.w - (gb[0] - dl), X.ws, X.wt };
+	P[np++] = (struct lin){ (gb[1] + dl) - X.w, -X.ws, -X.wt };
+	P[np++] = (struct lin){ Y.w - (gb[2] - dl), Y.ws, Y.wt };
+	P[np++] = (struct lin){ (gb[3] + dl) - Y.w, -Y.ws, -Y.wt };
+
+	double cr = (gq[1][0] - gq[0][0]) * (gq[2][1] - gq[0][1]) -
+		    (gq[1][1] - gq[0][1]) * (gq[2][0] - gq[0][0]);
+	int nondeg = fabs(cr) > 1e-14 * c->size * c->size;
+	if (nondeg) {
+		double sg = cr > 0 ? 1.0 : -1.0;
+		for (int e = 0; e < 3; e++) {
+			const double *pa = gq[e], *pb = gq[(e + 1) % 3];
+			double dx = pb[0] - pa[0], dy = pb[1] - pa[1], len = hypot(dx, dy);
+			if (!(len > 0)) {
+				nondeg = 0;
+				break;
+			}
+			/* signed distance inside: sg (dx (y - ay) - dy (x - ax)) / len */
+			double cx = -sg * dy / len, cy = sg * dx / len;
+			struct lin d = { cx * (X.w - pa[0]) + cy * (Y.w - pa[1]), cx * X.ws + cy * Y.ws,
+					 cx * X.wt + cy * Y.wt };
+			P[np++] = (struct lin){ d.w + dl, d.ws, d.wt };
+			C[nc++] = (struct lin){ d.w - dl, d.ws, d.wt };
+		}
+	}
+	/* distance along u to g's plane: ((g0 - o).ng) / (u.ng) */
+	double ng[3], ab[3], ac[3], un;
+	umb_v3_sub(ab, gv[1], gv[0]);
+	umb_v3_sub(ac, gv[2], gv[0]);
+	umb_v3_cross(ng, ab, ac);
+	if (umb_v3_normalize(ng, ng) > 0 && fabs(un = umb_v3_dot(c->u, ng)) > 1e-9) {
+		double g0a[3];
+		umb_v3_sub(g0a, gv[0], A);
+		struct lin T = { umb_v3_dot(g0a, ng) / un, -umb_v3_dot(e1, ng) / un,
+				 -umb_v3_dot(e2, ng) / un };
+		P[np++] = (struct lin){ T.w + dl, T.ws, T.wt };
+		C[nc++] = (struct lin){ T.w - dl, T.ws, T.wt };
+	} else {
+		nondeg = 0;
+	}
+	if (!nondeg)
+		nc = 0;
+
+	/* rows of samples that can be concerned: t range of the padded box */
+	unsigned j0 = 0, j1 = k - 1;
+	double det = X.ws * Y.wt - X.wt * Y.ws;
+	if (fabs(det) > 0) {
+		double tmin = INFINITY, tmax = -INFINITY;
+		double pad = 2.0 * dl * hypot(X.ws, Y.ws) / fabs(det);
+		const double cx[4] = { gb[0], gb[1], gb[0], gb[1] }, cy[4] = { gb[2], gb[2], gb[3], gb[3] };
+		for (int i = 0; i < 4; i++) {
+			double tt = (X.ws * (cy[i] - Y.w) - Y.ws * (cx[i] - X.w)) / det;
+			tmin = fmin(tmin, tt);
+			tmax = fmax(tmax, tt);
+		}
+		double a0 = floor((tmin - pad) * k - 1.0), a1 = ceil((tmax + pad) * k);
+		if (!(a1 >= 0) || !(a0 <= k - 1.0))
+			return 0;
+		j0 = a0 > 0 ? (unsigned)a0 : 0;
+		j1 = a1 < k - 1.0 ? (unsigned)a1 : k - 1;
+	}
+	for (unsigned j = j0; j <= j1; j++)
+		for (int d = 0; d < 2; d++) {
+			int imax = (int)k - 1 - (int)j - d, i0, i1;
+			double off = (1.0 + d) / 3.0, tau = (j + off) / k;
+			if (imax < 0)
+				continue;
+			uint8_t *row = c->state + 2 * ((size_t)j * k) + d;
+			row_interval(P, np, tau, k, off, imax, &i0, &i1);
+			if (i0 > i1)
+				continue;
+			any = 1;
+			for (int i = i0; i <= i1; i++)
+				row[2 * i] |= S_POSSIBLE;
+			if (nc) {
+				row_interval(C, nc, tau, k, off, imax, &i0, &i1);
+				for (int i = i0; i <= i1; i++)
+					row[2 * i] |= S_CERTAIN;
+			}
+		}
+	return any;
+}
+
+/* Trace the queued rays and record their hits in the state bytes. */
+static void cull_flush(const struct umb_scene *scene, struct umb_occ_packet *pk,
+		       struct RTCIntersectContext *ctx, uint8_t **lane_state, size_t *traced)
+{
+	if (pk->n == 0)
+		return;
+	umb_occ_packet_trace(scene, pk, ctx);
+	for (int i = 0; i < pk->n; i++)
+		if (umb_occ_packet_hit(pk, i))
+			*lane_state[i] |= S_HIT;
+	*traced += (size_t)pk->n;
+	umb_occ_packet_clear(pk);
+}
+
+/* Sample front-facing facet f (k per edge) with projection culling: on
+ * return count[f] and sum[3f..] hold what sample_facet's rays would give. */
+static void cull_facet(struct cull *c, const struct umb_scene *scene, struct umb_occ_packet *pk,
+		       struct RTCIntersectContext *ctx, uint8_t **lane_state, size_t f, unsigned k,
+		       double *count, double *sum, size_t *traced)
+{
+	const struct umb_mesh *m = c->m;
+	const uint32_t *t = m->indices + 3 * f;
+	const double *va = m->vertices + 3 * t[0], *vb = m->vertices + 3 * t[1];
+	const double *vc = m->vertices + 3 * t[2];
+	double e1[3], e2[3], off[3], A[3], fb[4], fdmin = INFINITY, p[3];
+	double inv_k = 1.0 / k, n_samples = (double)k * (double)k;
+	size_t ns = 2 * (size_t)k * k;
+	int any = 0;
+
+	umb_v3_sub(e1, vb, va);
+	umb_v3_sub(e2, vc, va);
+	umb_v3_scale(off, m->normals + 3 * f, scene->eps_m);
+	umb_v3_add(A, va, off);
+	/* the origins are within eps of the facet: pad its box by 2 delta */
+	for (int i = 0; i < 4; i++)
+		fb[i] = c->box[4 * f + i] + ((i & 1) ? 2.0 : -2.0) * c->delta;
+	for (int i = 0; i < 3; i++)
+		fdmin = fmin(fdmin, c->vq[3 * t[i] + 2]);
+	cull_candidates(c, f, fb, fdmin);
+	if (c->n_cand == 0) {
+		count[f] = n_samples;
+		return;
+	}
+	memset(c->state, 0, ns);
+	for (size_t i = 0; i < c->n_cand; i++)
+		any |= cull_mark(c, c->cand[i], A, e1, e2, k);
+	if (!any) {
+		count[f] = n_samples;
+		return;
+	}
+	/* trace the undecided samples */
+	for (unsigned j = 0; j < k; j++) {
+		double tj1 = (j + 1.0 / 3.0) * inv_k, tj2 = (j + 2.0 / 3.0) * inv_k;
+		for (unsigned i = 0; i + j < k; i++)
+			for (int d = 0; d < 2 && i + j + d < k; d++) {
+				uint8_t *st = c->state + 2 * ((size_t)j * k + i) + d;
+				if ((*st & (S_POSSIBLE | S_CERTAIN)) != S_POSSIBLE)
+					continue;
+				double si = (i + (d ? 2.0 : 1.0) / 3.0) * inv_k, tj = d ? tj2 : tj1, o[3];
+				float o_l[3];
+				for (int q = 0; q < 3; q++)
+					p[q] = va[q] + si * e1[q] + tj * e2[q];
+				umb_v3_add(o, p, off);
+				umb_scene_to_local(scene, o, o_l);
+				lane_state[umb_occ_packet_add(pk, o_l, INFINITY)] = st;
+				if (pk->n == UMB_PACKET)
+					cull_flush(scene, pk, ctx, lane_state, traced);
+			}
+	}
+	cull_flush(scene, pk, ctx, lane_state, traced);
+	/* sum the lit samples in sample_facet's order, with its arithmetic */
+	for (unsigned j = 0; j < k; j++) {
+		double tj1 = (j + 1.0 / 3.0) * inv_k, tj2 = (j + 2.0 / 3.0) * inv_k;
+		for (unsigned i = 0; i + j < k; i++) {
+			const uint8_t *st = c->state + 2 * ((size_t)j * k + i);
+			double si = (i + 1.0 / 3.0) * inv_k;
+			if (!(st[0] & (S_CERTAIN | S_HIT))) {
+				for (int q = 0; q < 3; q++)
+					p[q] = va[q] + si * e1[q] + tj1 * e2[q];
+				count[f] += 1.0;
+				for (int q = 0; q < 3; q++)
+					sum[3 * f + q] += p[q];
+			}
+			if (i + j + 2 <= k && !(st[1] & (S_CERTAIN | S_HIT))) {
+				si = (i + 2.0 / 3.0) * inv_k;
+				for (int q = 0; q < 3; q++)
+					p[q] = va[q] + si * e1[q] + tj2 * e2[q];
+				count[f] += 1.0;
+				for (int q = 0; q < 3; q++)
+					sum[3 * f + q] += p[q];
+			}
+		}
+	}
+}
+
 enum umb_status umb_illum_compute(const struct umb_scene *scene, const double dir[3],
 				  double spacing_m, struct umb_illum *il, struct umb_err *err)
+{
+	return umb_illum_compute_method(scene, dir, spacing_m, UMB_ILLUM_CULLED, il, err);
+}
+
+enum umb_status umb_illum_compute_method(const struct umb_scene *scene, const double dir[3],
+					 double spacing_m, enum umb_illum_method method,
+					 struct umb_illum *il, struct umb_err *err)
 {
 	const struct umb_mesh *m;
 	double u[3];
 	float u_f[3];
 	struct batch *b;
-	unsigned fp;
+	struct cull cu;
+	uint8_t *lane_state[UMB_PACKET];
+	unsigned fp, kmax = 1;
 
 	if (!scene || !il || !dir)
 		return umb_err_set(err, UMB_ERR_INVALID, "illumination: NULL argument");
+	if (method != UMB_ILLUM_CULLED && method != UMB_ILLUM_REGULAR)
+		return umb_err_set(err, UMB_ERR_INVALID, "illumination: unknown method %d", (int)method);
 	m = scene->mesh;
 	if (!isfinite(dir[0]) || !isfinite(dir[1]) || !isfinite(dir[2]) ||
 	    !(umb_v3_normalize(u, dir) > 0.0))
@@ -214,9 +705,12 @@ enum umb_status umb_illum_compute(const struct umb_scene *scene, const double di
 	for (size_t f = 0; f < m->n_facets; f++) {
 		const uint32_t *t = m->indices + 3 * f;
 		if (umb_v3_dot(m->normals + 3 * f, u) > 0.0) {
-			double k = subdivisions(longest_edge(m->vertices + 3 * t[0], m->vertices + 3 * t[1],
-							     m->vertices + 3 * t[2]), spacing_m);
-			total += k * k;
+			unsigned k = subdivisions(longest_edge(m->vertices + 3 * t[0],
+							       m->vertices + 3 * t[1],
+							       m->vertices + 3 * t[2]), spacing_m);
+			total += (double)k * k;
+			if (k > kmax)
+				kmax = k;
 		}
 	}
 	if (total > MAX_RAYS)
@@ -228,6 +722,13 @@ enum umb_status umb_illum_compute(const struct umb_scene *scene, const double di
 	if (!b)
 		return umb_err_set(err, UMB_ERR_NOMEM, "out of memory for ray packets");
 	memset(b, 0, sizeof *b);
+	if (method == UMB_ILLUM_CULLED &&
+	    !cull_build(&cu, scene, u, 2 * (size_t)kmax * kmax)) {
+		cull_free(&cu);
+		free(b);
+		return umb_err_set(err, UMB_ERR_NOMEM, "out of memory for the projection of %zu facets",
+				   m->n_facets);
+	}
 
 	for (int c = 0; c < 3; c++)
 		u_f[c] = (float)u[c];
@@ -244,13 +745,24 @@ enum umb_status umb_illum_compute(const struct umb_scene *scene, const double di
 	for (size_t f = 0; f < m->n_facets; f++) {
 		if (umb_v3_dot(m->normals + 3 * f, u) > 0.0) {
 			il->cls[f] = UMB_FACET_LIT; /* provisional, settled below */
-			sample_facet(b, f, spacing_m);
+			if (method == UMB_ILLUM_REGULAR) {
+				sample_facet(b, f, spacing_m);
+			} else {
+				const uint32_t *t = m->indices + 3 * f;
+				unsigned k = subdivisions(longest_edge(m->vertices + 3 * t[0],
+								       m->vertices + 3 * t[1],
+								       m->vertices + 3 * t[2]), spacing_m);
+				cull_facet(&cu, scene, &b->pk, &b->ctx, lane_state, f, k, b->count,
+					   b->sum, &b->rays);
+			}
 		} else {
 			il->cls[f] = UMB_FACET_BACK;
 		}
 	}
 	batch_flush(b);
 	umb_fp_leave(fp);
+	if (method == UMB_ILLUM_CULLED)
+		cull_free(&cu);
 
 	for (size_t f = 0; f < m->n_facets; f++) {
 		double *c = il->lit_centroid + 3 * f;
@@ -279,7 +791,8 @@ enum umb_status umb_illum_compute(const struct umb_scene *scene, const double di
 	}
 	umb_v3_copy(il->dir, u);
 	il->spacing_m = spacing_m;
-	il->rays = b->rays;
+	il->rays = (size_t)total;
+	il->rays_traced = b->rays;
 	free(b);
 	return UMB_OK;
 }

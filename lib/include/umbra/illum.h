@@ -6,6 +6,24 @@
  * and the centroid of its lit part.  The facet is sampled on a regular
  * barycentric subdivision whose edge length is `spacing_m`; a facet on which
  * no shadow falls gets exactly 1 and its exact centroid.
+ *
+ * Each sample point stands for one occlusion ray towards the source.  The
+ * default method (UMB_ILLUM_CULLED) decides most samples without tracing:
+ * it projects the mesh along the direction and proves, with a margin of
+ * 1e-5 of the model size plus twice the ray offset (ten times Embree's float
+ * error), that a sample is outside every possible occluder's shadow (lit) or
+ * well inside one (occluded); only the samples within that margin of a
+ * shadow edge are traced.  The result is bit-identical to tracing every
+ * sample (UMB_ILLUM_REGULAR): same lit fractions, classes and centroids, so
+ * every guarantee below holds for both:
+ *  - exactly 1 and the exact facet centroid where no shadow falls;
+ *  - partial fractions converge as spacing_m -> 0 (midpoint rule of the
+ *    indicator function, first order in the spacing for a straight shadow
+ *    edge in general position);
+ *  - a shadow feature is missed only when it falls between sample points,
+ *    i.e. when it covers no sub-triangle centroid: anything narrower than
+ *    the spacing can be missed, as by the regular sampling at that spacing.
+ * See docs/physics.md, "Illumination masks".
  */
 #ifndef UMBRA_ILLUM_H
 #define UMBRA_ILLUM_H
@@ -36,7 +54,15 @@ struct umb_illum {
 	uint8_t *cls;            /* [n_facets] enum umb_facet_class */
 	double *lit_fraction;    /* [n_facets] in [0,1]; 0 for back-facing */
 	double *lit_centroid;    /* [3 n_facets] centroid of the lit part (m); facet centroid if unlit */
-	size_t rays;             /* rays cast for this mask */
+	size_t rays;             /* sample rays the mask stands for: one per sample point of
+				  * every front-facing facet (what UMB_ILLUM_REGULAR traces) */
+	size_t rays_traced;      /* of those, rays actually traced with Embree */
+};
+
+/* How umb_illum_compute_method decides the samples (results are identical). */
+enum umb_illum_method {
+	UMB_ILLUM_CULLED = 0,   /* projection culling, trace only undecidable samples (default) */
+	UMB_ILLUM_REGULAR = 1,  /* trace every sample */
 };
 
 /* Default sampling spacing (m) for a scene: derived from the model size. */
@@ -53,6 +79,13 @@ void umb_illum_finish(struct umb_illum *il);
  * untouched on error. */
 enum umb_status umb_illum_compute(const struct umb_scene *scene, const double dir[3],
 				  double spacing_m, struct umb_illum *il, struct umb_err *err);
+
+/* umb_illum_compute with an explicit method (UMB_ILLUM_CULLED is what
+ * umb_illum_compute uses).  Both give bit-identical masks; they differ only
+ * in il->rays_traced and time.  UMB_ERR_INVALID for an unknown method. */
+enum umb_status umb_illum_compute_method(const struct umb_scene *scene, const double dir[3],
+					 double spacing_m, enum umb_illum_method method,
+					 struct umb_illum *il, struct umb_err *err);
 
 /* umb_illum_compute for n_dirs directions dirs[d] into il[d] (each already
  * umb_illum_init'ed for the mesh), in parallel with OpenMP when built in.
