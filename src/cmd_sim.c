@@ -36,7 +36,7 @@ static int write_summary(const char *path, const struct scenario *sc, const stru
 	json_begin_object(&j);
 	for (int m = 0; m < UMB_SIMP_COUNT; m++)
 		json_kv_double(&j, umb_sim_model_name((enum umb_sim_model)m),
-			       run->sim.steps ? run->sim.profile_ns[m] / (double)run->sim.steps : 0);
+			       run->sim.profiled_steps ? run->sim.profile_ns[m] / (double)run->sim.profiled_steps : 0);
 	json_end_object(&j);
 	if (run->use_hil) {
 		const struct umb_hil_link *l = &run->hil.link;
@@ -150,6 +150,7 @@ int cmd_sim(int argc, char **argv)
 		goto out;
 	}
 	run.sim.clock = tool_now_s;
+	run.sim.profile_every = 16; /* the clock itself costs ~7% of a step when read every step */
 	while (sc.names[n_sc])
 		n_sc++;
 	if (!outdir)

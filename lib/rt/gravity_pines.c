@@ -25,7 +25,8 @@ void umb_gravity_pines_eval(const struct umb_gravity_model *model,
 	const double s = r_e[0] / r, t = r_e[1] / r, u = r_e[2] / r;
 	const double mu = model->gm_m3_s2;
 
-	umb_gravity_alf_columns(ws, degree, order + 2, u, 1.0);
+	/* A_n,m+2 only enters the gradient */
+	umb_gravity_alf_columns(ws, degree, order + (grad ? 2 : 1), u, 1.0);
 	umb_gravity_powers(ws, degree, model->radius_m / r);
 	const double *p = ws->p, *kd = ws->kd, *rho = ws->rho;
 
@@ -39,27 +40,37 @@ void umb_gravity_pines_eval(const struct umb_gravity_model *model,
 		const size_t k0 = ws->col[m], k1 = ws->col[m + 1], k2 = ws->col[m + 2];
 		const size_t c0 = umb_gravity_model_index(model, m, m);
 		const double *C = model->c + c0, *S = model->s + c0;
+		const double *A = p + k0, *kA = kd + k0, *A1 = p + k1 - 1, *R = rho + m;
+		const int nn = degree - m + 1;
 		double a0c = 0, a0s = 0, a1c = 0, a1s = 0, a2c = 0, a2s = 0;
 		double b0c = 0, b0s = 0, b1c = 0, b1s = 0, e0c = 0, e0s = 0;
 		/* dA/du = k_nm A_n,m+1 (k_mm = 0 covers the index below the column);
-		 * d2A/du2 = k_nm k_n,m+1 A_n,m+2, zero for n < m + 2 */
-		for (int n = m; n <= degree; n++) {
-			const int i = n - m;
-			const double cc = rho[n] * C[i], ss = rho[n] * S[i];
-			const double A = p[k0 + i];
-			const double kA = kd[k0 + i];
-			const double A1 = kA * p[k1 + i - 1];
-			const double w1 = n + 1.0;
-			a0c += A * cc; a0s += A * ss;
-			a1c += w1 * A * cc; a1s += w1 * A * ss;
-			b0c += A1 * cc; b0s += A1 * ss;
-			if (grad) {
-				const double w2 = w1 * (n + 2.0);
-				a2c += w2 * A * cc; a2s += w2 * A * ss;
-				b1c += (w1 + 1.0) * A1 * cc; b1s += (w1 + 1.0) * A1 * ss;
+		 * d2A/du2 = k_nm k_n,m+1 A_n,m+2, zero for n < m + 2.
+		 * Two loops so that the acceleration-only one (the simulator's
+		 * case) carries no branch: GCC at -O2 does not unswitch loops. */
+		if (!grad) {
+			for (int i = 0; i < nn; i++) {
+				const double w1 = m + i + 1.0;
+				const double ar = R[i] * A[i], br = R[i] * (kA[i] * A1[i]);
+				const double tc = ar * C[i], ts = ar * S[i];
+				a0c += tc; a0s += ts;
+				a1c += w1 * tc; a1s += w1 * ts;
+				b0c += br * C[i]; b0s += br * S[i];
+			}
+		} else {
+			for (int i = 0; i < nn; i++) {
+				const int n = m + i;
+				const double cc = R[i] * C[i], ss = R[i] * S[i];
+				const double a = A[i], a1 = kA[i] * A1[i];
+				const double w1 = n + 1.0, w2 = w1 * (n + 2.0);
+				a0c += a * cc; a0s += a * ss;
+				a1c += w1 * a * cc; a1s += w1 * a * ss;
+				b0c += a1 * cc; b0s += a1 * ss;
+				a2c += w2 * a * cc; a2s += w2 * a * ss;
+				b1c += (w1 + 1.0) * a1 * cc; b1s += (w1 + 1.0) * a1 * ss;
 				if (i >= 2) {
-					const double A2 = kA * kd[k1 + i - 1] * p[k2 + i - 2];
-					e0c += A2 * cc; e0s += A2 * ss;
+					const double a2 = kA[i] * kd[k1 + i - 1] * p[k2 + i - 2];
+					e0c += a2 * cc; e0s += a2 * ss;
 				}
 			}
 		}

@@ -40,6 +40,20 @@ enum { D_HE, D_O, D_N2, D_O2, D_AR, D_RHO, D_H, D_N, D_ANOM_O, D_N_ALL };
 
 enum { SPL_MAX = 10 };  /* most spline nodes of the model */
 
+/* The expansions (coefficient sets) of the model, index into
+ * umb_nrlmsise.phase_cs. */
+enum { SET_PT, SET_PS, SET_PD, SET_PTL = SET_PD + 9, SET_PMA = SET_PTL + 4, SET_N = SET_PMA + 10 };
+_Static_assert(SET_N == UMB_NRLMSISE_NSET, "expansion count");
+
+/* Phase constants of an expansion: coefficient index and angular scale.
+ * GLOBE7 (PT, PS, PD) and GLOB7S (PTL, PMA) use different ones; the
+ * first four (the annual and semiannual phases) are common. */
+enum { PH_D31, PH_D17, PH_D13, PH_D38, PH_N_COMMON = 4 };
+enum { PH_T124 = 4, PH_T131, PH_U71, PH_U79, PH_U75, PH_U58, PH_L63, PH_L97, PH_L118, PH_L136,
+       PH_N_GLOBE };
+enum { PH_D81 = 4, PH_D86, PH_D84, PH_D88, PH_N_LOW };
+_Static_assert(PH_N_GLOBE == UMB_NRLMSISE_NPHASE, "phase count");
+
 /* Inverse-temperature spline over the nodes zn[0] (top) .. zn[n-1] (bottom)
  * with temperatures tn and end gradients tgn, in the normalised geopotential
  * coordinate x = zeta(z, zn[0]) / zeta(zn[n-1], zn[0]) (0 at the top, 1 at
@@ -58,6 +72,10 @@ struct msis_ws {
 	double re;             /* effective Earth radius at the latitude (km) */
 	double plg[4][9];      /* associated Legendre functions P_n^m(sin lat), [m][n] */
 	double ctloc, stloc, c2tloc, s2tloc, c3tloc, s3tloc; /* local-time harmonics */
+	/* cos, sin of the arguments whose phase-shifted cosines the expansions
+	 * use: DR doy, 2 DR doy, SR ut, DGTR lon, 2 DGTR lon (see struct
+	 * umb_nrlmsise: cos(k (x - p)) = cos kx cos kp + sin kx sin kp) */
+	double cd1, sd1, cd2, sd2, cut, sut, clon, slon, c2lon, s2lon;
 	double dfa;            /* f107a - 150 */
 	double apdf;           /* daily-Ap activity function of the last globe() call */
 	double apt;            /* Ap-history activity function of the last globe() call */
@@ -364,6 +382,43 @@ static void ws_setup_harmonics(struct msis_ws *w)
 	w->s3tloc = sin(3.0 * HR * tloc);
 	w->c3tloc = cos(3.0 * HR * tloc);
 	w->dfa = w->in->f107a - 150.0;
+
+	w->cd1 = cos(DR * w->in->doy);
+	w->sd1 = sin(DR * w->in->doy);
+	w->cd2 = cos(2.0 * DR * w->in->doy);
+	w->sd2 = sin(2.0 * DR * w->in->doy);
+	w->cut = cos(SR * w->in->ut_s);
+	w->sut = sin(SR * w->in->ut_s);
+	w->clon = cos(DGTR * w->in->lon_deg);
+	w->slon = sin(DGTR * w->in->lon_deg);
+	w->c2lon = cos(2.0 * DGTR * w->in->lon_deg);
+	w->s2lon = sin(2.0 * DGTR * w->in->lon_deg);
+}
+
+/* cos(k (x - p)) from cos kx, sin kx and the tabulated cos kp, sin kp. */
+static inline double cos_diff(double ckx, double skx, const double cs[2])
+{
+	return ckx * cs[0] + skx * cs[1];
+}
+
+/* sin(k (x - p)), likewise. */
+static inline double sin_diff(double ckx, double skx, const double cs[2])
+{
+	return skx * cs[0] - ckx * cs[1];
+}
+
+/* Coefficients of an expansion. */
+static const double *set_coeffs(int set)
+{
+	if (set == SET_PT)
+		return umb__msis_pt;
+	if (set == SET_PS)
+		return umb__msis_ps;
+	if (set < SET_PTL)
+		return umb__msis_pd[set - SET_PD];
+	if (set < SET_PMA)
+		return umb__msis_ptl[set - SET_PTL];
+	return umb__msis_pma[set - SET_PMA];
 }
 
 /* 3-hour magnetic activity function g0(a) (Picone et al. eq. A24d). */
@@ -386,18 +441,19 @@ static double ap_history_sum(double ex, const double *p, double p24, const doubl
 
 /* G(L): the spherical-harmonic/temporal expansion of an upper-atmosphere
  * parameter with coefficients p[150] (GLOBE7).  Updates w->apdf / w->apt. */
-static double globe(struct msis_ws *w, const double *p)
+static double globe(struct msis_ws *w, int set)
 {
-	const double *sw = w->m->sw, *swc = w->m->swc;
+	const double *sw = w->m->sw, *swc = w->m->swc, *p = set_coeffs(set);
+	const double (*ph)[2] = (const double (*)[2])w->m->phase_cs[set];
 	const struct umb_nrlmsise_input *in = w->in;
 	const double (*plg)[9] = (const double (*)[9])w->plg;
 	double t[14] = { 0 };
-	double tloc = in->lst_h, dfa = w->dfa;
+	double dfa = w->dfa;
 
-	double cd32 = cos(DR * (in->doy - p[31]));
-	double cd18 = cos(2.0 * DR * (in->doy - p[17]));
-	double cd14 = cos(DR * (in->doy - p[13]));
-	double cd39 = cos(2.0 * DR * (in->doy - p[38]));
+	double cd32 = cos_diff(w->cd1, w->sd1, ph[PH_D31]);
+	double cd18 = cos_diff(w->cd2, w->sd2, ph[PH_D17]);
+	double cd14 = cos_diff(w->cd1, w->sd1, ph[PH_D13]);
+	double cd39 = cos_diff(w->cd2, w->sd2, ph[PH_D38]);
 
 	/* F10.7 */
 	double df = in->f107 - in->f107a;
@@ -445,7 +501,7 @@ static double globe(struct msis_ws *w, const double *p)
 			t[8] = w->apt * (p[50] + p[96] * plg[0][2] + p[54] * plg[0][4]
 					 + (p[125] * plg[0][1] + p[126] * plg[0][3] + p[127] * plg[0][5]) * cd14 * swc[5]
 					 + (p[128] * plg[1][1] + p[129] * plg[1][3] + p[130] * plg[1][5]) * swc[7]
-					   * cos(HR * (tloc - p[131])));
+					   * cos_diff(w->ctloc, w->stloc, ph[PH_T131]));
 		}
 	} else {
 		double apd = in->ap - 4.0;
@@ -456,11 +512,11 @@ static double globe(struct msis_ws *w, const double *p)
 			t[8] = w->apdf * (p[32] + p[45] * plg[0][2] + p[34] * plg[0][4]
 					  + (p[100] * plg[0][1] + p[101] * plg[0][3] + p[102] * plg[0][5]) * cd14 * swc[5]
 					  + (p[121] * plg[1][1] + p[122] * plg[1][3] + p[123] * plg[1][5]) * swc[7]
-					    * cos(HR * (tloc - p[124])));
+					    * cos_diff(w->ctloc, w->stloc, ph[PH_T124]));
 	}
 
 	if (sw[10] != 0.0) {
-		double clon = cos(DGTR * in->lon_deg), slon = sin(DGTR * in->lon_deg);
+		double clon = w->clon, slon = w->slon;
 		/* longitudinal */
 		if (sw[11] != 0.0)
 			t[10] = (1.0 + p[80] * dfa * swc[1])
@@ -475,9 +531,10 @@ static double globe(struct msis_ws *w, const double *p)
 			t[11] = (1.0 + p[95] * plg[0][1]) * (1.0 + p[81] * dfa * swc[1])
 				* (1.0 + p[119] * plg[0][1] * swc[5] * cd14)
 				* ((p[68] * plg[0][1] + p[69] * plg[0][3] + p[70] * plg[0][5])
-				   * cos(SR * (in->ut_s - p[71])));
+				   * cos_diff(w->cut, w->sut, ph[PH_U71]));
 			t[11] += swc[11] * (p[76] * plg[2][3] + p[77] * plg[2][5] + p[78] * plg[2][7])
-				 * cos(SR * (in->ut_s - p[79]) + 2.0 * DGTR * in->lon_deg)
+				 * (cos_diff(w->cut, w->sut, ph[PH_U79]) * w->c2lon
+				    - sin_diff(w->cut, w->sut, ph[PH_U79]) * w->s2lon)
 				 * (1.0 + p[137] * dfa * swc[1]);
 		}
 		/* UT/longitude magnetic activity */
@@ -486,23 +543,23 @@ static double globe(struct msis_ws *w, const double *p)
 				if (p[51] != 0.0)
 					t[12] = w->apt * swc[11] * (1.0 + p[132] * plg[0][1])
 						* ((p[52] * plg[1][2] + p[98] * plg[1][4] + p[67] * plg[1][6])
-						   * cos(DGTR * (in->lon_deg - p[97])))
+						   * cos_diff(clon, slon, ph[PH_L97]))
 						+ w->apt * swc[11] * swc[5]
 						  * (p[133] * plg[1][1] + p[134] * plg[1][3] + p[135] * plg[1][5])
-						  * cd14 * cos(DGTR * (in->lon_deg - p[136]))
+						  * cd14 * cos_diff(clon, slon, ph[PH_L136])
 						+ w->apt * swc[12]
 						  * (p[55] * plg[0][1] + p[56] * plg[0][3] + p[57] * plg[0][5])
-						  * cos(SR * (in->ut_s - p[58]));
+						  * cos_diff(w->cut, w->sut, ph[PH_U58]);
 			} else {
 				t[12] = w->apdf * swc[11] * (1.0 + p[120] * plg[0][1])
 					* ((p[60] * plg[1][2] + p[61] * plg[1][4] + p[62] * plg[1][6])
-					   * cos(DGTR * (in->lon_deg - p[63])))
+					   * cos_diff(clon, slon, ph[PH_L63]))
 					+ w->apdf * swc[11] * swc[5]
 					  * (p[115] * plg[1][1] + p[116] * plg[1][3] + p[117] * plg[1][5])
-					  * cd14 * cos(DGTR * (in->lon_deg - p[118]))
+					  * cd14 * cos_diff(clon, slon, ph[PH_L118])
 					+ w->apdf * swc[12]
 					  * (p[83] * plg[0][1] + p[84] * plg[0][3] + p[85] * plg[0][5])
-					  * cos(SR * (in->ut_s - p[75]));
+					  * cos_diff(w->cut, w->sut, ph[PH_U75]);
 			}
 		}
 	}
@@ -515,18 +572,19 @@ static double globe(struct msis_ws *w, const double *p)
 
 /* Reduced expansion for the lower-atmosphere temperature nodes (GLOB7S),
  * coefficients p[100].  Uses the activity functions of the last globe(). */
-static double globe_low(const struct msis_ws *w, const double *p)
+static double globe_low(const struct msis_ws *w, int set)
 {
-	const double *sw = w->m->sw, *swc = w->m->swc;
+	const double *sw = w->m->sw, *swc = w->m->swc, *p = set_coeffs(set);
+	const double (*ph)[2] = (const double (*)[2])w->m->phase_cs[set];
 	const struct umb_nrlmsise_input *in = w->in;
 	const double (*plg)[9] = (const double (*)[9])w->plg;
 	double t[14] = { 0 };
 	double dfa = w->dfa;
 
-	double cd32 = cos(DR * (in->doy - p[31]));
-	double cd18 = cos(2.0 * DR * (in->doy - p[17]));
-	double cd14 = cos(DR * (in->doy - p[13]));
-	double cd39 = cos(2.0 * DR * (in->doy - p[38]));
+	double cd32 = cos_diff(w->cd1, w->sd1, ph[PH_D31]);
+	double cd18 = cos_diff(w->cd2, w->sd2, ph[PH_D17]);
+	double cd14 = cos_diff(w->cd1, w->sd1, ph[PH_D13]);
+	double cd39 = cos_diff(w->cd2, w->sd2, ph[PH_D38]);
 
 	t[0] = p[21] * dfa;
 	t[1] = p[1] * plg[0][2] + p[2] * plg[0][4] + p[22] * plg[0][6] + p[26] * plg[0][1]
@@ -554,14 +612,14 @@ static double globe_low(const struct msis_ws *w, const double *p)
 	else if (sw[9] == -1.0)
 		t[8] = p[50] * w->apt + p[96] * plg[0][2] * w->apt * swc[2];
 	if (sw[10] != 0.0 && sw[11] != 0.0) {
-		t[10] = (1.0 + plg[0][1] * (p[80] * swc[5] * cos(DR * (in->doy - p[81]))
-					    + p[85] * swc[6] * cos(2.0 * DR * (in->doy - p[86])))
-			 + p[83] * swc[3] * cos(DR * (in->doy - p[84]))
-			 + p[87] * swc[4] * cos(2.0 * DR * (in->doy - p[88])))
+		t[10] = (1.0 + plg[0][1] * (p[80] * swc[5] * cos_diff(w->cd1, w->sd1, ph[PH_D81])
+					    + p[85] * swc[6] * cos_diff(w->cd2, w->sd2, ph[PH_D86]))
+			 + p[83] * swc[3] * cos_diff(w->cd1, w->sd1, ph[PH_D84])
+			 + p[87] * swc[4] * cos_diff(w->cd2, w->sd2, ph[PH_D88]))
 			* ((p[64] * plg[1][2] + p[65] * plg[1][4] + p[66] * plg[1][6]
-			    + p[74] * plg[1][1] + p[75] * plg[1][3] + p[76] * plg[1][5]) * cos(DGTR * in->lon_deg)
+			    + p[74] * plg[1][1] + p[75] * plg[1][3] + p[76] * plg[1][5]) * w->clon
 			   + (p[90] * plg[1][2] + p[91] * plg[1][4] + p[92] * plg[1][6]
-			      + p[77] * plg[1][1] + p[78] * plg[1][3] + p[79] * plg[1][5]) * sin(DGTR * in->lon_deg));
+			      + p[77] * plg[1][1] + p[78] * plg[1][3] + p[79] * plg[1][5]) * w->slon);
 	}
 	double tt = 0.0;
 	for (int i = 0; i < 14; i++)
@@ -590,22 +648,22 @@ static void thermo(struct msis_ws *w, double alt, double d[D_N_ALL], double *tin
 	/* exospheric temperature; its variations do not matter below za */
 	double tinf = ptm[0] * umb__msis_pt[0];
 	if (alt > za)
-		tinf *= 1.0 + sw[16] * globe(w, umb__msis_pt);
+		tinf *= 1.0 + sw[16] * globe(w, SET_PT);
 	/* temperature gradient at the lower boundary; variations unimportant below zn1[4] */
 	double g0 = ptm[3] * umb__msis_ps[0];
 	if (alt > zn1[4])
-		g0 *= 1.0 + sw[19] * globe(w, umb__msis_ps);
-	double tlb = ptm[1] * (1.0 + sw[17] * globe(w, pd[3])) * pd[3][0];
+		g0 *= 1.0 + sw[19] * globe(w, SET_PS);
+	double tlb = ptm[1] * (1.0 + sw[17] * globe(w, SET_PD + 3)) * pd[3][0];
 	double s = g0 / (tinf - tlb);
 
 	/* lower thermosphere temperature nodes; variations insignificant above 300 km */
 	double v[5] = { 0 };
 	if (alt < 300.0) {
-		v[1] = sw[18] * globe_low(w, ptl[0]);
-		v[2] = sw[18] * globe_low(w, ptl[1]);
-		v[3] = sw[18] * globe_low(w, ptl[2]);
-		v[4] = sw[18] * sw[20] * globe_low(w, ptl[3]);
-		v[0] = sw[18] * sw[20] * globe_low(w, pma[8]);
+		v[1] = sw[18] * globe_low(w, SET_PTL + 0);
+		v[2] = sw[18] * globe_low(w, SET_PTL + 1);
+		v[3] = sw[18] * globe_low(w, SET_PTL + 2);
+		v[4] = sw[18] * sw[20] * globe_low(w, SET_PTL + 3);
+		v[0] = sw[18] * sw[20] * globe_low(w, SET_PMA + 8);
 	}
 	w->tn1[1] = ptm[6] * ptl[0][0] / (1.0 - v[1]);
 	w->tn1[2] = ptm[2] * ptl[1][0] / (1.0 - v[2]);
@@ -620,10 +678,10 @@ static void thermo(struct msis_ws *w, double alt, double d[D_N_ALL], double *tin
 
 	/* turbopause height variation */
 	double zhf = pdl[1][24] * (1.0 + sw[5] * pdl[0][24] * sin(DGTR * in->lat_deg)
-					 * cos(DR * (in->doy - umb__msis_pt[13])));
+					 * cos_diff(w->cd1, w->sd1, w->m->phase_cs[SET_PT][PH_D13]));
 
 	/* N2: diffusive density at zlb and alt, mixed density, net */
-	double db28 = pdm[2][0] * exp(sw[21] * globe(w, pd[2])) * pd[2][0];
+	double db28 = pdm[2][0] * exp(sw[21] * globe(w, SET_PD + 2)) * pd[2][0];
 	d[D_N2] = dens_upper(w, z, db28, tinf, tlb, 28.0, alpha[2], &tz, zlb, s, zn1);
 	double zh28 = pdm[2][2] * zhf;
 	double zhm28 = pdm[2][3] * pdl[1][5];
@@ -638,7 +696,7 @@ static void thermo(struct msis_ws *w, double alt, double d[D_N_ALL], double *tin
 	}
 
 	/* He */
-	double db04 = pdm[0][0] * exp(sw[21] * globe(w, pd[0])) * pd[0][0];
+	double db04 = pdm[0][0] * exp(sw[21] * globe(w, SET_PD + 0)) * pd[0][0];
 	d[D_HE] = dens_upper(w, z, db04, tinf, tlb, 4.0, alpha[0], &tz, zlb, s, zn1);
 	if (sw[15] != 0.0 && z < altl[0]) {
 		double b04 = dens_upper(w, pdm[0][2], db04, tinf, tlb, 4.0 - xmm, alpha[0] - 1.0, &tz, zlb, s, zn1);
@@ -650,7 +708,7 @@ static void thermo(struct msis_ws *w, double alt, double d[D_N_ALL], double *tin
 	}
 
 	/* O */
-	double db16 = pdm[1][0] * exp(sw[21] * globe(w, pd[1])) * pd[1][0];
+	double db16 = pdm[1][0] * exp(sw[21] * globe(w, SET_PD + 1)) * pd[1][0];
 	d[D_O] = dens_upper(w, z, db16, tinf, tlb, 16.0, alpha[1], &tz, zlb, s, zn1);
 	if (sw[15] != 0.0 && z <= altl[1]) {
 		double b16 = dens_upper(w, pdm[1][2], db16, tinf, tlb, 16.0 - xmm, alpha[1] - 1.0, &tz, zlb, s, zn1);
@@ -663,7 +721,7 @@ static void thermo(struct msis_ws *w, double alt, double d[D_N_ALL], double *tin
 	}
 
 	/* O2 */
-	double db32 = pdm[3][0] * exp(sw[21] * globe(w, pd[4])) * pd[4][0];
+	double db32 = pdm[3][0] * exp(sw[21] * globe(w, SET_PD + 4)) * pd[4][0];
 	d[D_O2] = dens_upper(w, z, db32, tinf, tlb, 32.0, alpha[3], &tz, zlb, s, zn1);
 	if (sw[15] != 0.0) {
 		if (z <= altl[3]) {
@@ -679,7 +737,7 @@ static void thermo(struct msis_ws *w, double alt, double d[D_N_ALL], double *tin
 	}
 
 	/* Ar */
-	double db40 = pdm[4][0] * exp(sw[21] * globe(w, pd[5])) * pd[5][0];
+	double db40 = pdm[4][0] * exp(sw[21] * globe(w, SET_PD + 5)) * pd[5][0];
 	d[D_AR] = dens_upper(w, z, db40, tinf, tlb, 40.0, alpha[4], &tz, zlb, s, zn1);
 	if (sw[15] != 0.0 && z <= altl[4]) {
 		double b40 = dens_upper(w, pdm[4][2], db40, tinf, tlb, 40.0 - xmm, alpha[4] - 1.0, &tz, zlb, s, zn1);
@@ -690,7 +748,7 @@ static void thermo(struct msis_ws *w, double alt, double d[D_N_ALL], double *tin
 	}
 
 	/* H */
-	double db01 = pdm[5][0] * exp(sw[21] * globe(w, pd[6])) * pd[6][0];
+	double db01 = pdm[5][0] * exp(sw[21] * globe(w, SET_PD + 6)) * pd[6][0];
 	d[D_H] = dens_upper(w, z, db01, tinf, tlb, 1.0, alpha[6], &tz, zlb, s, zn1);
 	if (sw[15] != 0.0 && z <= altl[6]) {
 		double b01 = dens_upper(w, pdm[5][2], db01, tinf, tlb, 1.0 - xmm, alpha[6] - 1.0, &tz, zlb, s, zn1);
@@ -702,7 +760,7 @@ static void thermo(struct msis_ws *w, double alt, double d[D_N_ALL], double *tin
 	}
 
 	/* N */
-	double db14 = pdm[6][0] * exp(sw[21] * globe(w, pd[7])) * pd[7][0];
+	double db14 = pdm[6][0] * exp(sw[21] * globe(w, SET_PD + 7)) * pd[7][0];
 	d[D_N] = dens_upper(w, z, db14, tinf, tlb, 14.0, alpha[7], &tz, zlb, s, zn1);
 	if (sw[15] != 0.0 && z <= altl[7]) {
 		double b14 = dens_upper(w, pdm[6][2], db14, tinf, tlb, 14.0 - xmm, alpha[7] - 1.0, &tz, zlb, s, zn1);
@@ -714,7 +772,7 @@ static void thermo(struct msis_ws *w, double alt, double d[D_N_ALL], double *tin
 	}
 
 	/* anomalous (hot) oxygen: isothermal at tho, then an exponential departure */
-	double db16h = pdm[7][0] * exp(sw[21] * globe(w, pd[8])) * pd[8][0];
+	double db16h = pdm[7][0] * exp(sw[21] * globe(w, SET_PD + 8)) * pd[8][0];
 	double tho = pdm[7][9] * pdl[0][6];
 	double dd = dens_upper(w, z, db16h, tho, tho, 16.0, alpha[8], &tz, zlb, s, zn1);
 	double zsht = pdm[7][5], zmho = pdm[7][4];
@@ -753,10 +811,10 @@ static void gtd7(struct msis_ws *w, double d[D_N_ALL], double *tinf, double *tz)
 	 * is a linear function of the spherical harmonics */
 	w->tgn2[0] = w->tgn1[1];
 	w->tn2[0] = w->tn1[4];
-	w->tn2[1] = pma[0][0] * pavgm[0] / (1.0 - sw[20] * globe_low(w, pma[0]));
-	w->tn2[2] = pma[1][0] * pavgm[1] / (1.0 - sw[20] * globe_low(w, pma[1]));
-	w->tn2[3] = pma[2][0] * pavgm[2] / (1.0 - sw[20] * sw[22] * globe_low(w, pma[2]));
-	w->tgn2[1] = pavgm[8] * pma[9][0] * (1.0 + sw[20] * sw[22] * globe_low(w, pma[9]))
+	w->tn2[1] = pma[0][0] * pavgm[0] / (1.0 - sw[20] * globe_low(w, SET_PMA + 0));
+	w->tn2[2] = pma[1][0] * pavgm[1] / (1.0 - sw[20] * globe_low(w, SET_PMA + 1));
+	w->tn2[3] = pma[2][0] * pavgm[2] / (1.0 - sw[20] * sw[22] * globe_low(w, SET_PMA + 2));
+	w->tgn2[1] = pavgm[8] * pma[9][0] * (1.0 + sw[20] * sw[22] * globe_low(w, SET_PMA + 9))
 		     * w->tn2[3] * w->tn2[3] / ((pma[2][0] * pavgm[2]) * (pma[2][0] * pavgm[2]));
 	w->tn3[0] = w->tn2[3];
 
@@ -765,11 +823,11 @@ static void gtd7(struct msis_ws *w, double d[D_N_ALL], double *tinf, double *tz)
 		 * here but integrates these nodes for alt <= zn3[0], reading stale
 		 * nodes at exactly 32.5 km; both sides give the same value there) */
 		w->tgn3[0] = w->tgn2[1];
-		w->tn3[1] = pma[3][0] * pavgm[3] / (1.0 - sw[22] * globe_low(w, pma[3]));
-		w->tn3[2] = pma[4][0] * pavgm[4] / (1.0 - sw[22] * globe_low(w, pma[4]));
-		w->tn3[3] = pma[5][0] * pavgm[5] / (1.0 - sw[22] * globe_low(w, pma[5]));
-		w->tn3[4] = pma[6][0] * pavgm[6] / (1.0 - sw[22] * globe_low(w, pma[6]));
-		w->tgn3[1] = pma[7][0] * pavgm[7] * (1.0 + sw[22] * globe_low(w, pma[7]))
+		w->tn3[1] = pma[3][0] * pavgm[3] / (1.0 - sw[22] * globe_low(w, SET_PMA + 3));
+		w->tn3[2] = pma[4][0] * pavgm[4] / (1.0 - sw[22] * globe_low(w, SET_PMA + 4));
+		w->tn3[3] = pma[5][0] * pavgm[5] / (1.0 - sw[22] * globe_low(w, SET_PMA + 5));
+		w->tn3[4] = pma[6][0] * pavgm[6] / (1.0 - sw[22] * globe_low(w, SET_PMA + 6));
+		w->tgn3[1] = pma[7][0] * pavgm[7] * (1.0 + sw[22] * globe_low(w, SET_PMA + 7))
 			     * w->tn3[4] * w->tn3[4] / ((pma[6][0] * pavgm[6]) * (pma[6][0] * pavgm[6]));
 	}
 
@@ -793,6 +851,37 @@ static void gtd7(struct msis_ws *w, double d[D_N_ALL], double *tinf, double *tz)
 	dens_lower(w, alt, 1.0, 0.0, tz);
 }
 
+/* cos kp, sin kp of the phase constants of every expansion. */
+static void phase_table(struct umb_nrlmsise *m)
+{
+	/* coefficient index and angular scale of each phase */
+	enum { K_DR, K_2DR, K_HR, K_SR, K_DGTR };
+	const double scale[] = { DR, 2.0 * DR, HR, SR, DGTR };
+	static const struct { int idx, k; } globe_ph[PH_N_GLOBE] = {
+		[PH_D31] = { 31, K_DR }, [PH_D17] = { 17, K_2DR }, [PH_D13] = { 13, K_DR },
+		[PH_D38] = { 38, K_2DR }, [PH_T124] = { 124, K_HR }, [PH_T131] = { 131, K_HR },
+		[PH_U71] = { 71, K_SR }, [PH_U79] = { 79, K_SR }, [PH_U75] = { 75, K_SR },
+		[PH_U58] = { 58, K_SR }, [PH_L63] = { 63, K_DGTR }, [PH_L97] = { 97, K_DGTR },
+		[PH_L118] = { 118, K_DGTR }, [PH_L136] = { 136, K_DGTR },
+	};
+	static const struct { int idx, k; } low_ph[PH_N_LOW] = {
+		[PH_D31] = { 31, K_DR }, [PH_D17] = { 17, K_2DR }, [PH_D13] = { 13, K_DR },
+		[PH_D38] = { 38, K_2DR }, [PH_D81] = { 81, K_DR }, [PH_D86] = { 86, K_2DR },
+		[PH_D84] = { 84, K_DR }, [PH_D88] = { 88, K_2DR },
+	};
+	memset(m->phase_cs, 0, sizeof m->phase_cs);
+	for (int set = 0; set < SET_N; set++) {
+		const double *p = set_coeffs(set);
+		int low = set >= SET_PTL, n = low ? PH_N_LOW : PH_N_GLOBE;
+		for (int j = 0; j < n; j++) {
+			double a = low ? scale[low_ph[j].k] * p[low_ph[j].idx]
+				       : scale[globe_ph[j].k] * p[globe_ph[j].idx];
+			m->phase_cs[set][j][0] = cos(a);
+			m->phase_cs[set][j][1] = sin(a);
+		}
+	}
+}
+
 void umb_nrlmsise_init(struct umb_nrlmsise *m)
 {
 	m->switches[0] = 0;
@@ -801,6 +890,7 @@ void umb_nrlmsise_init(struct umb_nrlmsise *m)
 		m->switches[k] = 1;
 		m->sw[k] = m->swc[k] = 1.0;
 	}
+	phase_table(m);
 }
 
 enum umb_status umb_nrlmsise_set_switch(struct umb_nrlmsise *m, int k, int value,

@@ -191,14 +191,20 @@ static void epoch_at(const struct umb_time *e, double t_s, struct umb_time *t)
 	t->utc[1] += d;
 }
 
+/* Whether the current step is timed (see umb_sim.profile_every). */
+static int timed(const struct umb_sim *sim)
+{
+	return sim->clock && (sim->profile_every <= 1 || sim->steps % sim->profile_every == 0);
+}
+
 static double tic(const struct umb_sim *sim)
 {
-	return sim->clock ? sim->clock() : 0.0;
+	return timed(sim) ? sim->clock() : 0.0;
 }
 
 static void toc(struct umb_sim *sim, enum umb_sim_model m, double *t0)
 {
-	if (sim->clock) {
+	if (timed(sim)) {
 		double t1 = sim->clock();
 		sim->profile_ns[m] += 1e9 * (t1 - *t0);
 		*t0 = t1;
@@ -211,6 +217,8 @@ struct grav_ctx {
 	struct umb_sim *sim;
 	double t0_s;
 	int failed;
+	double th, c, s;   /* last rotation angle and its cosine and sine: RK4's two
+			    * midpoint stages share it, the first one has th = 0 */
 };
 
 static int gravity_stage(double t_s, const double r_i[3], double a_i[3], void *p)
@@ -219,7 +227,7 @@ static int gravity_stage(double t_s, const double r_i[3], double a_i[3], void *p
 	struct umb_sim *sim = g->sim;
 	const struct umb_sim_env *env = sim->env;
 	struct umb_gravity_result res;
-	double th = ERA_RATE_RAD_S * (t_s - g->t0_s), c = cos(th), s = sin(th);
+	double th = ERA_RATE_RAD_S * (t_s - g->t0_s), c, s;
 	double r0[3], r_e[3], a0[3], a_e[3];
 
 	if (!env->gravity) {
@@ -227,6 +235,13 @@ static int gravity_stage(double t_s, const double r_i[3], double a_i[3], void *p
 		umb_v3_scale(a_i, r_i, k);
 		return r > 0 ? 0 : -1;
 	}
+	if (th != g->th) {
+		g->th = th;
+		g->c = cos(th);
+		g->s = sin(th);
+	}
+	c = g->c;
+	s = g->s;
 	umb_m3_mul_v3(r0, sim->dcm_ei, r_i);
 	/* R3(th): x' = c x + s y, y' = -s x + c y */
 	r_e[0] = c * r0[0] + s * r0[1];
@@ -526,7 +541,7 @@ enum umb_status umb_sim_integrate(struct umb_sim *sim, struct umb_err *err)
 	double t0 = tic(sim);
 	for (size_t i = 0; i < sim->n_sc; i++) {
 		struct umb_sim_sc *sc = &sim->sc[i];
-		struct rhs_ctx c = { sc, { sim, sim->t_s, 0 } };
+		struct rhs_ctx c = { sc, { sim, sim->t_s, 0, 0.0, 1.0, 0.0 } };
 		st = umb_ode_advance(&sc->ode, rhs, &c, sim->t_s, sim->t_s + sim->dt_s, sc->y, err);
 		if (st) {
 			umb_err_prefix(err, "spacecraft %zu at t = %.3f s: ", i, sim->t_s);
@@ -535,6 +550,8 @@ enum umb_status umb_sim_integrate(struct umb_sim *sim, struct umb_err *err)
 		umb_rb_normalize(sc->y);
 	}
 	toc(sim, UMB_SIMP_INTEGRATE, &t0);
+	if (timed(sim))
+		sim->profiled_steps++;
 	sim->t_s += sim->dt_s;
 	sim->steps++;
 	return UMB_OK;

@@ -44,11 +44,22 @@ extern "C" {
 #define UMB_NRLMSISE_ALT_MAX_KM 1000.0
 #define UMB_NRLMSISE_ALT_EXTRAP_KM 2000.0
 
-/* Model configuration: the switches (caller-owned; umb_nrlmsise_init). */
+/* Number of expansions of the model (GLOBE7: PT, PS, PD(1..9); GLOB7S:
+ * PTL(1..4), PMA(1..10)) and most phase constants in one of them. */
+#define UMB_NRLMSISE_NSET 25
+#define UMB_NRLMSISE_NPHASE 14
+
+/* Model configuration: the switches, and the cosines and sines of the phase
+ * constants of the expansions (day-of-year, local-time, UT and longitude
+ * phases), computed once by umb_nrlmsise_init so that an evaluation forms
+ * cos(k (x - p)) by the angle-difference identity from a few sines and
+ * cosines of x instead of ~110 cosines (same value to round-off, ~1e-16)
+ * (caller-owned; umb_nrlmsise_init). */
 struct umb_nrlmsise {
 	int switches[UMB_NRLMSISE_NSWITCH]; /* as set, [0] unused */
 	double sw[UMB_NRLMSISE_NSWITCH];    /* main-effect weights (TSELEC) */
 	double swc[UMB_NRLMSISE_NSWITCH];   /* cross-term weights (TSELEC) */
+	double phase_cs[UMB_NRLMSISE_NSET][UMB_NRLMSISE_NPHASE][2]; /* cos, sin */
 };
 
 /* One evaluation point.  Conventions of the NRL code: */
@@ -82,7 +93,8 @@ struct umb_nrlmsise_output {
 	int extrapolated;   /* 1 when 1000 < alt_km <= 2000 (outside the model's range) */
 };
 
-/* Set all 23 switches to 1 (the standard setting). */
+/* Set all 23 switches to 1 (the standard setting) and compute the phase
+ * table (required before the first evaluation). */
 void umb_nrlmsise_init(struct umb_nrlmsise *m);
 
 /* Set switch k (1..23) to value (0, 1, 2; switch 9 also -1).

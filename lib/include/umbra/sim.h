@@ -157,7 +157,13 @@ struct umb_sim {
 	double eph_sun_i[2][3], eph_moon_i[2][3];
 	double decimal_year;
 	umb_sim_clock_fn clock;
-	double profile_ns[UMB_SIMP_COUNT]; /* accumulated time per model (ns) */
+	/* Time one external step in profile_every (0 or 1: every step; set
+	 * after umb_sim_init).  A clock read costs ~0.15 us on a KVM guest and
+	 * the profiler makes ten per step, so timing every step slows a ~20 us
+	 * step by ~7% and inflates the small models' figures. */
+	unsigned profile_every;
+	double profile_ns[UMB_SIMP_COUNT]; /* accumulated time per model over the timed steps (ns) */
+	uint64_t profiled_steps;         /* steps timed (divide profile_ns by this) */
 	uint64_t steps;
 	struct umb_err step_err;
 };
