@@ -851,7 +851,8 @@ gboolean studio_window_open(StudioWindow *w, const char *path)
 	w->doc = d;
 	w->picked = -1;
 	w->picked_panel = -1;
-	gtk_info_bar_set_revealed(GTK_INFO_BAR(w->infobar), FALSE);
+	if (!w->gl_error) /* keep a GL error in sight: nothing can be drawn */
+		gtk_info_bar_set_revealed(GTK_INFO_BAR(w->infobar), FALSE);
 	double az = gtk_adjustment_get_value(w->az_adj) * G_PI / 180, el = gtk_adjustment_get_value(w->el_adj) * G_PI / 180;
 	double u[3] = { cos(el) * cos(az), cos(el) * sin(az), sin(el) };
 	studio_doc_set_dir(d, u, &err);

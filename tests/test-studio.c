@@ -94,8 +94,10 @@ static const char *studio_exe(void)
 	return e ? e : "umbra-studio";
 }
 
-/* Run umbra-studio with args (NULL-terminated) and --quit; returns the exit status. */
-static int run_studio(const struct ctx *c, const char *const *args, char **err_out)
+/* Run umbra-studio with args (NULL-terminated) and --quit, with one extra
+ * environment variable (NAME=VALUE or NULL); returns the exit status. */
+static int run_studio_env(const struct ctx *c, const char *const *args, const char *extra,
+			  char **err_out)
 {
 	GPtrArray *argv = g_ptr_array_new();
 	/* a hung GUI must fail the test, not stall the suite: coreutils timeout */
@@ -118,6 +120,11 @@ static int run_studio(const struct ctx *c, const char *const *args, char **err_o
 	env = g_environ_setenv(env, "XDG_DATA_HOME", c->tmp, TRUE);
 	env = g_environ_setenv(env, "XDG_CONFIG_HOME", c->tmp, TRUE);
 	env = g_environ_unsetenv(env, "WAYLAND_DISPLAY");
+	if (extra) {
+		char **kv = g_strsplit(extra, "=", 2);
+		env = g_environ_setenv(env, kv[0], kv[1], TRUE);
+		g_strfreev(kv);
+	}
 	char *top = umb_test_src_path(".");
 	int status = -1;
 	char *o = NULL, *e = NULL;
@@ -135,6 +142,11 @@ static int run_studio(const struct ctx *c, const char *const *args, char **err_o
 	else
 		g_free(e);
 	return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
+}
+
+static int run_studio(const struct ctx *c, const char *const *args, char **err_out)
+{
+	return run_studio_env(c, args, NULL, err_out);
 }
 
 static char *tmp_path(const struct ctx *c, const char *name)
@@ -424,6 +436,27 @@ static void test_material_save(gconstpointer data)
 		g_free(*p);
 }
 
+/* A context below GL 3.3 (Mesa told to report 2.1): the drawing module's
+ * error is shown in the viewport (gtk_gl_area_set_error) and the info bar,
+ * and the rest of the window still works (the model opens, the check runs). */
+static void test_gl_error(gconstpointer data)
+{
+	const struct ctx *c = data;
+	SKIP_IF_NEEDED(c);
+	char *j = tmp_path(c, "gl.json");
+	const char *args[] = { "--open", "meshes/generated/sat_flipped.obj", "--view", "six",
+			       "--action", "check", "--state", j, NULL };
+	g_assert_cmpint(run_studio_env(c, args, "MESA_GL_VERSION_OVERRIDE=2.1", NULL), ==, 0);
+	char *st = read_text(j);
+	g_assert_nonnull(strstr(st, "\"gl_error\": \"GL: version 2.1"));
+	g_assert_nonnull(strstr(st, "need 3.3"));
+	char *sus = json_list(st, "suspects");
+	g_assert_cmpstr(sus, ==, "2, 3");
+	g_free(sus);
+	g_free(st);
+	g_free(j);
+}
+
 static void rm_rf(const char *dir)
 {
 	GDir *d = g_dir_open(dir, 0, NULL);
@@ -455,6 +488,7 @@ int main(int argc, char **argv)
 	g_test_add_data_func("/studio/broken-file-error-in-window", &c, test_broken);
 	g_test_add_data_func("/studio/table-progress-cancel-force-map", &c, test_table);
 	g_test_add_data_func("/studio/material-assign-save", &c, test_material_save);
+	g_test_add_data_func("/studio/gl-error-in-viewport", &c, test_gl_error);
 	int rc = g_test_run();
 	if (c.xvfb) {
 		kill(c.xvfb, SIGTERM);
