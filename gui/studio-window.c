@@ -701,6 +701,15 @@ static gboolean on_hud_draw(GtkWidget *hud, cairo_t *cr, StudioWindow *w)
 			hud_text(cr, 10, 38, buf, 0, 11);
 		}
 	}
+	if (w->box_on) {
+		cairo_set_source_rgba(cr, 0.9, 0.0, 0.9, 0.12);
+		cairo_rectangle(cr, fmin(w->box[0], w->box[2]), fmin(w->box[1], w->box[3]),
+				fabs(w->box[2] - w->box[0]), fabs(w->box[3] - w->box[1]));
+		cairo_fill_preserve(cr);
+		cairo_set_source_rgb(cr, 0.7, 0.0, 0.7);
+		cairo_set_line_width(cr, 1);
+		cairo_stroke(cr);
+	}
 	if (mode_has_legend(w->mode)) {
 		double y = H - LEGEND_PX / 2.0 + 5, x = 12;
 		cairo_set_source_rgb(cr, 0.97, 0.97, 0.97);
@@ -775,6 +784,60 @@ static void pick_at(StudioWindow *w, double x, double y, int add)
 	gtk_widget_queue_draw(w->hud);
 }
 
+/* Select every facet visible in a rectangle of the view (widget pixels, any
+ * two corners): an id pass (UMB_GL_MODE_FACET_ID) of the panel under the
+ * first corner is read back over the rectangle.  add: keep the selection. */
+static void box_select(StudioWindow *w, double x0, double y0, double x1, double y1, int add)
+{
+	if (!w->doc || !w->gl)
+		return;
+	int r[4];
+	int k = panel_at(w, x0, y0, r);
+	if (k == -2)
+		return;
+	struct umb_gl_camera cam;
+	panel_camera(w, k, &cam);
+	int sc = gtk_widget_get_scale_factor(w->glarea);
+	int H = gtk_widget_get_allocated_height(w->glarea);
+	/* clamp the rectangle to the panel */
+	int bx0 = (int)fmax(r[0], fmin(x0, x1)), bx1 = (int)fmin(r[0] + r[2], fmax(x0, x1));
+	int by0 = (int)fmax(r[1], fmin(y0, y1)), by1 = (int)fmin(r[1] + r[3], fmax(y0, y1));
+	if (bx1 <= bx0 || by1 <= by0)
+		return;
+	gtk_gl_area_make_current(GTK_GL_AREA(w->glarea));
+	gtk_gl_area_attach_buffers(GTK_GL_AREA(w->glarea));
+	struct umb_gl_style st;
+	struct umb_err err = { 0 };
+	umb_gl_style_default(&st);
+	st.mode = UMB_GL_MODE_FACET_ID;
+	st.edges = 0;
+	st.normals = 0;
+	st.triad = 0;
+	static const uint8_t black[4] = { 0, 0, 0, 0 };
+	umb_gl_clear(w->gl, black);
+	if (umb_gl_draw(w->gl, &cam, &st, r[0] * sc, (H - r[1] - r[3]) * sc, r[2] * sc, r[3] * sc, &err)) {
+		studio_window_error(w, GTK_MESSAGE_ERROR, "Box selection: %s", err.msg);
+		return;
+	}
+	int bw = (bx1 - bx0) * sc, bh = (by1 - by0) * sc;
+	uint8_t *px = g_malloc((size_t)4 * bw * bh);
+	if (umb_gl_read_rgba(w->gl, bx0 * sc, (H - by1) * sc, bw, bh, px, &err)) {
+		g_free(px);
+		studio_window_error(w, GTK_MESSAGE_ERROR, "Box selection: %s", err.msg);
+		return;
+	}
+	if (!add)
+		studio_doc_select_none(w->doc);
+	for (long i = 0; i < (long)bw * bh; i++) {
+		uint32_t id = px[4 * i] | (uint32_t)px[4 * i + 1] << 8 | (uint32_t)px[4 * i + 2] << 16;
+		if (id)
+			studio_doc_select(w->doc, id - 1, 1);
+	}
+	g_free(px);
+	studio_window_status(w, "Selected %zu facets", w->doc->n_selected);
+	studio_window_doc_changed(w);
+}
+
 static gboolean on_press(GtkWidget *wid, GdkEventButton *ev, StudioWindow *w)
 {
 	gtk_widget_grab_focus(wid);
@@ -794,7 +857,16 @@ static gboolean on_motion(GtkWidget *wid, GdkEventMotion *ev, StudioWindow *w)
 	double dx = ev->x - w->drag_x, dy = ev->y - w->drag_y;
 	if (fabs(ev->x - w->press_x) + fabs(ev->y - w->press_y) > 4)
 		w->drag_moved = 1;
-	if (!w->drag_moved || w->mode == STUDIO_MODE_SIX)
+	if (!w->drag_moved)
+		return TRUE;
+	if (w->drag_button == 1 && ((w->drag_state & GDK_CONTROL_MASK) || w->mode == STUDIO_MODE_SIX)) {
+		/* rubber band of the box selection, drawn by the HUD */
+		w->box_on = 1;
+		w->box[0] = w->press_x, w->box[1] = w->press_y, w->box[2] = ev->x, w->box[3] = ev->y;
+		gtk_widget_queue_draw(w->hud);
+		return TRUE;
+	}
+	if (w->mode == STUDIO_MODE_SIX)
 		return TRUE;
 	int r[4];
 	view_rect(w, gtk_widget_get_allocated_width(wid), gtk_widget_get_allocated_height(wid), -1, r);
@@ -815,6 +887,10 @@ static gboolean on_release(GtkWidget *wid, GdkEventButton *ev, StudioWindow *w)
 {
 	if (w->dragging && !w->drag_moved && ev->button == 1)
 		pick_at(w, ev->x, ev->y, (ev->state & GDK_CONTROL_MASK) != 0);
+	else if (w->box_on) {
+		w->box_on = 0;
+		box_select(w, w->box[0], w->box[1], w->box[2], w->box[3], (ev->state & GDK_SHIFT_MASK) != 0);
+	}
 	w->dragging = 0;
 	return TRUE;
 }
@@ -843,7 +919,10 @@ gboolean studio_window_open(StudioWindow *w, const char *path)
 	struct umb_err err = { 0 };
 	studio_window_status(w, "Loading %s …", path);
 	if (studio_doc_open(path, w->materials_arg, &w->load_opts, &d, &err)) {
-		studio_window_error(w, GTK_MESSAGE_ERROR, "Cannot open %s: %s", path, err.msg);
+		if (strstr(err.msg, path)) /* the loader's messages name the file already */
+			studio_window_error(w, GTK_MESSAGE_ERROR, "Cannot open the mesh: %s", err.msg);
+		else
+			studio_window_error(w, GTK_MESSAGE_ERROR, "Cannot open %s: %s", path, err.msg);
 		studio_window_status(w, "Open failed: %s", path);
 		return FALSE;
 	}
@@ -1068,6 +1147,19 @@ static void act_select(GSimpleAction *a, GVariant *p, gpointer user)
 		w->picked = (long)list[0], w->picked_panel = -1;
 	g_free(list);
 	studio_window_doc_changed(w);
+}
+
+static void act_select_box(GSimpleAction *a, GVariant *p, gpointer user)
+{
+	/* "X0,Y0,X1,Y1" in pixels of the 3D view (origin top-left) */
+	StudioWindow *w = user;
+	double b[4];
+	if (sscanf(g_variant_get_string(p, NULL), "%lf,%lf,%lf,%lf", &b[0], &b[1], &b[2], &b[3]) != 4) {
+		studio_window_error(w, GTK_MESSAGE_ERROR, "select-box '%s': expected X0,Y0,X1,Y1",
+				    g_variant_get_string(p, NULL));
+		return;
+	}
+	box_select(w, b[0], b[1], b[2], b[3], 0);
 }
 
 static void act_undo(GSimpleAction *a, GVariant *p, gpointer user)
@@ -1451,6 +1543,7 @@ static const GActionEntry win_entries[] = {
 	{ "flip-selected", act_flip_selected, NULL, NULL, NULL, { 0 } },
 	{ "flip", act_flip, "s", NULL, NULL, { 0 } },
 	{ "select", act_select, "s", NULL, NULL, { 0 } },
+	{ "select-box", act_select_box, "s", NULL, NULL, { 0 } },
 	{ "undo", act_undo, NULL, NULL, NULL, { 0 } },
 	{ "redo", act_redo, NULL, NULL, NULL, { 0 } },
 	{ "select-suspects", act_select_suspects, NULL, NULL, NULL, { 0 } },
@@ -1624,6 +1717,10 @@ gboolean studio_window_write_state(StudioWindow *w, const char *path, long probe
 			g_string_append(s, i ? ", " : "");
 			json_str(s, d->mesh->material_names[i]);
 		}
+		g_string_append(s, "],\n    \"selection\": [");
+		for (size_t k = 0, c = 0; k < d->mesh->n_facets && c < 200; k++)
+			if (d->selected[k])
+				g_string_append_printf(s, "%s%zu", c++ ? ", " : "", k);
 		g_string_append(s, "],\n    \"six\": [");
 		for (int k = 0; k < 6; k++)
 			g_string_append_printf(s, "%s{\"lit\": %zu, \"shadowed\": %zu, \"back\": %zu}", k ? ", " : "",

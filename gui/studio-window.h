@@ -83,6 +83,8 @@ struct _StudioWindow {
 	int dragging, drag_button, drag_moved;
 	double drag_x, drag_y, press_x, press_y;
 	GdkModifierType drag_state;
+	int box_on;                      /* box selection in progress */
+	double box[4];                   /* its corners (view pixels) */
 
 	/* force map */
 	struct umb_table *table;

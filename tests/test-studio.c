@@ -457,6 +457,34 @@ static void test_gl_error(gconstpointer data)
 	g_free(j);
 }
 
+/* Box selection over the "Sun from +X" panel of the Figure 4 case selects
+ * exactly the facets seen from +X: the +x faces of the bus (2, 3) and of the
+ * two arrays (14, 15 and 26, 27), not the hidden -x faces; flipping the
+ * selection after the check's fix makes those three faces inward again. */
+static void test_box_select(gconstpointer data)
+{
+	const struct ctx *c = data;
+	SKIP_IF_NEEDED(c);
+	char *j0 = tmp_path(c, "bx-0.json"), *j1 = tmp_path(c, "bx-1.json");
+	char *b0 = g_strconcat("state=", j0, NULL);
+	const char *args[] = { "--open", "meshes/generated/sat.obj", "--view", "six",
+			       "--action", "select-box=10,40,280,280", "--action", b0,
+			       "--action", "flip-selected", "--action", "check", "--state", j1, NULL };
+	g_assert_cmpint(run_studio(c, args, NULL), ==, 0);
+	char *st = read_text(j0);
+	char *sel = json_list(st, "selection");
+	g_assert_cmpstr(sel, ==, "2, 3, 14, 15, 26, 27");
+	g_free(sel);
+	g_free(st);
+	st = read_text(j1);
+	char *sus = json_list(st, "suspects");
+	g_assert_cmpstr(sus, ==, "2, 3, 14, 15, 26, 27");
+	g_free(sus);
+	g_free(st);
+	for (char **p = (char *[]){ j0, j1, b0, NULL }; *p; p++)
+		g_free(*p);
+}
+
 static void rm_rf(const char *dir)
 {
 	GDir *d = g_dir_open(dir, 0, NULL);
@@ -489,6 +517,7 @@ int main(int argc, char **argv)
 	g_test_add_data_func("/studio/table-progress-cancel-force-map", &c, test_table);
 	g_test_add_data_func("/studio/material-assign-save", &c, test_material_save);
 	g_test_add_data_func("/studio/gl-error-in-viewport", &c, test_gl_error);
+	g_test_add_data_func("/studio/box-select", &c, test_box_select);
 	int rc = g_test_run();
 	if (c.xvfb) {
 		kill(c.xvfb, SIGTERM);
