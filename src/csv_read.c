@@ -63,3 +63,20 @@ void csv_free(struct csv *c)
 		g_array_free(c->v, TRUE);
 }
 
+
+const char *csv_column_unit(const char *col)
+{
+	/* longest suffixes first: "_m_s2" before "_m_s" before "_m" */
+	static const struct { const char *sfx, *unit; } u[] = {
+		{ "_kg_m3", "kg/m^3" }, { "_m_s2", "m/s^2" }, { "_rad_s", "rad/s" }, { "_m_s", "m/s" },
+		{ "_Nms", "N m s" }, { "_Nm", "N m" }, { "_Pa", "Pa" }, { "_N", "N" }, { "_T", "T" },
+		{ "_m", "m" }, { "_s", "s" },
+	};
+	size_t n = strlen(col);
+	for (size_t i = 0; i < G_N_ELEMENTS(u); i++) {
+		size_t k = strlen(u[i].sfx);
+		if (n > k && !strcmp(col + n - k, u[i].sfx))
+			return u[i].unit;
+	}
+	return "";
+}

@@ -19,4 +19,8 @@ struct csv {
 int csv_read(const char *path, struct csv *c, const char *cmd);
 void csv_free(struct csv *c);
 
+/* Unit of a column from its name suffix, the convention of umbra sim's CSV
+ * (rate_b_x_rad_s -> "rad/s"); "" when there is none. */
+const char *csv_column_unit(const char *col);
+
 #endif

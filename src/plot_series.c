@@ -31,23 +31,6 @@ int plot_series_detect(const char *path)
 	return !strncmp(head, "# umbra sim", 11);
 }
 
-/* Unit of a column from its name suffix (sim CSV convention, see sim_output.c). */
-static const char *unit_of(const char *col)
-{
-	static const struct { const char *sfx, *unit; } u[] = {
-		{ "_kg_m3", "kg/m^3" }, { "_m_s2", "m/s^2" }, { "_rad_s", "rad/s" }, { "_m_s", "m/s" },
-		{ "_Nms", "N m s" }, { "_Nm", "N m" }, { "_Pa", "Pa" }, { "_N", "N" }, { "_T", "T" },
-		{ "_m", "m" }, { "_s", "s" },
-	};
-	size_t n = strlen(col);
-	for (size_t i = 0; i < G_N_ELEMENTS(u); i++) {
-		size_t k = strlen(u[i].sfx);
-		if (n > k && !strcmp(col + n - k, u[i].sfx))
-			return u[i].unit;
-	}
-	return "";
-}
-
 /* Column matches a channel name: equal, or the name followed by '_'. */
 static int matches(const char *col, const char *name)
 {
@@ -128,8 +111,8 @@ static int draw(const struct csv *c, int xcol, const int *ycols, int ny, const c
 		cairo_stroke(cr);
 	}
 	cairo_restore(cr);
-	snprintf(xlabel, sizeof xlabel, "%s%s%s%s", c->cols[xcol], *unit_of(c->cols[xcol]) ? " [" : "",
-		 unit_of(c->cols[xcol]), *unit_of(c->cols[xcol]) ? "]" : "");
+	snprintf(xlabel, sizeof xlabel, "%s%s%s%s", c->cols[xcol], *csv_column_unit(c->cols[xcol]) ? " [" : "",
+		 csv_column_unit(c->cols[xcol]), *csv_column_unit(c->cols[xcol]) ? "]" : "");
 	cairo_set_source_rgb(cr, 0, 0, 0);
 	plot_axes(cr, &fr, xlabel, ylabel, xt, nxt, yt, nyt);
 	plot_text_centered(cr, fr.x0 + fr.w / 2, 30, 16, title);
@@ -200,7 +183,7 @@ int plot_series(int argc, char **argv)
 		const char *name = g_strstrip(ys[i]);
 		for (int k = 0; k < c.ncols && ny < 32; k++)
 			if (matches(c.cols[k], name)) {
-				const char *u = unit_of(c.cols[k]);
+				const char *u = csv_column_unit(c.cols[k]);
 				ycols[ny++] = k;
 				found = 1;
 				if (*u && !strstr(ylabel->str, u))

@@ -27,23 +27,6 @@ static int attr_str(hid_t obj, const char *name, const char *value)
 	return ok ? 0 : -1;
 }
 
-/* Unit of a column from its suffix (same convention as umbra plot). */
-static const char *unit_of(const char *col)
-{
-	static const struct { const char *sfx, *unit; } u[] = {
-		{ "_kg_m3", "kg/m^3" }, { "_m_s2", "m/s^2" }, { "_rad_s", "rad/s" }, { "_m_s", "m/s" },
-		{ "_Nms", "N m s" }, { "_Nm", "N m" }, { "_Pa", "Pa" }, { "_N", "N" }, { "_T", "T" },
-		{ "_m", "m" }, { "_s", "s" },
-	};
-	size_t n = strlen(col);
-	for (size_t i = 0; i < G_N_ELEMENTS(u); i++) {
-		size_t k = strlen(u[i].sfx);
-		if (n > k && !strcmp(col + n - k, u[i].sfx))
-			return u[i].unit;
-	}
-	return "1";
-}
-
 enum umb_status sim_hdf5_from_csv(const char *csv_path, const char *h5_path, const struct scenario *sc,
 				  size_t isc, struct umb_err *err)
 {
@@ -81,7 +64,7 @@ enum umb_status sim_hdf5_from_csv(const char *csv_path, const char *h5_path, con
 			if (d < 0 || H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, col) < 0)
 				bad = 1;
 			else
-				bad |= attr_str(d, "unit", unit_of(c.cols[k]));
+				bad |= attr_str(d, "unit", *csv_column_unit(c.cols[k]) ? csv_column_unit(c.cols[k]) : "1");
 			if (d >= 0)
 				H5Dclose(d);
 			H5Pclose(dcpl);
