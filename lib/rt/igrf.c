@@ -443,8 +443,8 @@ void umb_igrf_free(struct umb_igrf *model)
 }
 
 /* Coefficients at `year` (linear between epochs, last segment extrapolated). */
-static enum umb_status coeffs_at(const struct umb_igrf *m, double year, int nmax, double *g,
-				 double *h, int *extrap, struct umb_err *err)
+static enum umb_status coeffs_at(const struct umb_igrf *m, double year, int nmax, double *restrict g,
+				 double *restrict h, int *extrap, struct umb_err *err)
 {
 	if (!isfinite(year))
 		return umb_err_set(err, UMB_ERR_INVALID, "igrf: date is not finite");
@@ -500,8 +500,9 @@ static void synth(const struct umb_igrf *md, const double *g, const double *h, i
 		P[k1] = f * ct * P[k];
 		dP[k1] = f * (ct * dP[k] - st * P[k]);
 		Q[k1] = f * ct * Q[k];
-		for (int n = m + 2; n <= nmax; n++) {
-			int kn = NCOEF(n - 1) + m, ka = NCOEF(n - 2) + m, kb = NCOEF(n - 3) + m;
+		/* indices of (n, m), (n-1, m), (n-2, m), advanced by n + 1 per degree */
+		int kn = NCOEF(m + 1) + m, ka = k1, kb = k;
+		for (int n = m + 2; n <= nmax; kb = ka, ka = kn, kn += ++n) {
 			const double a = md->ka[kn], b = md->kb[kn];
 			P[kn] = a * ct * P[ka] - b * P[kb];
 			dP[kn] = a * (ct * dP[ka] - st * P[ka]) - b * dP[kb];
