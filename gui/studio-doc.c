@@ -43,6 +43,7 @@ void studio_doc_free(struct studio_doc *d)
 	g_free(d->suspect);
 	g_free(d->matched);
 	g_free(d->selected);
+	g_free(d->problem);
 	g_ptr_array_free(d->undo, TRUE);
 	g_ptr_array_free(d->redo, TRUE);
 	g_free(d);
@@ -90,6 +91,24 @@ static enum umb_status update_report(struct studio_doc *d, struct umb_err *err)
 		umb_validation_finish(&d->valid);
 	d->valid = v;
 	d->valid_ok = 1;
+	/* facets on problem edges, for the view */
+	struct umb_mesh_edges *e = NULL;
+	if (umb_mesh_edges_build(d->mesh, &e, NULL) == UMB_OK) {
+		g_free(d->problem);
+		d->problem = g_malloc0(d->mesh->n_facets ? d->mesh->n_facets : 1);
+		d->n_problem = 0;
+		for (size_t k = 0; k < d->mesh->n_facets; k++) {
+			for (int i = 0; i < 3; i++) {
+				size_t j = 3 * k + (size_t)i;
+				if (e->uses[j] != 2)
+					d->problem[k] = 1;
+				else if (!d->problem[k] && e->neighbour[j] >= 0 && !e->opposite[j])
+					d->problem[k] = 2;
+			}
+			d->n_problem += d->problem[k] != 0;
+		}
+		umb_mesh_edges_free(e);
+	}
 	return UMB_OK;
 }
 

@@ -60,6 +60,9 @@ struct studio_doc {
 	uint8_t *matched;                 /* [n_facets] from umb_materials_assign */
 	size_t unmatched;
 
+	uint8_t *problem;                 /* [n_facets] 1: on an open or non-manifold edge,
+					   * 2: on an inconsistently wound edge */
+	size_t n_problem;
 	uint8_t *selected;                /* [n_facets] */
 	size_t n_selected;
 

@@ -442,8 +442,10 @@ static void set_colors(StudioWindow *w, const struct umb_illum *il, struct umb_e
 			break;
 		default:
 			p[0] = 196, p[1] = 200, p[2] = 208;
+			if (d->problem && d->problem[k] == 1)
+				p[0] = 0, p[1] = 175, p[2] = 200;   /* cyan: open / non-manifold edge */
 			if (d->checked && d->suspect[k])
-				p[0] = 255, p[1] = 128, p[2] = 0;
+				p[0] = 255, p[1] = 128, p[2] = 0;   /* orange: suspect */
 			break;
 		}
 	}
@@ -681,7 +683,10 @@ static gboolean on_hud_draw(GtkWidget *hud, cairo_t *cr, StudioWindow *w)
 		triad_labels(w, cr, H, &w->cam, r);
 		const char *what = "";
 		switch (w->mode) {
-		case STUDIO_MODE_SHADED: what = d->checked ? "Shaded — orange: suspect (inward) facets, magenta: selection" : "Shaded"; break;
+		case STUDIO_MODE_SHADED:
+			what = d->checked ? "Shaded — orange: suspect (inward) facets, cyan: on open/non-manifold edges, magenta: selection"
+					  : "Shaded — cyan: facets on open or non-manifold edges, magenta: selection";
+			break;
 		case STUDIO_MODE_WIREFRAME: what = "Wireframe (all edges, hidden lines removed)"; break;
 		case STUDIO_MODE_NORMALS: what = "Normals: facet colour by n·v, arrows along the normals"; break;
 		case STUDIO_MODE_MATERIALS: what = "Materials"; break;
@@ -1711,8 +1716,9 @@ gboolean studio_window_write_state(StudioWindow *w, const char *path, long probe
 		for (size_t i = 0; d->checked && i < d->orient.n_suspects; i++)
 			g_string_append_printf(s, "%s%zu", i ? ", " : "", d->orient.suspects[i].facet);
 		g_string_append_printf(s, "],\n    \"undo\": %u,\n    \"redo\": %u,\n    \"dirty\": %d,\n"
-				       "    \"selected\": %zu,\n    \"unmatched\": %zu,\n    \"materials\": [",
-				       d->undo->len, d->redo->len, d->dirty, d->n_selected, d->unmatched);
+				       "    \"selected\": %zu,\n    \"unmatched\": %zu,\n    \"problem_facets\": %zu,\n"
+				       "    \"materials\": [",
+				       d->undo->len, d->redo->len, d->dirty, d->n_selected, d->unmatched, d->n_problem);
 		for (size_t i = 0; i < d->mesh->n_materials; i++) {
 			g_string_append(s, i ? ", " : "");
 			json_str(s, d->mesh->material_names[i]);

@@ -342,12 +342,15 @@ static void test_broken(gconstpointer data)
 {
 	const struct ctx *c = data;
 	SKIP_IF_NEEDED(c);
-	char *j0 = tmp_path(c, "br-0.json"), *j1 = tmp_path(c, "br-1.json"), *s1 = tmp_path(c, "br.png");
-	char *b0 = g_strconcat("state=", j0, NULL), *a1 = g_strconcat("screenshot=", s1, NULL);
+	char *j0 = tmp_path(c, "br-0.json"), *j1 = tmp_path(c, "br-1.json"), *s1 = tmp_path(c, "br.png"),
+	     *j2 = tmp_path(c, "br-2.json");
+	char *b0 = g_strconcat("state=", j0, NULL), *a1 = g_strconcat("screenshot=", s1, NULL),
+	     *b1 = g_strconcat("state=", j1, NULL);
 	const char *args[] = { "--open", "meshes/generated/nan_vertex.obj", "--action", a1, "--action", b0,
 			       "--action", "open-file=meshes/generated/no-such-file.obj",
 			       "--action", "open-file=meshes/generated/sat.obj", "--view", "shaded",
-			       "--state", j1, NULL };
+			       "--action", b1, "--action", "open-file=meshes/generated/box_open.obj",
+			       "--state", j2, NULL };
 	g_assert_cmpint(run_studio(c, args, NULL), ==, 0);
 	char *st = read_text(j0);
 	g_assert_nonnull(strstr(st, "\"model\": null"));
@@ -358,9 +361,16 @@ static void test_broken(gconstpointer data)
 	g_assert_cmpint(json_int(st, "errors", NULL), ==, 2);
 	g_assert_nonnull(strstr(st, "no-such-file.obj"));
 	g_assert_cmpint(json_int(st, "facets", NULL), ==, 36); /* sat.obj opened after the errors */
+	g_assert_cmpint(json_int(st, "problem_facets", NULL), ==, 0); /* closed */
+	g_free(st);
+	/* the open box: its 4 boundary edges (the missing +z face's rim) belong to
+	 * one facet each, highlighted as problem facets */
+	st = read_text(j2);
+	g_assert_cmpint(json_int(st, "facets", NULL), ==, 10);
+	g_assert_cmpint(json_int(st, "problem_facets", NULL), ==, 4);
 	g_free(st);
 	g_assert_true(g_file_test(s1, G_FILE_TEST_EXISTS));
-	for (char **p = (char *[]){ j0, j1, s1, b0, a1, NULL }; *p; p++)
+	for (char **p = (char *[]){ j0, j1, j2, s1, b0, b1, a1, NULL }; *p; p++)
 		g_free(*p);
 }
 
