@@ -68,11 +68,29 @@ static void test_loopback(void)
 	int answered = 0, malformed_sent = 0, dup_sent = 0;
 	double w_first = -1, w_last = -1;
 	uint8_t last_pkt[UMB_HIL_ACTUATOR_SIZE];
+	/* the simulation's stderr is read as it comes: its end (the process has
+	 * exited) ends the loop at once instead of after a silent timeout */
+	char errtext[4096] = "";
+	size_t elen = 0;
 	for (;;) {
-		struct pollfd p = { peer_fd, POLLIN, 0 };
+		struct pollfd p[2] = { { peer_fd, POLLIN, 0 }, { err_fd, POLLIN, 0 } };
 		uint8_t buf[512];
-		if (poll(&p, 1, 3000) <= 0)
-			break; /* the simulation is over */
+		if (poll(p, 2, 3000) <= 0)
+			break; /* silent for 3 s: the simulation hangs or is over */
+		if (p[1].revents) {
+			char scratch[512];
+			int full = elen + 1 >= sizeof errtext; /* keep the first 4 kB */
+			ssize_t en = full ? read(err_fd, scratch, sizeof scratch)
+					  : read(err_fd, errtext + elen, sizeof errtext - 1 - elen);
+			if (en <= 0)
+				break; /* stderr closed: the simulation is over */
+			if (!full) {
+				elen += (size_t)en;
+				errtext[elen] = '\0';
+			}
+		}
+		if (!(p[0].revents & POLLIN))
+			continue;
 		ssize_t n = recv(peer_fd, buf, sizeof buf, 0);
 		struct umb_ctrl_input in;
 		uint32_t sseq;
@@ -104,9 +122,6 @@ static void test_loopback(void)
 	}
 	int status;
 	g_assert_cmpint(waitpid(pid, &status, 0), ==, pid);
-	char errtext[4096] = "";
-	ssize_t en = read(err_fd, errtext, sizeof errtext - 1);
-	errtext[en > 0 ? en : 0] = '\0';
 	close(err_fd);
 	if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
 		g_error("umbra sim failed: %s", errtext);
