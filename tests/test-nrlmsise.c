@@ -257,6 +257,46 @@ static void test_switches(void)
 	g_assert_cmpfloat(a.rho_kg_m3, ==, b.rho_kg_m3);
 }
 
+/* The phase table made by umb_nrlmsise_init: cos and sin of the phase
+ * constants at the coefficient positions of the NRL code (GLOBE7: PT(14)
+ * and PD(14,k) with DR, PT(125) with HR, PT(72) with SR, PT(64) with DGTR;
+ * GLOB7S: PTL(82) with DR, PMA(89) with 2 DR), recomputed here from the
+ * coefficient arrays.  The evaluation forms cos(k (x - p)) from these by
+ * the angle-difference identity; the DIST17 cases check the result, this
+ * checks the layout entry by entry.  Both sides call the same libm cos on
+ * the same double, so they agree to the last bit; 2e-16 allows for a libm
+ * that is not correctly rounded. */
+static void test_phase_table(void)
+{
+	const double DR = 1.72142E-2, HR = 0.2618, SR = 7.2722E-5, DGTR = 1.74533E-2;
+	struct umb_nrlmsise m;
+	const double tol = 2e-16;
+	umb_nrlmsise_init(&m);
+	struct { int set, ph; double angle; const char *what; } c[] = {
+		{ 0, 2, DR * umb__msis_pt[13], "PT(14), annual" },
+		{ 0, 1, 2 * DR * umb__msis_pt[17], "PT(18), semiannual" },
+		{ 0, 4, HR * umb__msis_pt[124], "PT(125), local time" },
+		{ 0, 6, SR * umb__msis_pt[71], "PT(72), UT" },
+		{ 0, 10, DGTR * umb__msis_pt[63], "PT(64), longitude" },
+		{ 1, 0, DR * umb__msis_ps[31], "PS(32), annual" },
+		{ 2 + 3, 2, DR * umb__msis_pd[3][13], "PD(14,4), annual" },
+		{ 2 + 8, 13, DGTR * umb__msis_pd[8][136], "PD(137,9), longitude" },
+		{ 11 + 0, 4, DR * umb__msis_ptl[0][81], "PTL(82,1), annual" },
+		{ 15 + 8, 7, 2 * DR * umb__msis_pma[8][88], "PMA(89,9), semiannual" },
+	};
+	for (size_t i = 0; i < sizeof c / sizeof c[0]; i++) {
+		umb_assert_abs(m.phase_cs[c[i].set][c[i].ph][0], cos(c[i].angle), tol, c[i].what);
+		umb_assert_abs(m.phase_cs[c[i].set][c[i].ph][1], sin(c[i].angle), tol, c[i].what);
+	}
+	/* every used entry is a unit vector, unused ones (GLOB7S has 8) are zero */
+	for (int set = 0; set < UMB_NRLMSISE_NSET; set++)
+		for (int j = 0; j < UMB_NRLMSISE_NPHASE; j++) {
+			double n2 = m.phase_cs[set][j][0] * m.phase_cs[set][j][0] +
+				    m.phase_cs[set][j][1] * m.phase_cs[set][j][1];
+			umb_assert_abs(n2, set >= 11 && j >= 8 ? 0.0 : 1.0, 1e-15, "phase table entry");
+		}
+}
+
 /* Bad input: an error naming the input, output untouched. */
 static void test_bad_input(void)
 {
@@ -348,6 +388,7 @@ int main(int argc, char **argv)
 	g_test_add_func("/nrlmsise/coeffs/equal-file", test_coeffs_equal_file);
 	g_test_add_func("/nrlmsise/coeffs/parameter-set", test_coeff_parameter_set);
 	g_test_add_func("/nrlmsise/switches", test_switches);
+	g_test_add_func("/nrlmsise/phase-table", test_phase_table);
 	g_test_add_func("/nrlmsise/bad-input", test_bad_input);
 	g_test_add_func("/nrlmsise/threads", test_threads);
 	return g_test_run();
