@@ -241,6 +241,8 @@ static void update_actions(StudioWindow *w);
 void studio_window_doc_changed(StudioWindow *w)
 {
 	w->doc_gen++;
+	if (w->doc)
+		w->ref_cov = umb_tablegen_default_ref(w->doc->mesh, w->ref_m);
 	update_report(w);
 	update_facet_info(w);
 	update_actions(w);
@@ -681,6 +683,28 @@ static gboolean on_hud_draw(GtkWidget *hud, cairo_t *cr, StudioWindow *w)
 		int r[4];
 		view_rect(w, W, H, -1, r);
 		triad_labels(w, cr, H, &w->cam, r);
+		/* body-frame origin and the default torque reference point */
+		static const double origin[3] = { 0, 0, 0 };
+		double px[2], *ref = w->ref_m;
+		int cov = w->ref_cov;
+		if (umb_gl_project(&w->cam, r[2], r[3], origin, px)) {
+			double x = r[0] + px[0], y = r[1] + px[1];
+			cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
+			cairo_set_line_width(cr, 1.5);
+			cairo_move_to(cr, x - 7, y);
+			cairo_line_to(cr, x + 7, y);
+			cairo_move_to(cr, x, y - 7);
+			cairo_line_to(cr, x, y + 7);
+			cairo_stroke(cr);
+			hud_text(cr, x + 5, y - 5, "O", 0, 11);
+		}
+		if (cov && umb_gl_project(&w->cam, r[2], r[3], ref, px)) {
+			double x = r[0] + px[0], y = r[1] + px[1];
+			cairo_set_source_rgb(cr, 0.85, 0.1, 0.55);
+			cairo_arc(cr, x, y, 4, 0, 2 * G_PI);
+			cairo_fill(cr);
+			hud_text(cr, x + 6, y + 14, "ref (centre of volume)", 0, 11);
+		}
 		const char *what = "";
 		switch (w->mode) {
 		case STUDIO_MODE_SHADED:
@@ -1358,6 +1382,16 @@ static void act_open(GSimpleAction *a, GVariant *p, gpointer user)
 	g_object_unref(fc);
 }
 
+static void on_recent_activated(GtkRecentChooser *rc, StudioWindow *w)
+{
+	char *uri = gtk_recent_chooser_get_current_uri(rc);
+	char *fn = uri ? g_filename_from_uri(uri, NULL, NULL) : NULL;
+	if (fn)
+		studio_window_open(w, fn);
+	g_free(fn);
+	g_free(uri);
+}
+
 static void act_open_file(GSimpleAction *a, GVariant *p, gpointer user)
 {
 	studio_window_open(user, g_variant_get_string(p, NULL));
@@ -1831,6 +1865,22 @@ static void studio_window_init(StudioWindow *w)
 	g_signal_connect(w->cut_adj, "value-changed", G_CALLBACK(on_plot_combo), w);
 	g_signal_connect(w->plot_area, "draw", G_CALLBACK(on_plot_draw), w);
 	g_signal_connect(w->plot_area, "motion-notify-event", G_CALLBACK(on_plot_motion), w);
+	/* recent meshes: a menu button in the header bar */
+	GtkWidget *recent = gtk_recent_chooser_menu_new();
+	GtkRecentFilter *rf = gtk_recent_filter_new();
+	const char *pats[] = { "*.obj", "*.stl", "*.ply", "*.gltf", "*.glb", "*.dae", "*.3ds", "*.fbx" };
+	for (size_t i = 0; i < G_N_ELEMENTS(pats); i++)
+		gtk_recent_filter_add_pattern(rf, pats[i]);
+	gtk_recent_chooser_add_filter(GTK_RECENT_CHOOSER(recent), rf);
+	gtk_recent_chooser_set_limit(GTK_RECENT_CHOOSER(recent), 12);
+	gtk_recent_chooser_set_sort_type(GTK_RECENT_CHOOSER(recent), GTK_RECENT_SORT_MRU);
+	g_signal_connect(recent, "item-activated", G_CALLBACK(on_recent_activated), w);
+	GtkWidget *mb = gtk_menu_button_new();
+	gtk_button_set_label(GTK_BUTTON(mb), "Recent");
+	gtk_widget_set_tooltip_text(mb, "Recently opened meshes");
+	gtk_menu_button_set_popup(GTK_MENU_BUTTON(mb), recent);
+	gtk_widget_show(mb);
+	gtk_header_bar_pack_start(GTK_HEADER_BAR(w->header), mb);
 	gtk_drag_dest_set(GTK_WIDGET(w), GTK_DEST_DEFAULT_ALL, NULL, 0, GDK_ACTION_COPY);
 	gtk_drag_dest_add_uri_targets(GTK_WIDGET(w));
 	g_signal_connect(w, "drag-data-received", G_CALLBACK(on_drop), w);

@@ -74,6 +74,8 @@ struct _StudioWindow {
 	struct umb_gl *gl;
 	struct umb_gl_camera cam;
 	enum studio_mode mode;
+	double ref_m[3];                 /* default torque reference point (m, body frame) */
+	int ref_cov;                     /* 1: it is the centre of volume */
 	long picked;                     /* facet shown in the side panel, or -1 */
 	int picked_panel;                /* six-direction panel of the pick, or -1 */
 	unsigned render_count;
