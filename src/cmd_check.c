@@ -182,7 +182,9 @@ int cmd_check(int argc, char **argv)
 		"a confidence (docs/orientation.md); 'umbra fix' flips them.  Facet indices count\n"
 		"triangles in file order after triangulation.\n"
 		"Exit status: 0 no problem, 1 problems found (inward facets, open, non-manifold or\n"
-		"inconsistent edges, dropped facets, facets without a material group), 2 bad input.");
+		"inconsistent edges, dropped facets, facets without a material group), 2 bad input.\n"
+		"Example: umbra check meshes/nasa42/Kepler.obj --materials meshes/nasa42/Kepler.materials.ini\n"
+		"         --png kepler-check.png");
 	if (!g_option_context_parse(ctx, &argc, &argv, &gerr)) {
 		rc = tool_fail(CMD, "%s", gerr->message);
 		goto out;

@@ -31,7 +31,9 @@ static void usage(FILE *f)
 		   "Evaluate one environment model and print one JSON object (SI units).\n\nModels:\n");
 	for (const struct env_model *m = models; m->name; m++)
 		fprintf(f, "  %-16s %s\n", m->name, m->summary);
-	fprintf(f, "\nRun 'umbra env MODEL --help' for the options of a model.\n");
+	fprintf(f, "\nRun 'umbra env MODEL --help' for the options of a model.\n"
+		   "Exit status: 0 ok, 2 bad input or usage.\n"
+		   "Example: umbra env sun --utc 2024-03-20T03:06:00Z\n");
 }
 
 int cmd_env(int argc, char **argv)

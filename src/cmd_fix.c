@@ -53,7 +53,8 @@ int cmd_fix(int argc, char **argv)
 		"names (degenerate or duplicate triangles dropped on load are not written).\n"
 		"Coordinates are written in single precision (assimp export).\n"
 		"Exit status: 0 written and nothing left to fix, 1 written but suspects remain,\n"
-		"2 bad input (nothing written).");
+		"2 bad input (nothing written).\n"
+		"Example: umbra fix meshes/generated/sat_flipped.obj -o sat_fixed.obj");
 	if (!g_option_context_parse(ctx, &argc, &argv, &gerr)) {
 		rc = tool_fail(CMD, "%s", gerr->message);
 		goto done;

@@ -203,7 +203,8 @@ int cmd_info(int argc, char **argv)
 		"centroid, open/non-manifold edges, degenerate and duplicate facets, components,\n"
 		"volume and centre of volume, and per-material facet counts and areas.\n"
 		"Exit status: 0 ok, 1 problems found (open, non-manifold or inconsistently\n"
-		"wound edges, dropped facets, unmatched materials), 2 bad input or usage.");
+		"wound edges, dropped facets, unmatched materials), 2 bad input or usage.\n"
+		"Example: umbra info meshes/nasa42/Kepler.obj --materials meshes/nasa42/Kepler.materials.ini");
 	g_option_context_add_main_entries(ctx, entries, NULL);
 	tool_mesh_add_options(ctx, &mo, 1);
 	if (!g_option_context_parse(ctx, &argc, &argv, &gerr)) {

@@ -78,7 +78,7 @@ int cmd_sim(int argc, char **argv)
 	gboolean print_config = FALSE, print_schema = FALSE, realtime = FALSE, quiet = FALSE;
 	GOptionEntry entries[] = {
 		{ "output", 'o', 0, G_OPTION_ARG_FILENAME, &outdir, "Output folder (default: the current folder)", "OUTDIR" },
-		{ "duration", 0, 0, G_OPTION_ARG_DOUBLE, &duration, "Override [simulation] duration_s", "S" },
+		{ "duration", 0, 0, G_OPTION_ARG_DOUBLE, &duration, "Override [simulation] duration_s (simulated seconds)", "S" },
 		{ "set", 0, 0, G_OPTION_ARG_STRING_ARRAY, &sets, "Override a key: group.key=value (repeatable)", "G.K=V" },
 		{ "print-config", 0, 0, G_OPTION_ARG_NONE, &print_config, "Print the effective configuration and exit", NULL },
 		{ "print-schema", 0, 0, G_OPTION_ARG_NONE, &print_schema, "Print the scenario schema (Markdown) and exit", NULL },
@@ -108,7 +108,8 @@ int cmd_sim(int argc, char **argv)
 		"The scenario is a key file with a strict schema (docs/scenario.md, or --print-schema).\n"
 		"Writes OUTDIR/<[output] file> (one per spacecraft: name-<spacecraft>.csv when several)\n"
 		"and OUTDIR/summary.json (speed, profile per model, HiL counters).\n"
-		"Example: umbra sim data/scenarios/leo-pd.ini -o out/leo");
+		"Exit status: 0 ok, 2 bad input (bad scenario, unwritable output).\n"
+		"Example: umbra sim data/scenarios/kepler-leo-pd.ini -o out/kepler --duration 60");
 	if (!g_option_context_parse(ctx, &argc, &argv, &gerr)) {
 		tool_fail("sim", "%s", gerr->message);
 		g_error_free(gerr);
@@ -150,7 +151,7 @@ int cmd_sim(int argc, char **argv)
 		goto out;
 	}
 	run.sim.clock = tool_now_s;
-	run.sim.profile_every = 16; /* the clock itself costs ~7% of a step when read every step */
+	run.sim.profile_every = 4; /* ten clock reads per timed step, ~3% of a step (umbra/sim.h) */
 	while (sc.names[n_sc])
 		n_sc++;
 	if (!outdir)

@@ -231,6 +231,10 @@ static int tables_run(int argc, char **argv)
 		"where the flow comes from for drag), casts rays to find the lit part of every facet and\n"
 		"sums the element law: force per unit pressure (m^2), torque about the reference point\n"
 		"(m^3) and projected area.  Output is identical for any --threads and --shard layout.");
+	g_option_context_set_description(ctx,
+		"Format: docs/table-format.md.  The output is written atomically.\n"
+		"Exit status: 0 written, 2 bad input (nothing written).\n"
+		"Example: umbra tables meshes/nasa42/Cubesat_1U.obj --kind area --step-deg 10 -o area.utab");
 	if (!g_option_context_parse(ctx, &argc, &argv, &ge)) {
 		tool_fail(CMD, "%s", ge->message);
 		g_error_free(ge);

@@ -91,6 +91,9 @@ int table_check(int argc, char **argv)
 		"midpoints, an evenly spread sample of them - and compares them with the interpolated\n"
 		"values: max and RMS error per channel, absolute and relative to the largest |F|, |T|\n"
 		"or value over the nodes.  Use it to choose the grid step.");
+	g_option_context_set_description(ctx,
+		"Exit status: 0 ok, 1 an error above --max-rel-error, 2 bad input.\n"
+		"Example: umbra table check tables/cubesat-1u-area-10deg.utab meshes/nasa42/Cubesat_1U.obj -n 40");
 	if (!g_option_context_parse(ctx, &argc, &argv, &ge)) {
 		tool_fail(CMD, "%s", ge->message);
 		g_error_free(ge);

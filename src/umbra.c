@@ -2,6 +2,8 @@
 #include <stdio.h>
 #include <string.h>
 
+#include <glib.h>
+
 #include "umbra-config.h"
 #include "tool.h"
 
@@ -27,7 +29,9 @@ static void usage(FILE *f)
 	for (const struct tool_command *c = commands; c->name; c++)
 		fprintf(f, "  %-10s %s\n", c->name, c->summary);
 	fprintf(f, "\nRun 'umbra COMMAND --help' for the options of a command.\n"
-		   "Exit status: 0 ok, 1 the check found problems, 2 bad input or usage.\n");
+		   "Exit status: 0 ok, 1 the check found problems, 2 bad input or usage.\n"
+		   "Example: umbra check meshes/nasa42/Kepler.obj --png kepler-check.png\n"
+		   "Guide: docs/user-guide.md\n");
 }
 
 int main(int argc, char **argv)
@@ -45,8 +49,15 @@ int main(int argc, char **argv)
 		return TOOL_EXIT_OK;
 	}
 	for (const struct tool_command *c = commands; c->name; c++)
-		if (!strcmp(argv[1], c->name))
+		if (!strcmp(argv[1], c->name)) {
+			/* --help says "Usage: umbra info [OPTION...]", "umbra table get ..." */
+			int sub = (!strcmp(c->name, "table") || !strcmp(c->name, "env")) && argc > 2 &&
+				  argv[2][0] != '-';
+			char *prg = g_strjoin(" ", "umbra", c->name, sub ? argv[2] : NULL, NULL);
+			g_set_prgname(prg);
+			g_free(prg);
 			return c->run(argc - 1, argv + 1);
+		}
 	fprintf(stderr, "umbra: unknown command '%s'\n\n", argv[1]);
 	usage(stderr);
 	return TOOL_EXIT_USAGE;
