@@ -158,9 +158,11 @@ struct umb_sim {
 	double decimal_year;
 	umb_sim_clock_fn clock;
 	/* Time one external step in profile_every (0 or 1: every step; set
-	 * after umb_sim_init).  A clock read costs ~0.15 us on a KVM guest and
-	 * the profiler makes ten per step, so timing every step slows a ~20 us
-	 * step by ~7% and inflates the small models' figures. */
+	 * after umb_sim_init).  The profiler reads the clock ten times per
+	 * timed step; a CLOCK_MONOTONIC read costs ~33 ns of CPU on this
+	 * KVM guest (kvm-clock), ~0.3 us or ~3% of a ~12 us step, and is
+	 * charged to the models timed.  Sampling trades that for noise: a
+	 * preemption inside a timed step weighs profile_every times more. */
 	unsigned profile_every;
 	double profile_ns[UMB_SIMP_COUNT]; /* accumulated time per model over the timed steps (ns) */
 	uint64_t profiled_steps;         /* steps timed (divide profile_ns by this) */
