@@ -1570,6 +1570,123 @@ static void act_set_dir(GSimpleAction *a, GVariant *p, gpointer user)
 	}
 }
 
+/* ---- albedo view ---- */
+
+static void albedo_open(StudioWindow *w, const char *path)
+{
+	struct studio_albedo *a = NULL;
+	struct umb_err err = { 0 };
+	if (studio_albedo_load(path, &a, &err)) {
+		studio_window_error(w, GTK_MESSAGE_ERROR, "Cannot open the albedo grid: %s", err.msg);
+		return;
+	}
+	studio_albedo_free(w->albedo);
+	w->albedo = a;
+	a->alt_km = gtk_spin_button_get_value(GTK_SPIN_BUTTON(w->albedo_alt));
+	a->inc_deg = gtk_spin_button_get_value(GTK_SPIN_BUTTON(w->albedo_inc));
+	studio_albedo_step(a, 0);
+	gtk_notebook_set_current_page(GTK_NOTEBOOK(w->notebook), 2);
+	gtk_widget_queue_draw(w->albedo_area);
+	studio_window_status(w, "Albedo grid %s: %zu x %zu, global mean %.3f", path, a->rows, a->cols, a->global_mean);
+}
+
+static void act_albedo_open(GSimpleAction *a, GVariant *p, gpointer user)
+{
+	albedo_open(user, g_variant_get_string(p, NULL));
+}
+
+static void act_albedo_open_dialog(GSimpleAction *a, GVariant *p, gpointer user)
+{
+	StudioWindow *w = user;
+	GtkFileChooserNative *fc = gtk_file_chooser_native_new("Open an albedo grid (CSV)", GTK_WINDOW(w),
+							       GTK_FILE_CHOOSER_ACTION_OPEN, "_Open", "_Cancel");
+	if (gtk_native_dialog_run(GTK_NATIVE_DIALOG(fc)) == GTK_RESPONSE_ACCEPT) {
+		char *fn = gtk_file_chooser_get_filename(GTK_FILE_CHOOSER(fc));
+		albedo_open(w, fn);
+		g_free(fn);
+	}
+	g_object_unref(fc);
+}
+
+#define ALBEDO_DT_S 60.0 /* simulated seconds per animation frame */
+
+static gboolean albedo_tick(gpointer user)
+{
+	StudioWindow *w = user;
+	if (!w->albedo)
+		return G_SOURCE_CONTINUE;
+	studio_albedo_step(w->albedo, ALBEDO_DT_S);
+	gtk_widget_queue_draw(w->albedo_area);
+	return G_SOURCE_CONTINUE;
+}
+
+static void act_albedo_play(GSimpleAction *a, GVariant *p, gpointer user)
+{
+	StudioWindow *w = user;
+	if (w->albedo_timer) {
+		g_source_remove(w->albedo_timer);
+		w->albedo_timer = 0;
+	} else {
+		w->albedo_timer = g_timeout_add(40, albedo_tick, w);
+	}
+}
+
+static void act_albedo_step(GSimpleAction *a, GVariant *p, gpointer user)
+{
+	StudioWindow *w = user;
+	long n = strtol(g_variant_get_string(p, NULL), NULL, 10);
+	for (long i = 0; w->albedo && i < n; i++)
+		studio_albedo_step(w->albedo, ALBEDO_DT_S);
+	gtk_widget_queue_draw(w->albedo_area);
+}
+
+static gboolean on_albedo_draw(GtkWidget *wid, cairo_t *cr, StudioWindow *w)
+{
+	studio_albedo_draw(w->albedo, cr, gtk_widget_get_allocated_width(wid), gtk_widget_get_allocated_height(wid));
+	return FALSE;
+}
+
+static void on_albedo_orbit(GtkSpinButton *b, StudioWindow *w)
+{
+	if (!w->albedo)
+		return;
+	w->albedo->alt_km = gtk_spin_button_get_value(GTK_SPIN_BUTTON(w->albedo_alt));
+	w->albedo->inc_deg = gtk_spin_button_get_value(GTK_SPIN_BUTTON(w->albedo_inc));
+	w->albedo->n_hist = 0;
+	studio_albedo_step(w->albedo, 0);
+	gtk_widget_queue_draw(w->albedo_area);
+}
+
+static void albedo_page(StudioWindow *w)
+{
+	GtkWidget *box = gtk_box_new(GTK_ORIENTATION_VERTICAL, 0);
+	GtkWidget *bar = gtk_box_new(GTK_ORIENTATION_HORIZONTAL, 6);
+	gtk_container_set_border_width(GTK_CONTAINER(bar), 4);
+	GtkWidget *open = gtk_button_new_with_label("Open albedo…");
+	gtk_actionable_set_action_name(GTK_ACTIONABLE(open), "win.albedo-open-dialog");
+	GtkWidget *play = gtk_button_new_with_label("Play / Pause");
+	gtk_actionable_set_action_name(GTK_ACTIONABLE(play), "win.albedo-play");
+	w->albedo_alt = gtk_spin_button_new_with_range(200, 40000, 50);
+	gtk_spin_button_set_value(GTK_SPIN_BUTTON(w->albedo_alt), 700);
+	w->albedo_inc = gtk_spin_button_new_with_range(0, 180, 1);
+	gtk_spin_button_set_value(GTK_SPIN_BUTTON(w->albedo_inc), 98);
+	g_signal_connect(w->albedo_alt, "value-changed", G_CALLBACK(on_albedo_orbit), w);
+	g_signal_connect(w->albedo_inc, "value-changed", G_CALLBACK(on_albedo_orbit), w);
+	gtk_box_pack_start(GTK_BOX(bar), open, FALSE, FALSE, 0);
+	gtk_box_pack_start(GTK_BOX(bar), play, FALSE, FALSE, 0);
+	gtk_box_pack_start(GTK_BOX(bar), gtk_label_new("orbit altitude (km)"), FALSE, FALSE, 0);
+	gtk_box_pack_start(GTK_BOX(bar), w->albedo_alt, FALSE, FALSE, 0);
+	gtk_box_pack_start(GTK_BOX(bar), gtk_label_new("inclination (deg)"), FALSE, FALSE, 0);
+	gtk_box_pack_start(GTK_BOX(bar), w->albedo_inc, FALSE, FALSE, 0);
+	w->albedo_area = gtk_drawing_area_new();
+	gtk_widget_set_vexpand(w->albedo_area, TRUE);
+	g_signal_connect(w->albedo_area, "draw", G_CALLBACK(on_albedo_draw), w);
+	gtk_box_pack_start(GTK_BOX(box), bar, FALSE, FALSE, 0);
+	gtk_box_pack_start(GTK_BOX(box), w->albedo_area, TRUE, TRUE, 0);
+	gtk_widget_show_all(box);
+	gtk_notebook_append_page(GTK_NOTEBOOK(w->notebook), box, gtk_label_new("Albedo"));
+}
+
 static const GActionEntry win_entries[] = {
 	{ "open", act_open, NULL, NULL, NULL, { 0 } },
 	{ "open-file", act_open_file, "s", NULL, NULL, { 0 } },
@@ -1599,6 +1716,10 @@ static const GActionEntry win_entries[] = {
 	{ "plot", act_plot, "s", NULL, NULL, { 0 } },
 	{ "export-plot", act_export_plot, "s", NULL, NULL, { 0 } },
 	{ "export-plot-dialog", act_export_plot_dialog, NULL, NULL, NULL, { 0 } },
+	{ "albedo-open", act_albedo_open, "s", NULL, NULL, { 0 } },
+	{ "albedo-open-dialog", act_albedo_open_dialog, NULL, NULL, NULL, { 0 } },
+	{ "albedo-play", act_albedo_play, NULL, NULL, NULL, { 0 } },
+	{ "albedo-step", act_albedo_step, "s", NULL, NULL, { 0 } },
 };
 
 static void enable(StudioWindow *w, const char *name, gboolean on)
@@ -1802,7 +1923,18 @@ gboolean studio_window_write_state(StudioWindow *w, const char *path, long probe
 	if (w->table)
 		g_string_append_printf(s, ", \"n_az\": %zu, \"n_el\": %zu, \"channels\": %zu", w->table->n_az,
 				       w->table->n_el, w->table->n_channels);
-	g_string_append(s, "}\n}\n");
+	g_string_append(s, "},\n  \"albedo\": ");
+	if (w->albedo) {
+		double lat, lon;
+		studio_albedo_subpoint(w->albedo, &lat, &lon);
+		g_string_append_printf(s, "{\"rows\": %zu, \"cols\": %zu, \"global_mean\": %.6f, \"t_s\": %.1f, "
+				       "\"lat_deg\": %.4f, \"lon_deg\": %.4f, \"cap_mean\": %.6f, \"samples\": %zu}",
+				       w->albedo->rows, w->albedo->cols, w->albedo->global_mean, w->albedo->t_s, lat, lon,
+				       studio_albedo_cap_mean(w->albedo, lat, lon), w->albedo->n_hist);
+	} else {
+		g_string_append(s, "null");
+	}
+	g_string_append(s, "\n}\n");
 	gboolean ok = g_file_set_contents(path, s->str, (gssize)s->len, err);
 	g_string_free(s, TRUE);
 	return ok;
@@ -1815,6 +1947,9 @@ static void studio_window_dispose(GObject *obj)
 	StudioWindow *w = STUDIO_WINDOW(obj);
 	if (w->job.running)
 		studio_jobs_cancel(w);
+	if (w->albedo_timer)
+		g_source_remove(w->albedo_timer);
+	w->albedo_timer = 0;
 	G_OBJECT_CLASS(studio_window_parent_class)->dispose(obj);
 }
 
@@ -1823,6 +1958,7 @@ static void studio_window_finalize(GObject *obj)
 	StudioWindow *w = STUDIO_WINDOW(obj);
 	studio_doc_free(w->doc);
 	umb_table_free(w->table);
+	studio_albedo_free(w->albedo);
 	g_free(w->table_path);
 	g_free((char *)w->plot.title);
 	g_free(w->gl_error);
@@ -1865,6 +2001,7 @@ static void studio_window_init(StudioWindow *w)
 	g_signal_connect(w->cut_adj, "value-changed", G_CALLBACK(on_plot_combo), w);
 	g_signal_connect(w->plot_area, "draw", G_CALLBACK(on_plot_draw), w);
 	g_signal_connect(w->plot_area, "motion-notify-event", G_CALLBACK(on_plot_motion), w);
+	albedo_page(w);
 	/* recent meshes: a menu button in the header bar */
 	GtkWidget *recent = gtk_recent_chooser_menu_new();
 	GtkRecentFilter *rf = gtk_recent_filter_new();

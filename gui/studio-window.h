@@ -13,6 +13,7 @@
 #include <gtk/gtk.h>
 
 #include "studio-doc.h"
+#include "studio-albedo.h"
 #include "studio-plot.h"
 #include "umbra/gldraw.h"
 #include "umbra/table.h"
@@ -98,6 +99,11 @@ struct _StudioWindow {
 	char *job_status;                /* "none", "running", "done", "cancelled", "error" */
 	char *job_message;
 	char *job_out;
+
+	/* albedo view */
+	struct studio_albedo *albedo;
+	GtkWidget *albedo_area, *albedo_alt, *albedo_inc;
+	guint albedo_timer;
 
 	/* last error shown in the info bar, for the headless state dump */
 	char *last_error;

@@ -495,6 +495,70 @@ static void test_box_select(gconstpointer data)
 		g_free(*p);
 }
 
+/* Albedo view: the CERES 5 x 5 deg grid loads (36 x 72 cells); the
+ * animation's ground track of a circular orbit of inclination 98 deg never
+ * goes beyond latitude 180 - 98 = 82 deg and reaches it within one orbit
+ * (sampled every 60 s: within 1 deg); the visible-cap mean lies within the
+ * grid's range; a malformed grid is an error naming file, line and column. */
+static void test_albedo(gconstpointer data)
+{
+	const struct ctx *c = data;
+	SKIP_IF_NEEDED(c);
+	char *bad = tmp_path(c, "bad-albedo.csv"), *j = tmp_path(c, "al.json");
+	g_assert_true(g_file_set_contents(bad, "0.1,0.2\n0.3,zz\n", -1, NULL));
+	char *ob = g_strconcat("albedo-open=", bad, NULL);
+	GString *args_s = g_string_new(NULL);
+	GPtrArray *args = g_ptr_array_new_with_free_func(g_free);
+	g_ptr_array_add(args, g_strdup("--action"));
+	g_ptr_array_add(args, g_strdup("albedo-open=data/albedo/Earth_ALB_2018_CERES_All_5x5.csv"));
+	/* one orbit at 700 km is ~5930 s: 100 steps of 60 s, one state each 5 steps */
+	char *states[20];
+	for (int i = 0; i < 20; i++) {
+		char name[32];
+		snprintf(name, sizeof name, "al-%02d.json", i);
+		states[i] = tmp_path(c, name);
+		g_ptr_array_add(args, g_strdup("--action"));
+		g_ptr_array_add(args, g_strdup("albedo-step=5"));
+		g_ptr_array_add(args, g_strdup("--action"));
+		g_ptr_array_add(args, g_strconcat("state=", states[i], NULL));
+	}
+	g_ptr_array_add(args, g_strdup("--action"));
+	g_ptr_array_add(args, g_strdup(ob));
+	g_ptr_array_add(args, g_strdup("--state"));
+	g_ptr_array_add(args, g_strdup(j));
+	g_ptr_array_add(args, NULL);
+	g_assert_cmpint(run_studio(c, (const char *const *)args->pdata, NULL), ==, 0);
+	double max_lat = 0;
+	for (int i = 0; i < 20; i++) {
+		char *st = read_text(states[i]);
+		const char *p = strstr(st, "\"lat_deg\": ");
+		g_assert_nonnull(p);
+		double lat = g_ascii_strtod(p + 11, NULL);
+		g_assert_cmpfloat(fabs(lat), <=, 82.0 + 1e-6);
+		max_lat = fmax(max_lat, fabs(lat));
+		p = strstr(st, "\"cap_mean\": ");
+		double cm = g_ascii_strtod(p + 12, NULL);
+		g_assert_cmpfloat(cm, >, 0.0);
+		g_assert_cmpfloat(cm, <, 1.0);
+		if (i == 0) {
+			g_assert_cmpint(json_int(st, "rows", NULL), ==, 36);
+			g_assert_cmpint(json_int(st, "cols", NULL), ==, 72);
+		}
+		g_free(st);
+		g_free(states[i]);
+	}
+	g_assert_cmpfloat(max_lat, >=, 81.0);
+	char *st = read_text(j);
+	g_assert_nonnull(strstr(st, "bad-albedo.csv:2: column 2"));
+	g_assert_cmpint(json_int(st, "rows", "\"albedo\""), ==, 36); /* the good grid stays */
+	g_free(st);
+	g_ptr_array_free(args, TRUE);
+	g_string_free(args_s, TRUE);
+	g_free(ob);
+	g_free(bad);
+	g_free(j);
+}
+
 static void rm_rf(const char *dir)
 {
 	GDir *d = g_dir_open(dir, 0, NULL);
@@ -528,6 +592,7 @@ int main(int argc, char **argv)
 	g_test_add_data_func("/studio/material-assign-save", &c, test_material_save);
 	g_test_add_data_func("/studio/gl-error-in-viewport", &c, test_gl_error);
 	g_test_add_data_func("/studio/box-select", &c, test_box_select);
+	g_test_add_data_func("/studio/albedo-view", &c, test_albedo);
 	int rc = g_test_run();
 	if (c.xvfb) {
 		kill(c.xvfb, SIGTERM);
