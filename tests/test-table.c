@@ -687,6 +687,123 @@ static void test_interp_sphere_scan(void)
 	g_test_message("%ld evaluations, none NaN", evals);
 }
 
+/* The direct bilinear path of umb_table_interp() (uniform full-sphere grid:
+ * angles by a table-driven atan2, no libm) against the reference path,
+ * umb_table_interp_azel() at the angles from libm atan2: over ~2.2 million
+ * directions (random, every node and just either side of it, the seam, the
+ * poles, extreme scales).  Channel 0 holds the elevation index mod 2 and
+ * channel 1 the azimuth index mod 2, so that they interpolate to the cell
+ * fractions (fe or 1 - fe, fa or 1 - fa, values <= 1: round-off 2e-16):
+ * their differences are the differences of the fractional weights.
+ * Tolerance TOL_FRAC of a cell: the direct path's atan2 is within about
+ * 3e-16 rad of libm's (table rounding 1.1e-16, series 2e-20, the pi/2 and
+ * pi offsets), 0.9e-14 of a 2-degree cell; and both paths round the cell
+ * coordinate q = (angle - first node) / step, up to 180 here, to a double
+ * (ulp 2.8e-14 above 128), before the fraction q - floor(q) is taken: so
+ * up to about 1e-14 + 2 x 2.8e-14.  The other channels (smooth, O(1)
+ * slopes) within 1e-13. */
+#define DIRECT_NCH 7
+#define TOL_FRAC 7e-14
+static void direct_case(const struct umb_table *t, const double u[3], double step, double *wfe,
+			double *wfa, double *wv, long *n)
+{
+	double o[DIRECT_NCH], r[DIRECT_NCH], o2[DIRECT_NCH];
+	g_assert_cmpint(umb_table_interp(t, u, UMB_INTERP_BILINEAR, o), ==, UMB_OK);
+	double rho = hypot(u[0], u[1]), az = atan2(u[1], u[0]), el = atan2(u[2], rho);
+	g_assert_cmpint(umb_table_interp_azel(t, az, el, UMB_INTERP_BILINEAR, r), ==, UMB_OK);
+	/* every policy answers alike on a full sphere */
+	g_assert_cmpint(umb_table_interp(t, u, UMB_INTERP_BILINEAR | UMB_INTERP_STRICT, o2), ==, UMB_OK);
+	g_assert_cmpmem(o, sizeof o, o2, sizeof o2);
+	*wfe = fmax(*wfe, fabs(o[0] - r[0]));
+	/* azimuth fraction off the pole cells (whose pole row holds the mean) */
+	if (fabs(el) < M_PI_2 - 1.01 * step)
+		*wfa = fmax(*wfa, fabs(o[1] - r[1]));
+	for (int c = 2; c < DIRECT_NCH; c++) {
+		g_assert_true(isfinite(o[c]));
+		*wv = fmax(*wv, fabs(o[c] - r[c]));
+	}
+	(*n)++;
+}
+
+static void test_interp_direct(void)
+{
+	static const struct umb_table_channel ch[DIRECT_NCH] = {
+		{ "el_parity", "1" }, { "az_parity", "1" }, { "Fx", "m^2" }, { "Fy", "m^2" },
+		{ "Fz", "m^2" }, { "Tx", "m^3" }, { "Ty", "m^3" },
+	};
+	struct umb_err err = { 0 };
+	double *az, *el;
+	size_t naz, nel;
+	struct umb_table *t;
+	const double step = 2.0 * DEG;
+	g_assert_cmpint(umb_table_grid_full(UMB_TABLE_AXIS_AZ, 2.0, &az, &naz, &err), ==, UMB_OK);
+	g_assert_cmpint(umb_table_grid_full(UMB_TABLE_AXIS_EL, 2.0, &el, &nel, &err), ==, UMB_OK);
+	g_assert_cmpint(umb_table_new("srp", az, naz, el, nel, ch, DIRECT_NCH, &t, &err), ==, UMB_OK);
+	for (size_t d = 0; d < umb_table_n_dirs(t); d++) {
+		double u[3], a, e, v[NCH];
+		umb_table_dir(t, d, u, &a, &e);
+		analytic(u, v);
+		double *o = umb_table_values(t, d);
+		o[0] = (double)((d / naz) % 2);
+		o[1] = (double)((d % naz) % 2);
+		(void)a;
+		(void)e;
+		for (int c = 2; c < DIRECT_NCH; c++)
+			o[c] = v[c - 2];
+	}
+	g_assert_cmpint(umb_table_prepare(t, &err), ==, UMB_OK);
+	g_assert_true(t->direct_bilinear);
+
+	double wfe = 0.0, wfa = 0.0, wv = 0.0, u[3];
+	long n = 0;
+	GRand *rng = g_rand_new_with_seed(20261213);
+	for (int k = 0; k < (1 << 21); k++) {
+		double z = g_rand_double_range(rng, -1.0, 1.0), ph = g_rand_double_range(rng, -M_PI, M_PI);
+		double r = sqrt(1.0 - z * z), s = g_rand_double_range(rng, 0.1, 10.0);
+		u[0] = s * r * cos(ph);
+		u[1] = s * r * sin(ph);
+		u[2] = s * z;
+		direct_case(t, u, step, &wfe, &wfa, &wv, &n);
+	}
+	/* cell boundaries: every node, and 1e-15 / 1e-12 rad either side of it */
+	static const double dl[] = { 0.0, 1e-15, -1e-15, 1e-12, -1e-12 };
+	for (size_t ie = 0; ie < nel; ie++)
+		for (size_t ia = 0; ia < naz; ia++)
+			for (size_t p = 0; p < G_N_ELEMENTS(dl); p++)
+				for (size_t q = 0; q < G_N_ELEMENTS(dl); q++) {
+					dir_azel(az[ia] + dl[p], fmax(-M_PI_2, fmin(M_PI_2, el[ie] + dl[q])), u);
+					direct_case(t, u, step, &wfe, &wfa, &wv, &n);
+				}
+	/* the seam (y = +-0, tiny y, x < 0) and the poles, at several scales */
+	static const double tiny[] = { 0.0, -0.0, 1e-300, -1e-300, 1e-17, -1e-17, 1e-9, -1e-9 };
+	static const double scale[] = { 1.0, 1e-150, 1e-300, 1e150, 1e300 };
+	for (size_t a = 0; a < G_N_ELEMENTS(tiny); a++)
+		for (size_t sc = 0; sc < G_N_ELEMENTS(scale); sc++)
+			for (double zz = -1.0; zz <= 1.0; zz += 0.125) {
+				double w[3][3] = { { -1.0, tiny[a], zz }, { tiny[a], tiny[a], zz >= 0 ? 1.0 : -1.0 },
+						   { tiny[a], 0.0, zz >= 0 ? 1.0 : -1.0 } };
+				for (int m = 0; m < 3; m++) {
+					for (int c = 0; c < 3; c++)
+						u[c] = w[m][c] * scale[sc];
+					if (u[0] == 0.0 && u[1] == 0.0 && u[2] == 0.0)
+						continue;
+					direct_case(t, u, step, &wfe, &wfa, &wv, &n);
+				}
+			}
+	g_rand_free(rng);
+	free(az);
+	free(el);
+	g_test_message("direct bilinear path vs libm-angle reference: %ld directions, worst weight "
+		       "difference %.3g (elevation) %.3g (azimuth) of a cell, worst value %.3g",
+		       n, wfe, wfa, wv);
+	g_test_message("VALIDATION|table direct bilinear lookup|reference path at libm atan2 angles|%ld|%.3g|%.0e|rel",
+		       n, fmax(wfe, wfa), TOL_FRAC);
+	g_assert_cmpfloat(wfe, <, TOL_FRAC);
+	g_assert_cmpfloat(wfa, <, TOL_FRAC);
+	g_assert_cmpfloat(wv, <, 1e-13);
+	umb_table_free(t);
+}
+
 /* Outside a partial range: clamp, linear extrapolation and error. */
 static void test_interp_partial(void)
 {
@@ -1008,6 +1125,7 @@ int main(int argc, char **argv)
 	g_test_add_func("/table/interp/nonuniform", test_interp_nonuniform);
 	g_test_add_func("/table/interp/angles", test_interp_angles);
 	g_test_add_func("/table/interp/threads", test_interp_threads);
+	g_test_add_func("/table/interp/direct", test_interp_direct);
 	g_test_add_func("/table/file/write-errors", test_write_errors);
 	return g_test_run();
 }

@@ -509,6 +509,8 @@ enum umb_status umb_table_prepare(struct umb_table *t, struct umb_err *err)
 	}
 	free(t->pole_avg);
 	t->pole_avg = pole;
+	t->direct_bilinear = t->part_count == 1 && t->az_wrap && t->az_uniform && t->el_uniform &&
+			     t->n_el >= 2 && t->az[0] >= -M_PI && t->az[0] < M_PI;
 	t->prepared = 1;
 	return UMB_OK;
 }

@@ -22,36 +22,85 @@ struct axw {
 /* Tolerance (rad) below which a direction just past the end node counts as on it. */
 #define EDGE_TOL 1e-12
 
-/* atan(k / 64), k = 0 .. 64 (correctly rounded doubles). */
-static const double atan_k64[65] = {
-	0.0, 0.015623728620476831, 0.031239833430268277,
-	0.046840712915969654, 0.06241880999595735, 0.0779666338315423,
-	0.09347678115858947, 0.10894195698986579, 0.12435499454676144,
-	0.13970887428916365, 0.15499674192394097, 0.1702119252854744,
-	0.18534794999569476, 0.2003985538258785, 0.21535769969773805,
-	0.23021958727684372, 0.24497866312686414, 0.2596296294082575,
-	0.2741674511196588, 0.2885873618940774, 0.3028848683749714,
-	0.31705575320914703, 0.3310960767041321, 0.34500217720710513,
-	0.35877067027057225, 0.3723984466767542, 0.38588266939807375,
-	0.39922076957525254, 0.4124104415973873, 0.42544963737004227,
-	0.43833655985795783, 0.4510696559885235, 0.4636476090008061,
-	0.4760693303227612, 0.48833395105640554, 0.5004408131472942,
-	0.5123894603107377, 0.5241796287829132, 0.5358112379604637,
-	0.5472843809874369, 0.5585993153435624, 0.5697564534829784,
-	0.5807563535676704, 0.5915997103351114, 0.6022873461349642,
-	0.6128202021652414, 0.6231993299340659, 0.6334258829691446,
-	0.6435011087932844, 0.6534263411807619, 0.6632029927060933,
-	0.6728325475937632, 0.6823165548747481, 0.6916566218531999,
-	0.7008544078844502, 0.7099116184635249, 0.7188299996216245,
-	0.7276113326265107, 0.7362574289814281, 0.7447701257160751,
-	0.7531512809621944, 0.7614027698055784, 0.7695264804056583,
-	0.7775243103733478, 0.7853981633974483,
+/* atan(k / 256), k = 0 .. 256, correctly rounded doubles (computed with
+ * 200-bit arithmetic, mpmath). */
+static const double atan_k256[257] = {
+	0.0, 0.0039062301319669718, 0.007812341060101111, 0.01171821360239413,
+	0.015623728620476831, 0.019528767041413708, 0.023433209879467586,
+	0.027336938257824413, 0.031239833430268277, 0.03514177680279678, 0.03904264995516699,
+	0.04294233466236217, 0.046840712915969654, 0.05073766694546022, 0.05463307923935948,
+	0.05852683256630177, 0.06241880999595735, 0.06630889491982349, 0.07019697107187052,
+	0.07408292254903373, 0.0779666338315423, 0.08184798980307655, 0.08572687577074481,
+	0.08960317748487175, 0.09347678115858947, 0.09734757348722367, 0.10121544166746667,
+	0.10508027341632953, 0.10894195698986579, 0.11280038120165939, 0.11665543544106935,
+	0.12050700969122456, 0.12435499454676144, 0.12819928123129815, 0.13203976161463876,
+	0.1358763282297013, 0.13970887428916365, 0.14353729370182122, 0.14736148108865163,
+	0.15118133179858007, 0.15499674192394097, 0.15880760831563107, 0.16261382859794857,
+	0.16641530118311493, 0.1702119252854744, 0.1740036009353677, 0.17779022899267607,
+	0.18157171116003218, 0.18534794999569476, 0.189118848926084, 0.19288431225797467,
+	0.196644245190345, 0.2003985538258785, 0.20414714518211702, 0.207889927202263,
+	0.21162680876562978, 0.21535769969773805, 0.21908251078005778, 0.22280115375939452,
+	0.22651354135691962, 0.23021958727684372, 0.23391920621473344, 0.23761231386547124,
+	0.24129882693085883, 0.24497866312686414, 0.24865174119051325, 0.2523179808864272,
+	0.25597730301300553, 0.2596296294082575, 0.2632748829552824, 0.26691298758740045,
+	0.2705438682929366, 0.2741674511196588, 0.27778366317887326, 0.28139243264917846,
+	0.2849936887798813, 0.2885873618940774, 0.29217338339139876, 0.29575168575043154,
+	0.29932220253080744, 0.3028848683749714, 0.3064396190096301, 0.30998639124688343,
+	0.3135251229850439, 0.31705575320914703, 0.320578221991157, 0.3240924704898717,
+	0.32759844095053087, 0.3310960767041321, 0.334585322166459, 0.33806612283682547,
+	0.3415384252965417, 0.34500217720710513, 0.34845732730812207, 0.3519038254149648,
+	0.35534162241616835, 0.35877067027057225, 0.3621909220042122, 0.3656023317069669,
+	0.3690048545289644, 0.3723984466767542, 0.37578306540924894, 0.3791586690334418,
+	0.38252521689990515, 0.38588266939807375, 0.3892309879513207, 0.3925701350118286,
+	0.3959000740552629, 0.39922076957525254, 0.4025321870776825, 0.4058342930748041,
+	0.4091270550791683, 0.4124104415973873, 0.4156844221237294, 0.41894896713355284,
+	0.4222040480765836, 0.42544963737004227, 0.4286857083916258, 0.4319122354723482,
+	0.43512919388924687, 0.43833655985795783, 0.44153431052516673, 0.44472242396093936,
+	0.4479008791509373, 0.4510696559885235, 0.4542287352667625, 0.4573780986703208,
+	0.4605177287672711, 0.4636476090008061, 0.4667677236808665, 0.46987805797568694,
+	0.4729785979032656, 0.4760693303227612, 0.47915024292582253, 0.48222132422785374,
+	0.4852825635592213, 0.48833395105640554, 0.4913754776531019, 0.49440713507127537,
+	0.49742891581217225, 0.5004408131472942, 0.5034428211093364, 0.5064349344830967,
+	0.5094171487963564, 0.5123894603107377, 0.5153518660125433, 0.518304363603578,
+	0.5212469514919582, 0.5241796287829132, 0.5271023952695796, 0.5300152514237931,
+	0.5329181983868821, 0.5358112379604637, 0.5386943725972466, 0.541567605391845,
+	0.5444309400716031, 0.5472843809874369, 0.5501279331046931, 0.5529616019940283,
+	0.5557853938223135, 0.5585993153435624, 0.5614033738898894, 0.5641975773624976,
+	0.5669819342227005, 0.5697564534829784, 0.5725211446980724, 0.5752760179561178,
+	0.5780210838698195, 0.5807563535676704, 0.5834818386852149, 0.5861975513563606,
+	0.5889035042047381, 0.5915997103351114, 0.5942861833248413, 0.5969629372154015,
+	0.5996299865039514, 0.6022873461349642, 0.604935031491914, 0.6075730583890224,
+	0.6102014430630652, 0.6128202021652414, 0.6154293527531051, 0.6180289122825618,
+	0.6206188985999295, 0.6231993299340659, 0.6257702248885632, 0.6283316024340097,
+	0.630883481900322, 0.6334258829691446, 0.6359588256663214, 0.6384823303544376,
+	0.6409964177254321, 0.6435011087932844, 0.6459964248867716, 0.6484823876423006,
+	0.6509590189968124, 0.6534263411807619, 0.6558843767111708, 0.658333148384756,
+	0.6607726792711327, 0.6632029927060933, 0.665624112284961, 0.6680360618560202,
+	0.6704388655140214, 0.6728325475937632, 0.6752171326637499, 0.6775926455199252,
+	0.6799591111794819, 0.6823165548747481, 0.684665002047149, 0.687004478341245,
+	0.6893350095988459, 0.6916566218531999, 0.6939693413232598, 0.6962731944080236,
+	0.69856820768095, 0.7008544078844502, 0.7031318219244538, 0.705400476865049,
+	0.7076603999231981, 0.7099116184635249, 0.7121541599931787, 0.714388052156769,
+	0.7166133227313746, 0.7188299996216245, 0.7210381108548516, 0.7232376845763179,
+	0.7254287490445107, 0.7276113326265107, 0.7297854637934291, 0.7319511711159166,
+	0.7341084832597397, 0.7362574289814281, 0.7383980371239895, 0.7405303366126927,
+	0.7426543564509179, 0.7447701257160751, 0.7468776735555875, 0.7489770291829414,
+	0.7510682218738024, 0.7531512809621944, 0.7552262358367449, 0.7572931159369924,
+	0.759351950749758, 0.7614027698055784, 0.7634456026752018, 0.7654804789661445,
+	0.7675074283193083, 0.7695264804056583, 0.7715376649229596, 0.7735410115925735,
+	0.7755365501563117, 0.7775243103733478, 0.7795043220171863, 0.7814766148726883,
+	0.7834412187331518, 0.7853981633974483,
 };
+
+/* atan(c + ...) - atan(c) for the reduced argument d, |d| <= 1/512 + 1e-15:
+ * the odd series to d^5 (the next term is below 1.6e-20), evaluated with a
+ * short dependency chain (this is the latency of the lookup). */
+#define ATAN_SERIES(d, d2) ((d) + (d) * (d2) * ((d2) * (1.0 / 5.0) - 1.0 / 3.0))
 
 /* atan2(y, x) in [-pi, pi] within a few 1e-16 rad, faster than libm's
  * correctly rounded one: atan(r) = atan(c) + atan((r - c) / (1 + r c)) with
- * c = k/64 the nearest table node, so |d| <= 1/128 and the odd series to
- * d^9 is exact to 1e-20.  (0, 0) gives 0. */
+ * c = k/256 the table node nearest to r = num/den, so |d| <= 1/512 and the
+ * series to d^5 is exact to 2e-20.  (0, 0) gives 0. */
 static inline double fast_atan2(double y, double x)
 {
 	double ax = fabs(x), ay = fabs(y);
@@ -59,19 +108,61 @@ static inline double fast_atan2(double y, double x)
 	double num = swap ? ax : ay, den = swap ? ay : ax;
 	if (den == 0.0)
 		return 0.0;
-	/* the node from a single-precision quotient (cheaper); any k near r works */
-	double q = den > 1e-30 && den < 1e30 ? (double)((float)num / (float)den) : num / den;
-	int k = (int)(q * 64.0 + 0.5);
-	k = k > 64 ? 64 : k < 0 ? 0 : k;
-	double c = (double)k * (1.0 / 64.0);
+	double q = num / den; /* the node; as in fast_atan2_2() */
+	int k = (int)(q * 256.0 + 0.5);
+	k = k > 256 ? 256 : k < 0 ? 0 : k;
+	double c = (double)k * (1.0 / 256.0);
 	double d = (num - c * den) / (den + c * num), d2 = d * d;
-	double a = atan_k64[k] +
-		   d * (1.0 - d2 * (1.0 / 3.0 - d2 * (1.0 / 5.0 - d2 * (1.0 / 7.0 - d2 * (1.0 / 9.0)))));
+	double a = atan_k256[k] + ATAN_SERIES(d, d2);
 	if (swap)
 		a = M_PI_2 - a;
 	if (x < 0.0)
 		a = M_PI - a;
 	return y < 0.0 ? -a : a;
+}
+
+#if defined(__GNUC__)
+/* two doubles in one SIMD register (GCC/Clang vector extension) */
+typedef double umb_v2d __attribute__((vector_size(16)));
+#endif
+
+/* fast_atan2(y0, x0) and fast_atan2(y1, x1) at once, the divisions and the
+ * series of both in SIMD pairs: the same operations per lane, so the same
+ * bits as two fast_atan2() calls. */
+static inline void fast_atan2_2(double y0, double x0, double y1, double x1, double *a0,
+				double *a1)
+{
+#if defined(__GNUC__)
+	double ax0 = fabs(x0), ay0 = fabs(y0), ax1 = fabs(x1), ay1 = fabs(y1);
+	int s0 = ay0 > ax0, s1 = ay1 > ax1;
+	double n0 = s0 ? ax0 : ay0, d0 = s0 ? ay0 : ax0;
+	double n1 = s1 ? ax1 : ay1, d1 = s1 ? ay1 : ax1;
+	/* (0, 0): 0 / 1 gives k = 0, d = 0, a = +0, as fast_atan2() returns */
+	d0 = d0 == 0.0 ? 1.0 : d0;
+	d1 = d1 == 0.0 ? 1.0 : d1;
+	const umb_v2d num = { n0, n1 }, den = { d0, d1 };
+	const umb_v2d q = num / den;
+	int k0 = (int)(q[0] * 256.0 + 0.5), k1 = (int)(q[1] * 256.0 + 0.5);
+	k0 = k0 > 256 ? 256 : k0 < 0 ? 0 : k0;
+	k1 = k1 > 256 ? 256 : k1 < 0 ? 0 : k1;
+	const umb_v2d c = { (double)k0 * (1.0 / 256.0), (double)k1 * (1.0 / 256.0) };
+	const umb_v2d d = (num - c * den) / (den + c * num), d2 = d * d;
+	const umb_v2d p = ATAN_SERIES(d, d2);
+	double a = atan_k256[k0] + p[0], b = atan_k256[k1] + p[1];
+	if (s0)
+		a = M_PI_2 - a;
+	if (x0 < 0.0)
+		a = M_PI - a;
+	if (s1)
+		b = M_PI_2 - b;
+	if (x1 < 0.0)
+		b = M_PI - b;
+	*a0 = y0 < 0.0 ? -a : a;
+	*a1 = y1 < 0.0 ? -b : b;
+#else
+	*a0 = fast_atan2(y0, x0);
+	*a1 = fast_atan2(y1, x1);
+#endif
 }
 
 /* Cell j in [0, n-2] of x on a non-wrapping axis and its fraction f.
@@ -330,16 +421,53 @@ static inline const double *row_of(const struct umb_table *t, size_t ie, size_t 
  * direction inside the elevation range) without the general machinery:
  * the lookup the simulator makes every step.  Returns 0 when the general
  * path must answer instead. */
-static int bilinear_fast(const struct umb_table *t, double az, double el, double *out)
+#if defined(__GNUC__)
+#define UMB_ALWAYS_INLINE inline __attribute__((always_inline))
+#else
+#define UMB_ALWAYS_INLINE inline
+#endif
+
+/* out[c] = (w00 v00[c] + w01 v01[c]) + (w10 v10[c] + w11 v11[c]), c < nc.
+ * restrict: out never aliases the table, so the loop may vectorise. */
+static UMB_ALWAYS_INLINE void blend4(const double *restrict v00, const double *restrict v01,
+				     const double *restrict v10, const double *restrict v11,
+				     double w00, double w01, double w10, double w11, size_t nc,
+				     double *restrict o)
 {
-	const size_t naz = t->n_az, nel = t->n_el, nc = t->n_channels;
-	if (!t->az_wrap || !t->az_uniform || !t->el_uniform || nel < 2)
-		return 0;
+	size_t c = 0;
+#if defined(__GNUC__)
+	/* pairs of channels in one SIMD register (GCC/Clang vector extension;
+	 * plain code where the target has no vector unit) */
+	const umb_v2d a00 = { w00, w00 }, a01 = { w01, w01 }, a10 = { w10, w10 },
+		      a11 = { w11, w11 };
+#pragma GCC unroll 4
+	for (; c + 2 <= nc; c += 2) {
+		umb_v2d p00, p01, p10, p11, r;
+		memcpy(&p00, v00 + c, sizeof p00);
+		memcpy(&p01, v01 + c, sizeof p01);
+		memcpy(&p10, v10 + c, sizeof p10);
+		memcpy(&p11, v11 + c, sizeof p11);
+		r = (a00 * p00 + a01 * p01) + (a10 * p10 + a11 * p11); /* shorter chain */
+		memcpy(o + c, &r, sizeof r);
+	}
+#endif
+	for (; c < nc; c++)
+		o[c] = (w00 * v00[c] + w01 * v01[c]) + (w10 * v10[c] + w11 * v11[c]);
+}
+
+/* bilinear_fast() once its conditions hold (t->direct_bilinear implies them). */
+static UMB_ALWAYS_INLINE int bilinear_body(const struct umb_table *t, double az, double el,
+					   double *out)
+{
+	/* signed indices: the conversions from and to double are one
+	 * instruction each (qe >= 0 and qa >= 0 below, so they truncate alike) */
+	const long naz = (long)t->n_az, nel = (long)t->n_el;
+	const size_t nc = t->n_channels;
 	const double *elv = t->el;
 	if (!(el >= elv[0] && el <= elv[nel - 1]))
 		return 0;
 	double qe = (el - elv[0]) * t->el_inv_step;
-	size_t j = qe >= (double)(nel - 2) ? nel - 2 : (size_t)qe;
+	long j = qe >= (double)(nel - 2) ? nel - 2 : (long)qe;
 	double fe = qe - (double)j;
 	fe = fe < 0.0 ? 0.0 : fe > 1.0 ? 1.0 : fe;
 
@@ -350,9 +478,9 @@ static int bilinear_fast(const struct umb_table *t, double az, double el, double
 	if (x < 0.0 || x >= 2.0 * M_PI)
 		return 0; /* az0 far from [-pi, pi]: the general path reduces it */
 	double qa = x * t->az_inv_step;
-	size_t i = qa >= (double)(naz - 1) ? naz - 1 : (size_t)qa;
+	long i = qa >= (double)(naz - 1) ? naz - 1 : (long)qa;
 	double fa;
-	size_t i1;
+	long i1;
 	if (i + 1 < naz) {
 		fa = qa - (double)i;
 		i1 = i + 1;
@@ -364,33 +492,39 @@ static int bilinear_fast(const struct umb_table *t, double az, double el, double
 	}
 	fa = fa < 0.0 ? 0.0 : fa > 1.0 ? 1.0 : fa;
 
-	size_t s0, s1;
-	const double *r0 = row_of(t, j, &s0), *r1 = row_of(t, j + 1, &s1);
-	/* restrict: out never aliases the table, so the loop may vectorise */
-	const double *restrict v00 = r0 + i * s0, *restrict v01 = r0 + i1 * s0;
-	const double *restrict v10 = r1 + i * s1, *restrict v11 = r1 + i1 * s1;
-	double *restrict o = out;
+	const double *v00, *v01, *v10, *v11;
+	if ((unsigned long)(j - 1) < (unsigned long)(nel - 3)) {
+		/* 1 <= j and j + 1 <= nel - 2: no pole row */
+		const size_t row = (size_t)naz * nc;
+		v00 = t->data + (size_t)j * row + (size_t)i * nc;
+		v01 = t->data + (size_t)j * row + (size_t)i1 * nc;
+		v10 = v00 + row;
+		v11 = v01 + row;
+	} else {
+		size_t s0, s1;
+		const double *r0 = row_of(t, (size_t)j, &s0), *r1 = row_of(t, (size_t)j + 1, &s1);
+		v00 = r0 + (size_t)i * s0;
+		v01 = r0 + (size_t)i1 * s0;
+		v10 = r1 + (size_t)i * s1;
+		v11 = r1 + (size_t)i1 * s1;
+	}
 	const double w00 = (1.0 - fe) * (1.0 - fa), w01 = (1.0 - fe) * fa;
 	const double w10 = fe * (1.0 - fa), w11 = fe * fa;
-	size_t c = 0;
-#if defined(__GNUC__)
-	/* pairs of channels in one SIMD register (GCC/Clang vector extension;
-	 * plain code where the target has no vector unit) */
-	typedef double v2d __attribute__((vector_size(16)));
-	const v2d a00 = { w00, w00 }, a01 = { w01, w01 }, a10 = { w10, w10 }, a11 = { w11, w11 };
-	for (; c + 2 <= nc; c += 2) {
-		v2d p00, p01, p10, p11, r;
-		memcpy(&p00, v00 + c, sizeof p00);
-		memcpy(&p01, v01 + c, sizeof p01);
-		memcpy(&p10, v10 + c, sizeof p10);
-		memcpy(&p11, v11 + c, sizeof p11);
-		r = a00 * p00 + a01 * p01 + a10 * p10 + a11 * p11;
-		memcpy(o + c, &r, sizeof r);
-	}
-#endif
-	for (; c < nc; c++)
-		o[c] = w00 * v00[c] + w01 * v01[c] + w10 * v10[c] + w11 * v11[c];
+	/* the usual channel counts with a constant count: unrolled, no loop */
+	if (nc == 8)
+		blend4(v00, v01, v10, v11, w00, w01, w10, w11, 8, out);
+	else if (nc == 7)
+		blend4(v00, v01, v10, v11, w00, w01, w10, w11, 7, out);
+	else
+		blend4(v00, v01, v10, v11, w00, w01, w10, w11, nc, out);
 	return 1;
+}
+
+static int bilinear_fast(const struct umb_table *t, double az, double el, double *out)
+{
+	if (!t->az_wrap || !t->az_uniform || !t->el_uniform || t->n_el < 2)
+		return 0;
+	return bilinear_body(t, az, el, out);
 }
 
 static enum umb_status interp_core(const struct umb_table *t, double az, double el,
@@ -487,8 +621,12 @@ enum umb_status umb_table_interp_azel(const struct umb_table *t, double az_rad, 
 	return interp_core(t, az_rad, el_rad, method, out_channels);
 }
 
-enum umb_status umb_table_interp(const struct umb_table *t, const double u_b[3],
-				 enum umb_interp method, double *out_channels)
+/* umb_table_interp() by the general path (any table, method, policy). */
+#if defined(__GNUC__)
+__attribute__((noinline))
+#endif
+static enum umb_status interp_dir_general(const struct umb_table *t, const double u_b[3],
+					  enum umb_interp method, double *out_channels)
 {
 	double x = u_b[0], y = u_b[1], z = u_b[2];
 	if (!isfinite(x) || !isfinite(y) || !isfinite(z))
@@ -509,4 +647,28 @@ enum umb_status umb_table_interp(const struct umb_table *t, const double u_b[3],
 	double az = fast_atan2(y, x);
 	double el = fast_atan2(z, rho);
 	return interp_core(t, az, el, method, out_channels);
+}
+
+enum umb_status umb_table_interp(const struct umb_table *t, const double u_b[3],
+				 enum umb_interp method, double *out_channels)
+{
+	/* Direct path for the simulator's lookup: bilinear (any policy: the
+	 * grid covers every direction) on a direct_bilinear table, kept apart
+	 * from the general path (no register spills).  It gives the same bits
+	 * as the general path: |u|^2 in [1e-290, 1e290] (which also rejects
+	 * NaN, Inf and zero) means no rescaling there, fast_atan2_2() equals
+	 * two fast_atan2() and bilinear_body() is what interp_core() runs. */
+	unsigned mu = (unsigned)method; /* BILINEAR | CLAMP, EXTRAPOLATE (0x10) or STRICT (0x20) */
+	if (mu <= UMB_INTERP_STRICT && !(mu & UMB_INTERP_METHOD_MASK) && t && out_channels &&
+	    t->direct_bilinear) { /* only prepare sets it, with prepared */
+		double x = u_b[0], y = u_b[1], z = u_b[2];
+		double r2 = x * x + y * y, rr = r2 + z * z;
+		if (rr >= 1e-290 && rr <= 1e290) {
+			double az, el;
+			fast_atan2_2(y, x, z, sqrt(r2), &az, &el);
+			if (bilinear_body(t, az, el, out_channels))
+				return UMB_OK;
+		}
+	}
+	return interp_dir_general(t, u_b, method, out_channels);
 }

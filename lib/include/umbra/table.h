@@ -131,6 +131,9 @@ struct umb_table {
 	int pole_lo, pole_hi;              /* el[0] == -pi/2, el[n_el-1] == +pi/2 */
 	double *pole_avg;                  /* [2][n_channels] south, north pole-row means */
 	double az_inv_step, el_inv_step;   /* 1/step (1/rad), when uniform (added in 1.0: faster lookup) */
+	int direct_bilinear;               /* whole table, uniform axes, azimuth closing the circle
+					    * from az[0] in [-pi, pi), n_el >= 2: bilinear lookups
+					    * take the direct path (same results, fewer steps) */
 
 	/* Storage (private). */
 	void *map_;
