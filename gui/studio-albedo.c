@@ -203,7 +203,7 @@ void studio_albedo_draw(const struct studio_albedo *a, cairo_t *cr, double w, do
 	cairo_rectangle(cr, bx + 0.5, y0 + 0.5, 16, mh);
 	cairo_stroke(cr);
 	for (int i = 0; i <= 4; i++) {
-		snprintf(buf, sizeof buf, "%.1f", i * 0.25);
+		snprintf(buf, sizeof buf, "%.2f", i * 0.25);
 		text(cr, bx + 20, y0 + mh * (1 - i / 4.0) + 4, 0, buf);
 	}
 	text(cr, bx, y0 - 8, 0, "albedo");

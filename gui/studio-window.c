@@ -2021,6 +2021,8 @@ static void studio_window_init(StudioWindow *w)
 	gtk_drag_dest_set(GTK_WIDGET(w), GTK_DEST_DEFAULT_ALL, NULL, 0, GDK_ACTION_COPY);
 	gtk_drag_dest_add_uri_targets(GTK_WIDGET(w));
 	g_signal_connect(w, "drag-data-received", G_CALLBACK(on_drop), w);
+	/* keyboard focus on the view, not on the first selectable label */
+	gtk_window_set_focus(GTK_WINDOW(w), w->glarea);
 	gtk_combo_box_set_active_id(GTK_COMBO_BOX(w->mode_combo), "shaded");
 	gtk_combo_box_set_active_id(GTK_COMBO_BOX(w->plot_combo), "map");
 	on_mode_changed(GTK_COMBO_BOX(w->mode_combo), w);
