@@ -165,6 +165,60 @@ static inline void fast_atan2_2(double y0, double x0, double y1, double x1, doub
 #endif
 }
 
+#if defined(__GNUC__) && defined(__SSE2__)
+#include <xmmintrin.h>
+#define UMB_TABLE_RSQRT 1
+#endif
+
+/* Azimuth fast_atan2(y, x) and elevation fast_atan2(z, sqrt(r2)), r2 =
+ * x^2 + y^2, for x^2 + y^2 + z^2 in [1e-30, 1e30].  The lookup waits for
+ * the elevation (a square root, then two divisions in a row), so its table
+ * node k comes instead from single-precision estimates made while the
+ * square root runs: q = sqrt(min(z^2, r2) / max(z^2, r2)) by the SSE
+ * reciprocal and reciprocal square root (relative error <= 1.5 2^-12 each,
+ * so |q_est - q| < 6e-4).  Any node near q gives the same angle within
+ * round-off: with k one off the nearest, |d| < 1/512 + 6e-4 and the first
+ * term the series leaves out is below 1e-19.  The same operations as
+ * fast_atan2_2() otherwise; the elevation may differ from it in the last
+ * bit (where the node differs). */
+static inline void fast_azel(double x, double y, double z, double r2, double *az_out,
+			     double *el_out)
+{
+#if defined(UMB_TABLE_RSQRT)
+	const double rho = sqrt(r2), zz = z * z;
+	/* elevation node (no dependency on rho) */
+	const float mn = (float)(zz < r2 ? zz : r2), mx = (float)(zz < r2 ? r2 : zz);
+	float se = mn * _mm_cvtss_f32(_mm_rcp_ss(_mm_set_ss(mx)));
+	se = se > 1e-30f ? se : 1e-30f;
+	const float qe = se * _mm_cvtss_f32(_mm_rsqrt_ss(_mm_set_ss(se)));
+	int k1 = (int)(qe * 256.0f + 0.5f);
+	k1 = k1 > 256 ? 256 : k1 < 0 ? 0 : k1;
+
+	double ax0 = fabs(x), ay0 = fabs(y), az1 = fabs(z);
+	int s0 = ay0 > ax0, s1 = az1 > rho;
+	double n0 = s0 ? ax0 : ay0, d0 = s0 ? ay0 : ax0;
+	double n1 = s1 ? rho : az1, d1 = s1 ? az1 : rho;
+	d0 = d0 == 0.0 ? 1.0 : d0; /* (0, 0): a = +0, as fast_atan2() */
+	int k0 = (int)(n0 / d0 * 256.0 + 0.5);
+	k0 = k0 > 256 ? 256 : k0 < 0 ? 0 : k0;
+	const umb_v2d num = { n0, n1 }, den = { d0, d1 };
+	const umb_v2d c = { (double)k0 * (1.0 / 256.0), (double)k1 * (1.0 / 256.0) };
+	const umb_v2d d = (num - c * den) / (den + c * num), d2 = d * d;
+	const umb_v2d p = ATAN_SERIES(d, d2);
+	double a = atan_k256[k0] + p[0], b = atan_k256[k1] + p[1];
+	if (s0)
+		a = M_PI_2 - a;
+	if (x < 0.0)
+		a = M_PI - a;
+	if (s1)
+		b = M_PI_2 - b;
+	*az_out = y < 0.0 ? -a : a;
+	*el_out = z < 0.0 ? -b : b;
+#else
+	fast_atan2_2(y, x, z, sqrt(r2), az_out, el_out);
+#endif
+}
+
 /* Cell j in [0, n-2] of x on a non-wrapping axis and its fraction f.
  * Returns -1 below v[0], +1 above v[n-1], 0 inside. */
 static int locate(const double *v, size_t n, int uniform, double inv_step, double x,
@@ -663,7 +717,12 @@ enum umb_status umb_table_interp(const struct umb_table *t, const double u_b[3],
 	    t->direct_bilinear) { /* only prepare sets it, with prepared */
 		double x = u_b[0], y = u_b[1], z = u_b[2];
 		double r2 = x * x + y * y, rr = r2 + z * z;
-		if (rr >= 1e-290 && rr <= 1e290) {
+		if (rr >= 1e-30 && rr <= 1e30) {
+			double az, el;
+			fast_azel(x, y, z, r2, &az, &el);
+			if (bilinear_body(t, az, el, out_channels))
+				return UMB_OK;
+		} else if (rr >= 1e-290 && rr <= 1e290) {
 			double az, el;
 			fast_atan2_2(y, x, z, sqrt(r2), &az, &el);
 			if (bilinear_body(t, az, el, out_channels))
