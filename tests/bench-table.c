@@ -39,7 +39,7 @@ static void bench(const struct umb_table *t, const double (*u)[3], enum umb_inte
 {
 	enum { WIN = 1024, NWIN = 1024 };
 	static double w[NWIN];
-	double out[16];
+	double out[16] = { 0 }; /* out[7] stays 0 with 7 channels */
 	for (int i = 0; i < NWIN; i++) {
 		int base = (i * WIN) % NDIR;
 		double t0 = now_s();
@@ -66,6 +66,10 @@ int main(void)
 		{ "Fx", "m^2" }, { "Fy", "m^2" }, { "Fz", "m^2" },
 		{ "Tx", "m^3" }, { "Ty", "m^3" }, { "Tz", "m^3" },
 		{ "area_total", "m^2" }, { "area_lit", "m^2" },
+	};
+	static const struct umb_table_channel ch7[7] = {
+		{ "Fx", "m^2" }, { "Fy", "m^2" }, { "Fz", "m^2" },
+		{ "Tx", "m^3" }, { "Ty", "m^3" }, { "Tz", "m^3" }, { "area_lit", "m^2" },
 	};
 	struct umb_err err = { 0 };
 	double *az, *el;
@@ -96,13 +100,32 @@ int main(void)
 		u[k][1] = r * sin(ph);
 		u[k][2] = z;
 	}
-	double sink = 0.0, bl[2], bc[2];
+	double sink = 0.0, bl[2], bc[2], b7[2];
 	bench(t, (const double (*)[3])u, UMB_INTERP_BILINEAR, &sink, &bl[0], &bl[1]);
 	bench(t, (const double (*)[3])u, UMB_INTERP_BICUBIC, &sink, &bc[0], &bc[1]);
+	/* the 7 channels of an SRP table without area_total */
+	{
+		struct umb_table *t7;
+		if (umb_table_grid_full(UMB_TABLE_AXIS_AZ, 2.0, &az, &naz, &err) ||
+		    umb_table_grid_full(UMB_TABLE_AXIS_EL, 2.0, &el, &nel, &err) ||
+		    umb_table_new("srp", az, naz, el, nel, ch7, 7, &t7, &err)) {
+			fprintf(stderr, "bench-table: %s\n", err.msg);
+			return 1;
+		}
+		free(az);
+		free(el);
+		for (size_t d = 0; d < umb_table_n_dirs(t7); d++)
+			memcpy(umb_table_values(t7, d), umb_table_values(t, d), 7 * sizeof(double));
+		umb_table_prepare(t7, &err);
+		bench(t7, (const double (*)[3])u, UMB_INTERP_BILINEAR, &sink, &b7[0], &b7[1]);
+		umb_table_free(t7);
+	}
 	printf("table 2 deg full sphere, %zu x %zu nodes, 8 channels, random directions,\n"
 	       "1024 windows of 1024 calls, thread CPU time\n", naz, nel);
 	printf("bilinear all channels: best %.1f ns, median %.1f ns per call (target < 50 ns)\n",
 	       bl[0], bl[1]);
+	printf("bilinear 7 channels (no area_total): best %.1f ns, median %.1f ns per call\n",
+	       b7[0], b7[1]);
 	printf("bicubic  all channels: best %.1f ns, median %.1f ns per call\n", bc[0], bc[1]);
 	/* calibration on a shared machine: one libm atan2 (about 15-20 ns on an idle
 	 * x86-64 core) measured the same way; the lookup makes the equivalent of two */

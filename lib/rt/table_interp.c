@@ -174,9 +174,9 @@ static inline void fast_atan2_2(double y0, double x0, double y1, double x1, doub
  * x^2 + y^2, for x^2 + y^2 + z^2 in [1e-30, 1e30].  The lookup waits for
  * the elevation (a square root, then two divisions in a row), so its table
  * node k comes instead from single-precision estimates made while the
- * square root runs: q = sqrt(min(z^2, r2) / max(z^2, r2)) by the SSE
- * reciprocal and reciprocal square root (relative error <= 1.5 2^-12 each,
- * so |q_est - q| < 6e-4).  Any node near q gives the same angle within
+ * square root runs: q = sqrt(min(z^2, r2) / max(z^2, r2)) by two SSE
+ * reciprocal square roots (relative error <= 1.5 2^-12 each, so
+ * |q_est - q| < 6e-4).  Any node near q gives the same angle within
  * round-off: with k one off the nearest, |d| < 1/512 + 6e-4 and the first
  * term the series leaves out is below 1e-19.  The same operations as
  * fast_atan2_2() otherwise; the elevation may differ from it in the last
@@ -187,11 +187,12 @@ static inline void fast_azel(double x, double y, double z, double r2, double *az
 #if defined(UMB_TABLE_RSQRT)
 	const double rho = sqrt(r2), zz = z * z;
 	/* elevation node (no dependency on rho) */
-	const float mn = (float)(zz < r2 ? zz : r2), mx = (float)(zz < r2 ? r2 : zz);
-	float se = mn * _mm_cvtss_f32(_mm_rcp_ss(_mm_set_ss(mx)));
-	se = se > 1e-30f ? se : 1e-30f;
-	const float qe = se * _mm_cvtss_f32(_mm_rsqrt_ss(_mm_set_ss(se)));
-	int k1 = (int)(qe * 256.0f + 0.5f);
+	float mn = (float)(zz < r2 ? zz : r2), mx = (float)(zz < r2 ? r2 : zz);
+	mn = mn > 1e-37f ? mn : 1e-37f; /* mx >= 5e-31: q below 1e-3 then, k = 0 */
+	/* q = sqrt(mn) / sqrt(mx) = mn rsqrt(mn) rsqrt(mx), both rsqrt at once */
+	const float qe = mn * _mm_cvtss_f32(_mm_rsqrt_ss(_mm_set_ss(mn))) *
+			 _mm_cvtss_f32(_mm_rsqrt_ss(_mm_set_ss(mx)));
+	int k1 = _mm_cvtss_si32(_mm_set_ss(qe * 256.0f)); /* rounds to nearest */
 	k1 = k1 > 256 ? 256 : k1 < 0 ? 0 : k1;
 
 	double ax0 = fabs(x), ay0 = fabs(y), az1 = fabs(z);
