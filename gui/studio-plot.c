@@ -44,12 +44,20 @@ static void div_color(double t, double rgb[3])
 		rgb[k] = t < 0.5 ? lo[k] + 2 * t * (mid[k] - lo[k]) : mid[k] + (2 * t - 1) * (hi[k] - mid[k]);
 }
 
+static size_t nearest(const double *ax, size_t n, double v_rad);
+
+/* Range of the values shown: the whole table for the map, the cut for a line. */
 static void value_range(const struct studio_plot *p, double *lo, double *hi, int *diverging)
 {
 	const struct umb_table *t = p->table;
 	double a = INFINITY, b = -INFINITY;
 	size_t n = umb_table_n_dirs(t);
+	size_t fixed_el = nearest(t->el, t->n_el, p->cut_deg * G_PI / 180);
+	size_t fixed_az = nearest(t->az, t->n_az, p->cut_deg * G_PI / 180);
 	for (size_t d = 0; d < n; d++) {
+		if ((p->kind == STUDIO_PLOT_ALONG_AZ && d / t->n_az != fixed_el) ||
+		    (p->kind == STUDIO_PLOT_ALONG_EL && d % t->n_az != fixed_az))
+			continue;
 		double v = umb_table_values_const(t, d)[p->channel];
 		a = fmin(a, v);
 		b = fmax(b, v);
@@ -57,7 +65,7 @@ static void value_range(const struct studio_plot *p, double *lo, double *hi, int
 	if (!(a <= b))
 		a = 0, b = 1;
 	*diverging = a < 0 && b > 0;
-	if (*diverging) {
+	if (*diverging && p->kind == STUDIO_PLOT_MAP) {
 		double m = fmax(-a, b);
 		a = -m, b = m;
 	}
@@ -121,7 +129,7 @@ static void text(cairo_t *cr, double x, double y, double ax, double ay, const ch
 
 static void fmt_value(char *buf, size_t n, double v, double step)
 {
-	if (v != 0 && (fabs(v) < 1e-3 || fabs(v) >= 1e5))
+	if (v != 0 && (step < 1e-4 || fabs(v) >= 1e5))
 		snprintf(buf, n, "%.2e", v);
 	else {
 		int dec = step >= 1 ? 0 : (int)ceil(-log10(step) - 1e-9);
