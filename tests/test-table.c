@@ -689,7 +689,7 @@ static void test_interp_sphere_scan(void)
 
 /* The direct bilinear path of umb_table_interp() (uniform full-sphere grid:
  * angles by a table-driven atan2, no libm) against the reference path,
- * umb_table_interp_azel() at the angles from libm atan2: over ~2.2 million
+ * umb_table_interp_azel() at the angles from libm atan2: over 2.5 million
  * directions (random, every node and just either side of it, the seam, the
  * poles, extreme scales).  Channel 0 holds the elevation index mod 2 and
  * channel 1 the azimuth index mod 2, so that they interpolate to the cell
@@ -740,14 +740,12 @@ static void test_interp_direct(void)
 	g_assert_cmpint(umb_table_grid_full(UMB_TABLE_AXIS_EL, 2.0, &el, &nel, &err), ==, UMB_OK);
 	g_assert_cmpint(umb_table_new("srp", az, naz, el, nel, ch, DIRECT_NCH, &t, &err), ==, UMB_OK);
 	for (size_t d = 0; d < umb_table_n_dirs(t); d++) {
-		double u[3], a, e, v[NCH];
-		umb_table_dir(t, d, u, &a, &e);
+		double u[3], v[NCH];
+		umb_table_dir(t, d, u, NULL, NULL);
 		analytic(u, v);
 		double *o = umb_table_values(t, d);
 		o[0] = (double)((d / naz) % 2);
 		o[1] = (double)((d % naz) % 2);
-		(void)a;
-		(void)e;
 		for (int c = 2; c < DIRECT_NCH; c++)
 			o[c] = v[c - 2];
 	}
