@@ -90,6 +90,10 @@ if mpi_dep.found()
     timeout: 600, depends: umbra_exe)
 endif
 
+# Umbra Studio's document model (gui/studio-doc.c, no GTK): every configuration
+exe = executable('test-studio-doc', 'test-studio-doc.c', '../gui/studio-doc.c',
+  dependencies: [umbra_prep_dep, glib_dep])
+test('studio-doc', exe, protocol: 'tap', args: ['--tap'], env: test_env, suite: 'prep', timeout: 300)
 # Umbra Studio under its own Xvfb (suite 'gui'): only with the gui feature
 if have_gui and is_variable('studio_exe')
   studio_test_env = test_env

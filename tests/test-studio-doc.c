@@ -1,0 +1,145 @@
+/* Umbra Studio's document model (gui/studio-doc.c) without GTK: the edit
+ * stack (flip, material assignment, undo, redo) keeps the mesh, the masks of
+ * the six-direction check and the orientation check consistent, and saving
+ * writes a mesh and a materials file that the library reads back.  Built in
+ * every configuration (also the sanitizer build, which has no GUI). */
+#include <glib.h>
+#include <glib/gstdio.h>
+#include <string.h>
+
+#include "../gui/studio-doc.h"
+#include "testutil.h"
+#include "umbra/material.h"
+
+static struct studio_doc *open_doc(const char *rel)
+{
+	char *p = umb_test_src_path(rel);
+	struct studio_doc *d = NULL;
+	struct umb_err err = { 0 };
+	if (studio_doc_open(p, NULL, NULL, &d, &err))
+		g_error("open %s: %s", p, err.msg);
+	g_free(p);
+	return d;
+}
+
+/* Figure 4 case: facets 2 and 3 (the bus +x face) are wound inwards. */
+static void test_flip_undo_redo(void)
+{
+	struct studio_doc *d = open_doc("meshes/generated/sat_flipped.obj");
+	struct umb_err err = { 0 };
+	g_assert_nonnull(d->materials_path); /* sat.materials.ini found by the stem rule */
+	g_assert_cmpint(d->six[0].cls[2], ==, UMB_FACET_BACK);
+	g_assert_cmpint(studio_doc_check(d, &err), ==, UMB_OK);
+	g_assert_cmpuint(d->orient.n_suspects, ==, 2);
+	g_assert_cmpuint(d->orient.suspects[0].facet, ==, 2);
+	g_assert_cmpuint(d->orient.suspects[1].facet, ==, 3);
+	size_t list[2] = { 2, 3 };
+	g_assert_cmpint(studio_doc_apply(d, studio_edit_flip(list, 2), &err), ==, UMB_OK);
+	g_assert_cmpuint(d->orient.n_suspects, ==, 0); /* re-checked */
+	g_assert_cmpint(d->six[0].cls[2], ==, UMB_FACET_LIT);
+	g_assert_cmpfloat(d->six[0].lit_fraction[2], ==, 1.0); /* nothing shadows the +x face */
+	g_assert_cmpfloat(d->mesh->normals[6], ==, 1.0);
+	g_assert_cmpuint(d->undo->len, ==, 1);
+	g_assert_true(d->dirty);
+	g_assert_cmpint(studio_doc_undo(d, &err), ==, UMB_OK);
+	g_assert_cmpuint(d->orient.n_suspects, ==, 2);
+	g_assert_cmpint(d->six[0].cls[2], ==, UMB_FACET_BACK);
+	g_assert_cmpfloat(d->mesh->normals[6], ==, -1.0);
+	g_assert_cmpuint(d->redo->len, ==, 1);
+	g_assert_cmpint(studio_doc_redo(d, &err), ==, UMB_OK);
+	g_assert_cmpint(d->six[0].cls[2], ==, UMB_FACET_LIT);
+	g_assert_cmpint(studio_doc_redo(d, &err), ==, UMB_ERR_INVALID); /* nothing left */
+	/* a new edit clears the redo stack */
+	g_assert_cmpint(studio_doc_undo(d, &err), ==, UMB_OK);
+	size_t one = 2;
+	g_assert_cmpint(studio_doc_apply(d, studio_edit_flip(&one, 1), &err), ==, UMB_OK);
+	g_assert_cmpuint(d->redo->len, ==, 0);
+	g_assert_cmpuint(d->orient.n_suspects, ==, 1);
+	/* an out-of-range facet is refused and changes nothing */
+	size_t bad = 36;
+	g_assert_cmpint(studio_doc_apply(d, studio_edit_flip(&bad, 1), &err), ==, UMB_ERR_RANGE);
+	g_assert_nonnull(strstr(err.msg, "facet 36"));
+	g_assert_cmpuint(d->undo->len, ==, 1);
+	studio_doc_free(d);
+}
+
+static void test_material_save(void)
+{
+	struct studio_doc *d = open_doc("meshes/generated/sat.obj");
+	struct umb_err err = { 0 };
+	size_t old = d->mesh->n_materials;
+	uint32_t m = studio_doc_material_index(d, "gold_foil");
+	g_assert_cmpuint(m, ==, old);
+	g_assert_cmpuint(studio_doc_material_index(d, "gold_foil"), ==, m); /* not added twice */
+	studio_doc_select(d, 0, 1);
+	studio_doc_select(d, 1, 1);
+	size_t n;
+	size_t *sel = studio_doc_selection(d, &n);
+	g_assert_cmpuint(n, ==, 2);
+	uint32_t before = d->mesh->facet_material[0];
+	g_assert_cmpint(studio_doc_apply(d, studio_edit_material(d, sel, n, m), &err), ==, UMB_OK);
+	g_free(sel);
+	g_assert_cmpuint(d->mesh->facet_material[1], ==, m);
+	g_assert_cmpuint(d->unmatched, ==, 2); /* sat.materials.ini has no gold_foil group */
+	g_assert_cmpint(studio_doc_undo(d, &err), ==, UMB_OK);
+	g_assert_cmpuint(d->mesh->facet_material[0], ==, before);
+	g_assert_cmpuint(d->unmatched, ==, 0);
+	g_assert_cmpint(studio_doc_redo(d, &err), ==, UMB_OK);
+	g_assert_cmpuint(d->mesh->facet_material[0], ==, m);
+
+	GError *ge = NULL;
+	char *dir = g_dir_make_tmp("umbra-studio-doc-XXXXXX", &ge);
+	g_assert_nonnull(dir);
+	char *obj = g_build_filename(dir, "out.obj", NULL), *ini = g_build_filename(dir, "out.materials.ini", NULL);
+	g_assert_cmpint(studio_doc_save(d, obj, ini, &err), ==, UMB_OK);
+	g_assert_false(d->dirty);
+	struct umb_mesh *back = NULL;
+	g_assert_cmpint(umb_mesh_load(obj, NULL, &back, NULL, &err), ==, UMB_OK);
+	g_assert_cmpstr(back->material_names[back->facet_material[0]], ==, "gold_foil");
+	g_assert_cmpstr(back->material_names[back->facet_material[2]], ==, "bus_mli");
+	/* the written materials file is valid for the library and matches every facet */
+	struct umb_materials *mats = NULL;
+	g_assert_cmpint(umb_materials_load(ini, &mats, &err), ==, UMB_OK);
+	struct umb_surface *surf = g_new(struct umb_surface, back->n_facets);
+	uint8_t *matched = g_new(uint8_t, back->n_facets);
+	g_assert_cmpuint(umb_materials_assign(mats, back, surf, matched), ==, 0);
+	/* bus_mli keeps the properties of sat.materials.ini */
+	long g = umb_materials_find(d->mats, "bus_mli");
+	g_assert_cmpint(g, >=, 0);
+	g_assert_cmpfloat(surf[2].specular, ==, d->mats->props[g].specular);
+	g_assert_cmpfloat(surf[2].diffuse, ==, d->mats->props[g].diffuse);
+	g_free(surf);
+	g_free(matched);
+	umb_materials_free(mats);
+	umb_mesh_free(back);
+	g_unlink(obj);
+	g_unlink(ini);
+	char *mtl = g_build_filename(dir, "out.mtl", NULL);
+	g_unlink(mtl);
+	g_free(mtl);
+	g_rmdir(dir);
+	g_free(obj);
+	g_free(ini);
+	g_free(dir);
+	studio_doc_free(d);
+}
+
+static void test_open_error(void)
+{
+	char *p = umb_test_src_path("meshes/generated/nan_vertex.obj");
+	struct studio_doc *d = (struct studio_doc *)0x1;
+	struct umb_err err = { 0 };
+	g_assert_cmpint(studio_doc_open(p, NULL, NULL, &d, &err), !=, UMB_OK);
+	g_assert_true(d == (struct studio_doc *)0x1); /* untouched */
+	g_assert_nonnull(strstr(err.msg, "nan_vertex.obj"));
+	g_free(p);
+}
+
+int main(int argc, char **argv)
+{
+	g_test_init(&argc, &argv, NULL);
+	g_test_add_func("/studio-doc/flip-undo-redo", test_flip_undo_redo);
+	g_test_add_func("/studio-doc/material-save", test_material_save);
+	g_test_add_func("/studio-doc/open-error", test_open_error);
+	return g_test_run();
+}
