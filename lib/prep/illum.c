@@ -225,15 +225,34 @@ static void sample_facet(struct batch *b, size_t f, double spacing_m)
  * query scans. */
 #define CULL_BIG_CELLS 64u
 #define CULL_MAX_GRID 1024
+/* Relative costs (instructions, measured with callgrind on HST) of deciding
+ * one row of samples against one candidate and of tracing one ray. */
+#define CULL_ROW_COST 200.0
+#define CULL_RAY_COST 350.0
 
 /* per-sample state bits */
 #define S_POSSIBLE 1u /* within delta of some candidate's shadow */
 #define S_CERTAIN 2u  /* more than delta inside some candidate's shadow, t > delta */
 #define S_HIT 4u      /* traced and occluded */
 
+/* An affine function w + ws s + wt t of f's barycentric parameters. */
+struct lin {
+	double w, ws, wt;
+};
+
+/* The constraints of one candidate occluder g on f's samples: g possibly
+ * occludes a sample where every P[i] >= 0, certainly where every C[i] >= 0
+ * (nc = 0: nowhere); only rows j0..j1 can be concerned. */
+struct gcons {
+	struct lin P[8], C[4];
+	int np, nc;
+	unsigned j0, j1;
+};
+
 struct cull {
 	const struct umb_mesh *m;
 	double u[3], ex[3], ey[3], delta, size;
+	double h_skip;       /* eps / 4: occluders not above this height over f's plane are skipped */
 	double *vq;          /* [3 n_vertices]: x, y, depth along u */
 	double *box;         /* [4 n_facets]: projected xmin, xmax, ymin, ymax */
 	double *dmax;        /* [n_facets]: largest depth of the facet's vertices */
@@ -245,6 +264,7 @@ struct cull {
 	size_t n_big;
 	uint32_t *stamp;     /* [n_facets]: last facet (+1) that looked at it */
 	uint32_t *cand;      /* [n_facets] candidates of the current facet */
+	struct gcons *gc;    /* [n_facets] their constraints */
 	size_t n_cand;
 	uint8_t *state;      /* [2 k^2] per-sample state of the current facet */
 	size_t state_cap;
@@ -260,6 +280,7 @@ static void cull_free(struct cull *c)
 	free(c->big);
 	free(c->stamp);
 	free(c->cand);
+	free(c->gc);
 	free(c->state);
 }
 
@@ -294,15 +315,17 @@ static int cull_build(struct cull *c, const struct umb_scene *scene, const doubl
 	umb_v3_cross(c->ey, u, c->ex);
 	c->size = scene->size_m;
 	c->delta = CULL_DELTA_PER_SIZE * scene->size_m + 2.0 * scene->eps_m;
+	c->h_skip = 0.25 * scene->eps_m;
 	c->vq = malloc(3 * (nv ? nv : 1) * sizeof(double));
 	c->box = malloc(4 * (nf ? nf : 1) * sizeof(double));
 	c->dmax = malloc((nf ? nf : 1) * sizeof(double));
 	c->stamp = calloc(nf ? nf : 1, sizeof(uint32_t));
 	c->cand = malloc((nf ? nf : 1) * sizeof(uint32_t));
 	c->big = malloc((nf ? nf : 1) * sizeof(uint32_t));
+	c->gc = malloc((nf ? nf : 1) * sizeof *c->gc);
 	c->state_cap = max_states ? max_states : 1;
 	c->state = malloc(c->state_cap);
-	if (!c->vq || !c->box || !c->dmax || !c->stamp || !c->cand || !c->big || !c->state)
+	if (!c->vq || !c->box || !c->dmax || !c->stamp || !c->cand || !c->big || !c->gc || !c->state)
 		return 0;
 	for (size_t v = 0; v < nv; v++) {
 		const double *p = m->vertices + 3 * v;
@@ -391,7 +414,7 @@ static int cull_keep(const struct cull *c, size_t f, size_t g, const double fb[4
 		const double *v = m->vertices + 3 * m->indices[3 * g + i];
 		double d[3];
 		umb_v3_sub(d, v, va);
-		if (umb_v3_dot(d, n) > 0.0)
+		if (umb_v3_dot(d, n) > c->h_skip)
 			return 1;
 	}
 	return 0;
@@ -427,54 +450,18 @@ static void cull_candidates(struct cull *c, size_t f, const double fb[4], double
 		}
 }
 
-/* An affine function w + ws s + wt t of f's barycentric parameters. */
-struct lin {
-	double w, ws, wt;
-};
-
-/* The sample interval [*i0, *i1] (empty when *i0 > *i1) of a row of samples
- * s_i = (i + off) / k, i in [0, imax], at parameter tau, on which every
- * constraint l(s, tau) >= 0 holds. */
-static void row_interval(const struct lin *l, int nl, double tau, unsigned k, double off,
-			 int imax, int *i0, int *i1)
-{
-	double lo = -INFINITY, hi = INFINITY;
-	for (int i = 0; i < nl; i++) {
-		double b = l[i].w + l[i].wt * tau, a = l[i].ws;
-		if (a > 0)
-			lo = fmax(lo, -b / a);
-		else if (a < 0)
-			hi = fmin(hi, -b / a);
-		else if (b < 0) {
-			*i0 = 1;
-			*i1 = 0;
-			return;
-		}
-	}
-	double x0 = ceil(lo * k - off), x1 = floor(hi * k - off);
-	x0 = fmax(x0, 0.0);
-	x1 = fmin(x1, (double)imax);
-	if (!(x0 <= x1)) {
-		*i0 = 1;
-		*i1 = 0;
-		return;
-	}
-	*i0 = (int)x0;
-	*i1 = (int)x1;
-}
-
-/* Mark in c->state the samples of facet f (k per edge, origin A = vertex a +
- * offset, edges e1, e2) that candidate g possibly / certainly occludes.
- * Returns whether any sample was marked possible. */
-static int cull_mark(struct cull *c, size_t g, const double A[3], const double e1[3],
-		     const double e2[3], unsigned k)
+/* Build the constraints of candidate g for facet f (k per edge, sample
+ * origins A + s e1 + t e2).  Returns 0 when g's possible region misses f's
+ * triangle, 2 when g's certain region covers it whole, 1 otherwise. */
+static int cull_cons(const struct cull *c, size_t g, const double A[3], const double e1[3],
+		     const double e2[3], unsigned k, struct gcons *gc)
 {
 	const struct umb_mesh *m = c->m;
 	const uint32_t *t = m->indices + 3 * g;
 	const double *gq[3], *gv[3];
 	const double dl = c->delta;
-	struct lin X, Y, P[8], C[4];
-	int np = 0, nc = 0, any = 0;
+	struct lin X, Y;
+	int np = 0, nc = 0;
 
 	for (int i = 0; i < 3; i++) {
 		gq[i] = c->vq + 3 * t[i];
@@ -488,10 +475,10 @@ static int cull_mark(struct cull *c, size_t g, const double A[3], const double e
 	Y.ws = umb_v3_dot(e1, c->ey);
 	Y.wt = umb_v3_dot(e2, c->ey);
 	const double *gb = c->box + 4 * g;
-	P[np++] = (struct lin){ X.w - (gb[0] - dl), X.ws, X.wt };
-	P[np++] = (struct lin){ (gb[1] + dl) - X.w, -X.ws, -X.wt };
-	P[np++] = (struct lin){ Y.w - (gb[2] - dl), Y.ws, Y.wt };
-	P[np++] = (struct lin){ (gb[3] + dl) - Y.w, -Y.ws, -Y.wt };
+	gc->P[np++] = (struct lin){ X.w - (gb[0] - dl), X.ws, X.wt };
+	gc->P[np++] = (struct lin){ (gb[1] + dl) - X.w, -X.ws, -X.wt };
+	gc->P[np++] = (struct lin){ Y.w - (gb[2] - dl), Y.ws, Y.wt };
+	gc->P[np++] = (struct lin){ (gb[3] + dl) - Y.w, -Y.ws, -Y.wt };
 
 	double cr = (gq[1][0] - gq[0][0]) * (gq[2][1] - gq[0][1]) -
 		    (gq[1][1] - gq[0][1]) * (gq[2][0] - gq[0][0]);
@@ -500,7 +487,7 @@ static int cull_mark(struct cull *c, size_t g, const double A[3], const double e
 		double sg = cr > 0 ? 1.0 : -1.0;
 		for (int e = 0; e < 3; e++) {
 			const double *pa = gq[e], *pb = gq[(e + 1) % 3];
-			double dx = pb[0] - pa[0], dy = pb[1] - pa[1], len = hypot(dx, dy);
+			double dx = pb[0] - pa[0], dy = pb[1] - pa[1], len = sqrt(dx * dx + dy * dy);
 			if (!(len > 0)) {
 				nondeg = 0;
 				break;
@@ -509,8 +496,8 @@ static int cull_mark(struct cull *c, size_t g, const double A[3], const double e
 			double cx = -sg * dy / len, cy = sg * dx / len;
 			struct lin d = { cx * (X.w - pa[0]) + cy * (Y.w - pa[1]), cx * X.ws + cy * Y.ws,
 					 cx * X.wt + cy * Y.wt };
-			P[np++] = (struct lin){ d.w + dl, d.ws, d.wt };
-			C[nc++] = (struct lin){ d.w - dl, d.ws, d.wt };
+			gc->P[np++] = (struct lin){ d.w + dl, d.ws, d.wt };
+			gc->C[nc++] = (struct lin){ d.w - dl, d.ws, d.wt };
 		}
 	}
 	/* distance along u to g's plane: ((g0 - o).ng) / (u.ng) */
@@ -523,47 +510,134 @@ static int cull_mark(struct cull *c, size_t g, const double A[3], const double e
 		umb_v3_sub(g0a, gv[0], A);
 		struct lin T = { umb_v3_dot(g0a, ng) / un, -umb_v3_dot(e1, ng) / un,
 				 -umb_v3_dot(e2, ng) / un };
-		P[np++] = (struct lin){ T.w + dl, T.ws, T.wt };
-		C[nc++] = (struct lin){ T.w - dl, T.ws, T.wt };
+		gc->P[np++] = (struct lin){ T.w + dl, T.ws, T.wt };
+		gc->C[nc++] = (struct lin){ T.w - dl, T.ws, T.wt };
 	} else {
 		nondeg = 0;
 	}
-	if (!nondeg)
-		nc = 0;
+	gc->np = np;
+	gc->nc = nondeg ? nc : 0;
+
+	/* the samples lie in the triangle (s, t) >= 0, s + t <= 1: an affine
+	 * constraint negative at its three corners excludes them all */
+	for (int i = 0; i < np; i++) {
+		const struct lin *l = gc->P + i;
+		if (l->w < 0 && l->w + l->ws < 0 && l->w + l->wt < 0)
+			return 0;
+	}
+	int cover = gc->nc > 0;
+	for (int i = 0; i < gc->nc && cover; i++) {
+		const struct lin *l = gc->C + i;
+		cover = l->w >= 0 && l->w + l->ws >= 0 && l->w + l->wt >= 0;
+	}
+	if (cover)
+		return 2;
 
 	/* rows of samples that can be concerned: t range of the padded box */
-	unsigned j0 = 0, j1 = k - 1;
+	gc->j0 = 0;
+	gc->j1 = k - 1;
 	double det = X.ws * Y.wt - X.wt * Y.ws;
 	if (fabs(det) > 0) {
 		double tmin = INFINITY, tmax = -INFINITY;
-		double pad = 2.0 * dl * hypot(X.ws, Y.ws) / fabs(det);
+		double pad = 2.0 * dl * sqrt(X.ws * X.ws + Y.ws * Y.ws) / fabs(det);
 		const double cx[4] = { gb[0], gb[1], gb[0], gb[1] }, cy[4] = { gb[2], gb[2], gb[3], gb[3] };
 		for (int i = 0; i < 4; i++) {
 			double tt = (X.ws * (cy[i] - Y.w) - Y.ws * (cx[i] - X.w)) / det;
-			tmin = fmin(tmin, tt);
-			tmax = fmax(tmax, tt);
+			tmin = tt < tmin ? tt : tmin;
+			tmax = tt > tmax ? tt : tmax;
 		}
 		double a0 = floor((tmin - pad) * k - 1.0), a1 = ceil((tmax + pad) * k);
 		if (!(a1 >= 0) || !(a0 <= k - 1.0))
 			return 0;
-		j0 = a0 > 0 ? (unsigned)a0 : 0;
-		j1 = a1 < k - 1.0 ? (unsigned)a1 : k - 1;
+		gc->j0 = a0 > 0 ? (unsigned)a0 : 0;
+		gc->j1 = a1 < k - 1.0 ? (unsigned)a1 : k - 1;
 	}
-	for (unsigned j = j0; j <= j1; j++)
+	return 1;
+}
+
+/* Constraints in sample-index form for rows of samples s = (i + off) / k at
+ * t = (j + off) / k: with x = j + off, i >= lo[n].a + lo[n].b x - off for
+ * every lower bound, i <= hi[n].a + hi[n].b x - off for every upper bound,
+ * and row[n].a + row[n].b x >= 0 (constraints that do not depend on s). */
+struct ab {
+	double a, b;
+};
+struct icons {
+	struct ab lo[8], hi[8], row[8];
+	int nlo, nhi, nrow;
+};
+
+static void to_index(const struct lin *l, int n, unsigned k, struct icons *ic)
+{
+	ic->nlo = ic->nhi = ic->nrow = 0;
+	for (int i = 0; i < n; i++) {
+		/* k w + ws (i + off) + wt x >= 0 */
+		double kw = k * l[i].w;
+		if (l[i].ws > 0)
+			ic->lo[ic->nlo++] = (struct ab){ -kw / l[i].ws, -l[i].wt / l[i].ws };
+		else if (l[i].ws < 0)
+			ic->hi[ic->nhi++] = (struct ab){ -kw / l[i].ws, -l[i].wt / l[i].ws };
+		else
+			ic->row[ic->nrow++] = (struct ab){ kw, l[i].wt };
+	}
+}
+
+/* Index interval [*i0, *i1] (empty when *i0 > *i1) of the samples of a row
+ * (x = j + off, i in [0, imax]) on which every constraint holds. */
+static void row_interval(const struct icons *ic, double x, double off, int imax, int *i0, int *i1)
+{
+	double lo = -INFINITY, hi = INFINITY;
+	*i0 = 1;
+	*i1 = 0;
+	for (int i = 0; i < ic->nrow; i++)
+		if (ic->row[i].a + ic->row[i].b * x < 0)
+			return;
+	for (int i = 0; i < ic->nlo; i++) {
+		double v = ic->lo[i].a + ic->lo[i].b * x;
+		lo = v > lo ? v : lo;
+	}
+	for (int i = 0; i < ic->nhi; i++) {
+		double v = ic->hi[i].a + ic->hi[i].b * x;
+		hi = v < hi ? v : hi;
+	}
+	/* clamp first (also NaN-safe), then integer ceil / floor */
+	double x0 = lo - off, x1 = hi - off;
+	x0 = x0 > -1.0 ? x0 : -1.0;
+	x0 = x0 < imax + 1.0 ? x0 : imax + 1.0;
+	x1 = x1 < imax + 1.0 ? x1 : imax + 1.0;
+	x1 = x1 > -1.0 ? x1 : -1.0;
+	int n0 = (int)x0, n1 = (int)x1;
+	n0 += n0 < x0;
+	n1 -= n1 > x1;
+	*i0 = n0 > 0 ? n0 : 0;
+	*i1 = n1 < imax ? n1 : imax;
+}
+
+/* Mark in c->state the samples of facet f (k per edge) that the candidate of
+ * constraints gc possibly / certainly occludes.  Returns whether any sample
+ * was marked possible. */
+static int cull_mark(struct cull *c, const struct gcons *gc, unsigned k)
+{
+	struct icons P, C;
+	int any = 0;
+
+	to_index(gc->P, gc->np, k, &P);
+	to_index(gc->C, gc->nc, k, &C);
+	for (unsigned j = gc->j0; j <= gc->j1; j++)
 		for (int d = 0; d < 2; d++) {
 			int imax = (int)k - 1 - (int)j - d, i0, i1;
-			double off = (1.0 + d) / 3.0, tau = (j + off) / k;
+			double off = (1.0 + d) / 3.0, x = j + off;
 			if (imax < 0)
 				continue;
 			uint8_t *row = c->state + 2 * ((size_t)j * k) + d;
-			row_interval(P, np, tau, k, off, imax, &i0, &i1);
+			row_interval(&P, x, off, imax, &i0, &i1);
 			if (i0 > i1)
 				continue;
 			any = 1;
 			for (int i = i0; i <= i1; i++)
 				row[2 * i] |= S_POSSIBLE;
-			if (nc) {
-				row_interval(C, nc, tau, k, off, imax, &i0, &i1);
+			if (gc->nc) {
+				row_interval(&C, x, off, imax, &i0, &i1);
 				for (int i = i0; i <= i1; i++)
 					row[2 * i] |= S_CERTAIN;
 			}
@@ -573,21 +647,26 @@ static int cull_mark(struct cull *c, size_t g, const double A[3], const double e
 
 /* Trace the queued rays and record their hits in the state bytes. */
 static void cull_flush(const struct umb_scene *scene, struct umb_occ_packet *pk,
-		       struct RTCIntersectContext *ctx, uint8_t **lane_state, size_t *traced)
+		       struct RTCIntersectContext *ctx, uint8_t **lane_state, size_t *traced,
+		       size_t *hits)
 {
 	if (pk->n == 0)
 		return;
 	umb_occ_packet_trace(scene, pk, ctx);
 	for (int i = 0; i < pk->n; i++)
-		if (umb_occ_packet_hit(pk, i))
+		if (umb_occ_packet_hit(pk, i)) {
 			*lane_state[i] |= S_HIT;
+			++*hits;
+		}
 	*traced += (size_t)pk->n;
 	umb_occ_packet_clear(pk);
 }
 
 /* Sample front-facing facet f (k per edge) with projection culling: on
- * return count[f] and sum[3f..] hold what sample_facet's rays would give. */
-static void cull_facet(struct cull *c, const struct umb_scene *scene, struct umb_occ_packet *pk,
+ * return count[f] and sum[3f..] hold what sample_facet's rays would give.
+ * Returns 1 (and touches nothing) when tracing every sample of f is
+ * expected to be cheaper than deciding them. */
+static int cull_facet(struct cull *c, const struct umb_scene *scene, struct umb_occ_packet *pk,
 		       struct RTCIntersectContext *ctx, uint8_t **lane_state, size_t f, unsigned k,
 		       double *count, double *sum, size_t *traced)
 {
@@ -612,21 +691,46 @@ static void cull_facet(struct cull *c, const struct umb_scene *scene, struct umb
 	cull_candidates(c, f, fb, fdmin);
 	if (c->n_cand == 0) {
 		count[f] = n_samples;
-		return;
+		return 0;
+	}
+	/* keep the candidates that reach f's samples; one covering f whole
+	 * shadows it whole */
+	size_t nk = 0;
+	double rows = 0;
+	for (size_t i = 0; i < c->n_cand; i++) {
+		int r = cull_cons(c, c->cand[i], A, e1, e2, k, c->gc + nk);
+		if (r == 2)
+			return 0; /* count[f] stays 0 */
+		if (r == 1) {
+			rows += c->gc[nk].j1 - c->gc[nk].j0 + 1.0;
+			nk++;
+		}
+	}
+	if (nk == 0) {
+		count[f] = n_samples;
+		return 0;
+	}
+	/* many candidates over a large part of f: deciding costs more than
+	 * tracing; trace every sample then (same rays as UMB_ILLUM_REGULAR) */
+	if (rows * CULL_ROW_COST > n_samples * CULL_RAY_COST) {
+		return 1;
 	}
 	memset(c->state, 0, ns);
-	for (size_t i = 0; i < c->n_cand; i++)
-		any |= cull_mark(c, c->cand[i], A, e1, e2, k);
+	for (size_t i = 0; i < nk; i++)
+		any |= cull_mark(c, c->gc + i, k);
 	if (!any) {
 		count[f] = n_samples;
-		return;
+		return 0;
 	}
-	/* trace the undecided samples */
+	/* trace the undecided samples, count the occluded ones */
+	size_t occluded = 0;
 	for (unsigned j = 0; j < k; j++) {
 		double tj1 = (j + 1.0 / 3.0) * inv_k, tj2 = (j + 2.0 / 3.0) * inv_k;
 		for (unsigned i = 0; i + j < k; i++)
 			for (int d = 0; d < 2 && i + j + d < k; d++) {
 				uint8_t *st = c->state + 2 * ((size_t)j * k + i) + d;
+				if (*st & S_CERTAIN)
+					occluded++;
 				if ((*st & (S_POSSIBLE | S_CERTAIN)) != S_POSSIBLE)
 					continue;
 				double si = (i + (d ? 2.0 : 1.0) / 3.0) * inv_k, tj = d ? tj2 : tj1, o[3];
@@ -637,10 +741,18 @@ static void cull_facet(struct cull *c, const struct umb_scene *scene, struct umb
 				umb_scene_to_local(scene, o, o_l);
 				lane_state[umb_occ_packet_add(pk, o_l, INFINITY)] = st;
 				if (pk->n == UMB_PACKET)
-					cull_flush(scene, pk, ctx, lane_state, traced);
+					cull_flush(scene, pk, ctx, lane_state, traced, &occluded);
 			}
 	}
-	cull_flush(scene, pk, ctx, lane_state, traced);
+	cull_flush(scene, pk, ctx, lane_state, traced, &occluded);
+	/* all lit or all occluded: the sums are not needed (see the final loop
+	 * of umb_illum_compute_method) */
+	if (occluded == 0) {
+		count[f] = n_samples;
+		return 0;
+	}
+	if ((double)occluded == n_samples)
+		return 0;
 	/* sum the lit samples in sample_facet's order, with its arithmetic */
 	for (unsigned j = 0; j < k; j++) {
 		double tj1 = (j + 1.0 / 3.0) * inv_k, tj2 = (j + 2.0 / 3.0) * inv_k;
@@ -664,6 +776,7 @@ static void cull_facet(struct cull *c, const struct umb_scene *scene, struct umb
 			}
 		}
 	}
+	return 0;
 }
 
 enum umb_status umb_illum_compute(const struct umb_scene *scene, const double dir[3],
@@ -752,8 +865,11 @@ enum umb_status umb_illum_compute_method(const struct umb_scene *scene, const do
 				unsigned k = subdivisions(longest_edge(m->vertices + 3 * t[0],
 								       m->vertices + 3 * t[1],
 								       m->vertices + 3 * t[2]), spacing_m);
-				cull_facet(&cu, scene, &b->pk, &b->ctx, lane_state, f, k, b->count,
-					   b->sum, &b->rays);
+				if (cull_facet(&cu, scene, &b->pk, &b->ctx, lane_state, f, k,
+					       b->count, b->sum, &b->rays)) {
+					sample_facet(b, f, spacing_m);
+					batch_flush(b); /* cull_facet shares the packet */
+				}
 			}
 		} else {
 			il->cls[f] = UMB_FACET_BACK;
