@@ -19,10 +19,10 @@ test_env.set('UMBRA_EXAMPLE_CONTROLLER', example_controller.full_path())
 rt_tests = [
   'vecmath',
   'table-readers',
-  'table',
-  'nrlmsise',
   'harris-priester',
   'spaceweather',
+  'table',
+  'nrlmsise',
   'dynamics',
   'controller',
   'hil',
@@ -40,13 +40,13 @@ rt_tests = [
 ]
 # preprocessing layer
 prep_tests = [
-  'mesh',
-  'material',
-  'validate',
   'scene',
   'illum',
   'orient',
   'tablegen',
+  'mesh',
+  'material',
+  'validate',
 ]
 # rendering layer
 render_tests = [
@@ -56,8 +56,8 @@ render_tests = [
 tool_tests = [
   'check',
   'render-cli',
-  'info',
   'tables-cli',
+  'info',
   'table-cmd',
   'env-atmos',
   'env-ephem-cli',
@@ -112,12 +112,12 @@ bench_programs = [
   ['render', [umbra_render_dep, glib_dep]],
   ['check', [umbra_prep_dep, glib_dep]],
   ['illum', [umbra_prep_dep, glib_dep]],
-  ['tables', [umbra_prep_dep, declare_dependency(include_directories: include_directories('../lib/prep'))]],
   ['table', [umbra_rt_dep]],
+  ['tables', [umbra_prep_dep, declare_dependency(include_directories: include_directories('../lib/prep'))]],
   ['atmos', [umbra_rt_dep]],
+  ['env-ephem', [umbra_rt_dep]],
   ['gravity', [umbra_rt_dep]],
   ['igrf', [umbra_rt_dep]],
-  ['env-ephem', [umbra_rt_dep]],
 ]
 foreach b : bench_programs
   exe = executable('bench-' + b[0], 'bench-' + b[0] + '.c', dependencies: b[1])
