@@ -8,6 +8,8 @@
  * unoccluded centroids (midpoint rule of the indicator function: both
  * converge as the spacing is refined, at first order in the spacing for a
  * shadow edge in general position; tests/test-illum.c measures it).
+ * UMB_ILLUM_CULLED (the default) decides most of those rays without Embree,
+ * with the same outcome ray by ray: see "projection culling" below.
  *
  * Self-hits: every ray starts eps (umb_scene_epsilon) off the facet along its
  * normal n.  With n.u > 0 the ray's height above the facet's plane is
