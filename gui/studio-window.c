@@ -115,6 +115,9 @@ static void update_report(StudioWindow *w)
 	g_string_append_printf(s, "%s  %zu\n", FLAG(v->degenerate + v->duplicate, "dropped      "),
 			       v->degenerate + v->duplicate);
 	g_string_append_printf(s, "components    %zu\n", v->components);
+	if (d->n_problem)
+		g_string_append_printf(s, "<span foreground='#008fa3'>facets on open/non-manifold/inconsistent edges %zu</span>\n",
+				       d->n_problem);
 	if (v->has_volume)
 		g_string_append_printf(s, "volume        %.4g m³\n", v->volume_m3);
 	else
