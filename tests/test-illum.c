@@ -414,6 +414,12 @@ static void test_bad_direction(void)
 	}
 	g_assert_cmpint(umb_illum_compute_many(fx.scene, 3, bad, 0, &il, &err), ==, UMB_ERR_INVALID);
 	g_assert_nonnull(strstr(err.msg, "direction 0"));
+	/* an unknown sampling method */
+	umb_err_clear(&err);
+	g_assert_cmpint(umb_illum_compute_method(fx.scene, umb_six_dirs[0], 0, (enum umb_illum_method)7,
+						 &il, &err), ==, UMB_ERR_INVALID);
+	g_assert_nonnull(strstr(err.msg, "method"));
+	g_assert_true(il.lit_fraction[0] == 0.123);
 	umb_illum_finish(&il);
 	/* a spacing that would need more than 1e10 rays (3200 facets at the
 	 * 4096^2 per-facet cap: 5.4e10) is refused before any work */
