@@ -364,12 +364,13 @@ static int tables_run(int argc, char **argv)
 		/* gather the encoded parts on rank 0 */
 		void *buf = NULL;
 		size_t len = 0;
-		unsigned long long rays_all = 0, rays = stats.rays;
+		unsigned long long rays_all = 0, rays = stats.rays, traced_all = 0, traced = stats.rays_traced;
 		if (umb_table_encode(t, &buf, &len, &err)) {
 			rc = tool_fail_err(CMD, &err);
 			MPI_Abort(MPI_COMM_WORLD, TOOL_EXIT_USAGE);
 		}
 		MPI_Reduce(&rays, &rays_all, 1, MPI_UNSIGNED_LONG_LONG, MPI_SUM, 0, MPI_COMM_WORLD);
+		MPI_Reduce(&traced, &traced_all, 1, MPI_UNSIGNED_LONG_LONG, MPI_SUM, 0, MPI_COMM_WORLD);
 		if (rank != 0) {
 			unsigned long long l = len;
 			MPI_Send(&l, 1, MPI_UNSIGNED_LONG_LONG, 0, 1, MPI_COMM_WORLD);
@@ -412,6 +413,7 @@ static int tables_run(int argc, char **argv)
 			goto out;
 		}
 		stats.rays = rays_all;
+		stats.rays_traced = traced_all;
 		stats.directions = umb_table_n_dirs(t);
 	}
 #endif
@@ -425,8 +427,8 @@ static int tables_run(int argc, char **argv)
 			snprintf(where, sizeof where, " on %d MPI ranks", size);
 		else if (nparts > 1)
 			snprintf(where, sizeof where, " (shard %u/%u)", part, nparts);
-		printf("umbra tables: %zu direction%s%s, %zu rays, %.2f s, %.3g rays/s -> %s\n",
-		       stats.directions, stats.directions == 1 ? "" : "s", where, stats.rays, secs,
+		printf("umbra tables: %zu direction%s%s, %zu rays (%zu traced), %.2f s, %.3g rays/s -> %s\n",
+		       stats.directions, stats.directions == 1 ? "" : "s", where, stats.rays, stats.rays_traced, secs,
 		       secs > 0 ? (double)stats.rays / secs : 0.0, op.out);
 	}
 	rc = TOOL_EXIT_OK;

@@ -134,6 +134,7 @@ int umb_tablegen_default_ref(const struct umb_mesh *mesh, double r_ref_m[3])
 
 struct umb_tablegen_work {
 	struct umb_illum il;
+	size_t rays_traced;   /* Embree rays actually traced (masks + bounces) */
 };
 
 enum umb_status umb_tablegen_work_new(const struct umb_scene *scene,
@@ -320,6 +321,7 @@ enum umb_status umb_tablegen_direction(const struct umb_scene *scene,
 	if (st)
 		return st;
 	nr = il->rays;
+	w->rays_traced += il->rays_traced;
 	for (size_t k = 0; k < m->n_facets; k++) {
 		const double *n = m->normals + 3 * k;
 		double area = m->areas[k], cos_a = umb_v3_dot(u, n), f[3];
@@ -348,7 +350,11 @@ enum umb_status umb_tablegen_direction(const struct umb_scene *scene,
 		double spacing = il->spacing_m > 0 ? il->spacing_m : umb_illum_default_spacing(scene);
 		for (size_t k = 0; k < m->n_facets; k++)
 			if (il->cls[k] == UMB_FACET_LIT && il->lit_fraction[k] > 0 && surf[k].specular > 0)
-				nr += bounce_facet(scene, surf, o, spacing, u, k, il->lit_fraction[k], F, T);
+				{
+					size_t nb = bounce_facet(scene, surf, o, spacing, u, k, il->lit_fraction[k], F, T);
+					nr += nb;
+					w->rays_traced += nb;
+				}
 	}
 	if (o->kind == UMB_TABLEGEN_AREA) {
 		values[0] = a_tot;
@@ -379,7 +385,7 @@ struct fill_job {
 	double *lit;               /* [d1 - d0] lit projected area */
 	atomic_size_t next;        /* next direction to take */
 	atomic_size_t done;
-	atomic_size_t rays;
+	atomic_size_t rays, rays_traced;
 	atomic_int stop;           /* error or cancel */
 	pthread_mutex_t lock;
 	pthread_cond_t cond;
@@ -425,6 +431,8 @@ static void *fill_worker(void *arg)
 		atomic_fetch_add(&j->done, 1);
 	}
 out:
+	if (w)
+		atomic_fetch_add(&j->rays_traced, w->rays_traced);
 	umb_tablegen_work_free(w);
 	pthread_mutex_lock(&j->lock);
 	j->running--;
@@ -516,6 +524,7 @@ enum umb_status umb_tablegen_fill(const struct umb_scene *scene, const struct um
 	atomic_init(&j.next, 0);
 	atomic_init(&j.done, 0);
 	atomic_init(&j.rays, 0);
+	atomic_init(&j.rays_traced, 0);
 	atomic_init(&j.stop, 0);
 	pthread_mutex_init(&j.lock, NULL);
 	pthread_cond_init(&j.cond, NULL);
@@ -597,6 +606,7 @@ enum umb_status umb_tablegen_fill(const struct umb_scene *scene, const struct um
 	if (stats) {
 		stats->directions = nd;
 		stats->rays = atomic_load(&j.rays);
+		stats->rays_traced = atomic_load(&j.rays_traced);
 	}
 done:
 	free(tid);

@@ -105,7 +105,10 @@ enum umb_status umb_tablegen_direction(const struct umb_scene *scene,
 
 struct umb_tablegen_stats {
 	size_t directions;     /* directions computed */
-	size_t rays;           /* rays cast in total (illumination + bounces) */
+	size_t rays;           /* sample rays (one per mask sample point, as regular sampling
+				* casts them, + bounces): the work measure of a table */
+	size_t rays_traced;    /* of them actually traced by Embree (the culled masks decide
+				* most samples without a ray, see umbra/illum.h) */
 };
 
 /* Fill the payload of table t (directions [t->d0, t->d1), whole or part),
