@@ -40,10 +40,28 @@ static void job_data_free(struct job_data *j)
 void studio_tablegen_request_clear(struct studio_tablegen_request *req)
 {
 	g_free(req->out_path);
-	req->out_path = NULL;
+	g_free(req->az_spec);
+	g_free(req->el_spec);
+	req->out_path = req->az_spec = req->el_spec = NULL;
 }
 
-/* "kind=srp,step=5,spacing=0.01,bounces=0,ref=x;y;z,threads=2,out=PATH" (out last: it may hold commas) */
+/* Check a range spec now (so a bad one is reported before the job starts). */
+static gboolean check_range(const char *spec, enum umb_table_axis_id axis, GError **err)
+{
+	double *v = NULL;
+	size_t n = 0;
+	struct umb_err e = { 0 };
+	if (umb_table_grid_parse(spec, axis, &v, &n, &e)) {
+		g_set_error(err, G_OPTION_ERROR, G_OPTION_ERROR_BAD_VALUE, "%s %s",
+			    axis == UMB_TABLE_AXIS_AZ ? "azimuth" : "elevation", e.msg);
+		return FALSE;
+	}
+	free(v);
+	return TRUE;
+}
+
+/* "kind=srp,step=5,az=-90:10:90,el=0:10:60,spacing=0.01,bounces=0,ref=x;y;z,threads=2,out=PATH"
+ * (out last: it may hold commas; az/el default to the full sphere at step) */
 gboolean studio_tablegen_request_parse(const char *text, struct studio_tablegen_request *req,
 				       GError **err)
 {
@@ -76,6 +94,14 @@ gboolean studio_tablegen_request_parse(const char *text, struct studio_tablegen_
 		} else if (!strcmp(k, "step")) {
 			req->step_deg = g_ascii_strtod(v, &end);
 			ok = end != v && !*end && req->step_deg > 0 && req->step_deg <= 90;
+		} else if (!strcmp(k, "az") || !strcmp(k, "el")) {
+			int az = k[0] == 'a';
+			if (!check_range(v, az ? UMB_TABLE_AXIS_AZ : UMB_TABLE_AXIS_EL, err)) {
+				ok = FALSE;
+				break;
+			}
+			g_free(az ? req->az_spec : req->el_spec);
+			*(az ? &req->az_spec : &req->el_spec) = g_strdup(v);
 		} else if (!strcmp(k, "spacing")) {
 			req->spacing_m = g_ascii_strtod(v, &end);
 			ok = end != v && !*end && req->spacing_m >= 0;
@@ -148,8 +174,10 @@ static void worker(GTask *task, gpointer source, gpointer data, GCancellable *ca
 		memcpy(o.r_ref_m, j->req.ref_m, sizeof o.r_ref_m);
 	umb_tablegen_channels(o.kind, &ch, &nch);
 	if ((j->st = umb_scene_new(j->mesh, &scene, &j->err)) ||
-	    (j->st = umb_table_grid_full(UMB_TABLE_AXIS_AZ, j->req.step_deg, &az, &naz, &j->err)) ||
-	    (j->st = umb_table_grid_full(UMB_TABLE_AXIS_EL, j->req.step_deg, &el, &nel, &j->err)) ||
+	    (j->st = j->req.az_spec ? umb_table_grid_parse(j->req.az_spec, UMB_TABLE_AXIS_AZ, &az, &naz, &j->err)
+				    : umb_table_grid_full(UMB_TABLE_AXIS_AZ, j->req.step_deg, &az, &naz, &j->err)) ||
+	    (j->st = j->req.el_spec ? umb_table_grid_parse(j->req.el_spec, UMB_TABLE_AXIS_EL, &el, &nel, &j->err)
+				    : umb_table_grid_full(UMB_TABLE_AXIS_EL, j->req.step_deg, &el, &nel, &j->err)) ||
 	    (j->st = umb_table_new(umb_tablegen_kind_str(o.kind), az, naz, el, nel, ch, nch, &t, &j->err)))
 		goto out;
 	char *sha = hex(j->mesh->sha256, 32);
@@ -281,6 +309,8 @@ void studio_jobs_start(StudioWindow *w, const struct studio_tablegen_request *re
 	j->surf = studio_doc_surfaces(w->doc);
 	j->req = *req;
 	j->req.out_path = g_strdup(req->out_path);
+	j->req.az_spec = g_strdup(req->az_spec);
+	j->req.el_spec = g_strdup(req->el_spec);
 	j->mesh_path = g_strdup(w->doc->path);
 	j->materials_path = g_strdup(w->doc->materials_path);
 	j->w = w;
@@ -299,8 +329,12 @@ void studio_jobs_start(StudioWindow *w, const struct studio_tablegen_request *re
 	gtk_widget_show(w->job_cancel);
 	w->job.timer = g_timeout_add(100, on_tick, w);
 	on_tick(w);
-	studio_window_status(w, "Generating a %s table (%.3g° grid) into %s …", umb_tablegen_kind_str(req->kind),
-			     req->step_deg, req->out_path);
+	if (req->az_spec || req->el_spec)
+		studio_window_status(w, "Generating a %s table (az %s, el %s) into %s …", umb_tablegen_kind_str(req->kind),
+				     req->az_spec ? req->az_spec : "full", req->el_spec ? req->el_spec : "full", req->out_path);
+	else
+		studio_window_status(w, "Generating a %s table (%.3g° grid) into %s …", umb_tablegen_kind_str(req->kind),
+				     req->step_deg, req->out_path);
 	/* the window is kept alive by the task's source object reference */
 	GTask *task = g_task_new(w, NULL, on_done, NULL);
 	g_task_set_task_data(task, j, (GDestroyNotify)job_data_free);
@@ -345,7 +379,17 @@ void studio_jobs_dialog(StudioWindow *w)
 	GtkWidget *step = gtk_spin_button_new_with_range(0.5, 45, 0.5);
 	gtk_spin_button_set_value(GTK_SPIN_BUTTON(step), 5);
 	gtk_grid_attach(GTK_GRID(grid), step, 1, row, 1, 1);
-	gtk_grid_attach(GTK_GRID(grid), gtk_label_new("azimuth −180…180, elevation −90…90"), 2, row++, 1, 1);
+	gtk_grid_attach(GTK_GRID(grid), gtk_label_new("full sphere: azimuth −180…180, elevation −90…90"), 2, row++, 1, 1);
+	LABEL("Azimuth range (deg)");
+	GtkWidget *aze = gtk_entry_new();
+	gtk_entry_set_placeholder_text(GTK_ENTRY(aze), "full sphere at the increment");
+	gtk_grid_attach(GTK_GRID(grid), aze, 1, row, 1, 1);
+	gtk_grid_attach(GTK_GRID(grid), gtk_label_new("START:STEP:END, e.g. -90:10:90"), 2, row++, 1, 1);
+	LABEL("Elevation range (deg)");
+	GtkWidget *ele = gtk_entry_new();
+	gtk_entry_set_placeholder_text(GTK_ENTRY(ele), "full sphere at the increment");
+	gtk_grid_attach(GTK_GRID(grid), ele, 1, row, 1, 1);
+	gtk_grid_attach(GTK_GRID(grid), gtk_label_new("START:STEP:END, e.g. 0:10:60"), 2, row++, 1, 1);
 	LABEL("Ray spacing (m)");
 	GtkWidget *spacing = gtk_spin_button_new_with_range(0, 10, 0.001);
 	gtk_spin_button_set_digits(GTK_SPIN_BUTTON(spacing), 4);
@@ -380,10 +424,28 @@ void studio_jobs_dialog(StudioWindow *w)
 	g_free(dir);
 	g_free(base);
 	gtk_grid_attach(GTK_GRID(grid), out, 1, row++, 2, 1);
+	GtkWidget *info = gtk_label_new(NULL);   /* why the ranges were refused */
+	gtk_label_set_xalign(GTK_LABEL(info), 0);
+	gtk_label_set_line_wrap(GTK_LABEL(info), TRUE);
+	gtk_grid_attach(GTK_GRID(grid), info, 0, row++, 3, 1);
 #undef LABEL
 	gtk_widget_show_all(dlg);
-	if (gtk_dialog_run(GTK_DIALOG(dlg)) == GTK_RESPONSE_OK) {
+	while (gtk_dialog_run(GTK_DIALOG(dlg)) == GTK_RESPONSE_OK) {
 		struct studio_tablegen_request req = { 0 };
+		const char *spec[2] = { gtk_entry_get_text(GTK_ENTRY(aze)), gtk_entry_get_text(GTK_ENTRY(ele)) };
+		GError *ge = NULL;
+		for (int i = 0; i < 2 && !ge; i++)
+			if (*spec[i] && !check_range(spec[i], i ? UMB_TABLE_AXIS_EL : UMB_TABLE_AXIS_AZ, &ge))
+				break;
+		if (ge) { /* keep the dialog open with the parser's message */
+			char *m = g_markup_printf_escaped("<span foreground='#c01c28'>%s</span>", ge->message);
+			gtk_label_set_markup(GTK_LABEL(info), m);
+			g_free(m);
+			g_error_free(ge);
+			continue;
+		}
+		req.az_spec = *spec[0] ? g_strdup(spec[0]) : NULL;
+		req.el_spec = *spec[1] ? g_strdup(spec[1]) : NULL;
 		umb_tablegen_kind_parse(gtk_combo_box_get_active_id(GTK_COMBO_BOX(kind)), &req.kind);
 		req.step_deg = gtk_spin_button_get_value(GTK_SPIN_BUTTON(step));
 		req.spacing_m = gtk_spin_button_get_value(GTK_SPIN_BUTTON(spacing));
@@ -393,11 +455,13 @@ void studio_jobs_dialog(StudioWindow *w)
 			   &req.ref_m[2]) != 3) {
 			studio_window_error(w, GTK_MESSAGE_ERROR, "Reference point '%s': expected X, Y, Z in metres",
 					    gtk_entry_get_text(GTK_ENTRY(refe)));
+			studio_tablegen_request_clear(&req);
 		} else {
 			req.out_path = g_strdup(gtk_entry_get_text(GTK_ENTRY(out)));
 			studio_jobs_start(w, &req);
 			studio_tablegen_request_clear(&req);
 		}
+		break;
 	}
 	gtk_widget_destroy(dlg);
 }

@@ -947,10 +947,15 @@ static gboolean on_scroll(GtkWidget *wid, GdkEventScroll *ev, StudioWindow *w)
 
 gboolean studio_window_open(StudioWindow *w, const char *path)
 {
+	return studio_window_open_with(w, path, &w->load_opts);
+}
+
+gboolean studio_window_open_with(StudioWindow *w, const char *path, const struct umb_mesh_load_options *opts)
+{
 	struct studio_doc *d = NULL;
 	struct umb_err err = { 0 };
 	studio_window_status(w, "Loading %s …", path);
-	if (studio_doc_open(path, w->materials_arg, &w->load_opts, &d, &err)) {
+	if (studio_doc_open(path, w->materials_arg, opts, &d, &err)) {
 		if (strstr(err.msg, path)) /* the loader's messages name the file already */
 			studio_window_error(w, GTK_MESSAGE_ERROR, "Cannot open the mesh: %s", err.msg);
 		else
@@ -1364,8 +1369,10 @@ static void act_save(GSimpleAction *a, GVariant *p, gpointer user)
 static void act_open(GSimpleAction *a, GVariant *p, gpointer user)
 {
 	StudioWindow *w = user;
-	GtkFileChooserNative *fc = gtk_file_chooser_native_new("Open a mesh", GTK_WINDOW(w),
-							       GTK_FILE_CHOOSER_ACTION_OPEN, "_Open", "_Cancel");
+	/* a GtkFileChooserDialog, not a native one: the native chooser has no extra widget */
+	GtkWidget *fc = gtk_file_chooser_dialog_new("Open a mesh", GTK_WINDOW(w), GTK_FILE_CHOOSER_ACTION_OPEN,
+						    "_Cancel", GTK_RESPONSE_CANCEL, "_Open", GTK_RESPONSE_ACCEPT, NULL);
+	gtk_dialog_set_default_response(GTK_DIALOG(fc), GTK_RESPONSE_ACCEPT);
 	GtkFileFilter *f = gtk_file_filter_new();
 	gtk_file_filter_set_name(f, "Meshes (OBJ, STL, PLY, glTF, COLLADA, 3DS, FBX)");
 	const char *pats[] = { "*.obj", "*.stl", "*.ply", "*.gltf", "*.glb", "*.dae", "*.3ds", "*.fbx",
@@ -1377,12 +1384,60 @@ static void act_open(GSimpleAction *a, GVariant *p, gpointer user)
 	gtk_file_filter_set_name(all, "All files");
 	gtk_file_filter_add_pattern(all, "*");
 	gtk_file_chooser_add_filter(GTK_FILE_CHOOSER(fc), all);
-	if (gtk_native_dialog_run(GTK_NATIVE_DIALOG(fc)) == GTK_RESPONSE_ACCEPT) {
+	/* unit and scale of the file's coordinates, as --unit / --scale */
+	static const char *const units[] = { "m", "mm", "cm", "in" };
+	GtkWidget *box = gtk_box_new(GTK_ORIENTATION_HORIZONTAL, 6);
+	GtkWidget *unit = gtk_combo_box_text_new();
+	for (size_t i = 0; i < G_N_ELEMENTS(units); i++)
+		gtk_combo_box_text_append(GTK_COMBO_BOX_TEXT(unit), units[i], units[i]);
+	gtk_combo_box_set_active(GTK_COMBO_BOX(unit), (gint)w->load_opts.unit);
+	GtkWidget *scale = gtk_entry_new();
+	char buf[32];
+	g_ascii_dtostr(buf, sizeof buf, w->load_opts.scale > 0 ? w->load_opts.scale : 1);
+	gtk_entry_set_text(GTK_ENTRY(scale), buf);
+	gtk_entry_set_width_chars(GTK_ENTRY(scale), 10);
+	gtk_box_pack_start(GTK_BOX(box), gtk_label_new("Units"), FALSE, FALSE, 0);
+	gtk_box_pack_start(GTK_BOX(box), unit, FALSE, FALSE, 0);
+	gtk_box_pack_start(GTK_BOX(box), gtk_label_new("Scale"), FALSE, FALSE, 0);
+	gtk_box_pack_start(GTK_BOX(box), scale, FALSE, FALSE, 0);
+	gtk_widget_show_all(box);
+	gtk_file_chooser_set_extra_widget(GTK_FILE_CHOOSER(fc), box);
+	if (gtk_dialog_run(GTK_DIALOG(fc)) == GTK_RESPONSE_ACCEPT) {
 		char *fn = gtk_file_chooser_get_filename(GTK_FILE_CHOOSER(fc));
-		studio_window_open(w, fn);
+		struct umb_mesh_load_options o = w->load_opts;
+		const char *st = gtk_entry_get_text(GTK_ENTRY(scale));
+		char *end = NULL;
+		o.scale = g_ascii_strtod(st, &end);
+		if (end == st || *end || !(o.scale > 0) || !isfinite(o.scale))
+			studio_window_error(w, GTK_MESSAGE_ERROR, "Open %s: scale '%s' is not a positive number", fn, st);
+		else if (umb_mesh_unit_parse(gtk_combo_box_get_active_id(GTK_COMBO_BOX(unit)), &o.unit))
+			studio_window_error(w, GTK_MESSAGE_ERROR, "Open %s: no unit chosen", fn);
+		else
+			studio_window_open_with(w, fn, &o);
 		g_free(fn);
 	}
-	g_object_unref(fc);
+	gtk_widget_destroy(fc);
+}
+
+/* "PATH|UNIT|SCALE" (UNIT m, mm, cm or in; SCALE optional, default 1) */
+static void act_open_with_units(GSimpleAction *a, GVariant *p, gpointer user)
+{
+	StudioWindow *w = user;
+	const char *arg = g_variant_get_string(p, NULL);
+	char **f = g_strsplit(arg, "|", 3);
+	struct umb_mesh_load_options o = w->load_opts;
+	char *end = NULL;
+	o.scale = 1;
+	if (!f[0] || !*f[0] || !f[1]) {
+		studio_window_error(w, GTK_MESSAGE_ERROR, "open-with-units '%s': expected PATH|UNIT|SCALE", arg);
+	} else if (umb_mesh_unit_parse(f[1], &o.unit)) {
+		studio_window_error(w, GTK_MESSAGE_ERROR, "open-with-units '%s': unit '%s': expected m, mm, cm or in", arg, f[1]);
+	} else if (f[2] && *f[2] && ((o.scale = g_ascii_strtod(f[2], &end)), *end || !(o.scale > 0) || !isfinite(o.scale))) {
+		studio_window_error(w, GTK_MESSAGE_ERROR, "open-with-units '%s': scale '%s' is not a positive number", arg, f[2]);
+	} else {
+		studio_window_open_with(w, f[0], &o);
+	}
+	g_strfreev(f);
 }
 
 static void on_recent_activated(GtkRecentChooser *rc, StudioWindow *w)
@@ -1693,6 +1748,7 @@ static void albedo_page(StudioWindow *w)
 static const GActionEntry win_entries[] = {
 	{ "open", act_open, NULL, NULL, NULL, { 0 } },
 	{ "open-file", act_open_file, "s", NULL, NULL, { 0 } },
+	{ "open-with-units", act_open_with_units, "s", NULL, NULL, { 0 } },
 	{ "open-table", act_open_table, NULL, NULL, NULL, { 0 } },
 	{ "open-table-file", act_open_table_file, "s", NULL, NULL, { 0 } },
 	{ "save", act_save, NULL, NULL, NULL, { 0 } },
@@ -1869,8 +1925,11 @@ gboolean studio_window_write_state(StudioWindow *w, const char *path, long probe
 	} else {
 		g_string_append(s, "{\n    \"path\": ");
 		json_str(s, d->path);
-		g_string_append_printf(s, ",\n    \"facets\": %zu,\n    \"checked\": %d,\n    \"suspects\": [",
-				       d->mesh->n_facets, d->checked);
+		double area = 0;
+		for (size_t k = 0; k < d->mesh->n_facets; k++)
+			area += d->mesh->areas[k];
+		g_string_append_printf(s, ",\n    \"facets\": %zu,\n    \"area_m2\": %.9g,\n    \"checked\": %d,\n    \"suspects\": [",
+				       d->mesh->n_facets, area, d->checked);
 		for (size_t i = 0; d->checked && i < d->orient.n_suspects; i++)
 			g_string_append_printf(s, "%s%zu", i ? ", " : "", d->orient.suspects[i].facet);
 		g_string_append_printf(s, "],\n    \"undo\": %u,\n    \"redo\": %u,\n    \"dirty\": %d,\n"

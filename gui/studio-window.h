@@ -44,6 +44,7 @@ struct studio_tablegen_request {
 	double ref_m[3];
 	unsigned threads;       /* 0: all processors */
 	char *out_path;         /* table file to write */
+	char *az_spec, *el_spec; /* "START:STEP:END" (deg, umb_table_grid_parse); NULL: full sphere at step_deg */
 };
 
 /* Job state shared with the worker thread (fields marked atomic). */
@@ -119,6 +120,8 @@ void studio_window_status(StudioWindow *w, const char *fmt, ...) G_GNUC_PRINTF(2
 
 /* Open a mesh; errors go to the info bar and the previous model stays. */
 gboolean studio_window_open(StudioWindow *w, const char *path);
+/* Open with these load options (unit, scale) instead of the command line's. */
+gboolean studio_window_open_with(StudioWindow *w, const char *path, const struct umb_mesh_load_options *opts);
 gboolean studio_window_open_table(StudioWindow *w, const char *path);
 void studio_window_set_mode(StudioWindow *w, enum studio_mode mode);
 void studio_window_doc_changed(StudioWindow *w);

@@ -25,6 +25,7 @@
 #include "umbra/illum.h"
 #include "umbra/mesh.h"
 #include "umbra/scene.h"
+#include "umbra/table.h"
 
 struct ctx {
 	char display[32];
@@ -173,6 +174,20 @@ static long json_int(const char *json, const char *key, const char *after)
 	if (!q)
 		g_error("no %s in state: %s", key, json);
 	long v = strtol(q + strlen(k), NULL, 10);
+	g_free(k);
+	return v;
+}
+
+/* Floating-point value of the first "key": X after position `after` (or the start). */
+static double json_double(const char *json, const char *key, const char *after)
+{
+	const char *p = after ? strstr(json, after) : json;
+	g_assert_nonnull(p);
+	char *k = g_strdup_printf("\"%s\": ", key);
+	const char *q = strstr(p, k);
+	if (!q)
+		g_error("no %s in state: %s", key, json);
+	double v = g_ascii_strtod(q + strlen(k), NULL);
 	g_free(k);
 	return v;
 }
@@ -411,6 +426,82 @@ static void test_table(gconstpointer data)
 		g_free(*p);
 }
 
+/* The same mesh opened in metres, in millimetres and in centimetres scaled
+ * by 2 (the Open dialog's unit and scale, through open-with-units): areas
+ * scale by the square of the length factor (1e-6 and 4e-4); a bad unit is an
+ * error in the window and keeps the model. */
+static void test_open_units(gconstpointer data)
+{
+	const struct ctx *c = data;
+	SKIP_IF_NEEDED(c);
+	char *j0 = tmp_path(c, "un-0.json"), *j1 = tmp_path(c, "un-1.json"), *j2 = tmp_path(c, "un-2.json"),
+	     *j3 = tmp_path(c, "un-3.json");
+	char *b0 = g_strconcat("state=", j0, NULL), *b1 = g_strconcat("state=", j1, NULL),
+	     *b2 = g_strconcat("state=", j2, NULL);
+	const char *args[] = { "--open", "meshes/generated/sat.obj", "--action", b0,
+			       "--action", "open-with-units=meshes/generated/sat.obj|mm|1", "--action", b1,
+			       "--action", "open-with-units=meshes/generated/sat.obj|cm|2", "--action", b2,
+			       "--action", "open-with-units=meshes/generated/sat.obj|ft|1", "--state", j3, NULL };
+	g_assert_cmpint(run_studio(c, args, NULL), ==, 0);
+	char *s0 = read_text(j0), *s1 = read_text(j1), *s2 = read_text(j2), *s3 = read_text(j3);
+	double a0 = json_double(s0, "area_m2", NULL), a1 = json_double(s1, "area_m2", NULL),
+	       a2 = json_double(s2, "area_m2", NULL), a3 = json_double(s3, "area_m2", NULL);
+	/* the metre area against the mesh library directly; the state prints 9 digits */
+	struct umb_mesh *m = NULL;
+	struct umb_err err = { 0 };
+	char *obj = umb_test_src_path("meshes/generated/sat.obj");
+	g_assert_cmpint(umb_mesh_load(obj, NULL, &m, NULL, &err), ==, UMB_OK);
+	double ref = 0;
+	for (size_t k = 0; k < m->n_facets; k++)
+		ref += m->areas[k];
+	umb_mesh_free(m);
+	g_free(obj);
+	g_test_message("area m %.9g, mm %.9g, cm x2 %.9g m^2 (library, m: %.9g)", a0, a1, a2, ref);
+	g_assert_cmpfloat(fabs(a0 - ref), <=, 1e-8 * ref);
+	g_assert_cmpfloat(fabs(a1 - 1e-6 * ref), <=, 1e-8 * 1e-6 * ref);
+	g_assert_cmpfloat(fabs(a2 - 4e-4 * ref), <=, 1e-8 * 4e-4 * ref);
+	g_assert_cmpfloat(a3, ==, a2);
+	g_assert_cmpint(json_int(s3, "errors", NULL), ==, 1);
+	g_assert_nonnull(strstr(s3, "unit 'ft'"));
+	for (char **p = (char *[]){ s0, s1, s2, s3, j0, j1, j2, j3, b0, b1, b2, NULL }; *p; p++)
+		g_free(*p);
+}
+
+/* A table over azimuth -90:10:90 and elevation 0:10:60 (the dialog's range
+ * entries, through generate-table-to az=/el=): the written file has exactly
+ * those axes; an invalid range is refused with the parser's message. */
+static void test_table_ranges(gconstpointer data)
+{
+	const struct ctx *c = data;
+	SKIP_IF_NEEDED(c);
+	char *t = tmp_path(c, "ranges.utb"), *tb = tmp_path(c, "bad-range.utb"), *j = tmp_path(c, "rg.json");
+	char *g0 = g_strdup_printf("generate-table-to=kind=area,az=-90:10:90,el=0:10:60,spacing=0.05,threads=2,out=%s", t);
+	char *g1 = g_strdup_printf("generate-table-to=kind=area,el=0:10:100,out=%s", tb);
+	const char *args[] = { "--open", "meshes/generated/sat.obj", "--action", g0, "--action", "wait-table",
+			       "--action", g1, "--state", j, NULL };
+	g_assert_cmpint(run_studio(c, args, NULL), ==, 0);
+	char *st = read_text(j);
+	g_assert_nonnull(strstr(st, "\"status\": \"done\""));
+	g_assert_cmpint(json_int(st, "errors", NULL), ==, 1);
+	g_assert_nonnull(strstr(st, "0:10:100"));
+	g_free(st);
+	g_assert_false(g_file_test(tb, G_FILE_TEST_EXISTS));
+	struct umb_table *tab = NULL;
+	struct umb_err err = { 0 };
+	if (umb_table_open(t, 0, &tab, &err))
+		g_error("%s", err.msg);
+	g_assert_cmpuint(tab->n_az, ==, 19);
+	g_assert_cmpuint(tab->n_el, ==, 7);
+	/* grid nodes are START + i * STEP in radians: rounding only */
+	g_assert_cmpfloat(fabs(tab->az[0] + G_PI / 2), <, 1e-12);
+	g_assert_cmpfloat(fabs(tab->az[18] - G_PI / 2), <, 1e-12);
+	g_assert_cmpfloat(fabs(tab->el[0]), <, 1e-12);
+	g_assert_cmpfloat(fabs(tab->el[6] - G_PI / 3), <, 1e-12);
+	umb_table_free(tab);
+	for (char **p = (char *[]){ t, tb, j, g0, g1, NULL }; *p; p++)
+		g_free(*p);
+}
+
 /* Assign a new material to two facets, save mesh + materials, reload the
  * saved mesh: the facets carry it, the materials file has its group; undo
  * restores the old material. */
@@ -589,6 +680,8 @@ int main(int argc, char **argv)
 	g_test_add_data_func("/studio/cubesat-flip-check-fix", &c, test_cubesat);
 	g_test_add_data_func("/studio/broken-file-error-in-window", &c, test_broken);
 	g_test_add_data_func("/studio/table-progress-cancel-force-map", &c, test_table);
+	g_test_add_data_func("/studio/open-with-units", &c, test_open_units);
+	g_test_add_data_func("/studio/table-az-el-ranges", &c, test_table_ranges);
 	g_test_add_data_func("/studio/material-assign-save", &c, test_material_save);
 	g_test_add_data_func("/studio/gl-error-in-viewport", &c, test_gl_error);
 	g_test_add_data_func("/studio/box-select", &c, test_box_select);
