@@ -1,15 +1,15 @@
 /* Benchmark of table generation on the largest real mesh (meshes/nasa42/HST.obj):
- *  (a) raw Embree throughput for the very rays the generator casts (same sample
- *      points, origins and directions as lib/prep/illum.c), traced in 16-wide
+ *  (a) raw Embree throughput for the very rays the generator stands for (the
+ *      sample origins of lib/prep/illum.c, umb_illum_ray_origins), traced in 16-wide
  *      packets in a tight loop on 2 threads: closest hit (rtcIntersect16) and
  *      occlusion (rtcOccluded16, which illum.c uses);
  *  (b) table generation rays/s on the same directions: umb_tablegen_direction()
  *      timed round by round between the raw phases (the ratio (b)/(a)), and
  *      umb_tablegen_fill() as a whole (b');
- *  (c) wall time of a 5-degree full-sphere SRP table at the default spacing, and
- *      the 1-degree estimate from it (same rays per direction on average).
- * Arguments: [--no-full] skips (c).  Figures are printed; nothing is asserted
- * except that the generator ran. */
+ *  (c) wall time of a 5-degree and of a 1-degree full-sphere SRP table at the
+ *      default spacing.
+ * Arguments: [--no-full] skips (c), [--no-1deg] the 1-degree table.  Figures
+ * are printed; nothing is asserted except that the generator ran. */
 #include "embree_internal.h"
 
 #include <math.h>
@@ -51,42 +51,17 @@ static void rays_add(struct rays *r, const float o[3])
 	memcpy(r->org + 3 * r->n++, o, 3 * sizeof *o);
 }
 
+static void add_ray(void *ctx, const float o[3])
+{
+	rays_add(ctx, o);
+}
+
 static void make_rays(const struct umb_scene *s, const double u[3], double spacing, struct rays *r)
 {
-	const struct umb_mesh *m = s->mesh;
 	r->n = 0;
 	for (int c = 0; c < 3; c++)
 		r->dir[c] = (float)u[c];
-	for (size_t f = 0; f < m->n_facets; f++) {
-		const double *n = m->normals + 3 * f;
-		if (!(umb_v3_dot(n, u) > 0))
-			continue;
-		const uint32_t *t = m->indices + 3 * f;
-		const double *a = m->vertices + 3 * t[0], *b = m->vertices + 3 * t[1];
-		const double *c = m->vertices + 3 * t[2];
-		double e1[3], e2[3], e3[3], p[3], o[3];
-		umb_v3_sub(e1, b, a);
-		umb_v3_sub(e2, c, a);
-		umb_v3_sub(e3, c, b);
-		double len = fmax(umb_v3_norm(e1), fmax(umb_v3_norm(e2), umb_v3_norm(e3)));
-		double kk = ceil(len / spacing);
-		unsigned k = !(kk >= 1) ? 1 : (kk > 4096 ? 4096 : (unsigned)kk);
-		double ik = 1.0 / k;
-		for (unsigned j = 0; j < k; j++)
-			for (unsigned i = 0; i + j < k; i++)
-				for (int up = 0; up < 2; up++) {
-					if (!up && i + j + 2 > k)
-						continue;
-					double si = (i + (up ? 1.0 : 2.0) / 3.0) * ik;
-					double tj = (j + (up ? 1.0 : 2.0) / 3.0) * ik;
-					float ol[3];
-					for (int q = 0; q < 3; q++)
-						p[q] = a[q] + si * e1[q] + tj * e2[q];
-					umb_v3_axpy(o, p, s->eps_m, n);
-					umb_scene_to_local(s, o, ol);
-					rays_add(r, ol);
-				}
-	}
+	umb_illum_ray_origins(s, u, spacing, add_ray, r);
 }
 
 /* Trace every ray; returns the number of hits (so nothing is optimised away). */
@@ -249,7 +224,11 @@ int main(int argc, char **argv)
 	struct umb_materials *mats = NULL;
 	struct umb_scene *s = NULL;
 	struct umb_err err = { 0 };
-	int full = !(argc > 1 && !strcmp(argv[1], "--no-full"));
+	int full = 1, one_deg = 1;
+	for (int i = 1; i < argc; i++) {
+		full &= strcmp(argv[i], "--no-full") != 0;
+		one_deg &= strcmp(argv[i], "--no-1deg") != 0;
+	}
 	snprintf(mesh_path, sizeof mesh_path, "%s/meshes/nasa42/HST.obj", top ? top : ".");
 	snprintf(mats_path, sizeof mats_path, "%s/meshes/nasa42/HST.materials.ini", top ? top : ".");
 	if (umb_mesh_load(mesh_path, NULL, &m, NULL, &err) || umb_materials_load(mats_path, &mats, &err) ||
@@ -322,8 +301,19 @@ int main(int argc, char **argv)
 		double w5 = now_s() - t0;
 		printf("(c) 5-degree full-sphere SRP table, default spacing, %d threads: %zu directions, "
 		       "%zu rays, %.1f s wall (%.4g rays/s)\n", NT, st.directions, st.rays, w5, st.rays / w5);
-		printf("    1-degree estimate: 65160 directions -> %.0f s (%.1f min)\n",
-		       w5 * 65160.0 / st.directions, w5 * 65160.0 / st.directions / 60);
+		umb_table_free(t);
+	}
+	if (full && one_deg) {
+		t = new_table(1, 1, 0);
+		t0 = now_s();
+		if (umb_tablegen_fill(s, surf, &o, t, &st, &err)) {
+			fprintf(stderr, "bench-tables: %s\n", err.msg);
+			return 1;
+		}
+		double w1 = now_s() - t0;
+		printf("(c) 1-degree full-sphere SRP table, default spacing, %d threads: %zu directions, "
+		       "%zu rays, %.1f s wall (%.1f min, %.4g rays/s)\n", NT, st.directions, st.rays, w1,
+		       w1 / 60, st.rays / w1);
 		umb_table_free(t);
 	}
 	free(surf);

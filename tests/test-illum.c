@@ -172,27 +172,41 @@ static void test_plate_behind_plate(void)
 		       G_N_ELEMENTS(pp_cases), worst);
 }
 
-/* Refining the spacing converges to 1 - b^2/a^2.  Case 1 has its shadow
- * edges in general position; the error must shrink at each halving and by
- * at least 4x over two halvings (order >= 1; the midpoint rule of a
- * discontinuous indicator gives ~1 to 2, the measured order is printed). */
+/* Refining the spacing converges to 1 - b^2/a^2.  The error of one
+ * configuration depends on where the shadow edges cross the cells and can
+ * cancel by luck at one spacing, so the measure is the RMS relative error
+ * over 48 placements of case 1's front plate (rotations and offsets in
+ * general position).  It must shrink at each halving and by at least 4x over
+ * two halvings (order >= 1; the midpoint rule of a discontinuous indicator
+ * gives ~1 to 2, the measured order is printed). */
 static void test_plate_convergence(void)
 {
-	const struct pp_case *c = &pp_cases[1];
 	const double per[] = { 100, 200, 400 };
-	double ok = 1 - c->b * c->b / (c->a * c->a), e[3];
+	double e[3];
 	for (int i = 0; i < 3; i++) {
-		size_t rays;
-		int front_exact;
-		e[i] = fabs(pp_fraction(c, per[i], &rays, &front_exact) - ok) / ok;
-		g_test_message("spacing diag/%.0f: rel err %.3e (%zu rays)", per[i], e[i], rays);
+		size_t rays = 0, n = 0;
+		double se = 0.0;
+		for (int q = 0; q < 48; q++) {
+			struct pp_case c = pp_cases[1];
+			int front_exact;
+			c.rot_rad = 0.0123 + 0.0327 * q;
+			c.cx = 0.2 * sin(1.7 * q + 0.3);
+			c.cy = 0.2 * cos(2.3 * q + 0.1); /* inside the back plate: 0.2 + b / sqrt(2) < a / 2 */
+			double ok = 1 - c.b * c.b / (c.a * c.a);
+			double r = (pp_fraction(&c, per[i], &rays, &front_exact) - ok) / ok;
+			se += r * r;
+			n++;
+		}
+		e[i] = sqrt(se / n);
+		g_test_message("spacing diag/%.0f: RMS rel err %.3e over %zu placements (%zu rays each)",
+			       per[i], e[i], n, rays);
 	}
 	g_test_message("observed order: %.2f, %.2f (overall %.2f)", log2(e[0] / e[1]),
 		       log2(e[1] / e[2]), 0.5 * log2(e[0] / e[2]));
 	g_assert_cmpfloat(e[1], <, e[0]);
 	g_assert_cmpfloat(e[2], <, e[1]);
 	g_assert_cmpfloat(e[2], <, e[0] / 4);
-	g_test_message("VALIDATION|illumination mask|plate behind plate, convergence at diag/400|1|%.2g|5e-3|rel",
+	g_test_message("VALIDATION|illumination mask|plate behind plate, RMS over 48 placements at diag/400|48|%.2g|5e-3|rel",
 		       e[2]);
 }
 
@@ -257,7 +271,8 @@ static void test_partial_centroid(void)
 	fixture_free(&fx);
 }
 
-/* Fully shadowed facets are "shadowed"; ray count is sum of k^2. */
+/* Fully shadowed facets are "shadowed"; ray count is the sum of the cells
+ * of the strip layout (illum.c). */
 static void test_classes_and_rays(void)
 {
 	struct tm_build b;
@@ -280,8 +295,10 @@ static void test_classes_and_rays(void)
 		g_assert_cmpint(il.cls[f], ==, UMB_FACET_LIT);
 	for (int f = 4; f < 6; f++)
 		g_assert_cmpint(il.cls[f], ==, UMB_FACET_BACK);
-	/* longest edges: sqrt(2) and 2 sqrt(2) -> k = 6 and 12 */
-	g_assert_cmpuint(il.rays, ==, 2 * 36 + 2 * 144);
+	/* right triangles, hypotenuse h = sqrt(2) and 2 sqrt(2), height h/2:
+	 * m = ceil(h / 2 / 0.25) = 3 and 6 strips of ceil((i+1)/m h / 0.25) =
+	 * 2, 4, 6 and 2, 4, ..., 12 cells */
+	g_assert_cmpuint(il.rays, ==, 2 * (2 + 4 + 6) + 2 * (2 + 4 + 6 + 8 + 10 + 12));
 	g_assert_cmpfloat(il.spacing_m, ==, spacing);
 
 	struct umb_illum_summary sum;
@@ -490,11 +507,11 @@ static gpointer cmp_run(gpointer data)
 	return NULL;
 }
 
-/* Projection culling (the default) against tracing every sample on the real
- * NASA 42 models: the masks must be bit-identical (classes, lit fractions,
- * lit centroids, ray counts), also when the culled masks are computed by
- * two threads at once.  Spacing diag/100 keeps the regular run short; the
- * benchmark bench-illum compares at the default spacing. */
+/* Projection culling against tracing every sample on the real NASA 42
+ * models at the default spacing: the masks must be bit-identical (classes,
+ * lit fractions, lit centroids, ray counts), both with the culling on every
+ * facet (UMB_ILLUM_CULLED_ALL, computed by two threads at once) and with the
+ * default mix (culling on facets of many cells only). */
 static void test_culled_identical(void)
 {
 	static const char *const models[] = { "Cubesat_1U", "Cubesat_3U", "Cubesat_6U", "Kepler",
@@ -513,18 +530,22 @@ static void test_culled_identical(void)
 			g_error("%s: %s", path, err.msg);
 		g_free(path);
 		size_t nd = compare_dirs(dirs, 16);
-		double spacing = umb_illum_default_spacing(s) * 4.0;
+		double spacing = umb_illum_default_spacing(s);
 		struct umb_illum *reg = g_new0(struct umb_illum, nd), *cul = g_new0(struct umb_illum, nd);
+		struct umb_illum *mix = g_new0(struct umb_illum, nd);
+		struct cmp_job jm = { s, (const double (*)[3])dirs, nd, m->n_facets, spacing, mix,
+				      UMB_ILLUM_CULLED };
 		struct cmp_job jr = { s, (const double (*)[3])dirs, nd, m->n_facets, spacing, reg,
 				      UMB_ILLUM_REGULAR };
 		struct cmp_job jc[2];
 		GThread *th[2];
 		cmp_run(&jr);
+		cmp_run(&jm);
 		/* culled: two threads, each half of the directions, at the same time */
 		for (int t = 0; t < 2; t++) {
 			size_t d0 = t ? nd / 2 : 0, d1 = t ? nd : nd / 2;
 			jc[t] = (struct cmp_job){ s, (const double (*)[3])(dirs + d0), d1 - d0, m->n_facets,
-						  spacing, cul + d0, UMB_ILLUM_CULLED };
+						  spacing, cul + d0, UMB_ILLUM_CULLED_ALL };
 			th[t] = g_thread_new("culled", cmp_run, &jc[t]);
 		}
 		for (int t = 0; t < 2; t++)
@@ -536,6 +557,12 @@ static void test_culled_identical(void)
 			g_assert_true(memcmp(reg[d].lit_centroid, cul[d].lit_centroid,
 					     3 * m->n_facets * sizeof(double)) == 0);
 			g_assert_cmpuint(reg[d].rays, ==, cul[d].rays);
+			g_assert_true(memcmp(reg[d].cls, mix[d].cls, m->n_facets) == 0);
+			g_assert_true(memcmp(reg[d].lit_fraction, mix[d].lit_fraction,
+					     m->n_facets * sizeof(double)) == 0);
+			g_assert_true(memcmp(reg[d].lit_centroid, mix[d].lit_centroid,
+					     3 * m->n_facets * sizeof(double)) == 0);
+			g_assert_cmpuint(reg[d].rays, ==, mix[d].rays);
 			g_assert_cmpuint(reg[d].rays_traced, ==, reg[d].rays);
 			g_assert_cmpuint(cul[d].rays_traced, <=, cul[d].rays);
 			traced += cul[d].rays_traced;
@@ -543,15 +570,17 @@ static void test_culled_identical(void)
 			cases++;
 			umb_illum_finish(&reg[d]);
 			umb_illum_finish(&cul[d]);
+			umb_illum_finish(&mix[d]);
 		}
 		g_free(reg);
 		g_free(cul);
+		g_free(mix);
 		umb_scene_free(s);
 		umb_mesh_free(m);
 	}
-	/* the culling must actually save rays (else it is not doing its job);
-	 * at this coarse spacing it traces every sample of the facets behind
-	 * many occluders (cheaper than deciding them), ~12 % of all */
+	/* the culling must actually save rays (else it is not doing its job):
+	 * it still traces every sample of the facets behind many occluders
+	 * (cheaper than deciding them) and the ones near shadow edges */
 	g_assert_cmpuint(traced * 4, <, total);
 	g_test_message("culled vs regular: %zu masks bit-identical; %zu of %zu sample rays traced (%.2f %%)",
 		       cases, traced, total, 100.0 * traced / total);

@@ -127,4 +127,11 @@ static inline void umb_occ_packet_clear(struct umb_occ_packet *p)
 	p->n = 0;
 }
 
+/* The ray origins (Embree's frame) of every sample of the mask for unit
+ * direction u at spacing_m (<= 0: the default), in the order
+ * UMB_ILLUM_REGULAR traces them; add (if not NULL) gets each one.  Returns
+ * their number (il->rays).  For benchmarks that trace the same rays raw. */
+size_t umb_illum_ray_origins(const struct umb_scene *scene, const double u[3], double spacing_m,
+			     void (*add)(void *ctx, const float org_l[3]), void *ctx);
+
 #endif

@@ -225,79 +225,77 @@ static void add_load(double F[3], double T[3], const double r[3], const double p
 }
 
 /* Specular multiple reflections from the lit part of facet k (SRP).  The
- * facet is split into m^2 equal sub-triangles (edge <= spacing); from the
- * centroid of each lit one a reflected ray of cross-section
- * sigma = A cos a / m^2 and relative intensity c_s is traced; where it
- * hits the front of a facet j at incidence cos b the element law acts on
- * sigma / cos b with intensity scaled by the reflectivities so far, then
- * the ray reflects on.  Rays that leave the model or hit the back of a
- * facet end there. */
+ * facet is cut into the cells of the masks (umb_illum_facet_cells, about one
+ * spacing across); from the centroid of each lit one a reflected ray of
+ * cross-section sigma = A cos a w (w the cell's share of the area) and
+ * relative intensity c_s is traced; where it hits the front of a facet j at
+ * incidence cos b the element law acts on sigma / cos b with intensity
+ * scaled by the reflectivities so far, then the ray reflects on.  Rays that
+ * leave the model or hit the back of a facet end there. */
+struct bounce {
+	const struct umb_scene *scene;
+	const struct umb_surface *surf;
+	const struct umb_tablegen_options *o;
+	const double *u, *n;
+	size_t k;
+	double lit_fraction, sigma_m2, eps, d0[3];
+	double *F, *T;
+	size_t rays;
+};
+
+static void bounce_cell(void *ctx, const double x0[3], double w_area)
+{
+	struct bounce *bc = ctx;
+	const struct umb_mesh *m = umb_scene_mesh(bc->scene);
+	const struct umb_surface *surf = bc->surf;
+	double x[3], d[3], org[3], w = surf[bc->k].specular, sigma = bc->sigma_m2 * w_area;
+	umb_v3_copy(x, x0);
+	if (bc->lit_fraction < 1.0) {
+		umb_v3_axpy(org, x, bc->eps, bc->n);
+		bc->rays++;
+		if (umb_scene_occluded(bc->scene, org, bc->u, 0.0, INFINITY))
+			return;
+	}
+	umb_v3_copy(d, bc->d0);
+	const double *nprev = bc->n;
+	for (int bo = 0; bo < bc->o->bounces && w > 0; bo++) {
+		double t;
+		umb_v3_axpy(org, x, bc->eps, nprev);
+		bc->rays++;
+		long hit = umb_scene_intersect(bc->scene, org, d, 0.0, INFINITY, &t);
+		if (hit < 0)
+			break;
+		const double *nj = m->normals + 3 * (size_t)hit;
+		double cos_b = -umb_v3_dot(d, nj);
+		if (!(cos_b > 0))
+			break;
+		double uj[3], f[3], p[3];
+		umb_v3_scale(uj, d, -1.0);
+		umb_v3_axpy(p, org, t, d);
+		umb_srp_element(uj, nj, sigma / cos_b, surf[hit].specular, surf[hit].diffuse, f);
+		umb_v3_scale(f, f, w);
+		add_load(bc->F, bc->T, bc->o->r_ref_m, p, f);
+		w *= surf[hit].specular;
+		umb_v3_axpy(d, d, 2.0 * cos_b, nj);
+		umb_v3_copy(x, p);
+		nprev = nj;
+	}
+}
+
 static size_t bounce_facet(const struct umb_scene *scene, const struct umb_surface *surf,
 			   const struct umb_tablegen_options *o, double spacing, const double u[3],
 			   size_t k, double lit_fraction, double F[3], double T[3])
 {
 	const struct umb_mesh *m = umb_scene_mesh(scene);
-	const double *v0 = m->vertices + 3 * m->indices[3 * k];
-	const double *v1 = m->vertices + 3 * m->indices[3 * k + 1];
-	const double *v2 = m->vertices + 3 * m->indices[3 * k + 2];
-	const double *n = m->normals + 3 * k;
-	double e1[3], e2[3], e3[3], eps = umb_scene_epsilon(scene);
-	size_t rays = 0;
-	umb_v3_sub(e1, v1, v0);
-	umb_v3_sub(e2, v2, v0);
-	umb_v3_sub(e3, v2, v1);
-	double lmax = fmax(umb_v3_norm(e1), fmax(umb_v3_norm(e2), umb_v3_norm(e3)));
-	double mm = ceil(lmax / spacing);
-	int msub = mm < 1 ? 1 : (mm > 4096 ? 4096 : (int)mm);
-	double cos_a = umb_v3_dot(u, n);
-	double sigma = m->areas[k] * cos_a / ((double)msub * msub);
-	double d0[3];
+	struct bounce bc = { scene, surf, o, u, m->normals + 3 * k, k, lit_fraction, 0.0,
+			     umb_scene_epsilon(scene), { 0, 0, 0 }, F, T, 0 };
+	double cos_a = umb_v3_dot(u, bc.n);
+	bc.sigma_m2 = m->areas[k] * cos_a;
 	/* reflected direction of the photons: e - 2 (e.n) n with e = -u */
-	umb_v3_axpy(d0, u, -2.0 * cos_a, n);
-	umb_v3_scale(d0, d0, -1.0);
-	for (int i = 0; i < msub; i++)
-		for (int j = 0; i + j < msub; j++)
-			for (int up = 0; up < 2; up++) {
-				if (!up && i + j > msub - 2)
-					continue;
-				double a = (i + (up ? 1.0 : 2.0) / 3.0) / msub;
-				double b = (j + (up ? 1.0 : 2.0) / 3.0) / msub;
-				double x[3], d[3], org[3], w = surf[k].specular;
-				for (int c = 0; c < 3; c++)
-					x[c] = v0[c] + a * e1[c] + b * e2[c];
-				if (lit_fraction < 1.0) {
-					umb_v3_axpy(org, x, eps, n);
-					rays++;
-					if (umb_scene_occluded(scene, org, u, 0.0, INFINITY))
-						continue;
-				}
-				umb_v3_copy(d, d0);
-				const double *nprev = n;
-				for (int bo = 0; bo < o->bounces && w > 0; bo++) {
-					double t;
-					umb_v3_axpy(org, x, eps, nprev);
-					rays++;
-					long hit = umb_scene_intersect(scene, org, d, 0.0, INFINITY, &t);
-					if (hit < 0)
-						break;
-					const double *nj = m->normals + 3 * (size_t)hit;
-					double cos_b = -umb_v3_dot(d, nj);
-					if (!(cos_b > 0))
-						break;
-					double uj[3], f[3], p[3];
-					umb_v3_scale(uj, d, -1.0);
-					umb_v3_axpy(p, org, t, d);
-					umb_srp_element(uj, nj, sigma / cos_b, surf[hit].specular,
-							surf[hit].diffuse, f);
-					umb_v3_scale(f, f, w);
-					add_load(F, T, o->r_ref_m, p, f);
-					w *= surf[hit].specular;
-					umb_v3_axpy(d, d, 2.0 * cos_b, nj);
-					umb_v3_copy(x, p);
-					nprev = nj;
-				}
-			}
-	return rays;
+	umb_v3_axpy(bc.d0, u, -2.0 * cos_a, bc.n);
+	umb_v3_scale(bc.d0, bc.d0, -1.0);
+	umb_illum_facet_cells(m, k, spacing, bounce_cell, &bc);
+	return bc.rays;
 }
 
 enum umb_status umb_tablegen_direction(const struct umb_scene *scene,

@@ -3,25 +3,27 @@
  * For a unit direction u towards the source (body frame), every facet is
  * back-facing (n.u <= 0), lit, or shadowed (front-facing and fully occluded
  * by other facets).  Each front-facing facet gets its lit fraction in [0,1]
- * and the centroid of its lit part.  The facet is sampled on a regular
- * barycentric subdivision whose edge length is `spacing_m`; a facet on which
- * no shadow falls gets exactly 1 and its exact centroid.
+ * and the centroid of its lit part.  The facet is sampled on cells about
+ * `spacing_m` across (strips parallel to its longest edge, cut into cells of
+ * equal area: the number of samples follows the area, whatever the shape);
+ * a facet on which no shadow falls gets exactly 1 and its exact centroid.
  *
- * Each sample point stands for one occlusion ray towards the source.  The
- * default method (UMB_ILLUM_CULLED) decides most samples without tracing:
- * it projects the mesh along the direction and proves, with a margin of
- * 1e-5 of the model size plus twice the ray offset (ten times Embree's float
- * error), that a sample is outside every possible occluder's shadow (lit) or
- * well inside one (occluded); only the samples within that margin of a
- * shadow edge are traced.  The result is bit-identical to tracing every
- * sample (UMB_ILLUM_REGULAR): same lit fractions, classes and centroids, so
- * every guarantee below holds for both:
+ * Each cell centroid stands for one occlusion ray towards the source.  The
+ * default method (UMB_ILLUM_CULLED) decides most samples of the facets of
+ * many cells without tracing: it projects the mesh along the direction and
+ * proves, with a margin of 1e-5 of the model size plus twice the ray offset
+ * (ten times Embree's float error), that a sample is outside every possible
+ * occluder's shadow (lit) or well inside one (occluded); only the samples
+ * within that margin of a shadow edge are traced, and small facets are
+ * traced whole.  The result is bit-identical to tracing every sample
+ * (UMB_ILLUM_REGULAR): same lit fractions, classes and centroids, so every
+ * guarantee below holds for all methods:
  *  - exactly 1 and the exact facet centroid where no shadow falls;
  *  - partial fractions converge as spacing_m -> 0 (midpoint rule of the
  *    indicator function, first order in the spacing for a straight shadow
  *    edge in general position);
  *  - a shadow feature is missed only when it falls between sample points,
- *    i.e. when it covers no sub-triangle centroid: anything narrower than
+ *    i.e. when it covers no cell centroid: anything narrower than
  *    the spacing can be missed, as by the regular sampling at that spacing.
  * See docs/physics.md, "Illumination masks".
  */
@@ -61,8 +63,11 @@ struct umb_illum {
 
 /* How umb_illum_compute_method decides the samples (results are identical). */
 enum umb_illum_method {
-	UMB_ILLUM_CULLED = 0,   /* projection culling, trace only undecidable samples (default) */
-	UMB_ILLUM_REGULAR = 1,  /* trace every sample */
+	UMB_ILLUM_CULLED = 0,     /* projection culling on facets of many cells, trace the rest
+				   * and the undecidable samples (default) */
+	UMB_ILLUM_REGULAR = 1,    /* trace every sample */
+	UMB_ILLUM_CULLED_ALL = 2, /* projection culling on every facet, however small (slower
+				   * on most models; tests exercise the culling with it) */
 };
 
 /* Default sampling spacing (m) for a scene: derived from the model size. */
@@ -94,6 +99,13 @@ enum umb_status umb_illum_compute_method(const struct umb_scene *scene, const do
 enum umb_status umb_illum_compute_many(const struct umb_scene *scene, size_t n_dirs,
 				       const double (*dirs)[3], double spacing_m,
 				       struct umb_illum *il, struct umb_err *err);
+
+/* The cells of facet f at spacing_m (> 0), as the masks sample it: cell gets
+ * each cell's centroid p_b (body frame) and its share w of the facet's area
+ * (the shares sum to 1), in the order the masks trace them.  Returns the
+ * number of cells.  The multiple-reflection tracing of the tables uses it. */
+size_t umb_illum_facet_cells(const struct umb_mesh *m, size_t f, double spacing_m,
+			     void (*cell)(void *ctx, const double p_b[3], double w), void *ctx);
 
 /* Per-direction summary (six-direction check). */
 struct umb_illum_summary {
