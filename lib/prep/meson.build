@@ -3,6 +3,7 @@ prep_sources = files(
   'mesh.c',
   'scene.c',
   'illum.c',
+  'illum_cull.c',
   'orient.c',
   'tablegen.c',
   'mesh_load.c',

@@ -1,0 +1,139 @@
+/* Internal to lib/prep/illum.c and illum_cull.c: the cell layout of a
+ * facet, the tallies of a mask, the ray batch, and the projection culling.
+ * See the top of illum.c for the sampling and of illum_cull.c for the
+ * culling. */
+#ifndef UMBRA_ILLUM_INTERNAL_H
+#define UMBRA_ILLUM_INTERNAL_H
+
+#include <math.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include "embree_internal.h"
+#include "umbra/illum.h"
+#include "umbra/mesh.h"
+#include "umbra/vecmath.h"
+
+/* Most strips per facet and cells per strip: 4096^2 = 16.8 million rays for
+ * one facet.  A spacing finer than that allows is clamped. */
+#define MAX_K 4096u
+
+/* Cells of a facet: see the top of illum.c. */
+struct layout {
+	const double *a, *b, *c; /* A, B, C (BC the longest edge, orientation kept) */
+	unsigned m;              /* strips */
+	double cells_per_u;      /* |BC| / spacing: n_i = ceil((i+1)/m cells_per_u) */
+};
+
+static inline unsigned count_of(double x)
+{
+	double k = ceil(x);
+	if (!(k >= 1.0))
+		return 1;
+	return k > MAX_K ? MAX_K : (unsigned)k;
+}
+
+static inline void layout_of(const struct umb_mesh *m, size_t f, double spacing_m,
+			     struct layout *lay)
+{
+	const uint32_t *t = m->indices + 3 * f;
+	const double *v[3] = { m->vertices + 3 * t[0], m->vertices + 3 * t[1], m->vertices + 3 * t[2] };
+	double l2[3];
+	int o = 0;
+	for (int i = 0; i < 3; i++) {
+		double e[3];
+		umb_v3_sub(e, v[(i + 2) % 3], v[(i + 1) % 3]);
+		l2[i] = umb_v3_dot(e, e); /* edge opposite vertex i */
+	}
+	if (l2[1] > l2[o])
+		o = 1;
+	if (l2[2] > l2[o])
+		o = 2;
+	lay->a = v[o];
+	lay->b = v[(o + 1) % 3];
+	lay->c = v[(o + 2) % 3];
+	double len = sqrt(l2[o]);
+	double height = len > 0 ? 2.0 * m->areas[f] / len : 0.0;
+	lay->m = count_of(height / spacing_m);
+	lay->cells_per_u = len / spacing_m;
+}
+
+static inline unsigned strip_cells(const struct layout *lay, unsigned i)
+{
+	return count_of((i + 1.0) / lay->m * lay->cells_per_u);
+}
+
+/* U_i: the u of the centroids of strip i */
+static inline double strip_u(unsigned i, unsigned m)
+{
+	double x = i;
+	return (2.0 / 3.0) * (3.0 * x * x + 3.0 * x + 1.0) / ((2.0 * x + 1.0) * m);
+}
+
+/* Barycentric (s, t) of the centroid of cell j of a strip at u = U with n
+ * cells: the point A + s (B - A) + t (C - A). */
+static inline void cell_st(double U, unsigned n, unsigned j, double *s, double *t)
+{
+	double x = (j + 0.5) / n;
+	*s = U * (1.0 - x);
+	*t = U * x;
+}
+
+/* The lit cells of a mask while it is computed: per facet their number, per
+ * strip their number and the sum of 2j+1 over them, exact integers whatever
+ * the order rays come back in. */
+struct tally {
+	size_t *strip0;  /* [n_facets + 1] first strip of each facet (none when back-facing) */
+	size_t *cells;   /* [n_facets] cells of each front-facing facet */
+	uint64_t *lit;   /* [n_strips] */
+	uint64_t *odd;   /* [n_strips] */
+	double *count;   /* [n_facets] lit cells (il->lit_fraction until the end) */
+};
+
+/* Rays in flight: the packet plus, per lane, the facet, strip and cell. */
+struct batch {
+	struct umb_occ_packet pk;
+	uint32_t facet[UMB_PACKET], cell[UMB_PACKET];
+	size_t strip[UMB_PACKET];
+	struct RTCIntersectContext ctx;
+	const struct umb_scene *scene;
+	struct tally *ty;
+	size_t rays;
+};
+
+/* Queue cells j0..j1 of strip i of facet f (offset off off the facet,
+ * e1 = B - A, e2 = C - A of lay) in b; b tallies them when it is flushed. */
+void umb_illum_queue_cells(struct batch *b, size_t f, const struct layout *lay, const double e1[3],
+			   const double e2[3], const double off[3], unsigned i, unsigned j0,
+			   unsigned j1);
+
+/* Which facets are culled: those of at least max(CULL_MIN_CELLS, facets /
+ * CULL_FACETS_PER_CELL) cells; the others are traced whole, which is cheaper
+ * than finding their candidates (a scan of every facet, ~1/25 ray per
+ * facet, plus the constraints of each candidate).  Tuned on the NASA 42
+ * models at the default spacing (bench-illum, 54 directions, 1 thread):
+ * culled against regular 29x faster on the 1U CubeSat (a face of 50,000
+ * cells is decided without a ray), 4-4.5x on the 3U/6U, 2x on Kepler, and as
+ * fast on ISS and HST (whose facets are small: tracing wins). */
+#define CULL_MIN_CELLS 300u
+#define CULL_FACETS_PER_CELL 2u
+/* Up to this many facets to cull in a direction, their candidates come from
+ * scanning every facet; beyond, from a grid over the projection (building
+ * it costs more than ~256 scans on HST). */
+#define CULL_SCAN_MAX 256u
+/* Projection culling for one direction (illum_cull.c). */
+struct cull;
+
+/* Project the mesh along unit u (max_strips: most strips of a facet to
+ * cull; use_grid: bin the projection in a grid rather than scan every facet
+ * for candidates).  NULL when out of memory. */
+struct cull *umb_cull_new(const struct umb_scene *scene, const double u[3], unsigned max_strips,
+			  int use_grid);
+void umb_cull_free(struct cull *c);
+
+/* Decide the cells of front-facing facet f (layout lay) into b's tallies,
+ * queueing in b only the ones that need a ray.  Returns 1 (and touches
+ * nothing) when tracing every cell of f is expected to be cheaper. */
+int umb_cull_facet(struct cull *c, struct batch *b, size_t f, const struct layout *lay);
+
+#endif
