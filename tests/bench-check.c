@@ -26,35 +26,16 @@ static double now_s(void)
 
 /* The ray origins umb_illum_compute casts for direction u (same sampling,
  * see lib/prep/illum.c), in Embree's local frame. */
+static void add_origin(void *ctx, const float o[3])
+{
+	g_array_append_vals(ctx, o, 3);
+}
+
+/* The +X mask's rays: the origins illum.c stands for (umb_illum_ray_origins). */
 static float *mask_rays(const struct umb_scene *s, const double u[3], double spacing, size_t *n)
 {
-	const struct umb_mesh *m = s->mesh;
 	GArray *o = g_array_new(FALSE, FALSE, sizeof(float));
-	for (size_t f = 0; f < m->n_facets; f++) {
-		if (!(umb_v3_dot(m->normals + 3 * f, u) > 0))
-			continue;
-		const uint32_t *t = m->indices + 3 * f;
-		const double *a = m->vertices + 3 * t[0], *b = m->vertices + 3 * t[1], *c = m->vertices + 3 * t[2];
-		double e1[3], e2[3], e3[3];
-		umb_v3_sub(e1, b, a);
-		umb_v3_sub(e2, c, a);
-		umb_v3_sub(e3, c, b);
-		double len = sqrt(fmax(umb_v3_dot(e1, e1), fmax(umb_v3_dot(e2, e2), umb_v3_dot(e3, e3))));
-		unsigned k = (unsigned)fmax(1.0, ceil(len / spacing));
-		for (unsigned j = 0; j < k; j++)
-			for (unsigned i = 0; i + j < k; i++)
-				for (int up = 0; up < 2; up++) {
-					if (up && i + j + 2 > k)
-						continue;
-					double si = (i + (up ? 2.0 : 1.0) / 3) / k, tj = (j + (up ? 2.0 : 1.0) / 3) / k;
-					double p[3];
-					float pl[3];
-					for (int q = 0; q < 3; q++)
-						p[q] = a[q] + si * e1[q] + tj * e2[q] + s->eps_m * m->normals[3 * f + q];
-					umb_scene_to_local(s, p, pl);
-					g_array_append_vals(o, pl, 3);
-				}
-	}
+	umb_illum_ray_origins(s, u, spacing, add_origin, o);
 	*n = o->len / 3;
 	return (float *)(void *)g_array_free(o, FALSE);
 }

@@ -216,6 +216,27 @@ static struct umb_table *new_table(double az_step, double el_step, size_t stride
 	return t;
 }
 
+/* (c): a full-sphere SRP table of step_deg, timed; nonzero on failure. */
+static int full_table(const struct umb_scene *s, const struct umb_surface *surf,
+		      const struct umb_tablegen_options *o, double step_deg)
+{
+	struct umb_tablegen_stats st;
+	struct umb_err err = { 0 };
+	struct umb_table *t = new_table(step_deg, step_deg, 0);
+	double t0 = now_s();
+	if (!t || umb_tablegen_fill(s, surf, o, t, &st, &err)) {
+		fprintf(stderr, "bench-tables: %s\n", t ? err.msg : "no table");
+		umb_table_free(t);
+		return 1;
+	}
+	double w = now_s() - t0;
+	printf("(c) %g-degree full-sphere SRP table, default spacing, %d threads: %zu directions, "
+	       "%zu rays, %.1f s wall (%.1f min, %.4g rays/s)\n", step_deg, NT, st.directions, st.rays,
+	       w, w / 60, st.rays / w);
+	umb_table_free(t);
+	return 0;
+}
+
 int main(int argc, char **argv)
 {
 	const char *top = getenv("UMBRA_SOURCE_DIR");
@@ -291,31 +312,10 @@ int main(int argc, char **argv)
 	       "(%.3f of raw occlusion, not interleaved)\n", NT, st.rays, tg, gen, gen / raw_occ);
 	umb_table_free(t);
 
-	if (full) {
-		t = new_table(5, 5, 0);
-		t0 = now_s();
-		if (umb_tablegen_fill(s, surf, &o, t, &st, &err)) {
-			fprintf(stderr, "bench-tables: %s\n", err.msg);
-			return 1;
-		}
-		double w5 = now_s() - t0;
-		printf("(c) 5-degree full-sphere SRP table, default spacing, %d threads: %zu directions, "
-		       "%zu rays, %.1f s wall (%.4g rays/s)\n", NT, st.directions, st.rays, w5, st.rays / w5);
-		umb_table_free(t);
-	}
-	if (full && one_deg) {
-		t = new_table(1, 1, 0);
-		t0 = now_s();
-		if (umb_tablegen_fill(s, surf, &o, t, &st, &err)) {
-			fprintf(stderr, "bench-tables: %s\n", err.msg);
-			return 1;
-		}
-		double w1 = now_s() - t0;
-		printf("(c) 1-degree full-sphere SRP table, default spacing, %d threads: %zu directions, "
-		       "%zu rays, %.1f s wall (%.1f min, %.4g rays/s)\n", NT, st.directions, st.rays, w1,
-		       w1 / 60, st.rays / w1);
-		umb_table_free(t);
-	}
+	if (full && full_table(s, surf, &o, 5))
+		return 1;
+	if (full && one_deg && full_table(s, surf, &o, 1))
+		return 1;
 	free(surf);
 	umb_scene_free(s);
 	umb_materials_free(mats);
