@@ -205,6 +205,12 @@ static int str_fits(const char *s, size_t cap)
 	return s && memchr(s, '\0', cap) != NULL;
 }
 
+double *umb_table_alloc_payload(size_t n)
+{
+	size_t bytes = (n ? n : 1) * sizeof(double);
+	return aligned_alloc(64, (bytes + 63) / 64 * 64);
+}
+
 enum umb_status umb_table_new_part(const char *kind, const double *az, size_t n_az,
 				   const double *el, size_t n_el,
 				   const struct umb_table_channel *channels, size_t n_channels,
@@ -257,9 +263,10 @@ enum umb_status umb_table_new_part(const char *kind, const double *az, size_t n_
 	t->az = malloc(n_az * sizeof *t->az);
 	t->el = malloc(n_el * sizeof *t->el);
 	t->channels = calloc(n_channels, sizeof *t->channels);
-	t->data = calloc((t->d1 - t->d0) * n_channels + 1, sizeof *t->data);
+	t->data = umb_table_alloc_payload((t->d1 - t->d0) * n_channels);
 	if (!t->az || !t->el || !t->channels || !t->data)
 		goto nomem;
+	memset(t->data, 0, (t->d1 - t->d0) * n_channels * sizeof *t->data);
 	memcpy(t->az, az, n_az * sizeof *az);
 	memcpy(t->el, el, n_el * sizeof *el);
 	for (size_t i = 0; i < n_channels; i++) {

@@ -40,4 +40,8 @@ void umb_table_unmap_(void *map, size_t len);
 /* Relative tolerance used to decide uniform steps, grid ends and wrap. */
 #define UMB_TABLE_GRID_TOL 1e-9
 
+/* A payload of n doubles (at least one), 64-byte aligned so that a node of
+ * 8 channels is one cache line (lookups touch 4 nodes); free() it. */
+double *umb_table_alloc_payload(size_t n);
+
 #endif

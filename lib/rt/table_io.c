@@ -473,7 +473,7 @@ static enum umb_status decode(const unsigned char *b, size_t len, const char *na
 		t->owns_ = UMB_TABLE_OWNS_BUF; /* caller sets map_ */
 	} else {
 		size_t nv = (size_t)(plen / 8);
-		t->data = malloc((nv ? nv : 1) * sizeof *t->data);
+		t->data = umb_table_alloc_payload(nv);
 		if (!t->data)
 			goto nomem;
 		for (size_t k = 0; k < nv; k++)
