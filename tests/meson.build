@@ -29,6 +29,7 @@ rt_tests = [
   'sim',
   'sha256',
   'srp',
+  'albedo',
   'drag',
   'time',
   'frames',

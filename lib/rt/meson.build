@@ -15,6 +15,7 @@ rt_sources = files(
   'sim.c',
   'sha256.c',
   'srp.c',
+  'albedo.c',
   'drag_fmf.c',
   'table.c',
   'table_interp.c',
