@@ -54,6 +54,7 @@ static const struct key schema[] = {
 	{ "environment", "harris_priester_n", K_INT, 0, 2, 6, "6", "", "cosine exponent of the Harris-Priester bulge" },
 	{ "environment", "magnetic", K_ENUM, 0, 0, 0, "igrf", "", "none|igrf|dipole" },
 	{ "environment", "igrf_model", K_PATH, 0, 0, 0, "", "", "IGRF coefficient file (empty: data/magnetic/igrf14coeffs.txt)" },
+	{ "environment", "albedo", K_PATH, 0, 0, 0, "", "", "Earth reflectivity grid (CSV, e.g. data/albedo/Earth_ALB_2018_CERES_All_5x5.csv); empty: no albedo" },
 	{ "environment", "moon_shadow", K_BOOL, 0, 0, 0, "true", "", "the Moon can eclipse the Sun too" },
 	{ "environment", "eop", K_VEC, 3, -1e3, 1e3, "0,0,0", "s,arcsec,arcsec", "dUT1, xp, yp" },
 	{ "environment", "c2i_interval_s", K_NUM, 0, 0.001, 86400, "60", "s", "update interval of precession-nutation" },
@@ -74,7 +75,7 @@ static const struct key schema[] = {
 	{ "spacecraft", "mesh", K_PATH, 0, 0, 0, "", "", "mesh the tables were made from (provenance check)" },
 	{ "spacecraft", "dipole_Am2", K_VEC, 3, -1e6, 1e6, "0,0,0", "A m^2", "residual magnetic dipole, body axes" },
 	{ "spacecraft", "mtq_max_Am2", K_NUM, 0, 0, 1e6, "0", "A m^2", "magnetorquer limit per axis (0: none)" },
-	{ "spacecraft", "disturbances", K_STR, 0, 0, 0, "srp,drag,gg,mag,sun,moon", "", "enabled subset of srp,drag,gg,mag,sun,moon (or none)" },
+	{ "spacecraft", "disturbances", K_STR, 0, 0, 0, "srp,drag,gg,mag,sun,moon,albedo", "", "enabled subset of srp,drag,gg,mag,sun,moon,albedo (or none; albedo needs [environment] albedo and the SRP table)" },
 
 	{ "orbit", "type", K_ENUM, 0, 0, 0, "elements", "", "elements|state|mean-elements" },
 	{ "orbit", "a_m", K_NUM, 0, 6.4e6, 1e12, "7000000", "m", "semi-major axis (elements)" },

@@ -151,6 +151,14 @@ static enum umb_status build_env(const struct scenario *sc, struct sim_run *run,
 		env->field = field_cb;
 		env->field_ctx = &run->field;
 	}
+	path = scenario_path(sc, "environment", "", "albedo");
+	if (path) {
+		st = umb_albedo_load(path, &run->albedo, err);
+		g_free(path);
+		if (st)
+			return st;
+		env->albedo = run->albedo;
+	}
 	env->moon_shadow = scenario_bool(sc, "environment", "", "moon_shadow");
 	scenario_doubles(sc, "environment", "", "eop", eop, 3);
 	env->eop.xp_rad = eop[1] * UMB_ARCSEC_RAD;
@@ -204,6 +212,7 @@ static unsigned parse_disturbances(const char *text, const char *path, const cha
 	static const struct { const char *name; unsigned bit; } d[] = {
 		{ "srp", UMB_DIST_SRP }, { "drag", UMB_DIST_DRAG }, { "gg", UMB_DIST_GG },
 		{ "mag", UMB_DIST_MAG }, { "sun", UMB_DIST_SUN }, { "moon", UMB_DIST_MOON },
+		{ "albedo", UMB_DIST_ALBEDO },
 	};
 	unsigned mask = 0;
 	char **parts = g_strsplit(text ? text : "", ",", -1);
@@ -529,6 +538,7 @@ void sim_run_finish(struct sim_run *run)
 	umb_gravity_model_free(run->gravity);
 	umb_sw_free(run->atmos.sw);
 	umb_igrf_free(run->field.igrf);
+	umb_albedo_free(run->albedo);
 	sim_hil_close(&run->hil);
 	g_strfreev(run->channels);
 	memset(run, 0, sizeof *run);

@@ -31,6 +31,9 @@ static const struct channel channels[] = {
 	{ "t_srp_b", 3, "Nm", "SRP torque about the CoM, body" },
 	{ "f_drag_b", 3, "N", "drag force, body" },
 	{ "t_drag_b", 3, "Nm", "drag torque about the CoM, body" },
+	{ "f_albedo_b", 3, "N", "Earth albedo pressure force, body" },
+	{ "t_albedo_b", 3, "Nm", "albedo torque about the CoM, body" },
+	{ "albedo", 1, "W_m2", "summed irradiance of the albedo sources" },
 	{ "t_gg_b", 3, "Nm", "gravity-gradient torque, body" },
 	{ "t_mag_b", 3, "Nm", "residual-dipole torque, body" },
 	{ "t_ctrl_b", 3, "Nm", "actuator torque on the body (wheels, MTQ, ideal)" },
@@ -92,6 +95,9 @@ static int values(const struct channel *c, const struct sim_run *run, size_t isc
 	else if (!strcmp(name, "t_srp_b")) CP(o->t_srp_b);
 	else if (!strcmp(name, "f_drag_b")) CP(o->f_drag_b);
 	else if (!strcmp(name, "t_drag_b")) CP(o->t_drag_b);
+	else if (!strcmp(name, "f_albedo_b")) CP(o->f_albedo_b);
+	else if (!strcmp(name, "t_albedo_b")) CP(o->t_albedo_b);
+	else if (!strcmp(name, "albedo")) v[0] = o->albedo_W_m2;
 	else if (!strcmp(name, "t_gg_b")) CP(o->t_gg_b);
 	else if (!strcmp(name, "t_mag_b")) CP(o->t_mag_b);
 	else if (!strcmp(name, "t_ctrl_b")) CP(o->t_ctrl_b);

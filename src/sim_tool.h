@@ -52,6 +52,7 @@ struct sim_run {
 	struct umb_gravity_model *gravity;
 	struct sim_atmos atmos;
 	struct sim_field field;
+	struct umb_albedo_map *albedo;
 	struct umb_table *tables[2 * 16];
 	size_t n_tables;
 	struct umb_ctrl_builtin builtin[16];

@@ -1,4 +1,5 @@
 /* Closed-loop simulator against analytic answers (issue 5, "Done means"). */
+#include "umbra/eclipse.h"
 #include "umbra/ephem.h"
 #include "umbra/frames.h"
 #include "umbra/orbit.h"
@@ -261,6 +262,99 @@ static void test_srp_torque_from_table(void)
 	umb_table_free(t);
 }
 
+/* Albedo: the force and torque the simulator applies equal the sum over
+ * the albedo sources (lib/rt/albedo.c, checked in test-albedo.c) of the SRP
+ * table looked up at each source's body-frame direction times E / c,
+ * shifted to the CoM: the wiring of frames, pressure and torque arm (same
+ * lookups, summed in the same order: round-off only). */
+struct alb_ref {
+	const struct umb_table *t;
+	double dcm_be[3][3], f[3], tq[3];
+	size_t n;
+};
+
+static void alb_ref_source(void *ctx, const double u_e[3], double e_W_m2)
+{
+	struct alb_ref *a = ctx;
+	double u_b[3], ch[6], p = e_W_m2 / UMB_SPEED_OF_LIGHT_M_S;
+	umb_m3_mul_v3(u_b, a->dcm_be, u_e);
+	g_assert_cmpint(umb_table_interp(a->t, u_b, UMB_INTERP_BILINEAR, ch), ==, UMB_OK);
+	for (int i = 0; i < 3; i++) {
+		a->f[i] += p * ch[i];
+		a->tq[i] += p * ch[3 + i];
+	}
+	a->n++;
+}
+
+static void test_albedo_from_table(void)
+{
+	const double ref[3] = { 0.1, -0.2, 0.3 }, com[3] = { 0.05, 0.02, -0.1 };
+	const double I[3][3] = { { 10, 0, 0 }, { 0, 12, 0 }, { 0, 0, 8 } };
+	struct umb_table *t = linear_table(ref);
+	struct umb_albedo_map *map = NULL;
+	struct umb_sim_env env = { 0 };
+	struct umb_sim sim;
+	struct umb_sim_sc sc = { 0 };
+	struct umb_time ep;
+	struct umb_err err = { 0 };
+	double r0[3] = { 7e6, 0, 0 }, v0[3] = { 0, 7.5e3, 0 }, w[3] = { 0, 0, 0 }, q[4];
+	const double ax[3] = { 0.6, 0, 0.8 };
+
+	g_assert_cmpint(umb_albedo_uniform(36, 72, 0.3, &map, &err), ==, UMB_OK);
+	env.gm_m3_s2 = UMB_GM_EARTH;
+	env.albedo = map;
+	epoch_j2000(&ep);
+	g_assert_cmpint(umb_rb_body_init(&sc.body, 500, I, com, NULL, 0, NULL), ==, UMB_OK);
+	sc.srp = t;
+	sc.dist_mask = UMB_DIST_ALBEDO;
+	umb_q_from_axis_angle(q, ax, 0.7);
+	/* first the Sun's direction, then the spacecraft on the day side under it */
+	for (int pass = 0; pass < 2; pass++) {
+		g_assert_cmpint(umb_sim_init(&sim, &env, &ep, 1.0, UMB_ODE_RK4, 1.0, 0, 0, 1, NULL), ==, UMB_OK);
+		g_assert_cmpint(umb_sim_add_spacecraft(&sim, &sc, r0, v0, q, w, NULL, NULL, NULL), ==, UMB_OK);
+		g_assert_cmpint(umb_sim_evaluate(&sim, NULL), ==, UMB_OK);
+		if (pass == 0) {
+			double s[3] = { 0, 0, 0 };
+			umb_v3_normalize(s, sim.sc[0].out.r_sun_i);
+			umb_v3_scale(r0, s, 7e6);
+			umb_sim_finish(&sim);
+		}
+	}
+	const struct umb_sim_out *o = &sim.sc[0].out;
+	struct alb_ref a = { t, { { 0 } }, { 0, 0, 0 }, { 0, 0, 0 }, 0 };
+	double dcm_bi[3][3], r_e[3], sun_e[3], e_tot, arm[3], extra[3];
+	umb_q_to_dcm(dcm_bi, sim.sc[0].y + UMB_RB_Q);
+	for (int i = 0; i < 3; i++)
+		for (int j = 0; j < 3; j++)
+			a.dcm_be[i][j] = dcm_bi[i][0] * sim.dcm_ei[j][0] + dcm_bi[i][1] * sim.dcm_ei[j][1] +
+					 dcm_bi[i][2] * sim.dcm_ei[j][2];
+	umb_m3_mul_v3(r_e, sim.dcm_ei, sim.sc[0].y + UMB_RB_R);
+	umb_m3_mul_v3(sun_e, sim.dcm_ei, o->r_sun_i);
+	double d_sun = umb_v3_norm(sun_e);
+	umb_v3_scale(sun_e, sun_e, 1.0 / d_sun);
+	double phi = UMB_SOLAR_IRRADIANCE_W_M2 * (UMB_AU_M / d_sun) * (UMB_AU_M / d_sun);
+	umb_albedo_sources(map, r_e, sun_e, phi, alb_ref_source, &a, &e_tot, NULL);
+	umb_v3_sub(arm, ref, com);
+	umb_v3_cross(extra, arm, a.f);
+	umb_v3_add(a.tq, a.tq, extra);
+	g_test_message("albedo at 629 km under the Sun: %zu sources, %.1f W/m^2, force (%.3e, %.3e, %.3e) N",
+		       a.n, e_tot, o->f_albedo_b[0], o->f_albedo_b[1], o->f_albedo_b[2]);
+	g_assert_cmpuint(a.n, >, 20);
+	umb_assert_rel(o->albedo_W_m2, e_tot, 1e-15, "albedo irradiance");
+	for (int i = 0; i < 3; i++) {
+		umb_assert_rel(o->f_albedo_b[i], a.f[i], 1e-12, "albedo force");
+		umb_assert_rel(o->t_albedo_b[i], a.tq[i], 1e-12, "albedo torque about the CoM");
+		umb_assert_rel(sim.sc[0].loads.torque_b[i], a.tq[i], 1e-12, "torque applied");
+	}
+	/* the force pushes away from the Earth: -2 u, u towards the cells */
+	double f_i[3];
+	umb_m3t_mul_v3(f_i, dcm_bi, o->f_albedo_b);
+	g_assert_cmpfloat(umb_v3_dot(f_i, r0), >, 0.0);
+	umb_sim_finish(&sim);
+	umb_albedo_free(map);
+	umb_table_free(t);
+}
+
 /* Sun and Moon interpolated between 10 s nodes agree with the series at
  * mid-interval within a T^2/8 (0.034 m Moon, 0.074 m Sun: the accelerations
  * 2.7e-3 and 5.9e-3 m/s^2 of their geocentric arcs) - bound 0.2 m. */
@@ -349,6 +443,7 @@ int main(int argc, char **argv)
 	g_test_add_func("/sim/j2-raan-drift", test_j2_raan);
 	g_test_add_func("/sim/gg-libration", test_gg_libration);
 	g_test_add_func("/sim/srp-torque-from-table", test_srp_torque_from_table);
+	g_test_add_func("/sim/albedo-from-table", test_albedo_from_table);
 	g_test_add_func("/sim/ephemeris-interpolation", test_ephemeris_interpolation);
 	g_test_add_func("/sim/mass-change", test_mass_change);
 	g_test_add_func("/sim/bad-input", test_bad_input);

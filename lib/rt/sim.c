@@ -303,6 +303,30 @@ static enum umb_status table_load(const struct umb_sim *sim, const struct umb_ta
 	return UMB_OK;
 }
 
+/* Albedo sources into the SRP table: each source u_e (ECEF) of irradiance E
+ * pushes with E / c from its direction (umbra/albedo.h). */
+struct albedo_acc {
+	const struct umb_sim *sim;
+	const struct umb_sim_sc *sc;
+	double dcm_be[3][3]; /* body from ECEF */
+	double f_b[3], t_b[3];
+	enum umb_status st;
+	struct umb_err *err;
+};
+
+static void albedo_source(void *ctx, const double u_e[3], double e_W_m2)
+{
+	struct albedo_acc *a = ctx;
+	double u_b[3], f[3], t[3];
+	if (a->st)
+		return;
+	umb_m3_mul_v3(u_b, a->dcm_be, u_e);
+	a->st = table_load(a->sim, a->sc->srp, a->sc->srp_ch, &a->sc->body, u_b,
+			   e_W_m2 / UMB_SPEED_OF_LIGHT_M_S, f, t, a->err);
+	umb_v3_add(a->f_b, a->f_b, f);
+	umb_v3_add(a->t_b, a->t_b, t);
+}
+
 /* Wheel and magnetorquer limits applied to the controller's commands. */
 static void actuators(struct umb_sim_sc *sc, const struct umb_ctrl_output *cmd, double t_ctrl_b[3])
 {
@@ -412,10 +436,31 @@ static enum umb_status evaluate_sc(struct umb_sim *sim, struct umb_sim_sc *sc, c
 		if (st)
 			return st;
 	}
+	if ((sc->dist_mask & UMB_DIST_ALBEDO) && sc->srp && env->albedo) {
+		struct albedo_acc a = { sim, sc, { { 0 } }, { 0, 0, 0 }, { 0, 0, 0 }, UMB_OK, err };
+		double sun_e[3], d_sun = umb_v3_norm(r_sun_i);
+		umb_m3_mul_v3(sun_e, sim->dcm_ei, r_sun_i);
+		umb_v3_scale(sun_e, sun_e, 1.0 / d_sun);
+		/* body from ECEF = (body from GCRF) (ECEF from GCRF)^T */
+		for (int i = 0; i < 3; i++)
+			for (int j = 0; j < 3; j++)
+				a.dcm_be[i][j] = dcm_bi[i][0] * sim->dcm_ei[j][0] +
+						 dcm_bi[i][1] * sim->dcm_ei[j][1] +
+						 dcm_bi[i][2] * sim->dcm_ei[j][2];
+		double phi = UMB_SOLAR_IRRADIANCE_W_M2 * (UMB_AU_M / d_sun) * (UMB_AU_M / d_sun);
+		umb_albedo_sources(env->albedo, r_e, sun_e, phi, albedo_source, &a, &o->albedo_W_m2,
+				   NULL);
+		if (a.st)
+			return a.st;
+		umb_v3_copy(o->f_albedo_b, a.f_b);
+		umb_v3_copy(o->t_albedo_b, a.t_b);
+	}
 	umb_v3_add(f_b, o->f_srp_b, o->f_drag_b);
+	umb_v3_add(f_b, f_b, o->f_albedo_b);
 	umb_m3t_mul_v3(f_i, dcm_bi, f_b);
 	umb_v3_copy(sc->loads.force_i, f_i);
 	umb_v3_add(t_b, o->t_srp_b, o->t_drag_b);
+	umb_v3_add(t_b, t_b, o->t_albedo_b);
 	toc(sim, UMB_SIMP_TABLES, &t0);
 
 	if (sc->dist_mask & UMB_DIST_GG) {

@@ -34,6 +34,7 @@
 #include "umbra/rigidbody.h"
 #include "umbra/sensors.h"
 #include "umbra/status.h"
+#include "umbra/albedo.h"
 #include "umbra/table.h"
 #include "umbra/time.h"
 
@@ -49,7 +50,8 @@ enum {
 	UMB_DIST_MAG = 1u << 3,        /* residual magnetic dipole torque */
 	UMB_DIST_SUN = 1u << 4,        /* third-body Sun gravity on the orbit */
 	UMB_DIST_MOON = 1u << 5,       /* third-body Moon gravity on the orbit */
-	UMB_DIST_ALL = 0x3fu,
+	UMB_DIST_ALBEDO = 1u << 6,     /* Earth albedo pressure (SRP table, env albedo map) */
+	UMB_DIST_ALL = 0x7fu,
 };
 
 /* Models timed by the profiler (umb_sim.profile_ns). */
@@ -92,6 +94,7 @@ struct umb_sim_env {
 					  * a T^2/8 with the Moon's a = 2.7e-3 m/s^2) */
 	int moon_shadow;                 /* include the Moon in the eclipse */
 	enum umb_interp table_interp;    /* interpolation of the tables (default bilinear, clamp) */
+	const struct umb_albedo_map *albedo; /* Earth reflectivity grid; NULL: no albedo */
 };
 
 /* Diagnostics of the last external step of one spacecraft (SI, frames in names). */
@@ -99,6 +102,8 @@ struct umb_sim_out {
 	double t_s;
 	double f_srp_b[3], t_srp_b[3];   /* N, N m about the CoM (body) */
 	double f_drag_b[3], t_drag_b[3];
+	double f_albedo_b[3], t_albedo_b[3]; /* Earth albedo pressure through the SRP table */
+	double albedo_W_m2;              /* summed irradiance of the albedo sources */
 	double t_gg_b[3], t_mag_b[3];
 	double a_sun_i[3], a_moon_i[3];  /* third-body accelerations (m/s^2, GCRF) */
 	double t_ctrl_b[3];              /* torque of the actuators on the body (N m) */
