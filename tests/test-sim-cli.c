@@ -36,6 +36,31 @@ static void test_example_runs(void)
 	g_assert_true(g_file_get_contents(csv, &text, NULL, NULL));
 	g_assert_nonnull(strstr(text, "# config_sha256: "));
 	g_assert_nonnull(strstr(text, "t_srp_b_x_Nm"));
+	g_assert_nonnull(strstr(text, "f_albedo_b_x_N"));
+	{
+		/* the example starts on the day side: the albedo sources are there */
+		char **lines = g_strsplit(text, "\n", -1), **head = NULL, **row = NULL;
+		for (int i = 0; lines[i] && !row; i++)
+			if (lines[i][0] && lines[i][0] != '#') {
+				if (!head)
+					head = g_strsplit(lines[i], ",", -1);
+				else
+					row = g_strsplit(lines[i], ",", -1);
+			}
+		g_assert_nonnull(row);
+		int ia = -1;
+		for (int i = 0; head[i]; i++)
+			if (!strcmp(head[i], "albedo_W_m2"))
+				ia = i;
+		g_assert_cmpint(ia, >=, 0);
+		double e = g_ascii_strtod(row[ia], NULL);
+		g_test_message("albedo irradiance at the start of the example: %.1f W/m^2", e);
+		g_assert_cmpfloat(e, >, 50.0);
+		g_assert_cmpfloat(e, <, 1361.0);
+		g_strfreev(head);
+		g_strfreev(row);
+		g_strfreev(lines);
+	}
 	g_free(text);
 	g_assert_true(g_file_get_contents(sum, &text, NULL, NULL));
 	g_assert_nonnull(strstr(text, "\"steps\": 200"));
