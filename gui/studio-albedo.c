@@ -1,6 +1,8 @@
 /* Umbra Studio: albedo data view (see studio-albedo.h). */
 #include "studio-albedo.h"
 
+#include "umbra/albedo.h"
+
 #include <glib.h>
 #include <math.h>
 #include <stdio.h>
@@ -23,62 +25,19 @@ void studio_albedo_free(struct studio_albedo *a)
 enum umb_status studio_albedo_load(const char *path, struct studio_albedo **out,
 				   struct umb_err *err)
 {
-	char *text = NULL;
-	GError *ge = NULL;
-	if (!g_file_get_contents(path, &text, NULL, &ge)) {
-		umb_err_set(err, UMB_ERR_IO, "%s: %s", path, ge->message);
-		g_error_free(ge);
-		return UMB_ERR_IO;
-	}
-	char **lines = g_strsplit(text, "\n", -1);
-	g_free(text);
-	GArray *vals = g_array_new(FALSE, FALSE, sizeof(double));
-	size_t rows = 0, cols = 0;
-	enum umb_status st = UMB_OK;
-	for (size_t l = 0; lines[l] && !st; l++) {
-		char *line = g_strstrip(lines[l]);
-		if (!*line)
-			continue;
-		char **f = g_strsplit(line, ",", -1);
-		size_t n = g_strv_length(f);
-		if (rows && n != cols)
-			st = umb_err_set(err, UMB_ERR_PARSE, "%s:%zu: %zu values, the first row has %zu",
-					 path, l + 1, n, cols);
-		for (size_t c = 0; c < n && !st; c++) {
-			char *end;
-			double v = g_ascii_strtod(g_strstrip(f[c]), &end);
-			if (end == f[c] || *end || !isfinite(v) || v < 0 || v > 1.5)
-				st = umb_err_set(err, UMB_ERR_PARSE, "%s:%zu: column %zu: '%s' is not an albedo fraction",
-						 path, l + 1, c + 1, f[c]);
-			g_array_append_val(vals, v);
-		}
-		g_strfreev(f);
-		cols = n;
-		rows++;
-	}
-	g_strfreev(lines);
-	if (!st && (rows < 2 || cols < 2))
-		st = umb_err_set(err, UMB_ERR_PARSE, "%s: need at least 2 x 2 values, got %zu x %zu", path, rows, cols);
-	if (st) {
-		g_array_free(vals, TRUE);
+	struct umb_albedo_map *m = NULL;
+	enum umb_status st = umb_albedo_load(path, &m, err); /* errors name file, line, column */
+	if (st)
 		return st;
-	}
 	struct studio_albedo *a = g_new0(struct studio_albedo, 1);
-	a->rows = rows;
-	a->cols = cols;
-	a->v = (double *)g_array_free(vals, FALSE);
+	a->rows = m->n_lat;
+	a->cols = m->n_lon;
+	a->v = g_memdup2(m->refl, m->n_lat * m->n_lon * sizeof *a->v);
+	a->global_mean = m->global_mean;
 	a->path = g_strdup(path);
 	a->alt_km = 700;
 	a->inc_deg = 98;
-	/* area of a latitude band is proportional to sin(lat1) - sin(lat0) */
-	double sum = 0, wsum = 0;
-	for (size_t r = 0; r < rows; r++) {
-		double l0 = -90 + 180.0 * r / rows, l1 = -90 + 180.0 * (r + 1) / rows;
-		double wr = sin(l1 * DEG) - sin(l0 * DEG);
-		for (size_t c = 0; c < cols; c++)
-			sum += wr * a->v[r * cols + c], wsum += wr;
-	}
-	a->global_mean = sum / wsum;
+	umb_albedo_free(m);
 	*out = a;
 	return UMB_OK;
 }
