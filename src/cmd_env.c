@@ -20,6 +20,7 @@ static const struct env_model models[] = {
 	{ "sun", "geocentric Sun position, GCRF (Meeus ch. 25)", env_sun },
 	{ "moon", "geocentric Moon position, GCRF (Meeus ch. 47)", env_moon },
 	{ "eclipse", "Earth/Moon shadow, lit fraction and solar radiation pressure", env_eclipse },
+	{ "albedo", "Earth albedo: sunlight reflected onto the spacecraft (CERES/TOMS grid)", env_albedo },
 	{ "gravity", "spherical-harmonic gravity: acceleration, potential, gradient (Legendre/Pines)", env_gravity },
 	{ "igrf", "IGRF geomagnetic field (north/east/down, total, ECEF)", env_igrf },
 	{ NULL, NULL, NULL },

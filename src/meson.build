@@ -27,6 +27,7 @@ tool_sources = files(
   'env_frames.c',
   'env_body.c',
   'env_eclipse.c',
+  'env_albedo.c',
   'env_gravity.c',
   'env_igrf.c',
   'scenario.c',

@@ -168,6 +168,52 @@ static void test_eclipse(void)
 }
 
 /* Bad input: exit status 2, a message on stderr naming the option, nothing on stdout. */
+/* umbra env albedo: sources on the day side (pressure = irradiance / c),
+ * none on the night side; a missing grid or a point inside the Earth is
+ * refused (exit 2, the message names it).  The model itself is checked
+ * against known answers in test-albedo.c. */
+static void test_albedo(void)
+{
+	struct umb_utc_cal c = { 2020, 3, 20, 0, 0, 0.0 };
+	struct umb_time t;
+	double s[3] = { 1, 0, 0 }, u[3] = { 1, 0, 0 };
+	g_assert_cmpint(umb_time_from_utc(&c, 0.0, &t, NULL), ==, UMB_OK);
+	g_assert_cmpint(umb_sun_pos_gcrf(t.tt[0], t.tt[1], s, NULL), ==, UMB_OK);
+	umb_v3_normalize(u, s);
+	char *day = g_strdup_printf("%.9g,%.9g,%.9g", 7e6 * u[0], 7e6 * u[1], 7e6 * u[2]);
+	char *night = g_strdup_printf("%.9g,%.9g,%.9g", -7e6 * u[0], -7e6 * u[1], -7e6 * u[2]);
+	const char *a[] = { "env", "albedo", "--utc", "2020-03-20T00:00:00", "--r-gcrf", day, NULL };
+	const char *b[] = { "env", "albedo", "--utc", "2020-03-20T00:00:00", "--r-gcrf", night, NULL };
+	const char *bad[] = { "env", "albedo", "--utc", "2020-03-20T00:00:00", "--r-gcrf", day,
+			      "--map", "/nonexistent/grid.csv", NULL };
+	const char *inside[] = { "env", "albedo", "--utc", "2020-03-20T00:00:00", "--r-gcrf",
+				 "1000,0,0", NULL };
+	struct run r = run_umbra(a);
+	g_assert_cmpint(r.status, ==, 0);
+	double e = json_num(r.out, "irradiance_W_m2");
+	g_test_message("albedo at 629 km under the Sun (CERES 5x5): %.1f W/m^2 from %.0f sources", e,
+		       json_num(r.out, "sources"));
+	g_assert_cmpfloat(json_num(r.out, "sources"), >, 10);
+	g_assert_cmpfloat(e, >, 100);
+	g_assert_cmpfloat(e, <, 1361);
+	umb_assert_rel(json_num(r.out, "pressure_Pa"), e / 299792458.0, 1e-12, "albedo pressure");
+	run_free(&r);
+	r = run_umbra(b);
+	g_assert_cmpint(r.status, ==, 0);
+	g_assert_cmpfloat(json_num(r.out, "sources"), ==, 0);
+	run_free(&r);
+	r = run_umbra(bad);
+	g_assert_cmpint(r.status, ==, 2);
+	g_assert_nonnull(strstr(r.err, "/nonexistent/grid.csv"));
+	run_free(&r);
+	r = run_umbra(inside);
+	g_assert_cmpint(r.status, ==, 2);
+	g_assert_nonnull(strstr(r.err, "above the Earth's surface"));
+	run_free(&r);
+	g_free(day);
+	g_free(night);
+}
+
 static void test_bad_input(void)
 {
 	static const struct { const char *args[12]; const char *needle; } cases[] = {
@@ -222,6 +268,7 @@ int main(int argc, char **argv)
 	g_test_add_func("/env-ephem-cli/frames", test_frames);
 	g_test_add_func("/env-ephem-cli/sun-moon", test_sun_moon);
 	g_test_add_func("/env-ephem-cli/eclipse", test_eclipse);
+	g_test_add_func("/env-ephem-cli/albedo", test_albedo);
 	g_test_add_func("/env-ephem-cli/bad-input", test_bad_input);
 	return g_test_run();
 }
