@@ -66,25 +66,13 @@ int env_albedo(int argc, char **argv)
 
 	if (env_parse_options(CMD, ctx, &argc, &argv))
 		goto out;
-	if (!o_r) {
-		tool_fail(CMD, "--r-gcrf is required (see --help)");
+	if (env_epoch_position(CMD, o_utc, o_mjd, o_r, &t, r_i))
 		goto out;
-	}
-	if (tool_parse_doubles(o_r, r_i, 3)) {
-		tool_fail(CMD, "--r-gcrf: expected X,Y,Z in metres (3 finite numbers), got '%s'", o_r);
-		goto out;
-	}
 	if (!(umb_v3_norm(r_i) > UMB_ALBEDO_R_EARTH_M)) {
 		tool_fail(CMD, "--r-gcrf: the spacecraft must be above the Earth's surface (|r| = %.0f m)",
 			  umb_v3_norm(r_i));
 		goto out;
 	}
-	if (!o_utc && !o_mjd) {
-		tool_fail(CMD, "--utc or --mjd-tt is required (see --help)");
-		goto out;
-	}
-	if (env_epoch_make(CMD, o_utc, o_mjd, 0.0, &t))
-		goto out;
 	if (umb_sun_pos_gcrf(t.tt[0], t.tt[1], sun_i, &err)) {
 		tool_fail(CMD, "%s: %s", o_utc ? "--utc" : "--mjd-tt", err.msg);
 		goto out;

@@ -46,19 +46,7 @@ int env_eclipse(int argc, char **argv)
 
 	if (env_parse_options(CMD, ctx, &argc, &argv))
 		goto out;
-	if (!o_r) {
-		tool_fail(CMD, "--r-gcrf is required (see --help)");
-		goto out;
-	}
-	if (tool_parse_doubles(o_r, r, 3)) {
-		tool_fail(CMD, "--r-gcrf: expected X,Y,Z in metres (3 finite numbers), got '%s'", o_r);
-		goto out;
-	}
-	if (!o_utc && !o_mjd) {
-		tool_fail(CMD, "--utc or --mjd-tt is required (see --help)");
-		goto out;
-	}
-	if (env_epoch_make(CMD, o_utc, o_mjd, 0.0, &t))
+	if (env_epoch_position(CMD, o_utc, o_mjd, o_r, &t, r))
 		goto out;
 	if (umb_sun_pos_gcrf(t.tt[0], t.tt[1], sun, &err) ||
 	    umb_moon_pos_gcrf(t.tt[0], t.tt[1], moon, &err)) {

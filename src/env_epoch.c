@@ -87,3 +87,21 @@ void env_epoch_iso(const struct umb_time *t, char *buf, size_t len)
 	snprintf(buf, len, "%04d-%02d-%02dT%02d:%02d:%09.6fZ", c.year, c.month, c.day, c.hour,
 		 c.minute, floor(c.second * 1e6) / 1e6);
 }
+
+int env_epoch_position(const char *cmd, const char *utc, const char *mjd_tt, const char *r_text,
+		       struct umb_time *t, double r_gcrf_m[3])
+{
+	if (!r_text) {
+		tool_fail(cmd, "--r-gcrf is required (see --help)");
+		return TOOL_EXIT_USAGE;
+	}
+	if (tool_parse_doubles(r_text, r_gcrf_m, 3)) {
+		tool_fail(cmd, "--r-gcrf: expected X,Y,Z in metres (3 finite numbers), got '%s'", r_text);
+		return TOOL_EXIT_USAGE;
+	}
+	if (!utc && !mjd_tt) {
+		tool_fail(cmd, "--utc or --mjd-tt is required (see --help)");
+		return TOOL_EXIT_USAGE;
+	}
+	return env_epoch_make(cmd, utc, mjd_tt, 0.0, t);
+}

@@ -25,6 +25,13 @@ int env_epoch_parse(const char *cmd, const char *utc, const char *mjd_tt, const 
 int env_epoch_make(const char *cmd, const char *utc, const char *mjd_tt, double dut1_s,
 		   struct umb_time *t);
 
+/* --r-gcrf X,Y,Z (required, r_gcrf_m set) and the epoch from --utc or
+ * --mjd-tt (one of them required): the options of the calculators that
+ * evaluate something at a spacecraft (eclipse, albedo).  On error prints
+ * "umbra <cmd>: ..." and returns TOOL_EXIT_USAGE; 0 on success. */
+int env_epoch_position(const char *cmd, const char *utc, const char *mjd_tt, const char *r_text,
+		       struct umb_time *t, double r_gcrf_m[3]);
+
 /* Parse "DUT1_S,XP_ARCSEC,YP_ARCSEC" (--eop); returns 0 or prints and returns
  * TOOL_EXIT_USAGE.  dut1_s and the polar motion (radians) are filled. */
 struct umb_eop;

@@ -134,15 +134,21 @@ static void test_sun_moon(void)
 	run_free(&r);
 }
 
-/* Anti-sunward at 7000 km is in the umbra; sunward is lit with P0 (1 AU/d)^2. */
-static void test_eclipse(void)
+/* The Sun at 2020-03-20T00:00:00 UTC: position s (m, GCRF) and unit u. */
+static void sun_2020_03_20(double s[3], double u[3])
 {
 	struct umb_utc_cal c = { 2020, 3, 20, 0, 0, 0.0 };
 	struct umb_time t;
-	double s[3] = { 1, 0, 0 }, u[3] = { 1, 0, 0 };
 	g_assert_cmpint(umb_time_from_utc(&c, 0.0, &t, NULL), ==, UMB_OK);
 	g_assert_cmpint(umb_sun_pos_gcrf(t.tt[0], t.tt[1], s, NULL), ==, UMB_OK);
 	umb_v3_normalize(u, s);
+}
+
+/* Anti-sunward at 7000 km is in the umbra; sunward is lit with P0 (1 AU/d)^2. */
+static void test_eclipse(void)
+{
+	double s[3], u[3];
+	sun_2020_03_20(s, u);
 	char *behind = g_strdup_printf("%.9g,%.9g,%.9g", -7e6 * u[0], -7e6 * u[1], -7e6 * u[2]);
 	char *front = g_strdup_printf("%.9g,%.9g,%.9g", 7e6 * u[0], 7e6 * u[1], 7e6 * u[2]);
 	const char *a[] = { "env", "eclipse", "--utc", "2020-03-20T00:00:00", "--r-gcrf", behind,
@@ -174,12 +180,8 @@ static void test_eclipse(void)
  * against known answers in test-albedo.c. */
 static void test_albedo(void)
 {
-	struct umb_utc_cal c = { 2020, 3, 20, 0, 0, 0.0 };
-	struct umb_time t;
-	double s[3] = { 1, 0, 0 }, u[3] = { 1, 0, 0 };
-	g_assert_cmpint(umb_time_from_utc(&c, 0.0, &t, NULL), ==, UMB_OK);
-	g_assert_cmpint(umb_sun_pos_gcrf(t.tt[0], t.tt[1], s, NULL), ==, UMB_OK);
-	umb_v3_normalize(u, s);
+	double s[3], u[3];
+	sun_2020_03_20(s, u);
 	char *day = g_strdup_printf("%.9g,%.9g,%.9g", 7e6 * u[0], 7e6 * u[1], 7e6 * u[2]);
 	char *night = g_strdup_printf("%.9g,%.9g,%.9g", -7e6 * u[0], -7e6 * u[1], -7e6 * u[2]);
 	const char *a[] = { "env", "albedo", "--utc", "2020-03-20T00:00:00", "--r-gcrf", day, NULL };
