@@ -164,7 +164,6 @@ int cmd_check(int argc, char **argv)
 		{ NULL },
 	};
 	GOptionContext *ctx = g_option_context_new("MESH - check a mesh: validation, illumination masks, normal orientation");
-	GError *gerr = NULL;
 	struct umb_err err = { 0 };
 	struct tool_mesh_opts mo = { 0 };
 	struct tool_mesh tm = { 0 };
@@ -185,19 +184,10 @@ int cmd_check(int argc, char **argv)
 		"inconsistent edges, dropped facets, facets without a material group), 2 bad input.\n"
 		"Example: umbra check meshes/nasa42/Kepler.obj --materials meshes/nasa42/Kepler.materials.ini\n"
 		"         --png kepler-check.png");
-	if (!g_option_context_parse(ctx, &argc, &argv, &gerr)) {
-		rc = tool_fail(CMD, "%s", gerr->message);
+	if ((rc = tool_parse_mesh_command(CMD, ctx, &argc, &argv)) ||
+	    (dir_text && (rc = tool_parse_direction(CMD, "--dir", dir_text, dir))))
 		goto out;
-	}
-	if (argc != 2) {
-		rc = tool_fail(CMD, "expected one MESH (see --help)");
-		goto out;
-	}
-	if (dir_text && (tool_parse_doubles(dir_text, dir, 3) ||
-			 !(fabs(dir[0]) + fabs(dir[1]) + fabs(dir[2]) > 0))) {
-		rc = tool_fail(CMD, "--dir '%s': expected three numbers X,Y,Z, not all zero", dir_text);
-		goto out;
-	}
+	rc = TOOL_EXIT_USAGE;
 	if (!(spacing_m >= 0) || !isfinite(spacing_m)) {
 		rc = tool_fail(CMD, "--spacing %g: expected a length > 0 (m)", spacing_m);
 		goto out;
@@ -251,8 +241,6 @@ int cmd_check(int argc, char **argv)
 		fprintf(stderr, "umbra check: wrote %s\n", png);
 	rc = problems ? TOOL_EXIT_PROBLEMS : TOOL_EXIT_OK;
 out:
-	if (gerr)
-		g_error_free(gerr);
 	for (int d = 0; d < 6; d++)
 		umb_illum_finish(&c.il[d]);
 	umb_orient_report_finish(&c.orient);

@@ -36,7 +36,6 @@ int cmd_fix(int argc, char **argv)
 		{ NULL },
 	};
 	GOptionContext *ctx = g_option_context_new("MESH - flip inward-facing facets and write the corrected mesh");
-	GError *gerr = NULL;
 	struct umb_err err = { 0 };
 	struct tool_mesh_opts mo = { 0 };
 	struct tool_mesh tm = { 0 };
@@ -55,14 +54,9 @@ int cmd_fix(int argc, char **argv)
 		"Exit status: 0 written and nothing left to fix, 1 written but suspects remain,\n"
 		"2 bad input (nothing written).\n"
 		"Example: umbra fix meshes/generated/sat_flipped.obj -o sat_fixed.obj");
-	if (!g_option_context_parse(ctx, &argc, &argv, &gerr)) {
-		rc = tool_fail(CMD, "%s", gerr->message);
+	if ((rc = tool_parse_mesh_command(CMD, ctx, &argc, &argv)))
 		goto done;
-	}
-	if (argc != 2) {
-		rc = tool_fail(CMD, "expected one MESH (see --help)");
-		goto done;
-	}
+	rc = TOOL_EXIT_USAGE;
 	if (!out) {
 		rc = tool_fail(CMD, "missing -o OUT");
 		goto done;
@@ -136,8 +130,6 @@ int cmd_fix(int argc, char **argv)
 	}
 	rc = after.n_suspects ? TOOL_EXIT_PROBLEMS : TOOL_EXIT_OK;
 done:
-	if (gerr)
-		g_error_free(gerr);
 	umb_orient_report_finish(&before);
 	umb_orient_report_finish(&after);
 	tool_mesh_finish(&tm);

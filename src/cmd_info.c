@@ -190,7 +190,6 @@ int cmd_info(int argc, char **argv)
 	struct umb_validation v;
 	struct umb_err err = { 0 };
 	gboolean json = FALSE;
-	GError *gerr = NULL;
 	GOptionEntry entries[] = {
 		{ "json", 0, 0, G_OPTION_ARG_NONE, &json, "Print one JSON object", NULL },
 		{ NULL },
@@ -207,15 +206,9 @@ int cmd_info(int argc, char **argv)
 		"Example: umbra info meshes/nasa42/Kepler.obj --materials meshes/nasa42/Kepler.materials.ini");
 	g_option_context_add_main_entries(ctx, entries, NULL);
 	tool_mesh_add_options(ctx, &mo, 1);
-	if (!g_option_context_parse(ctx, &argc, &argv, &gerr)) {
-		rc = tool_fail("info", "%s", gerr->message);
-		g_error_free(gerr);
+	if ((rc = tool_parse_mesh_command("info", ctx, &argc, &argv)))
 		goto done;
-	}
-	if (argc != 2) {
-		rc = tool_fail("info", "expected one MESH argument (see umbra info --help)");
-		goto done;
-	}
+	rc = TOOL_EXIT_USAGE;
 	if ((rc = tool_mesh_load("info", argv[1], &mo, 0, &tm)))
 		goto done;
 	if (umb_mesh_validate(tm.mesh, &tm.stats, tm.mats ? tm.matched : NULL, &v, &err)) {

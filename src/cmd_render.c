@@ -50,7 +50,6 @@ int cmd_render(int argc, char **argv)
 		{ NULL },
 	};
 	GOptionContext *ctx = g_option_context_new("MESH - draw check images of a mesh");
-	GError *gerr = NULL;
 	struct umb_err err = { 0 };
 	struct tool_mesh_opts mo = { 0 };
 	struct tool_mesh tm = { 0 };
@@ -68,14 +67,9 @@ int cmd_render(int argc, char **argv)
 		"not exposed; a partly lit facet is shaded from red (0) to yellow (1) by its lit\n"
 		"fraction.  Each panel is seen from its illumination direction.  The same mesh\n"
 		"and options give the same PNG bytes.  Exit status: 0 written, 2 bad input.");
-	if (!g_option_context_parse(ctx, &argc, &argv, &gerr)) {
-		rc = tool_fail(CMD, "%s", gerr->message);
+	if ((rc = tool_parse_mesh_command(CMD, ctx, &argc, &argv)))
 		goto out;
-	}
-	if (argc != 2) {
-		rc = tool_fail(CMD, "expected one MESH (see --help)");
-		goto out;
-	}
+	rc = TOOL_EXIT_USAGE;
 	if (!out) {
 		rc = tool_fail(CMD, "missing -o OUT.png");
 		goto out;
@@ -84,11 +78,8 @@ int cmd_render(int argc, char **argv)
 		rc = tool_fail(CMD, "give one of --six, --dir X,Y,Z, --normals");
 		goto out;
 	}
-	if (dir_text && (tool_parse_doubles(dir_text, dir, 3) ||
-			 !(fabs(dir[0]) + fabs(dir[1]) + fabs(dir[2]) > 0))) {
-		rc = tool_fail(CMD, "--dir '%s': expected three numbers X,Y,Z, not all zero", dir_text);
+	if (dir_text && (rc = tool_parse_direction(CMD, "--dir", dir_text, dir)))
 		goto out;
-	}
 	if (size_text && parse_size(size_text, &width, &height)) {
 		rc = tool_fail(CMD, "--size '%s': expected WxH in pixels, e.g. 1200x800", size_text);
 		goto out;
@@ -133,8 +124,6 @@ int cmd_render(int argc, char **argv)
 		fprintf(stderr, "umbra render: wrote %s (%zu facets)\n", out, mesh->n_facets);
 	rc = TOOL_EXIT_OK;
 out:
-	if (gerr)
-		g_error_free(gerr);
 	for (int k = 0; k < 6; k++)
 		umb_illum_finish(&il[k]);
 	umb_scene_free(scene);

@@ -99,8 +99,8 @@ int table_get(int argc, char **argv)
 	}
 	double u[3];
 	if (dir_s) {
-		if (tool_parse_doubles(dir_s, u, 3) || (u[0] == 0 && u[1] == 0 && u[2] == 0)) {
-			rc = tool_fail(CMD, "--dir '%s': expected three numbers X,Y,Z, not all zero", dir_s);
+		if (tool_parse_direction(CMD, "--dir", dir_s, u)) {
+			rc = TOOL_EXIT_USAGE;
 			goto out;
 		}
 		double n = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);

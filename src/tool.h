@@ -8,6 +8,8 @@
 #include <stdio.h>
 #include <stddef.h>
 
+#include <glib.h>
+
 #include "umbra/status.h"
 
 enum {
@@ -36,13 +38,21 @@ int table_check(int argc, char **argv);
 int cmd_env(int argc, char **argv);
 int cmd_sim(int argc, char **argv);
 int cmd_plot(int argc, char **argv);
-int cmd_albedo(int argc, char **argv);
 
 /* Print "umbra <cmd>: <message>" to stderr; returns TOOL_EXIT_USAGE. */
 int tool_fail(const char *cmd, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 
 /* Print an umb_err as "umbra <cmd>: <msg>"; returns TOOL_EXIT_USAGE. */
 int tool_fail_err(const char *cmd, const struct umb_err *err);
+
+/* Parse the options of ctx and require exactly one positional MESH
+ * (argv[1] afterwards).  On error prints "umbra <cmd>: ..." and returns
+ * TOOL_EXIT_USAGE; 0 on success. */
+int tool_parse_mesh_command(const char *cmd, GOptionContext *ctx, int *argc, char ***argv);
+
+/* Parse option opt ("--dir") text "X,Y,Z" into dir, three finite numbers not
+ * all zero (not normalised).  On error prints and returns TOOL_EXIT_USAGE. */
+int tool_parse_direction(const char *cmd, const char *opt, const char *text, double dir[3]);
 
 /* Parse "X,Y,Z" (n comma-separated doubles) into out; 0 on success. */
 int tool_parse_doubles(const char *text, double *out, size_t n);

@@ -188,3 +188,23 @@ void tool_progress_end(struct tool_progress *p)
 		fputc('\n', stderr);
 	}
 }
+
+int tool_parse_mesh_command(const char *cmd, GOptionContext *ctx, int *argc, char ***argv)
+{
+	GError *gerr = NULL;
+	if (!g_option_context_parse(ctx, argc, argv, &gerr)) {
+		int rc = tool_fail(cmd, "%s", gerr->message);
+		g_error_free(gerr);
+		return rc;
+	}
+	if (*argc != 2)
+		return tool_fail(cmd, "expected one MESH (see umbra %s --help)", cmd);
+	return 0;
+}
+
+int tool_parse_direction(const char *cmd, const char *opt, const char *text, double dir[3])
+{
+	if (tool_parse_doubles(text, dir, 3) || !(fabs(dir[0]) + fabs(dir[1]) + fabs(dir[2]) > 0))
+		return tool_fail(cmd, "%s '%s': expected three numbers X,Y,Z, not all zero", opt, text);
+	return 0;
+}

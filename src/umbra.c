@@ -14,7 +14,7 @@ static const struct tool_command commands[] = {
 	{ "fix", "flip inward-facing facets (all suspects or a list) and write the corrected mesh", cmd_fix },
 	{ "table", "inspect, query, export and merge force/torque/area tables", cmd_table },
 	{ "plot", "draw a table as a colour map over azimuth/elevation (PNG)", cmd_plot },
-	{ "env", "evaluate an environment model (time, frames, gravity, atmosphere, field, Sun, Moon, eclipse)", cmd_env },
+	{ "env", "evaluate an environment model (time, frames, gravity, atmosphere, field, Sun, Moon, eclipse, albedo)", cmd_env },
 	{ "tables", "generate a force/torque/area lookup table (srp, drag, area) from a mesh", cmd_tables },
 	{ "render", "draw check images: six-direction masks, one direction, normals (PNG)", cmd_render },
 	{ "sim", "run a closed-loop orbit and attitude simulation from a scenario file", cmd_sim },

@@ -6,9 +6,9 @@
  * strip i into n_i cells of equal area by lines through A
  * (n_i = ceil((i+1)/m |BC| / spacing)).  Every cell is at most about one
  * spacing across in both directions, whatever the facet's shape, so the
- * number of samples follows the facet's area (a sliver 8 m long and 5 cm
- * wide gets ~150 cells, not the ~50,000 a subdivision by its longest edge
- * would give).  One occlusion ray per cell centroid goes towards the
+ * number of samples follows the facet's area (HST's sliver 12.7 m long and
+ * 5 cm wide gets 234 cells at the default spacing, not the 54,756 a
+ * subdivision by its longest edge would give).  One occlusion ray per cell centroid goes towards the
  * source; the lit fraction is the area-weighted count of unoccluded cells
  * and the lit centroid the area-weighted mean of their centroids: the
  * midpoint rule of the indicator function, converging at first order in the
@@ -99,7 +99,6 @@ void umb_illum_finish(struct umb_illum *il)
 	memset(il, 0, sizeof *il);
 }
 
-
 static size_t facet_cells(const struct layout *lay)
 {
 	size_t n = 0;
@@ -179,6 +178,7 @@ static void sample_facet(struct batch *b, size_t f, const struct layout *lay)
 	for (unsigned i = 0; i < lay->m; i++)
 		umb_illum_queue_cells(b, f, lay, e1, e2, off, i, 0, strip_cells(lay, i) - 1);
 }
+
 size_t umb_illum_facet_cells(const struct umb_mesh *m, size_t f, double spacing_m,
 			     void (*cell)(void *ctx, const double p_b[3], double w), void *ctx)
 {
@@ -203,35 +203,41 @@ size_t umb_illum_facet_cells(const struct umb_mesh *m, size_t f, double spacing_
 	return n;
 }
 
+/* umb_illum_ray_origins: a cell centroid -> its ray origin, as batch_add */
+struct origins {
+	const struct umb_scene *scene;
+	const double *off;
+	void (*add)(void *ctx, const float org_l[3]);
+	void *ctx;
+};
+
+static void origin_of_cell(void *ctx, const double p_b[3], double w)
+{
+	const struct origins *o = ctx;
+	double org[3];
+	float o_l[3];
+	(void)w;
+	for (int q = 0; q < 3; q++)
+		org[q] = p_b[q] + o->off[q]; /* the arithmetic of cell_origin() */
+	umb_scene_to_local(o->scene, org, o_l);
+	if (o->add)
+		o->add(o->ctx, o_l);
+}
+
 size_t umb_illum_ray_origins(const struct umb_scene *scene, const double u[3], double spacing_m,
 			     void (*add)(void *ctx, const float org_l[3]), void *ctx)
 {
 	const struct umb_mesh *m = scene->mesh;
-	struct layout lay;
 	size_t n = 0;
 	if (!(spacing_m > 0.0) || !isfinite(spacing_m))
 		spacing_m = umb_illum_default_spacing(scene);
 	for (size_t f = 0; f < m->n_facets; f++) {
-		double e1[3], e2[3], off[3];
+		double off[3];
 		if (!(umb_v3_dot(m->normals + 3 * f, u) > 0.0))
 			continue;
-		layout_of(m, f, spacing_m, &lay);
-		umb_v3_sub(e1, lay.b, lay.a);
-		umb_v3_sub(e2, lay.c, lay.a);
 		umb_v3_scale(off, m->normals + 3 * f, scene->eps_m);
-		for (unsigned i = 0; i < lay.m; i++) {
-			unsigned nc = strip_cells(&lay, i);
-			double U = strip_u(i, lay.m);
-			for (unsigned j = 0; j < nc; j++) {
-				double si, ti;
-				float o_l[3];
-				cell_st(U, nc, j, &si, &ti);
-				cell_origin(scene, lay.a, e1, e2, si, ti, off, o_l);
-				if (add)
-					add(ctx, o_l);
-				n++;
-			}
-		}
+		struct origins o = { scene, off, add, ctx };
+		n += umb_illum_facet_cells(m, f, spacing_m, origin_of_cell, &o);
 	}
 	return n;
 }
@@ -248,6 +254,7 @@ static void tally_free(struct tally *ty)
 	free(ty->cells);
 	free(ty->lit);
 	free(ty->odd);
+	free(ty->lay);
 }
 
 /* Lit fraction and lit centroid of a partly lit facet from its tallies. */
@@ -282,7 +289,6 @@ enum umb_status umb_illum_compute_method(const struct umb_scene *scene, const do
 	struct batch *b;
 	struct cull *cu = NULL;
 	struct tally ty = { 0 };
-	struct layout lay;
 	unsigned fp, mmax = 1;
 	size_t nf, n_strips = 0, n_cull = 0;
 	size_t min_cells;
@@ -312,7 +318,8 @@ enum umb_status umb_illum_compute_method(const struct umb_scene *scene, const do
 		spacing_m = umb_illum_default_spacing(scene);
 	ty.strip0 = malloc((nf + 1) * sizeof(size_t));
 	ty.cells = malloc((nf ? nf : 1) * sizeof(size_t));
-	if (!ty.strip0 || !ty.cells) {
+	ty.lay = malloc((nf ? nf : 1) * sizeof *ty.lay);
+	if (!ty.strip0 || !ty.cells || !ty.lay) {
 		tally_free(&ty);
 		return umb_err_set(err, UMB_ERR_NOMEM, "out of memory for the mask of %zu facets", nf);
 	}
@@ -322,12 +329,13 @@ enum umb_status umb_illum_compute_method(const struct umb_scene *scene, const do
 		ty.strip0[f] = n_strips;
 		ty.cells[f] = 0;
 		if (umb_v3_dot(m->normals + 3 * f, u) > 0.0) {
-			layout_of(m, f, spacing_m, &lay);
-			ty.cells[f] = facet_cells(&lay);
+			const struct layout *lay = &ty.lay[f];
+			layout_of(m, f, spacing_m, &ty.lay[f]);
+			ty.cells[f] = facet_cells(lay);
 			total += (double)ty.cells[f];
 			n_cull += ty.cells[f] >= min_cells;
-			n_strips += lay.m;
-			mmax = lay.m > mmax ? lay.m : mmax;
+			n_strips += lay->m;
+			mmax = lay->m > mmax ? lay->m : mmax;
 		}
 	}
 	ty.strip0[nf] = n_strips;
@@ -372,9 +380,8 @@ enum umb_status umb_illum_compute_method(const struct umb_scene *scene, const do
 			continue;
 		}
 		il->cls[f] = UMB_FACET_LIT; /* provisional, settled below */
-		layout_of(m, f, spacing_m, &lay);
-		if (!culling || ty.cells[f] < min_cells || umb_cull_facet(cu, b, f, &lay))
-			sample_facet(b, f, &lay);
+		if (!culling || ty.cells[f] < min_cells || umb_cull_facet(cu, b, f, &ty.lay[f]))
+			sample_facet(b, f, &ty.lay[f]);
 	}
 	batch_flush(b);
 	umb_fp_leave(fp);
@@ -395,8 +402,7 @@ enum umb_status umb_illum_compute_method(const struct umb_scene *scene, const do
 			il->cls[f] = UMB_FACET_SHADOWED;
 			umb_v3_copy(c, c0);
 		} else {
-			layout_of(m, f, spacing_m, &lay);
-			facet_result(&ty, f, &lay, &il->lit_fraction[f], c);
+			facet_result(&ty, f, &ty.lay[f], &il->lit_fraction[f], c);
 		}
 	}
 	umb_v3_copy(il->dir, u);

@@ -539,12 +539,21 @@ static int cull_runs(struct cull *c, const struct gcons *gc, const struct layout
 	return 1;
 }
 
-/* Sort runs by start (few per strip: insertion sort) and merge the ones
- * that overlap or touch; returns the count left. */
+static int seg_cmp(const void *pa, const void *pb)
+{
+	const struct seg *a = pa, *b = pb;
+	return (a->a > b->a) - (a->a < b->a);
+}
+
+/* Sort runs by start (usually few per strip: insertion sort, qsort for
+ * many) and merge the ones that overlap or touch; returns the count left.
+ * The merged runs do not depend on the order of equal starts. */
 static size_t seg_merge(struct seg *r, size_t n)
 {
 	size_t m = 0;
-	for (size_t i = 1; i < n; i++) {
+	if (n > 32)
+		qsort(r, n, sizeof *r, seg_cmp);
+	for (size_t i = 1; i < n && n <= 32; i++) {
 		struct seg x = r[i];
 		size_t j = i;
 		for (; j > 0 && r[j - 1].a > x.a; j--)

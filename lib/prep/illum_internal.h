@@ -88,6 +88,7 @@ struct tally {
 	uint64_t *lit;   /* [n_strips] */
 	uint64_t *odd;   /* [n_strips] */
 	double *count;   /* [n_facets] lit cells (il->lit_fraction until the end) */
+	struct layout *lay; /* [n_facets] cells of each front-facing facet */
 };
 
 /* Rays in flight: the packet plus, per lane, the facet, strip and cell. */
@@ -112,14 +113,15 @@ void umb_illum_queue_cells(struct batch *b, size_t f, const struct layout *lay, 
  * than finding their candidates (a scan of every facet, ~1/25 ray per
  * facet, plus the constraints of each candidate).  Tuned on the NASA 42
  * models at the default spacing (bench-illum, 54 directions, 1 thread):
- * culled against regular 29x faster on the 1U CubeSat (a face of 50,000
- * cells is decided without a ray), 4-4.5x on the 3U/6U, 2x on Kepler, and as
+ * culled against regular 29x faster on the 1U CubeSat (facets of up to
+ * 15,000 cells decided without a ray), ~4x on the 3U/6U, 2x on Kepler, and as
  * fast on ISS and HST (whose facets are small: tracing wins). */
 #define CULL_MIN_CELLS 300u
 #define CULL_FACETS_PER_CELL 2u
 /* Up to this many facets to cull in a direction, their candidates come from
- * scanning every facet; beyond, from a grid over the projection (building
- * it costs more than ~256 scans on HST). */
+ * scanning every facet; beyond, from a grid over the projection (on HST,
+ * with up to ~120 facets culled per direction, the scan was faster than the
+ * grid: 6.4 s against 9.8 s for 612 directions). */
 #define CULL_SCAN_MAX 256u
 /* Projection culling for one direction (illum_cull.c). */
 struct cull;
