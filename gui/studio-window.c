@@ -1,5 +1,6 @@
 /* Umbra Studio: the main window (see studio-window.h). */
 #include "studio-window.h"
+#include "studio-view.h"
 
 #include <epoxy/gl.h>
 #include <errno.h>
@@ -12,8 +13,6 @@
 
 G_DEFINE_TYPE(StudioWindow, studio_window, GTK_TYPE_APPLICATION_WINDOW)
 
-#define LEGEND_PX 40   /* band at the bottom of the view for the legend */
-#define TITLE_PX 26    /* band at the top of every six-direction panel */
 
 /* ---- GL loader: the drawing module resolves its entry points through epoxy ---- */
 
@@ -261,169 +260,7 @@ void studio_window_doc_changed(StudioWindow *w)
 	gtk_widget_queue_draw(w->hud);
 }
 
-/* ---- camera ---- */
-
-/* Zoom so that the model's projection fills `fill` of a w x h viewport
- * (orthographic: the camera shows radius_m / zoom over half the shorter side). */
-static void camera_fit_extent(struct umb_gl_camera *cam, const struct umb_mesh *m, int w, int h,
-			      double fill)
-{
-	double right[3], mx = 0, my = 0;
-	right[0] = cam->up[1] * cam->eye_dir[2] - cam->up[2] * cam->eye_dir[1];
-	right[1] = cam->up[2] * cam->eye_dir[0] - cam->up[0] * cam->eye_dir[2];
-	right[2] = cam->up[0] * cam->eye_dir[1] - cam->up[1] * cam->eye_dir[0];
-	for (size_t i = 0; i < m->n_vertices; i++) {
-		const double *v = &m->vertices[3 * i];
-		double d[3] = { v[0] - cam->target[0], v[1] - cam->target[1], v[2] - cam->target[2] };
-		mx = fmax(mx, fabs(d[0] * right[0] + d[1] * right[1] + d[2] * right[2]));
-		my = fmax(my, fabs(d[0] * cam->up[0] + d[1] * cam->up[1] + d[2] * cam->up[2]));
-	}
-	if (w < 1 || h < 1 || (mx <= 0 && my <= 0))
-		return;
-	double s = w < h ? w : h, z = 1e9;
-	if (mx > 0)
-		z = fmin(z, fill * cam->radius_m * w / (s * mx));
-	if (my > 0)
-		z = fmin(z, fill * cam->radius_m * h / (s * my));
-	cam->zoom = z;
-}
-
-static void view_rect(StudioWindow *w, int W, int H, int k, int r[4]);
-
-static void camera_from(StudioWindow *w, const double eye[3], const double *up)
-{
-	if (!w->doc)
-		return;
-	int r[4];
-	umb_gl_camera_fit(&w->cam, w->doc->mesh, eye, up);
-	w->cam.zoom = 0.92;
-	view_rect(w, gtk_widget_get_allocated_width(w->glarea), gtk_widget_get_allocated_height(w->glarea), -1, r);
-	if (r[2] > 10 && r[3] > 10)
-		camera_fit_extent(&w->cam, w->doc->mesh, r[2], r[3], 0.85);
-}
-
-static void camera_iso(StudioWindow *w)
-{
-	static const double iso[3] = { 1.0, 0.8, 0.6 };
-	camera_from(w, iso, NULL);
-}
-
-static void rotate_about(double v[3], const double axis[3], double a)
-{
-	/* Rodrigues' rotation of v about the unit axis by angle a (rad) */
-	double c = cos(a), s = sin(a), k[3] = { axis[0], axis[1], axis[2] };
-	double kv = k[0] * v[0] + k[1] * v[1] + k[2] * v[2];
-	double x[3] = { k[1] * v[2] - k[2] * v[1], k[2] * v[0] - k[0] * v[2], k[0] * v[1] - k[1] * v[0] };
-	for (int i = 0; i < 3; i++)
-		v[i] = v[i] * c + x[i] * s + k[i] * kv * (1 - c);
-}
-
-static void normalize3(double v[3])
-{
-	double n = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-	if (n > 0)
-		v[0] /= n, v[1] /= n, v[2] /= n;
-}
-
-static void cross3(const double a[3], const double b[3], double c[3])
-{
-	c[0] = a[1] * b[2] - a[2] * b[1];
-	c[1] = a[2] * b[0] - a[0] * b[2];
-	c[2] = a[0] * b[1] - a[1] * b[0];
-}
-
-static void camera_orbit(StudioWindow *w, double dx, double dy)
-{
-	struct umb_gl_camera *c = &w->cam;
-	double right[3];
-	cross3(c->up, c->eye_dir, right);
-	normalize3(right);
-	rotate_about(c->eye_dir, c->up, -dx * 0.008);
-	cross3(c->up, c->eye_dir, right);
-	normalize3(right);
-	rotate_about(c->eye_dir, right, -dy * 0.008);
-	rotate_about(c->up, right, -dy * 0.008);
-	normalize3(c->eye_dir);
-	/* re-orthogonalise up */
-	double d = c->up[0] * c->eye_dir[0] + c->up[1] * c->eye_dir[1] + c->up[2] * c->eye_dir[2];
-	for (int i = 0; i < 3; i++)
-		c->up[i] -= d * c->eye_dir[i];
-	normalize3(c->up);
-}
-
-static void camera_pan(StudioWindow *w, double dx, double dy, double view_px)
-{
-	struct umb_gl_camera *c = &w->cam;
-	double right[3];
-	cross3(c->up, c->eye_dir, right);
-	normalize3(right);
-	double mpp = 2 * c->radius_m / (c->zoom * (view_px > 1 ? view_px : 1));
-	for (int i = 0; i < 3; i++)
-		c->target[i] -= (dx * right[i] - dy * c->up[i]) * mpp;
-}
-
-/* ---- layout of the view (widget pixels, origin top-left) ---- */
-
-static int mode_has_legend(enum studio_mode m)
-{
-	return m != STUDIO_MODE_SHADED && m != STUDIO_MODE_WIREFRAME;
-}
-
-/* Rectangle {x, y, w, h} (top-left origin) where panel k is drawn; k = -1 for
- * the single view. */
-static void view_rect(StudioWindow *w, int W, int H, int k, int r[4])
-{
-	int lh = mode_has_legend(w->mode) ? LEGEND_PX : 0;
-	if (w->mode != STUDIO_MODE_SIX || k < 0) {
-		r[0] = 0, r[1] = 0, r[2] = W, r[3] = H - lh;
-		return;
-	}
-	int vp[4];
-	umb_gl_grid_cell(W, H - lh, 3, 2, k, vp);
-	/* GL origin over the area above the legend band -> top-left origin */
-	int top = (H - lh) - vp[1] - vp[3];
-	r[0] = vp[0] + 3;
-	r[1] = top + TITLE_PX;
-	r[2] = vp[2] - 6;
-	r[3] = vp[3] - TITLE_PX - 3;
-}
-
-static void panel_camera(StudioWindow *w, int k, struct umb_gl_camera *cam)
-{
-	if (w->mode == STUDIO_MODE_SIX && k >= 0) {
-		int r[4];
-		umb_gl_camera_fit(cam, w->doc->mesh, umb_six_dirs[k], NULL);
-		cam->zoom = 0.9;
-		view_rect(w, gtk_widget_get_allocated_width(w->glarea), gtk_widget_get_allocated_height(w->glarea), k, r);
-		camera_fit_extent(cam, w->doc->mesh, r[2], r[3], 0.88);
-	} else {
-		*cam = w->cam;
-	}
-}
-
 /* ---- colours ---- */
-
-static const uint8_t palette[10][3] = {
-	{ 78, 121, 167 }, { 242, 142, 43 }, { 89, 161, 79 }, { 225, 87, 89 }, { 118, 183, 178 },
-	{ 237, 201, 72 }, { 176, 122, 161 }, { 255, 157, 167 }, { 156, 117, 95 }, { 186, 176, 172 },
-};
-
-void studio_litfrac_color(double t, uint8_t rgb[3]);
-void studio_litfrac_color(double t, uint8_t rgb[3])
-{
-	/* dark purple (0, shadowed) .. teal .. yellow (1, fully lit) */
-	static const double c[5][3] = {
-		{ 68, 1, 84 }, { 59, 82, 139 }, { 33, 145, 140 }, { 94, 201, 98 }, { 253, 231, 37 },
-	};
-	t = t < 0 ? 0 : t > 1 ? 1 : t;
-	double s = t * 4;
-	int i = (int)s;
-	if (i > 3)
-		i = 3;
-	double f = s - i;
-	for (int k = 0; k < 3; k++)
-		rgb[k] = (uint8_t)lround(c[i][k] + f * (c[i + 1][k] - c[i][k]));
-}
 
 static void set_colors(StudioWindow *w, const struct umb_illum *il, struct umb_err *err)
 {
@@ -434,7 +271,7 @@ static void set_colors(StudioWindow *w, const struct umb_illum *il, struct umb_e
 		uint8_t *p = rgb + 3 * k;
 		switch (w->mode) {
 		case STUDIO_MODE_MATERIALS:
-			memcpy(p, palette[d->mesh->facet_material[k] % 10], 3);
+			studio_material_color(d->mesh->facet_material[k], p);
 			break;
 		case STUDIO_MODE_WIREFRAME:
 			p[0] = p[1] = p[2] = 248;
@@ -525,8 +362,8 @@ static gboolean on_render(GtkGLArea *area, GdkGLContext *ctx, StudioWindow *w)
 	for (int k = 0; k < panels; k++) {
 		int r[4];
 		struct umb_gl_camera cam;
-		view_rect(w, W, H, panels == 6 ? k : -1, r);
-		panel_camera(w, panels == 6 ? k : -1, &cam);
+		studio_view_rect(w, W, H, panels == 6 ? k : -1, r);
+		studio_view_panel_camera(w, panels == 6 ? k : -1, &cam);
 		st.mode = UMB_GL_MODE_COLORS;
 		st.edges = 1;
 		st.normals = 0;
@@ -565,213 +402,6 @@ static gboolean on_render(GtkGLArea *area, GdkGLContext *ctx, StudioWindow *w)
 	return TRUE;
 }
 
-/* ---- HUD: titles, legends and axis labels drawn with cairo over the GL view ---- */
-
-static void hud_text(cairo_t *cr, double x, double y, const char *s, int bold, double size)
-{
-	cairo_select_font_face(cr, "Sans", CAIRO_FONT_SLANT_NORMAL,
-			       bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
-	cairo_set_font_size(cr, size);
-	cairo_move_to(cr, x, y);
-	cairo_show_text(cr, s);
-}
-
-static double hud_width(cairo_t *cr, const char *s)
-{
-	cairo_text_extents_t e;
-	cairo_text_extents(cr, s, &e);
-	return e.x_advance;
-}
-
-static double swatch(cairo_t *cr, double x, double y, const uint8_t rgb[3], const char *label)
-{
-	cairo_set_source_rgb(cr, rgb[0] / 255.0, rgb[1] / 255.0, rgb[2] / 255.0);
-	cairo_rectangle(cr, x, y - 11, 16, 14);
-	cairo_fill_preserve(cr);
-	cairo_set_source_rgb(cr, 0.25, 0.25, 0.25);
-	cairo_set_line_width(cr, 1);
-	cairo_stroke(cr);
-	cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
-	hud_text(cr, x + 21, y, label, 0, 12);
-	return x + 21 + hud_width(cr, label) + 18;
-}
-
-typedef void (*ramp_fn)(double t, uint8_t rgb[3]);
-
-static void lit_ramp(double t, uint8_t rgb[3]) { umb_gl_illum_color(UMB_FACET_LIT, t, rgb); }
-static void ndotv_ramp(double t, uint8_t rgb[3]) { umb_gl_ndotv_color(2 * t - 1, rgb); }
-
-static double colour_bar(cairo_t *cr, double x, double y, ramp_fn f, const char *lo,
-			 const char *title, const char *hi)
-{
-	cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
-	hud_text(cr, x, y, title, 0, 12);
-	x += hud_width(cr, title) + 8;
-	hud_text(cr, x, y, lo, 0, 11);
-	x += hud_width(cr, lo) + 4;
-	for (int i = 0; i < 120; i++) {
-		uint8_t rgb[3];
-		f((i + 0.5) / 120, rgb);
-		cairo_set_source_rgb(cr, rgb[0] / 255.0, rgb[1] / 255.0, rgb[2] / 255.0);
-		cairo_rectangle(cr, x + i, y - 11, 1.5, 14);
-		cairo_fill(cr);
-	}
-	cairo_set_source_rgb(cr, 0.25, 0.25, 0.25);
-	cairo_rectangle(cr, x + 0.5, y - 10.5, 120, 14);
-	cairo_stroke(cr);
-	x += 124;
-	cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
-	hud_text(cr, x, y, hi, 0, 11);
-	return x + hud_width(cr, hi) + 18;
-}
-
-static void triad_labels(StudioWindow *w, cairo_t *cr, int H, const struct umb_gl_camera *cam,
-			 const int r[4])
-{
-	static const char *const name[3] = { "X", "Y", "Z" };
-	static const double col[3][3] = { { 0.75, 0.08, 0.08 }, { 0.05, 0.55, 0.1 }, { 0.1, 0.25, 0.8 } };
-	struct umb_gl_style st;
-	umb_gl_style_default(&st);
-	int vp[4];
-	struct umb_gl_camera tc;
-	umb_gl_triad_layout(cam, &st, r[0], H - r[1] - r[3], r[2], r[3], vp, &tc);
-	for (int a = 0; a < 3; a++) {
-		double e[3] = { 0, 0, 0 }, px[2];
-		e[a] = 1.22;
-		if (!umb_gl_project(&tc, vp[2], vp[3], e, px))
-			continue;
-		cairo_set_source_rgb(cr, col[a][0], col[a][1], col[a][2]);
-		hud_text(cr, vp[0] + px[0] - 4, (H - vp[1] - vp[3]) + px[1] + 5, name[a], 1, 12);
-	}
-}
-
-static gboolean on_hud_draw(GtkWidget *hud, cairo_t *cr, StudioWindow *w)
-{
-	int W = gtk_widget_get_allocated_width(hud), H = gtk_widget_get_allocated_height(hud);
-	struct studio_doc *d = w->doc;
-	if (w->gl_error)
-		return FALSE;
-	if (!d) {
-		cairo_set_source_rgb(cr, 0.45, 0.45, 0.45);
-		hud_text(cr, W / 2.0 - 190, H / 2.0, "Open a mesh: Ctrl+O, drag a file here, or umbra-studio MESH", 0, 14);
-		return FALSE;
-	}
-	static const char *pname[6] = { "+X", "−X", "+Y", "−Y", "+Z", "−Z" };
-	char buf[256];
-	if (w->mode == STUDIO_MODE_SIX) {
-		for (int k = 0; k < 6; k++) {
-			int r[4];
-			view_rect(w, W, H, k, r);
-			const struct umb_illum_summary *s = &d->six_sum[k];
-			cairo_save(cr);
-			cairo_rectangle(cr, r[0], r[1] - TITLE_PX, r[2], TITLE_PX);
-			cairo_clip(cr);
-			cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
-			snprintf(buf, sizeof buf, "Sun from %s", pname[k]);
-			hud_text(cr, r[0] + 6, r[1] - 8, buf, 1, 13);
-			double x = r[0] + 6 + hud_width(cr, buf) + 12;
-			snprintf(buf, sizeof buf, r[2] > 330 ? "lit %zu · shadowed %zu · back %zu" : "lit %zu · shad. %zu · back %zu", s->lit, s->shadowed, s->back);
-			cairo_set_source_rgb(cr, 0.3, 0.3, 0.3);
-			hud_text(cr, x, r[1] - 8, buf, 0, 11);
-			cairo_restore(cr);
-			cairo_set_source_rgb(cr, 0.8, 0.8, 0.8);
-			cairo_set_line_width(cr, 1);
-			cairo_rectangle(cr, r[0] - 2.5, r[1] - TITLE_PX + 2.5, r[2] + 5, r[3] + TITLE_PX - 2);
-			cairo_stroke(cr);
-			struct umb_gl_camera cam;
-			panel_camera(w, k, &cam);
-			triad_labels(w, cr, H, &cam, r);
-		}
-	} else {
-		int r[4];
-		view_rect(w, W, H, -1, r);
-		triad_labels(w, cr, H, &w->cam, r);
-		/* body-frame origin and the default torque reference point */
-		static const double origin[3] = { 0, 0, 0 };
-		double px[2], *ref = w->ref_m;
-		int cov = w->ref_cov;
-		if (umb_gl_project(&w->cam, r[2], r[3], origin, px)) {
-			double x = r[0] + px[0], y = r[1] + px[1];
-			cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
-			cairo_set_line_width(cr, 1.5);
-			cairo_move_to(cr, x - 7, y);
-			cairo_line_to(cr, x + 7, y);
-			cairo_move_to(cr, x, y - 7);
-			cairo_line_to(cr, x, y + 7);
-			cairo_stroke(cr);
-			hud_text(cr, x + 5, y - 5, "O", 0, 11);
-		}
-		if (cov && umb_gl_project(&w->cam, r[2], r[3], ref, px)) {
-			double x = r[0] + px[0], y = r[1] + px[1];
-			cairo_set_source_rgb(cr, 0.85, 0.1, 0.55);
-			cairo_arc(cr, x, y, 4, 0, 2 * G_PI);
-			cairo_fill(cr);
-			hud_text(cr, x + 6, y + 14, "ref (centre of volume)", 0, 11);
-		}
-		const char *what = "";
-		switch (w->mode) {
-		case STUDIO_MODE_SHADED:
-			what = d->checked ? "Shaded — orange: suspect (inward) facets, cyan: on open/non-manifold edges, magenta: selection"
-					  : "Shaded — cyan: facets on open or non-manifold edges, magenta: selection";
-			break;
-		case STUDIO_MODE_WIREFRAME: what = "Wireframe (all edges, hidden lines removed)"; break;
-		case STUDIO_MODE_NORMALS: what = "Normals: facet colour by n·v, arrows along the normals"; break;
-		case STUDIO_MODE_MATERIALS: what = "Materials"; break;
-		case STUDIO_MODE_DIR: what = "Illumination from one direction"; break;
-		case STUDIO_MODE_LITFRAC: what = "Lit fraction from one direction"; break;
-		default: break;
-		}
-		cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
-		hud_text(cr, 10, 20, what, 1, 13);
-		if ((w->mode == STUDIO_MODE_DIR || w->mode == STUDIO_MODE_LITFRAC) && d->one_ok) {
-			struct umb_illum_summary s;
-			umb_illum_summarize(&d->one, d->mesh, &s);
-			snprintf(buf, sizeof buf, "source az %.0f°, el %.0f° (body frame) — lit %zu · shadowed %zu · back %zu · lit area %.4g m²",
-				 gtk_adjustment_get_value(w->az_adj), gtk_adjustment_get_value(w->el_adj),
-				 s.lit, s.shadowed, s.back, s.lit_area_m2);
-			cairo_set_source_rgb(cr, 0.3, 0.3, 0.3);
-			hud_text(cr, 10, 38, buf, 0, 11);
-		}
-	}
-	if (w->box_on) {
-		cairo_set_source_rgba(cr, 0.9, 0.0, 0.9, 0.12);
-		cairo_rectangle(cr, fmin(w->box[0], w->box[2]), fmin(w->box[1], w->box[3]),
-				fabs(w->box[2] - w->box[0]), fabs(w->box[3] - w->box[1]));
-		cairo_fill_preserve(cr);
-		cairo_set_source_rgb(cr, 0.7, 0.0, 0.7);
-		cairo_set_line_width(cr, 1);
-		cairo_stroke(cr);
-	}
-	if (mode_has_legend(w->mode)) {
-		double y = H - LEGEND_PX / 2.0 + 5, x = 12;
-		cairo_set_source_rgb(cr, 0.97, 0.97, 0.97);
-		cairo_rectangle(cr, 0, H - LEGEND_PX, W, LEGEND_PX);
-		cairo_fill(cr);
-		if (w->mode == STUDIO_MODE_SIX || w->mode == STUDIO_MODE_DIR) {
-			static const uint8_t lit[3] = { UMB_GL_RGB_LIT }, sh[3] = { UMB_GL_RGB_SHADOWED },
-					     back[3] = { UMB_GL_RGB_BACK }, hl[3] = { UMB_GL_RGB_HIGHLIGHT };
-			x = swatch(cr, x, y, lit, "lit");
-			x = swatch(cr, x, y, sh, "shadowed");
-			x = swatch(cr, x, y, back, "back-facing / not exposed");
-			x = colour_bar(cr, x, y, lit_ramp, "0", "partly lit:", "1");
-			if (d->n_selected)
-				swatch(cr, x, y, hl, "selected");
-		} else if (w->mode == STUDIO_MODE_LITFRAC) {
-			static const uint8_t back[3] = { 150, 150, 150 };
-			x = colour_bar(cr, x, y, studio_litfrac_color, "0", "lit fraction", "1");
-			swatch(cr, x, y, back, "back-facing");
-		} else if (w->mode == STUDIO_MODE_NORMALS) {
-			x = colour_bar(cr, x, y, ndotv_ramp, "−1 (facing away)", "n·v", "+1 (facing the eye)");
-			cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
-			hud_text(cr, x, y, "red facets seen from the front point inwards", 0, 12);
-		} else if (w->mode == STUDIO_MODE_MATERIALS) {
-			for (size_t i = 0; i < d->mesh->n_materials && x < W - 100; i++)
-				x = swatch(cr, x, y, palette[i % 10], d->mesh->material_names[i]);
-		}
-	}
-	return FALSE;
-}
-
 /* ---- mouse ---- */
 
 static int panel_at(StudioWindow *w, double x, double y, int r[4])
@@ -779,7 +409,7 @@ static int panel_at(StudioWindow *w, double x, double y, int r[4])
 	int W = gtk_widget_get_allocated_width(w->glarea), H = gtk_widget_get_allocated_height(w->glarea);
 	int n = w->mode == STUDIO_MODE_SIX ? 6 : 1;
 	for (int k = 0; k < n; k++) {
-		view_rect(w, W, H, n == 6 ? k : -1, r);
+		studio_view_rect(w, W, H, n == 6 ? k : -1, r);
 		if (x >= r[0] && x < r[0] + r[2] && y >= r[1] && y < r[1] + r[3])
 			return n == 6 ? k : -1;
 	}
@@ -795,7 +425,7 @@ static void pick_at(StudioWindow *w, double x, double y, int add)
 	if (k == -2)
 		return;
 	struct umb_gl_camera cam;
-	panel_camera(w, k, &cam);
+	studio_view_panel_camera(w, k, &cam);
 	int sc = gtk_widget_get_scale_factor(w->glarea);
 	int H = gtk_widget_get_allocated_height(w->glarea);
 	gtk_gl_area_make_current(GTK_GL_AREA(w->glarea));
@@ -828,7 +458,7 @@ static void box_select(StudioWindow *w, double x0, double y0, double x1, double 
 	if (k == -2)
 		return;
 	struct umb_gl_camera cam;
-	panel_camera(w, k, &cam);
+	studio_view_panel_camera(w, k, &cam);
 	int sc = gtk_widget_get_scale_factor(w->glarea);
 	int H = gtk_widget_get_allocated_height(w->glarea);
 	/* clamp the rectangle to the panel */
@@ -901,11 +531,11 @@ static gboolean on_motion(GtkWidget *wid, GdkEventMotion *ev, StudioWindow *w)
 	if (w->mode == STUDIO_MODE_SIX)
 		return TRUE;
 	int r[4];
-	view_rect(w, gtk_widget_get_allocated_width(wid), gtk_widget_get_allocated_height(wid), -1, r);
+	studio_view_rect(w, gtk_widget_get_allocated_width(wid), gtk_widget_get_allocated_height(wid), -1, r);
 	if (w->drag_button == 2 || (w->drag_button == 1 && (ev->state & GDK_SHIFT_MASK)))
-		camera_pan(w, dx, dy, MIN(r[2], r[3]));
+		studio_view_camera_pan(w, dx, dy, MIN(r[2], r[3]));
 	else if (w->drag_button == 1)
-		camera_orbit(w, dx, dy);
+		studio_view_camera_orbit(w, dx, dy);
 	else if (w->drag_button == 3)
 		w->cam.zoom *= exp(-dy * 0.01);
 	w->drag_x = ev->x;
@@ -972,7 +602,7 @@ gboolean studio_window_open_with(StudioWindow *w, const char *path, const struct
 	double az = gtk_adjustment_get_value(w->az_adj) * G_PI / 180, el = gtk_adjustment_get_value(w->el_adj) * G_PI / 180;
 	double u[3] = { cos(el) * cos(az), cos(el) * sin(az), sin(el) };
 	studio_doc_set_dir(d, u, &err);
-	camera_iso(w);
+	studio_view_camera_iso(w);
 	update_materials_combo(w);
 	studio_window_doc_changed(w);
 	GtkRecentManager *rm = gtk_recent_manager_get_default();
@@ -1043,7 +673,7 @@ static void on_mode_changed(GtkComboBox *c, StudioWindow *w)
 			w->mode = (enum studio_mode)i;
 	gtk_widget_set_sensitive(w->dir_box, w->mode == STUDIO_MODE_DIR || w->mode == STUDIO_MODE_LITFRAC);
 	if ((w->mode == STUDIO_MODE_DIR || w->mode == STUDIO_MODE_LITFRAC) && w->doc && w->doc->one_ok)
-		camera_from(w, w->doc->one_dir, NULL);
+		studio_view_camera_from(w, w->doc->one_dir, NULL);
 	gtk_widget_queue_draw(w->glarea);
 	gtk_widget_queue_draw(w->hud);
 }
@@ -1060,7 +690,7 @@ static void on_dir_changed(GtkAdjustment *adj, StudioWindow *w)
 		return;
 	}
 	if (w->mode == STUDIO_MODE_DIR || w->mode == STUDIO_MODE_LITFRAC)
-		camera_from(w, u, NULL);
+		studio_view_camera_from(w, u, NULL);
 	update_facet_info(w);
 	gtk_widget_queue_draw(w->glarea);
 	gtk_widget_queue_draw(w->hud);
@@ -1199,32 +829,29 @@ static void act_select_box(GSimpleAction *a, GVariant *p, gpointer user)
 	box_select(w, b[0], b[1], b[2], b[3], 0);
 }
 
+/* Undo (redo = 0) or redo the last edit and say which. */
+static void undo_redo(StudioWindow *w, int redo)
+{
+	struct umb_err err = { 0 };
+	GPtrArray *stack = w->doc ? (redo ? w->doc->redo : w->doc->undo) : NULL;
+	if (!stack || !stack->len)
+		return;
+	struct studio_edit *e = g_ptr_array_index(stack, stack->len - 1);
+	char *label = g_strdup(e->label);
+	enum umb_status st = redo ? studio_doc_redo(w->doc, &err) : studio_doc_undo(w->doc, &err);
+	report_edit(w, st, &err, redo ? "Redo" : "Undo");
+	studio_window_status(w, "%s: %s", redo ? "Redone" : "Undone", label);
+	g_free(label);
+}
+
 static void act_undo(GSimpleAction *a, GVariant *p, gpointer user)
 {
-	StudioWindow *w = user;
-	struct umb_err err = { 0 };
-	if (!w->doc || !w->doc->undo->len)
-		return;
-	struct studio_edit *e = g_ptr_array_index(w->doc->undo, w->doc->undo->len - 1);
-	char *label = g_strdup(e->label);
-	enum umb_status st = studio_doc_undo(w->doc, &err);
-	report_edit(w, st, &err, "Undo");
-	studio_window_status(w, "Undone: %s", label);
-	g_free(label);
+	undo_redo(user, 0);
 }
 
 static void act_redo(GSimpleAction *a, GVariant *p, gpointer user)
 {
-	StudioWindow *w = user;
-	struct umb_err err = { 0 };
-	if (!w->doc || !w->doc->redo->len)
-		return;
-	struct studio_edit *e = g_ptr_array_index(w->doc->redo, w->doc->redo->len - 1);
-	char *label = g_strdup(e->label);
-	enum umb_status st = studio_doc_redo(w->doc, &err);
-	report_edit(w, st, &err, "Redo");
-	studio_window_status(w, "Redone: %s", label);
-	g_free(label);
+	undo_redo(user, 1);
 }
 
 static void act_select_suspects(GSimpleAction *a, GVariant *p, gpointer user)
@@ -1512,10 +1139,10 @@ static void act_view_axis(GSimpleAction *a, GVariant *p, gpointer user)
 	if (!w->doc)
 		return;
 	if (!strcmp(v, "iso")) {
-		camera_iso(w);
+		studio_view_camera_iso(w);
 	} else if (strlen(v) == 2 && strchr("xyz", v[1])) {
 		e[v[1] - 'x'] = v[0] == '-' ? -1 : 1;
-		camera_from(w, e, NULL);
+		studio_view_camera_from(w, e, NULL);
 	}
 	if (w->mode == STUDIO_MODE_SIX)
 		studio_window_set_mode(w, STUDIO_MODE_SHADED);
@@ -1530,7 +1157,7 @@ static void act_fit(GSimpleAction *a, GVariant *p, gpointer user)
 		return;
 	double e[3] = { w->cam.eye_dir[0], w->cam.eye_dir[1], w->cam.eye_dir[2] };
 	double up[3] = { w->cam.up[0], w->cam.up[1], w->cam.up[2] };
-	camera_from(w, e, up);
+	studio_view_camera_from(w, e, up);
 	gtk_widget_queue_draw(w->glarea);
 	gtk_widget_queue_draw(w->hud);
 }
@@ -1955,8 +1582,8 @@ gboolean studio_window_write_state(StudioWindow *w, const char *path, long probe
 			int r[4];
 			struct umb_gl_camera cam;
 			int pk = w->mode == STUDIO_MODE_SIX ? panel : -1;
-			view_rect(w, W, H, pk, r);
-			panel_camera(w, pk, &cam);
+			studio_view_rect(w, W, H, pk, r);
+			studio_view_panel_camera(w, pk, &cam);
 			double px[2] = { -1, -1 };
 			int wx = -1, wy = -1;
 			if (umb_gl_project(&cam, r[2], r[3], &d->mesh->centroids[3 * k], px))
@@ -2051,7 +1678,7 @@ static void studio_window_init(StudioWindow *w)
 	g_signal_connect(w->glarea, "button-release-event", G_CALLBACK(on_release), w);
 	g_signal_connect(w->glarea, "motion-notify-event", G_CALLBACK(on_motion), w);
 	g_signal_connect(w->glarea, "scroll-event", G_CALLBACK(on_scroll), w);
-	g_signal_connect(w->hud, "draw", G_CALLBACK(on_hud_draw), w);
+	g_signal_connect(w->hud, "draw", G_CALLBACK(studio_view_hud_draw), w);
 	g_signal_connect(w->infobar, "response", G_CALLBACK(on_infobar_response), w);
 	g_signal_connect(w->mode_combo, "changed", G_CALLBACK(on_mode_changed), w);
 	g_signal_connect(w->az_adj, "value-changed", G_CALLBACK(on_dir_changed), w);
