@@ -290,6 +290,10 @@ static int tables_run(int argc, char **argv)
 		tool_fail(CMD, "missing -o OUT.utab");
 		goto out;
 	}
+	if (tool_check_output_folder(op.out, &err)) {
+		rc = tool_fail_err(CMD, &err);
+		goto out;
+	}
 	umb_tablegen_options_default(&o);
 	if (op.kind && umb_tablegen_kind_parse(op.kind, &o.kind)) {
 		tool_fail(CMD, "--kind '%s': expected srp, drag or area", op.kind);

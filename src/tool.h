@@ -93,6 +93,9 @@ int tool_parse_index_list(const char *text, size_t **out, size_t *count);
  * missing (so "-o out/x.png" works with out/ absent).  Returns 0 or -1 and
  * fills err naming the folder. */
 int tool_make_parent(const char *path, struct umb_err *err);
+/* Before long work: tool_make_parent, then check that the folder can be
+ * written in, so a typo in -o fails at once and not after the work. */
+int tool_check_output_folder(const char *path, struct umb_err *err);
 
 /* Write data to path atomically (temporary file in the same folder, then
  * rename).  Returns 0 or fills err. */

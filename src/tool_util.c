@@ -202,6 +202,20 @@ int tool_make_parent(const char *path, struct umb_err *err)
 	return rc;
 }
 
+int tool_check_output_folder(const char *path, struct umb_err *err)
+{
+	char *dir;
+	int rc;
+	if (tool_make_parent(path, err))
+		return -1;
+	dir = g_path_get_dirname(path);
+	rc = g_access(dir, W_OK | X_OK);
+	if (rc)
+		umb_err_set(err, UMB_ERR_IO, "%s: cannot write in the folder %s: %s", path, dir, g_strerror(errno));
+	g_free(dir);
+	return rc ? -1 : 0;
+}
+
 void tool_subs_print(FILE *f, const struct tool_sub *subs)
 {
 	for (const struct tool_sub *s = subs; s->name; s++)

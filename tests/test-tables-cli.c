@@ -242,6 +242,16 @@ static void test_bad_input(void)
 	g_assert_nonnull(strstr(err, "no lit facets"));
 	g_assert_false(g_file_test(o, G_FILE_TEST_EXISTS));
 	g_free(err);
+	/* an -o folder that cannot be made fails before any ray is cast: the
+	 * inward mesh, whose error comes only after the rays, is not reached */
+	char *file = tmp("a-file"), *under = g_build_filename(file, "x.utab", NULL);
+	g_assert_true(g_file_set_contents(file, "", 0, NULL));
+	g_assert_cmpint(umb_test_run(NULL, &err, "tables", inv, "--step-deg", "45", "-o", under, NULL), ==, 2);
+	if (!strstr(err, "cannot create the folder") || strstr(err, "no lit facets"))
+		g_error("unwritable -o: %s", err);
+	g_free(err);
+	g_free(under);
+	g_free(file);
 	g_free(inv);
 	g_free(o);
 }
