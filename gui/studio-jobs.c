@@ -61,6 +61,33 @@ static gboolean check_range(const char *spec, enum umb_table_axis_id axis, GErro
 	return TRUE;
 }
 
+/* The dialog's default output: MESH-KIND.utab beside the mesh (.utab as the
+ * command line's, docs/table-format.md). */
+static char *default_table_name(const char *stem, const char *kind)
+{
+	return g_strdup_printf("%s-%s.utab", stem, kind);
+}
+
+/* Changing the kind renames the output while it is still a default name
+ * (the user's own name is kept). */
+static void on_kind_changed(GtkComboBox *kind, gpointer user)
+{
+	GtkEntry *out = user;
+	const char *stem = g_object_get_data(G_OBJECT(out), "umbra-stem"), *now = gtk_entry_get_text(out);
+	static const char *const kinds[] = { "srp", "drag", "area" };
+	for (size_t i = 0; i < G_N_ELEMENTS(kinds); i++) {
+		char *d = default_table_name(stem, kinds[i]);
+		int was_default = !strcmp(d, now);
+		g_free(d);
+		if (was_default) {
+			char *n = default_table_name(stem, gtk_combo_box_get_active_id(kind));
+			gtk_entry_set_text(out, n);
+			g_free(n);
+			return;
+		}
+	}
+}
+
 /* "kind=srp,step=5,az=-90:10:90,el=0:10:60,spacing=0.01,bounces=0,ref=x;y;z,threads=2,
  *  shadows=sampled|exact,out=PATH"
  * (out last: it may hold commas; az/el default to the full sphere at step) */
@@ -435,9 +462,11 @@ void studio_jobs_dialog(StudioWindow *w)
 	char *dir = g_path_get_dirname(w->doc->path), *base = g_path_get_basename(w->doc->path), *dot = strrchr(base, '.');
 	if (dot)
 		*dot = 0;
-	char *def = g_strdup_printf("%s/%s-srp.utb", dir, base);
+	char *stem = g_build_filename(dir, base, NULL), *def = default_table_name(stem, "srp");
 	gtk_entry_set_text(GTK_ENTRY(out), def);
 	gtk_entry_set_width_chars(GTK_ENTRY(out), 48);
+	g_object_set_data_full(G_OBJECT(out), "umbra-stem", stem, g_free);
+	g_signal_connect(kind, "changed", G_CALLBACK(on_kind_changed), out);
 	g_free(def);
 	g_free(dir);
 	g_free(base);

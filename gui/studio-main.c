@@ -7,7 +7,7 @@
  *
  * The headless steps run in order once the window is shown: open, view,
  * every --action (a window GAction, e.g. check, flip-suspects, undo, redo,
- * generate-table-to=step=5,out=t.utb, cancel-table; plus the script-only
+ * generate-table-to=step=5,out=t.utab, cancel-table; plus the script-only
  * steps wait-table, screenshot=PATH and state=PATH), then --screenshot,
  * --state and --quit.
  */
