@@ -69,10 +69,17 @@ static char *default_table_name(const char *stem, const char *kind)
 }
 
 /* Changing the kind renames the output while it is still a default name
- * (the user's own name is kept). */
+ * (the user's own name is kept), and allows bounces for srp only. */
 static void on_kind_changed(GtkComboBox *kind, gpointer user)
 {
 	GtkEntry *out = user;
+	GtkWidget *bounces = g_object_get_data(G_OBJECT(kind), "umbra-bounces");
+	int srp = !g_strcmp0(gtk_combo_box_get_active_id(kind), "srp");
+	if (bounces) { /* reflections apply to srp tables only */
+		if (!srp)
+			gtk_spin_button_set_value(GTK_SPIN_BUTTON(bounces), 0);
+		gtk_widget_set_sensitive(bounces, srp);
+	}
 	const char *stem = g_object_get_data(G_OBJECT(out), "umbra-stem"), *now = gtk_entry_get_text(out);
 	static const char *const kinds[] = { "srp", "drag", "area" };
 	for (size_t i = 0; i < G_N_ELEMENTS(kinds); i++) {
@@ -444,6 +451,7 @@ void studio_jobs_dialog(StudioWindow *w)
 	LABEL("Specular bounces (srp)");
 	GtkWidget *bounces = gtk_spin_button_new_with_range(0, UMB_TABLEGEN_MAX_BOUNCES, 1);
 	gtk_grid_attach(GTK_GRID(grid), bounces, 1, row++, 1, 1);
+	g_object_set_data(G_OBJECT(kind), "umbra-bounces", bounces);
 	LABEL("Reference point (m)");
 	double ref[3];
 	int cov = umb_tablegen_default_ref(w->doc->mesh, ref);
