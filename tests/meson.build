@@ -61,6 +61,7 @@ rt_tests = [
   'pointing',
   'montecarlo',
   'hwm14',
+  'hwm14-model',
   'mekf',
 ]
 # preprocessing layer

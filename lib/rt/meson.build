@@ -68,7 +68,9 @@ rt_sources = files(
   'stats.c',
   'pointing.c',
   'montecarlo.c',
+  'hwm14.c',
   'hwm14_data.c',
+  'hwm14_dwm.c',
   'mekf.c',
   'attitude_ekf.c',
 )
