@@ -239,6 +239,49 @@ static void test_sensitivity(void)
 	umb_hwm14_free(m);
 }
 
+/* Swap each pair of neighbouring coefficients (those differing by 0.5 m/s or
+ * more) of the two levels that carry the winds above 200 km, and of the
+ * DWM07 terms: every swap must break the agreement with the reference (the
+ * basis ordering is pinned down there; the lower levels are sampled by fewer
+ * reference points). */
+static void test_swaps(void)
+{
+	struct umb_hwm14 *m = load();
+	static struct profile pr[12];
+	int np = read_profiles(pr, 12);
+	struct umb_hwm14_data *d = m->d;
+	int tried = 0;
+	for (int lev = d->nlev - d->p - 2; lev < d->nlev - d->p; lev++)
+		for (int i = 0; i + 1 < d->nb[lev]; i++) {
+			double *c = &d->mparm[(size_t)lev * d->nbf + i], a = c[0], b = c[1];
+			if (fabs(a - b) < 0.5)
+				continue;
+			c[0] = b;
+			c[1] = a;
+			double worst = max_diff(m, pr, np, 0, NULL);
+			c[0] = a;
+			c[1] = b;
+			tried++;
+			if (!(worst > TOL_M_S))
+				g_error("level %d: coefficients %d and %d swapped, reference still met", lev, i, i + 1);
+		}
+	for (int i = 0; i + 1 < d->dwm_nterm; i++) {
+		double *c = &d->dwm_coeff[i], a = c[0], b = c[1];
+		if (fabs(a - b) < 0.5)
+			continue;
+		c[0] = b;
+		c[1] = a;
+		double worst = max_diff(m, pr, np, 0, NULL);
+		c[0] = a;
+		c[1] = b;
+		tried++;
+		if (!(worst > TOL_M_S))
+			g_error("DWM07 terms %d and %d swapped, reference still met", i, i + 1);
+	}
+	g_test_message("%d neighbour swaps, all detected", tried);
+	umb_hwm14_free(m);
+}
+
 /* Properties the reference does not print: quiet winds independent of ap,
  * ap < 0 gives quiet winds only, bad inputs refused with the output untouched. */
 static void test_properties(void)
@@ -278,6 +321,7 @@ int main(int argc, char **argv)
 	g_test_init(&argc, &argv, NULL);
 	g_test_add_func("/hwm14/model/checkhwm14", test_checkhwm14);
 	g_test_add_func("/hwm14/model/sensitivity", test_sensitivity);
+	g_test_add_func("/hwm14/model/swaps", test_swaps);
 	g_test_add_func("/hwm14/model/properties", test_properties);
 	return g_test_run();
 }
