@@ -10,7 +10,7 @@ man_pages = [
   'umbra-table-merge',
   'umbra-env', 'umbra-env-msis', 'umbra-env-harris-priester', 'umbra-env-time', 'umbra-env-frames',
   'umbra-env-sun', 'umbra-env-moon', 'umbra-env-eclipse', 'umbra-env-albedo', 'umbra-env-gravity',
-  'umbra-env-igrf', 'umbra-env-tsyganenko', 'umbra-env-jb2008',
+  'umbra-env-igrf', 'umbra-env-tsyganenko', 'umbra-env-jb2008', 'umbra-env-hwm',
   'umbra-albedo', 'umbra-albedo-average', 'umbra-albedo-convert', 'umbra-albedo-info',
   'umbra-albedo-render', 'umbra-albedo-export',
 ]

@@ -15,6 +15,7 @@ struct env_model {
 static const struct env_model models[] = {
 	{ "msis", "NRLMSISE-00 neutral atmosphere (densities, temperatures)", env_msis },
 	{ "jb2008", "Jacchia-Bowman 2008 thermospheric density (SET index files or given indices)", env_jb2008 },
+	{ "hwm", "horizontal neutral winds: HWM14 quiet + DWM07 disturbance (meridional, zonal)", env_hwm },
 	{ "harris-priester", "modified Harris-Priester density (Montenbruck & Gill)", env_harris_priester },
 	{ "time", "UTC/TAI/TT/UT1/TDB, MJD, day of year, decimal year, GMST (ERFA)", env_time },
 	{ "frames", "GCRF <-> ITRF (IAU 2006/2000A, EOP) <-> TEME, geodetic", env_frames },

@@ -16,5 +16,6 @@ int env_sun(int argc, char **argv);
 int env_moon(int argc, char **argv);
 int env_eclipse(int argc, char **argv);
 int env_albedo(int argc, char **argv);
+int env_hwm(int argc, char **argv);
 
 #endif

@@ -21,6 +21,7 @@ tool_common_sources = files(
   'table_export.c',
   'env_msis.c',
   'env_jb2008.c',
+  'cmd_env_hwm.c',
   'env_harris_priester.c',
   'env_epoch.c',
   'env_time.c',
