@@ -12,6 +12,7 @@
 #include "umbra/earth_ir.h"
 #include "umbra/ephem.h"
 #include "umbra/harris_priester.h"
+#include "umbra/hwm14.h"
 #include "umbra/orbit.h"
 #include "umbra/sha256.h"
 #include "umbra/tsyganenko.h"
@@ -209,6 +210,81 @@ static char *default_data_path(const char *rel)
 	return p;
 }
 
+/* winds = hwm14: HWM14 at the step's UTC day of year and time of day; DWM07's
+ * 3-hour ap from the space-weather file (coverage checked before the run),
+ * else the scenario's ap. */
+static int wind_cb(void *ctx, const struct umb_sim_atmos_in *in, double ne[2])
+{
+	const struct sim_wind *w = ctx;
+	struct umb_time t = *in->epoch;
+	int doy;
+	double sec, ap = w->ap;
+	if (umb_time_add_seconds(&t, in->t_s, NULL) || umb_time_doy(&t, &doy, &sec, NULL))
+		return 1;
+	if (w->sw) {
+		double mjd = t.utc[0] - UMB_MJD_OFFSET + t.utc[1];
+		struct umb_sw_day d;
+		int day = (int)floor(mjd), slot = (int)floor((mjd - day) * 8.0);
+		if (umb_sw_get_day(w->sw, day, &d, NULL))
+			return 1;
+		ap = d.ap3[slot < 0 ? 0 : slot > 7 ? 7 : slot];
+	}
+	struct umb_hwm14_wind o;
+	if (umb_hwm14_eval(w->hwm14, doy, sec, in->alt_m / 1000.0, in->lat_rad / DEG, in->lon_rad / DEG, ap,
+			   &o, NULL))
+		return 1;
+	ne[0] = o.meridional_m_s;
+	ne[1] = o.zonal_m_s;
+	return 0;
+}
+
+static enum umb_status build_winds(const struct scenario *sc, struct sim_run *run, struct umb_err *err)
+{
+	char *s = scenario_string(sc, "environment", "", "winds");
+	int hwm14 = !strcmp(s, "hwm14"), hwm93 = !strcmp(s, "hwm93");
+	g_free(s);
+	if (hwm93)
+		return umb_err_set(err, UMB_ERR_UNSUPPORTED,
+				   "%s: [environment] winds = hwm93: HWM93 is not implemented yet (use hwm14 or none)",
+				   sc->path);
+	if (!hwm14)
+		return UMB_OK;
+	char *q = default_data_path("atmosphere/hwm/hwm123114.bin");
+	char *w = default_data_path("atmosphere/hwm/dwm07b104i.dat");
+	char *g = default_data_path("atmosphere/hwm/gd2qd.dat");
+	enum umb_status st = umb_hwm14_new(q, w, g, &run->wind.hwm14, err);
+	g_free(q);
+	g_free(w);
+	g_free(g);
+	if (st) {
+		umb_err_prefix(err, "%s: [environment] winds = hwm14: ", sc->path);
+		return st;
+	}
+	run->wind.ap = scenario_double(sc, "environment", "", "ap");
+	run->wind.sw = run->atmos.sw ? run->atmos.sw : run->field.sw;
+	char *path = scenario_path(sc, "environment", "", "space_weather");
+	if (path && !run->wind.sw) {
+		st = umb_sw_load(path, &run->wind.sw_own, err);
+		run->wind.sw = run->wind.sw_own;
+	}
+	g_free(path);
+	if (st)
+		return st;
+	if (run->wind.sw) { /* DWM07's ap from the 3-hourly values: the whole run inside the daily data */
+		double first, daily_end, end, mjd0 = run->atmos.mjd_utc0;
+		double mjd1 = mjd0 + scenario_double(sc, "simulation", "", "duration_s") / UMB_DAY_S;
+		umb_sw_coverage(run->wind.sw, &first, &daily_end, &end);
+		if (mjd0 < first || mjd1 >= daily_end)
+			return umb_err_set(err, UMB_ERR_RANGE,
+					   "%s: [environment] space_weather: winds = hwm14 takes ap from the file's 3-hourly "
+					   "values, which cover MJD %.0f to %.0f; the run spans MJD %.3f to %.3f (set ap and "
+					   "no file, or a newer file)", sc->path, first, daily_end, mjd0, mjd1);
+	}
+	run->env.wind = wind_cb;
+	run->env.wind_ctx = &run->wind;
+	return UMB_OK;
+}
+
 /* A data file: the scenario's value, or the default data file. */
 static char *data_path(const struct scenario *sc, const char *group, const char *key, const char *rel)
 {
@@ -325,6 +401,8 @@ static enum umb_status build_env(const struct scenario *sc, struct sim_run *run,
 						   "and no file, or a newer file)", sc->path, first, daily_end, mjd0, mjd1);
 		}
 	}
+	if ((st = build_winds(sc, run, err)))
+		return st;
 	path = scenario_path(sc, "environment", "", "albedo");
 	if (path) {
 		st = umb_albedo_load(path, &run->albedo, err);
@@ -1011,6 +1089,8 @@ void sim_run_finish(struct sim_run *run)
 	umb_jb2008_dtc_free(run->atmos.jb_dtc);
 	umb_igrf_free(run->field.igrf);
 	umb_sw_free(run->field.sw_own);
+	umb_hwm14_free(run->wind.hwm14);
+	umb_sw_free(run->wind.sw_own);
 	umb_albedo_free(run->albedo);
 	umb_albedo_free(run->earth_ir);
 	for (int k = 0; k < 16; k++) {

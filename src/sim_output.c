@@ -56,6 +56,7 @@ static const struct channel channels[] = {
 	{ "b_b", 3, "T", "magnetic field, body" },
 	{ "sun_b", 3, "", "unit Sun direction, body" },
 	{ "flow_b", 3, "", "unit direction the flow comes from, body" },
+	{ "wind_i", 3, "m_s", "neutral wind relative to the rotating Earth, GCRF axes ([environment] winds; zero with none)" },
 	{ "area_sun", 1, "m2", "cross-section towards the Sun (area_lit of srp_table; NaN without)" },
 	{ "area_flow", 1, "m2", "cross-section to the flow (area_lit of drag_table; NaN without)" },
 };
@@ -265,6 +266,7 @@ static int values(const struct chref *r, const struct sim_run *run, size_t isc, 
 	else if (!strcmp(name, "b_b")) CP(o->b_b_T);
 	else if (!strcmp(name, "sun_b")) CP(o->sun_b);
 	else if (!strcmp(name, "flow_b")) CP(o->flow_b);
+	else if (!strcmp(name, "wind_i")) CP(o->wind_i_m_s);
 	else if (!strcmp(name, "area_sun")) v[0] = o->area_sun_m2;
 	else if (!strcmp(name, "area_flow")) v[0] = o->area_flow_m2;
 #undef CP

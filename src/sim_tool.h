@@ -28,6 +28,14 @@ struct sim_atmos {
 	struct umb_jb2008_indices jb_fixed;
 };
 
+/* Wind provider state ([environment] winds). */
+struct sim_wind {
+	struct umb_hwm14 *hwm14;   /* winds = hwm14, else NULL */
+	const struct umb_sw *sw;   /* 3-hourly ap for DWM07, or NULL: ap */
+	struct umb_sw *sw_own;     /* loaded here when the atmosphere and field did not */
+	double ap;                 /* fixed 3-hour ap when no space-weather file */
+};
+
 /* Field provider state. */
 struct sim_field {
 	int model;                 /* 0 none, 1 IGRF, 2 dipole */
@@ -68,6 +76,7 @@ struct sim_run {
 	struct umb_gravity_zonal gravity_zonal; /* gravity_model = simple6 */
 	struct sim_atmos atmos;
 	struct sim_field field;
+	struct sim_wind wind;
 	struct umb_albedo_map *albedo;
 	struct umb_albedo_map *earth_ir;           /* [environment] earth_ir = knocke */
 	struct umb_albedo_force *albedo_force[16]; /* per spacecraft, albedo_tolerance_N > 0 */

@@ -605,11 +605,11 @@ static enum umb_status evaluate_sc(struct umb_sim *sim, struct umb_sim_sc *sc, c
 	{
 		double we_i[3], vatm[3], vrel[3], speed;
 		const double we_e[3] = { 0, 0, UMB_EARTH_OMEGA_RAD_S };
+		struct umb_sim_atmos_in in = { &sim->epoch, sim->t_s, o->lat_rad, o->lon_rad, o->alt_m,
+					       r_e, r_sun_i, r_i };
 		o->gas_temp_K = UMB_SIM_GAS_DEFAULT_TEMP_K;
 		o->gas_mean_mass_kg = UMB_SIM_GAS_DEFAULT_MASS_KG;
 		if (env->density) {
-			struct umb_sim_atmos_in in = { &sim->epoch, sim->t_s, o->lat_rad, o->lon_rad, o->alt_m,
-						       r_e, r_sun_i, r_i };
 			int bad;
 			if (env->gas) {
 				struct umb_sim_gas g;
@@ -631,6 +631,19 @@ static enum umb_status evaluate_sc(struct umb_sim *sim, struct umb_sim_sc *sc, c
 		}
 		umb_m3t_mul_v3(we_i, sim->dcm_ei, we_e);
 		umb_v3_cross(vatm, we_i, r_i);
+		if (env->wind) {
+			/* local north and east of the geodetic point, ITRF */
+			double ne[2], w_e[3], sl = sin(o->lat_rad), cl = cos(o->lat_rad);
+			double so = sin(o->lon_rad), co = cos(o->lon_rad);
+			if (env->wind(env->wind_ctx, &in, ne))
+				return umb_err_set(err, UMB_ERR_RANGE, "wind model failed at altitude %.0f m, t = %.3f s",
+						   o->alt_m, sim->t_s);
+			w_e[0] = -sl * co * ne[0] - so * ne[1];
+			w_e[1] = -sl * so * ne[0] + co * ne[1];
+			w_e[2] = cl * ne[0];
+			umb_m3t_mul_v3(o->wind_i_m_s, sim->dcm_ei, w_e);
+			umb_v3_add(vatm, vatm, o->wind_i_m_s);
+		}
 		umb_v3_sub(vrel, v_i, vatm);
 		speed = umb_v3_norm(vrel);
 		o->dyn_pressure_Pa = 0.5 * o->density_kg_m3 * speed * speed;

@@ -97,6 +97,11 @@ typedef int (*umb_sim_gas_fn)(void *ctx, const struct umb_sim_atmos_in *in, stru
 /* Boltzmann constant (J/K, exact in the 2019 SI). */
 #define UMB_BOLTZMANN_J_K 1.380649e-23
 
+/* Wind provider (optional): the neutral wind relative to the rotating Earth
+ * at the point, geographic north and east (m/s, horizontal); returns 0 or
+ * non-zero on error.  The flow that drag sees is then
+ * v_rel = v - omega x r - wind (wind rotated from north/east to GCRF). */
+typedef int (*umb_sim_wind_fn)(void *ctx, const struct umb_sim_atmos_in *in, double wind_ne_m_s[2]);
 /* Magnetic field provider: ITRF field vector (T) at r_e (m) at decimal year. */
 typedef int (*umb_sim_field_fn)(void *ctx, double decimal_year, const double r_e[3], double b_e_T[3]);
 /* Optional clock for the profiler (seconds, monotonic); NULL: no profiling. */
@@ -117,6 +122,8 @@ struct umb_sim_env {
 					  * density (density must then be set too, it says "an
 					  * atmosphere is there") */
 	void *gas_ctx;
+	umb_sim_wind_fn wind;            /* NULL: the atmosphere co-rotates with the Earth */
+	void *wind_ctx;
 	umb_sim_field_fn field;          /* NULL: no magnetic field */
 	void *field_ctx;
 	struct umb_eop eop;              /* polar motion (dUT1 is in the epoch) */
@@ -151,6 +158,8 @@ struct umb_sim_out {
 					  * NaN without a table or an area_lit channel */
 	double sun_b[3];                 /* unit Sun direction (body) */
 	double flow_b[3];                /* unit direction the flow comes from (body) */
+	double wind_i_m_s[3];            /* neutral wind relative to the rotating Earth (GCRF axes;
+					  * zero without a wind provider) */
 	double b_b_T[3];                 /* magnetic field (body, T) */
 	double r_sun_i[3], r_moon_i[3];  /* m, GCRF */
 	struct umb_ctrl_output cmd;      /* actuator commands in force */

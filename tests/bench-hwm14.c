@@ -1,0 +1,91 @@
+/* Benchmark: ns per HWM14 call (quiet winds; quiet + DWM07 with ap), and the
+ * HST benchmark scenario (data/scenarios/hst-benchmark.ini, its shipped
+ * 10-degree tables) with atmosphere = jb2008 and winds = hwm14: simulated
+ * seconds per wall second (issue 15 asks for at least 5,000; exit status 1
+ * below that).  Prints "BENCH|<case>|<value>|<unit>". */
+#include "umbra/hwm14.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include <glib.h>
+
+#include "testutil.h"
+
+static double now_s(void)
+{
+	struct timespec ts;
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+static volatile double sink;
+
+int main(void)
+{
+	char *q = umb_test_src_path("data/atmosphere/hwm/hwm123114.bin");
+	char *w = umb_test_src_path("data/atmosphere/hwm/dwm07b104i.dat");
+	char *g = umb_test_src_path("data/atmosphere/hwm/gd2qd.dat");
+	struct umb_hwm14 *m = NULL;
+	struct umb_err err = { 0 };
+	if (umb_hwm14_new(q, w, g, &m, &err)) {
+		fprintf(stderr, "%s\n", err.msg);
+		return 1;
+	}
+	const char *names[2] = { "hwm14-quiet", "hwm14-quiet+dwm07" };
+	for (int kind = 0; kind < 2; kind++) {
+		long n = 0;
+		double t0 = now_s(), t1;
+		do {
+			for (int i = 0; i < 1000; i++) {
+				struct umb_hwm14_wind o;
+				/* a moving point, as along an orbit: no two calls alike */
+				umb_hwm14_eval(m, 173, 5.0 * i, 540 + 0.01 * i, -28.5 + 0.057 * i, -180 + 0.36 * i,
+					       kind ? 15 : -1, &o, NULL);
+				sink += o.zonal_m_s;
+			}
+			n += 1000;
+			t1 = now_s();
+		} while (t1 - t0 < 1.0);
+		printf("BENCH|%s|%.1f|ns\n", names[kind], 1e9 * (t1 - t0) / n);
+	}
+	umb_hwm14_free(m);
+	g_free(q);
+	g_free(w);
+	g_free(g);
+
+	char *out = g_dir_make_tmp("umbra-bench-hwm14-XXXXXX", NULL);
+	char *sum = g_build_filename(out, "summary.json", NULL), *text = NULL, *e = NULL;
+	int rc = 0;
+	const char *cases[2][2] = { { "hst-jb2008", "environment.winds=none" },
+				    { "hst-jb2008-hwm14", "environment.winds=hwm14" } };
+	for (int k = 0; k < 2; k++) {
+		const char *args[] = { "sim", "data/scenarios/hst-benchmark.ini", "-o", out, "--quiet", "--set",
+				       "environment.atmosphere=jb2008", "--set", cases[k][1], NULL };
+		if (umb_test_run_argv(NULL, &e, args))
+			g_error("umbra sim failed: %s", e);
+		g_free(e);
+		e = NULL;
+		if (!g_file_get_contents(sum, &text, NULL, NULL))
+			g_error("no summary");
+		const char *p = strstr(text, "\"sim_s_per_wall_s\":");
+		if (!p)
+			g_error("summary.json has no sim_s_per_wall_s: %s", text);
+		double v = g_ascii_strtod(p + strlen("\"sim_s_per_wall_s\":"), NULL);
+		printf("BENCH|%s|%.0f|sim s per wall s\n", cases[k][0], v);
+		if (k == 1 && v < 5000) {
+			printf("bench-hwm14: %s below 5,000 simulated s per wall s\n", cases[k][0]);
+			rc = 1;
+		}
+		g_free(text);
+	}
+	char *cmd = g_strdup_printf("rm -rf '%s'", out);
+	if (system(cmd)) {}
+	g_free(cmd);
+	g_free(sum);
+	g_free(out);
+	return rc;
+}
