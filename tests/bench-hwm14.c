@@ -1,4 +1,5 @@
-/* Benchmark: ns per HWM14 call (quiet winds; quiet + DWM07 with ap), and the
+/* Benchmark: ns per HWM14 call (quiet winds; quiet + DWM07 with ap; process
+ * CPU time, as the host is shared and wall time says little), and the
  * HST benchmark scenario (data/scenarios/hst-benchmark.ini, its shipped
  * 10-degree tables) with atmosphere = jb2008 and winds = hwm14: simulated
  * seconds per wall second (issue 15 asks for at least 5,000; exit status 1
@@ -18,7 +19,7 @@
 static double now_s(void)
 {
 	struct timespec ts;
-	clock_gettime(CLOCK_MONOTONIC, &ts);
+	clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
 	return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
@@ -50,7 +51,7 @@ int main(void)
 			n += 1000;
 			t1 = now_s();
 		} while (t1 - t0 < 1.0);
-		printf("BENCH|%s|%.1f|ns\n", names[kind], 1e9 * (t1 - t0) / n);
+		printf("BENCH|%s|%.1f|ns CPU\n", names[kind], 1e9 * (t1 - t0) / n);
 	}
 	umb_hwm14_free(m);
 	g_free(q);

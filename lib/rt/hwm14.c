@@ -60,8 +60,8 @@ void hwm_vsh_eval(const struct hwm_alf_const *c, int nmax, int mmax, double thet
 		  struct hwm_vsh *out)
 {
 	double x = cos(theta_rad), y = sin(theta_rad);
-	for (int n = 0; n < HWM_L; n++)
-		for (int m = 0; m < HWM_L; m++)
+	for (int n = 0; n <= nmax; n++)
+		for (int m = 0; m <= mmax; m++)
 			out->p[n][m] = out->v[n][m] = out->w[n][m] = 0.0;
 	/* m = 0 */
 	out->p[0][0] = sqrt(0.5);

@@ -14,7 +14,8 @@
  *            phase (p[0][0] = 1/sqrt 2);
  *   v[n][m]  dp/dtheta / sqrt(n(n+1));
  *   w[n][m]  m p / (sin(theta) sqrt(n(n+1)))   (w[n][0] = 0).
- * Entries with m > n, or beyond the degree/order asked for, are zero. */
+ * Entries with m > n are zero; those beyond the degree/order asked for are
+ * not written. */
 struct hwm_vsh {
 	double p[HWM_L][HWM_L], v[HWM_L][HWM_L], w[HWM_L][HWM_L];
 };
