@@ -190,7 +190,7 @@ static void test_drag_with_wind(void)
 	}
 	g_assert_cmpfloat(wmin, >, 1.0);
 	g_assert_cmpfloat(shift, >, 1e-4);
-	g_test_message("VALIDATION|HWM14 winds in the simulator's drag|q = rho |v - omega x r - wind|^2 / 2, "
+	g_test_message("VALIDATION|HWM14 winds in the simulator's drag|q = rho norm(v - omega x r - wind)^2 / 2, "
 		       "F = -q cd A u at the logged wind_i (HST orbit, area table)|%d|%.2g|1e-9|rel",
 		       c.nrow, worst);
 	g_test_message("wind 540 km: |wind| >= %.1f m/s, dynamic pressure moved by >= %.2g", wmin, shift);
