@@ -73,7 +73,7 @@ void tables_model_free(struct tables_model *m)
 /* ---- options -------------------------------------------------------------- */
 
 struct opts {
-	char *kind, *materials, *az, *el, *ref, *shard, *out, *unit, *scale, *shadows;
+	char *kind, *materials, *az, *el, *ref, *shard, *out, *unit, *scale, *shadows, *band;
 	char *part, *joint, *joint_axis, *joint_pivot, *joint_loads;
 	char *speed_ratio, *temp_ratio;
 	double spacing, freestream_K, step_deg;
@@ -139,6 +139,8 @@ static int set_tool_prov(struct umb_table *t, const struct tables_model *m, cons
 		char g[UMB_FMT_G17_LEN];
 		bad = umb_table_set_prov(t, TABLES_PROV_MESH_FACTOR, umb_fmt_g17(g, factor), err);
 	}
+	if (!bad && op->band && strcmp(op->band, "ir") == 0)
+		bad = umb_table_set_prov(t, TABLES_PROV_BAND, "ir", err);
 	if (!bad && op->rays_across > 0) {
 		snprintf(buf, sizeof buf, "%d", op->rays_across);
 		bad = umb_table_set_prov(t, "tables.rays_across", buf, err);
@@ -192,6 +194,9 @@ static int tables_run(int argc, char **argv)
 	op.bounces = 0;
 	GOptionEntry entries[] = {
 		{ "kind", 'k', 0, G_OPTION_ARG_STRING, &op.kind, "srp | drag | area (default srp)", "KIND" },
+		{ "band", 0, 0, G_OPTION_ARG_STRING, &op.band,
+		  "srp: solar (default: the materials' specular/diffuse) or ir (Earth infrared: "
+		  "absorptivity = emissivity, the rest reflected in the solar specular:diffuse ratio)", "BAND" },
 		{ "materials", 'm', 0, G_OPTION_ARG_FILENAME, &op.materials,
 		  "materials file (docs/materials.md); default: absorbing surfaces", "FILE" },
 		{ "unit", 0, 0, G_OPTION_ARG_STRING, &op.unit,
@@ -276,7 +281,9 @@ static int tables_run(int argc, char **argv)
 		"Exit status: 0 written, 2 bad input (nothing written), 130 interrupted by SIGINT or\n"
 		"SIGTERM (reports the directions done; nothing written, no temporary file).\n"
 		"Example: umbra tables meshes/nasa42/Cubesat_1U.obj --kind area --step-deg 10 -o area.utab\n"
-		"Example: umbra tables meshes/nasa42/Cubesat_1U.obj --kind drag --speed-ratio 4:0.5:10 -o drag.utab");
+		"Example: umbra tables meshes/nasa42/Cubesat_1U.obj --kind drag --speed-ratio 4:0.5:10 -o drag.utab\n"
+		"Example: umbra tables meshes/nasa42/Cubesat_1U.obj --materials meshes/nasa42/Cubesat.materials.ini "
+		"--band ir -o ir.utab");
 	if (!g_option_context_parse(ctx, &argc, &argv, &ge)) {
 		tool_fail(CMD, "%s", ge->message);
 		g_error_free(ge);
@@ -332,6 +339,14 @@ static int tables_run(int argc, char **argv)
 	}
 	if (o.kind != UMB_TABLEGEN_SRP && op.bounces) {
 		tool_fail(CMD, "--bounces applies to --kind srp");
+		goto out;
+	}
+	if (op.band && strcmp(op.band, "solar") != 0 && strcmp(op.band, "ir") != 0) {
+		tool_fail(CMD, "--band '%s': expected solar or ir", op.band);
+		goto out;
+	}
+	if (op.band && strcmp(op.band, "ir") == 0 && o.kind != UMB_TABLEGEN_SRP) {
+		tool_fail(CMD, "--band ir applies to --kind srp (the infrared pressure table)");
 		goto out;
 	}
 	if (op.freestream_K != 0 && op.temp_ratio) {
@@ -435,6 +450,9 @@ static int tables_run(int argc, char **argv)
 	    tables_model_load(CMD, op.args[0], &lo, op.materials, &model))
 		goto out;
 	model_ok = 1;
+	if (op.band && strcmp(op.band, "ir") == 0) /* Kirchhoff: the infrared optical properties */
+		for (size_t k = 0; k < model.mesh->n_facets; k++)
+			umb_surface_ir(&model.surf[k], &model.surf[k]);
 	if (model.unmatched && op.materials && !op.quiet && rank == 0)
 		fprintf(stderr, "umbra tables: %zu facets match no group of %s: they get its default surface\n",
 			model.unmatched, op.materials);
@@ -616,6 +634,7 @@ out:
 	g_free(op.temp_ratio);
 	g_free(op.kind);
 	g_free(op.shadows);
+	g_free(op.band);
 	g_free(op.materials);
 	g_free(op.unit);
 	g_free(op.scale);

@@ -6,6 +6,8 @@
 
 #include "umbra-config.h"
 #include "umbra/albedo.h"
+#include "umbra/albedo_dspose.h"
+#include "umbra/earth_ir.h"
 #include "umbra/eclipse.h"
 #include "umbra/ephem.h"
 #include "umbra/frames.h"
@@ -42,7 +44,8 @@ int env_albedo(int argc, char **argv)
 		  "MJD" },
 		{ "r-gcrf", 0, 0, G_OPTION_ARG_STRING, &o_r, "Spacecraft position, GCRF (m)", "X,Y,Z" },
 		{ "map", 0, 0, G_OPTION_ARG_FILENAME, &o_map,
-		  "Reflectivity grid CSV or albedo map .ualb (default data/albedo/Earth_ALB_2018_CERES_All_5x5.csv)", "FILE" },
+		  "Reflectivity grid CSV, albedo map .ualb or D-SPOSE monthly grid file (its albedo and infrared "
+		  "blocks of the epoch's UTC month; default data/albedo/Earth_ALB_2018_CERES_All_5x5.csv)", "FILE" },
 		{ "json", 0, 0, G_OPTION_ARG_NONE, &o_json, "JSON output (the default and only format)",
 		  NULL },
 		{ NULL },
@@ -56,12 +59,15 @@ int env_albedo(int argc, char **argv)
 		"and in view, each a Lambertian reflector: docs/physics.md \"Earth albedo\"):\n"
 		"sources, irradiance_W_m2 (their sum), nadir_irradiance_W_m2 (on a plate facing the\n"
 		"Earth's centre), pressure_Pa (sum / c) and u_mean_gcrf (irradiance-weighted mean\n"
-		"direction towards the sources).  Sun from the Meeus series, ITRF from IAU 2006/2000A.");
+		"direction towards the sources).  Sun from the Meeus series, ITRF from IAU 2006/2000A.\n"
+		"A D-SPOSE file (docs/albedo-format.md) adds map_month and the Earth infrared of its\n"
+		"emissivity block: ir_irradiance_W_m2, ir_nadir_irradiance_W_m2 (docs/physics.md\n"
+		"\"Earth infrared\").");
 	g_option_context_add_main_entries(ctx, entries, NULL);
 	int rc = TOOL_EXIT_USAGE;
 	struct umb_time t;
 	struct umb_err err = { 0 };
-	struct umb_albedo_map *map = NULL;
+	struct umb_albedo_map *map = NULL, *ir = NULL;
 	double r_i[3], r_e[3], sun_i[3], sun_e[3], dcm_ei[3][3], tot, nad;
 	struct sum s = { { 0, 0, 0 } };
 
@@ -80,7 +86,15 @@ int env_albedo(int argc, char **argv)
 	}
 	if (!o_map)
 		o_map = tool_data_path(DEFAULT_MAP);
-	if (umb_albedo_load(o_map, &map, &err)) {
+	int month = 0;
+	if (umb_dspose_file_is(o_map)) {
+		month = umb_dspose_month_of_mjd(umb_time_mjd(t.utc));
+		if (umb_dspose_load(o_map, UMB_DSPOSE_ALBEDO, month, &map, &err) ||
+		    umb_dspose_load(o_map, UMB_DSPOSE_IR, month, &ir, &err)) {
+			tool_fail(CMD, "--map: %s", err.msg);
+			goto out;
+		}
+	} else if (umb_albedo_load(o_map, &map, &err)) {
 		tool_fail(CMD, "%s", err.msg);
 		goto out;
 	}
@@ -108,11 +122,19 @@ int env_albedo(int argc, char **argv)
 	json_kv_doubles(&j, "u_mean_gcrf", u_i, 3);
 	json_kv_double(&j, "solar_irradiance_W_m2", phi);
 	json_kv_double(&j, "mjd_tt", umb_time_mjd(t.tt));
+	if (ir) {
+		struct umb_albedo_result res;
+		umb_earth_ir_irradiance(ir, r_e, phi, NULL, NULL, &res);
+		json_kv_int(&j, "map_month", month);
+		json_kv_double(&j, "ir_irradiance_W_m2", res.e_total_W_m2);
+		json_kv_double(&j, "ir_nadir_irradiance_W_m2", res.e_nadir_W_m2);
+	}
 	json_end_object(&j);
 	json_finish(&j);
 	rc = TOOL_EXIT_OK;
 out:
 	umb_albedo_free(map);
+	umb_albedo_free(ir);
 	g_option_context_free(ctx);
 	g_free(o_utc);
 	g_free(o_mjd);

@@ -9,6 +9,7 @@
 #include "tool.h"
 #include "umbra-config.h"
 #include "umbra/cnum.h"
+#include "umbra/albedo_dspose.h"
 #include "umbra/earth_ir.h"
 #include "umbra/ephem.h"
 #include "umbra/harris_priester.h"
@@ -405,14 +406,40 @@ static enum umb_status build_env(const struct scenario *sc, struct sim_run *run,
 		return st;
 	path = scenario_path(sc, "environment", "", "albedo");
 	if (path) {
-		st = umb_albedo_load(path, &run->albedo, err);
+		/* a D-SPOSE monthly file: the albedo block of the epoch's month */
+		st = umb_dspose_file_is(path)
+			     ? umb_dspose_load(path, UMB_DSPOSE_ALBEDO, umb_dspose_month_of_mjd(run->atmos.mjd_utc0),
+					       &run->albedo, err)
+			     : umb_albedo_load(path, &run->albedo, err);
 		g_free(path);
-		if (st)
+		if (st) {
+			umb_err_prefix(err, "%s: [environment] albedo: ", sc->path);
 			return st;
+		}
 		env->albedo = run->albedo;
 	}
 	s = scenario_string(sc, "environment", "", "earth_ir");
-	if (!strcmp(s, "knocke")) {
+	path = scenario_path(sc, "environment", "", "earth_ir_file");
+	if ((strcmp(s, "dspose") == 0) != (path != NULL)) {
+		st = umb_err_set(err, UMB_ERR_INVALID, "%s: [environment] %s", sc->path,
+				 path ? "earth_ir_file needs earth_ir = dspose" : "earth_ir = dspose needs earth_ir_file "
+				 "(a D-SPOSE monthly albedo/emissivity grid file)");
+		g_free(s);
+		g_free(path);
+		return st;
+	}
+	if (path) {
+		/* the D-SPOSE infrared emissivity block of the epoch's month */
+		st = umb_dspose_load(path, UMB_DSPOSE_IR, umb_dspose_month_of_mjd(run->atmos.mjd_utc0),
+				     &run->earth_ir, err);
+		g_free(path);
+		if (st) {
+			umb_err_prefix(err, "%s: [environment] earth_ir_file: ", sc->path);
+			g_free(s);
+			return st;
+		}
+		env->earth_ir = run->earth_ir;
+	} else if (!strcmp(s, "knocke")) {
 		/* Knocke's zonal emissivity at the epoch (the seasonal term moves by
 		 * 1.7e-4 a day: a run of days may keep it) on a 5-degree map */
 		st = umb_earth_ir_knocke_map(36, 72, run->atmos.mjd_utc0 + 2400000.5, &run->earth_ir, err);
@@ -518,8 +545,9 @@ static enum umb_status check_disturbances(const struct scenario *sc, const char 
 		{ UMB_DIST_DRAG, "drag", run->env.density != NULL, "[environment] atmosphere other than none" },
 		{ UMB_DIST_ALBEDO, "albedo", run->env.albedo != NULL, "[environment] albedo (a reflectivity grid)" },
 		{ UMB_DIST_ALBEDO, "albedo", cfg->srp != NULL, "srp_table (albedo pushes through the SRP table)" },
-		{ UMB_DIST_EARTH_IR, "earth_ir", run->env.earth_ir != NULL, "[environment] earth_ir = knocke" },
-		{ UMB_DIST_EARTH_IR, "earth_ir", cfg->srp != NULL, "srp_table (the infrared pushes through the SRP table)" },
+		{ UMB_DIST_EARTH_IR, "earth_ir", run->env.earth_ir != NULL, "[environment] earth_ir = knocke or dspose" },
+		{ UMB_DIST_EARTH_IR, "earth_ir", cfg->srp != NULL || cfg->ir != NULL,
+		  "ir_table (umbra tables --band ir) or srp_table (the infrared pushes through a pressure table)" },
 		{ UMB_DIST_MAG, "mag", run->env.field != NULL, "[environment] magnetic other than none" },
 		{ UMB_DIST_MAG, "mag", umb_v3_norm(cfg->dipole_Am2) > 0, "a non-zero dipole_Am2" },
 	};
@@ -840,8 +868,21 @@ static enum umb_status build_spacecraft(const struct scenario *sc, const char *n
 		umb_sha256_hex(dig, mesh_sha);
 	}
 	if ((st = load_table(sc, name, "srp_table", *mesh_sha ? mesh_sha : NULL, run, &cfg.srp, err)) ||
-	    (st = load_table(sc, name, "drag_table", *mesh_sha ? mesh_sha : NULL, run, &cfg.drag, err)))
+	    (st = load_table(sc, name, "drag_table", *mesh_sha ? mesh_sha : NULL, run, &cfg.drag, err)) ||
+	    (st = load_table(sc, name, "ir_table", *mesh_sha ? mesh_sha : NULL, run, &cfg.ir, err)))
 		return st;
+	{
+		/* the infrared table holds the infrared optical properties, the SRP table the solar ones */
+		const char *b_ir = cfg.ir ? umb_table_get_prov(cfg.ir, "tables.band") : NULL;
+		const char *b_srp = cfg.srp ? umb_table_get_prov(cfg.srp, "tables.band") : NULL;
+		if (cfg.ir && (strcmp(cfg.ir->kind, UMB_TABLE_KIND_SRP) || !b_ir || strcmp(b_ir, "ir")))
+			return umb_err_set(err, UMB_ERR_INVALID, "%s: [%s] ir_table: not an infrared SRP table (kind "
+					   "%s, tables.band %s): make it with umbra tables --kind srp --band ir",
+					   sc->path, grp, cfg.ir->kind, b_ir ? b_ir : "(none: solar)");
+		if (b_srp && !strcmp(b_srp, "ir"))
+			return umb_err_set(err, UMB_ERR_INVALID, "%s: [%s] srp_table: an infrared table (tables.band "
+					   "ir); give it as ir_table and a solar table as srp_table", sc->path, grp);
+	}
 	cfg.cd = scenario_double(sc, "spacecraft", name, "cd");
 	cfg.wall_temp_K = scenario_double(sc, "spacecraft", name, "wall_temp_K");
 	cfg.cr = scenario_double(sc, "spacecraft", name, "cr");

@@ -80,7 +80,7 @@ struct sim_run {
 	struct umb_albedo_map *albedo;
 	struct umb_albedo_map *earth_ir;           /* [environment] earth_ir = knocke */
 	struct umb_albedo_force *albedo_force[16]; /* per spacecraft, albedo_tolerance_N > 0 */
-	struct umb_table *tables[2 * 16];
+	struct umb_table *tables[3 * 16]; /* srp, drag, ir per spacecraft */
 	size_t n_tables;
 	struct umb_ctrl_builtin builtin[16];
 	struct sim_so_controller so[16];

@@ -34,6 +34,8 @@ void tables_model_free(struct tables_model *m);
 #define TABLES_PROV_MATS_FILE "materials.file"
 #define TABLES_PROV_MATS_TEXT "materials.text"
 #define TABLES_PROV_VERSION "umbra.version"
+/* "ir": an SRP table of the infrared optical properties (umbra tables --band ir) */
+#define TABLES_PROV_BAND "tables.band"
 /* the mesh's length factor to metres (--unit times --scale), recorded only
  * when it is not 1 (tables made at 1 keep their bytes) */
 #define TABLES_PROV_MESH_FACTOR "mesh.factor"

@@ -103,6 +103,7 @@ tool_tests = [
   'hwm14-cli',
   'hwm14-sim',
   'sim-cli',
+  'albedo-dspose',
   'sim-hil',
   'hostile-cli',
   'sim-components',
@@ -138,6 +139,14 @@ foreach t : tool_tests
   test(t, exe, protocol: 'tap', args: ['--tap'], env: test_env, suite: 'tool', timeout: 600,
     depends: [umbra_exe, umbra_modules, example_controller])
 endforeach
+# Earth infrared through the materials' infrared properties (umb_surface_ir and the umbra CLI)
+exe = executable('test-earth-ir', 'test-earth-ir.c', dependencies: [umbra_prep_dep, glib_dep])
+test('earth-ir', exe, protocol: 'tap', args: ['--tap'], env: test_env, suite: 'tool', timeout: 600,
+  depends: [umbra_exe, umbra_modules])
+# D-SPOSE grids of ../shared/data/earth-ir (internal reference data): skipped
+# (exit 77) where absent (UMBRA_EARTH_IR_DIR, default /work/shared/data/earth-ir)
+exe = executable('test-albedo-dspose-files', 'test-albedo-dspose-files.c', dependencies: [umbra_rt_dep])
+test('albedo-dspose-files', exe, env: test_env, suite: 'rt', timeout: 300)
 # JB2008 readers on SET's restricted index files: skipped (exit 77) where they
 # are absent (UMBRA_JB2008_DIR, default /work/shared/data/atmosphere/jb2008)
 exe = executable('test-jb2008-files', 'test-jb2008-files.c', dependencies: [umbra_rt_dep, glib_dep])

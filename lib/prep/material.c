@@ -31,6 +31,17 @@ void umb_surface_default(struct umb_surface *s)
 	s->drag_model = UMB_DRAG_SENTMAN;
 }
 
+void umb_surface_ir(const struct umb_surface *solar, struct umb_surface *ir)
+{
+	double cs = solar->specular, cd = solar->diffuse, refl = 1.0 - solar->emissivity;
+	double fs = cs + cd > 0.0 ? cs / (cs + cd) : 0.0;
+	if (ir != solar)
+		*ir = *solar;
+	ir->specular = refl * fs;
+	ir->diffuse = refl - ir->specular;
+	ir->absorptivity = solar->emissivity;
+}
+
 /* Keys of a group and their valid range (inclusive). */
 enum key_id {
 	K_SPECULAR, K_DIFFUSE, K_ACCOM, K_ACCOM_N, K_ACCOM_T, K_DRAG_S, K_DRAG_D, K_TWALL,

@@ -41,6 +41,7 @@ rt_sources = files(
   'albedo.c',
   'albedo_integrate.c',
   'albedo_map.c',
+  'albedo_dspose.c',
   'albedo_force.c',
   'earth_ir.c',
   'drag_fmf.c',

@@ -192,6 +192,13 @@ enum umb_status umb_sim_add_spacecraft(struct umb_sim *sim, const struct umb_sim
 		st = resolve_channels(sc->drag, "drag", sc->drag_ch, &sc->drag_area_ch, &sc->drag_is_area, err);
 	if (!st)
 		st = resolve_drag_axes(sc, err);
+	if (!st && sc->ir) {
+		int ir_area_ch, ir_is_area;
+		st = resolve_channels(sc->ir, "infrared", sc->ir_ch, &ir_area_ch, &ir_is_area, err);
+		if (!st && ir_is_area)
+			st = umb_err_set(err, UMB_ERR_INVALID, "infrared table: an area table; give an SRP "
+					 "table of the infrared optical properties (umbra tables --band ir)");
+	}
 	if (st)
 		return st;
 	if ((sc->srp_is_area && !(isfinite(sc->cr) && sc->cr >= 0)) ||
@@ -467,6 +474,11 @@ static struct table_use srp_use(const struct umb_sim_sc *sc)
 	return (struct table_use){ sc->srp, sc->srp_ch, sc->srp_area_ch, sc->srp_is_area, sc->cr, sc->cp_offset_b_m };
 }
 
+static struct table_use ir_use(const struct umb_sim_sc *sc)
+{
+	return (struct table_use){ sc->ir, sc->ir_ch, -1, 0, 0.0, sc->cp_offset_b_m };
+}
+
 static struct table_use drag_use(const struct umb_sim_sc *sc)
 {
 	return (struct table_use){ sc->drag, sc->drag_ch, sc->drag_area_ch, sc->drag_is_area, sc->cd, sc->cp_offset_b_m };
@@ -518,6 +530,7 @@ struct albedo_acc {
 	double f_b[3], t_b[3];
 	enum umb_status st;
 	struct umb_err *err;
+	struct table_use use; /* the SRP table, or the infrared one for Earth infrared */
 };
 
 static void albedo_source(void *ctx, const double u_e[3], double e_W_m2)
@@ -527,8 +540,7 @@ static void albedo_source(void *ctx, const double u_e[3], double e_W_m2)
 	if (a->st)
 		return;
 	umb_m3_mul_v3(u_b, a->dcm_be, u_e);
-	struct table_use use = srp_use(a->sc);
-	a->st = table_load(a->sim, &use, &a->sc->body, u_b, NULL, e_W_m2 / UMB_SPEED_OF_LIGHT_M_S, f, t, NULL,
+	a->st = table_load(a->sim, &a->use, &a->sc->body, u_b, NULL, e_W_m2 / UMB_SPEED_OF_LIGHT_M_S, f, t, NULL,
 			   a->err);
 	umb_v3_add(a->f_b, a->f_b, f);
 	umb_v3_add(a->t_b, a->t_b, t);
@@ -689,7 +701,7 @@ static enum umb_status evaluate_sc(struct umb_sim *sim, struct umb_sim_sc *sc, c
 			return st;
 	}
 	if ((sc->dist_mask & UMB_DIST_ALBEDO) && sc->srp && env->albedo) {
-		struct albedo_acc a = { sim, sc, { { 0 } }, { 0, 0, 0 }, { 0, 0, 0 }, UMB_OK, err };
+		struct albedo_acc a = { sim, sc, { { 0 } }, { 0, 0, 0 }, { 0, 0, 0 }, UMB_OK, err, srp_use(sc) };
 		double sun_e[3], d_sun = umb_v3_norm(r_sun_i);
 		umb_m3_mul_v3(sun_e, sim->dcm_ei, r_sun_i);
 		umb_v3_scale(sun_e, sun_e, 1.0 / d_sun);
@@ -722,9 +734,10 @@ static enum umb_status evaluate_sc(struct umb_sim *sim, struct umb_sim_sc *sc, c
 		umb_v3_copy(o->f_albedo_b, a.f_b);
 		umb_v3_copy(o->t_albedo_b, a.t_b);
 	}
-	if ((sc->dist_mask & UMB_DIST_EARTH_IR) && sc->srp && env->earth_ir) {
+	if ((sc->dist_mask & UMB_DIST_EARTH_IR) && (sc->srp || sc->ir) && env->earth_ir) {
 		/* Earth infrared: the albedo sources' path without the Sun factor */
-		struct albedo_acc a = { sim, sc, { { 0 } }, { 0, 0, 0 }, { 0, 0, 0 }, UMB_OK, err };
+		struct albedo_acc a = { sim, sc, { { 0 } }, { 0, 0, 0 }, { 0, 0, 0 }, UMB_OK, err,
+					sc->ir ? ir_use(sc) : srp_use(sc) };
 		struct umb_albedo_result res;
 		double d_sun = umb_v3_norm(r_sun_i);
 		for (int i = 0; i < 3; i++)

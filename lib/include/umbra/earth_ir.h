@@ -13,9 +13,12 @@
  * (global mean e0: 0.68 x 1361 / 4 = 231 W/m^2, near the CERES outgoing
  * longwave 240 W/m^2).  The irradiance integral is the albedo one
  * (umbra/albedo.h) without the Sun factor; an emissivity map of any
- * resolution can be given instead of the zonal model.  A placeholder for
- * the force: the infrared pushes through the SRP table, i.e. with the
- * solar optical properties of the materials.
+ * resolution can be given instead of the zonal model (e.g. the D-SPOSE
+ * monthly grids, umbra/albedo_dspose.h).  The force: the sources push
+ * through an SRP table of the materials' infrared optical properties
+ * (umbra tables --band ir, umb_surface_ir in umbra/material.h), given to the
+ * simulator as umb_sim_sc.ir; without it through the solar SRP table
+ * (placeholder).
  */
 #ifndef UMBRA_EARTH_IR_H
 #define UMBRA_EARTH_IR_H

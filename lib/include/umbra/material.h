@@ -69,6 +69,13 @@ struct umb_materials {
  * sigma_t = 1; drag c_s 0, c_d 1; 300 K; sentman; eps 0.8). */
 void umb_surface_default(struct umb_surface *s);
 
+/* The infrared optical properties of a surface (docs/materials.md
+ * "Infrared"): by Kirchhoff's law the infrared absorptivity is the
+ * emissivity e, the rest 1 - e is reflected, split between specular and
+ * diffuse in the ratio of the solar c_s : c_d (all diffuse when both are
+ * 0).  Only specular, diffuse and absorptivity change; ir may be solar. */
+void umb_surface_ir(const struct umb_surface *solar, struct umb_surface *ir);
+
 /* Parse a materials file.  Unknown, duplicate or out-of-range keys and
  * c_s + c_d > 1 are errors naming the file, group and key. */
 enum umb_status umb_materials_load(const char *path, struct umb_materials **out,

@@ -171,6 +171,10 @@ struct umb_sim_sc {
 	struct umb_rb_body body;
 	const struct umb_table *srp;     /* NULL: no SRP */
 	const struct umb_table *drag;    /* NULL: no drag */
+	/* the Earth infrared pressure table: an SRP table of the materials'
+	 * infrared optical properties (umbra tables --band ir, docs/physics.md
+	 * "Earth infrared"); NULL: the infrared pushes through srp */
+	const struct umb_table *ir;
 	/* An area table (kind "area", umbra tables --kind area) as srp or drag
 	 * table is the reference-area model: F = -p cr A(u) u (SRP, u towards the
 	 * Sun) and F = -q cd A(u) u (drag, u the direction the flow comes from),
@@ -216,6 +220,7 @@ struct umb_sim_sc {
 	struct umb_rng rng;
 	struct umb_sim_out out;
 	struct umb_ctrl_input ctrl_in;
+	int ir_ch[6];                    /* channel indices of Fx..Tz of ir */
 	int srp_ch[6], drag_ch[6];       /* channel indices of Fx..Fz, Tx..Tz (area tables: unused) */
 	int srp_area_ch, drag_area_ch;   /* channel index of area_lit, -1: none */
 	int srp_is_area, drag_is_area;   /* the table is an area table */
