@@ -24,6 +24,7 @@ int main(void)
 	const char *dir = getenv("UMBRA_EARTH_IR_DIR");
 	char path[4096];
 	int fails = 0;
+	double worst = 0.0, olr_err = 0.0;
 	if (!dir)
 		dir = "/work/shared/data/earth-ir";
 	for (int k = 0; k < 3; k++) {
@@ -48,13 +49,19 @@ int main(void)
 		printf("%s %s: annual global mean albedo %.4f (stated %.3f), emissivity %.4f (stated %.3f)\n",
 		       ok ? "ok" : "FAIL", f[k].file, mean[0], f[k].al, mean[1], f[k].ir);
 		fails += !ok;
+		worst = fmax(worst, fmax(fabs(mean[0] - f[k].al), fabs(mean[1] - f[k].ir)));
 		if (k == 0) {
 			double olr = mean[1] * 1361.0 / 4.0;
 			ok = fabs(olr / 239.9 - 1.0) <= 0.01;
 			printf("%s CERES outgoing longwave e phi/4 = %.1f W/m^2 (CERES EBAF 239.9)\n", ok ? "ok" : "FAIL",
 			       olr);
 			fails += !ok;
+			olr_err = fabs(olr / 239.9 - 1.0);
 		}
 	}
+	printf("# VALIDATION|earth infrared, D-SPOSE files|annual global means of the CERES/ECMWF/Stephens albedo and "
+	       "emissivity grids vs their PROVENANCE values|6|%.2g|1e-3|abs\n", worst);
+	printf("# VALIDATION|earth infrared, D-SPOSE files|CERES grid outgoing longwave e phi/4 vs CERES EBAF 239.9 "
+	       "W/m^2 (Loeb et al. 2018)|1|%.2g|1e-2|rel\n", olr_err);
 	return fails ? 1 : 0;
 }
