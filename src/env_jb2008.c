@@ -61,11 +61,12 @@ int env_jb2008(int argc, char **argv)
 	g_option_context_set_summary(ctx,
 		"Prints rho_kg_m3, t_exo_K (above the point), t_K (at the point), tc_K, the number densities\n"
 		"n_n2_m3, n_o2_m3, n_o_m3, n_ar_m3, n_he_m3, n_h_m3 (before the semiannual and high-altitude\n"
-		"factors), semiannual_log10, high_alt_factor and the indices used.  Indices: from --solfsmy\n"
+		"factors), semiannual_log10, seasonal_lat_log10, high_alt_factor, dtc_local_K (the local-time\n"
+		"correction inside t_exo_K) and the indices used.  Indices: from --solfsmy\n"
 		"(and --dtcfile for dTc) with the model's lags (F10, S10 1 day; M10 2 days; Y10 5 days), or\n"
 		"all nine given; a given index overrides the file's.  The Sun from Meeus (umbra env sun), the\n"
 		"point's right ascension in GCRF (IAU 2006/2000A, dUT1 = 0).\n"
-		"The model is documented in docs/physics.md with its known disagreement below 250 km.");
+		"The model and its checks against the reference code are in docs/physics.md.");
 	g_option_context_add_main_entries(ctx, entries, NULL);
 	int rc = TOOL_EXIT_USAGE;
 	struct umb_jb2008_sol *sol = NULL;
@@ -161,7 +162,9 @@ int env_jb2008(int argc, char **argv)
 	json_kv_double(&j, "n_he_m3", o.n_m3[4]);
 	json_kv_double(&j, "n_h_m3", o.n_m3[5]);
 	json_kv_double(&j, "semiannual_log10", o.semiannual_log10);
+	json_kv_double(&j, "seasonal_lat_log10", o.seasonal_lat_log10);
 	json_kv_double(&j, "high_alt_factor", o.high_alt_factor);
+	json_kv_double(&j, "dtc_local_K", o.dtc_local_K);
 	json_kv_double(&j, "f107_sfu", ix.f10);
 	json_kv_double(&j, "f107b_sfu", ix.f10b);
 	json_kv_double(&j, "s10_sfu", ix.s10);

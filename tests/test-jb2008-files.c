@@ -101,9 +101,10 @@ static void test_orekit_inputs(void)
 /* Orekit's JB2008Test "testComparisonWithReference" (the JB2008 reference
  * code with these files): 2004-01-02 12:00 UTC, geodetic 45N 45E, 250 km ->
  * 6.6862e-11 kg/m^3 (5 digits).  The point as umbra env jb2008 builds it
- * (Meeus Sun, GCRF right ascension).  Measured -0.27 %: the open
- * disagreement of this model below ~270 km (docs/physics.md); the 0.5 %
- * bound guards the value and is not the model's accuracy. */
+ * (Meeus Sun, GCRF right ascension).  Measured 3.2e-5 (it was -0.27 %
+ * before the seasonal-latitudinal term); the 5-digit reference rounds to
+ * 7.5e-6, and the Sun of another ephemeris moves 250 km densities by up to
+ * ~2e-4 (tests/test-jb2008.c altitude profile): tolerance 1e-4. */
 static void test_reference_case(void)
 {
 	char *sp = g_build_filename(dir, "SOLFSMY.TXT", NULL), *dp = g_build_filename(dir, "DTCFILE.TXT", NULL);
@@ -128,9 +129,9 @@ static void test_reference_case(void)
 	double rel = fabs(o.rho_kg_m3 / 6.6862e-11 - 1);
 	printf("# JB2008 2004-01-02 12:00 UTC 45N 45E 250 km: %.6e kg/m^3 (reference 6.6862e-11, %.2e rel)\n",
 	       o.rho_kg_m3, rel);
-	if (!(rel <= 5e-3))
-		g_error("JB2008 with SET's files: %.6e vs 6.6862e-11 (%.3g rel > 5e-3)", o.rho_kg_m3, rel);
-	g_test_message("VALIDATION|JB2008 with SET's index files|Orekit testComparisonWithReference 2004-01-02 250 km (open: < 270 km)|1|%.2e|5e-03|rel",
+	if (!(rel <= 1e-4))
+		g_error("JB2008 with SET's files: %.6e vs 6.6862e-11 (%.3g rel > 1e-4)", o.rho_kg_m3, rel);
+	g_test_message("VALIDATION|JB2008 with SET's index files, end to end (Meeus Sun)|Orekit testComparisonWithReference 2004-01-02 250 km (5 digits)|1|%.2e|1e-04|rel",
 		       rel);
 	umb_jb2008_sol_free(sol);
 	umb_jb2008_dtc_free(dtc);

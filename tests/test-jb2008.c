@@ -2,7 +2,12 @@
  * outputs and its own properties:
  *  - the 12 classic JB2008 test cases (every input explicit; the reference
  *    densities are the JB2008 reference code's, as quoted with 8 digits in
- *    Orekit's JB2008Test.java "testLegacy", Apache-2.0, numbers only);
+ *    Orekit's JB2008Test.java "testLegacy", Apache-2.0, numbers only), and
+ *    the code's printed temperatures of the same cases (0.1 K, Orekit's
+ *    2016 JB2008Test tInfRef / tAltRef);
+ *  - the direct call at 91 km (all inputs explicit) and the 13-point
+ *    altitude profile 91-2300 km (Orekit "testAltitude"; there the Sun is
+ *    Orekit's ephemeris, here Meeus: see the tolerances);
  *  - density decreasing with height and continuous across the model's
  *    internal seams (105, 120, 200, 240, 300, 500, 600, 800, 1000, 1500 km);
  *  - the inputs' errors (height below 90 km, a negative index, NaN). */
@@ -11,7 +16,10 @@
 
 #include <glib.h>
 
+#include "umbra/ephem.h"
+#include "umbra/frames.h"
 #include "umbra/jb2008.h"
+#include "umbra/time.h"
 #include "testutil.h"
 
 /* case, D1950 day, fraction, Sun RA (rad), Sun Dec (rad), longitude (deg),
@@ -33,9 +41,16 @@ static const double legacy[12][18] = {
 	{ 12, 20040, 0.50556, 3.9795, -0.3117, 26.64, -51.87, 390.09, 94.90, 105.90, 110.90, 103.70, 102.20, 107.10, 126.80, 113.30, 251., 0.79559727e-11 },
 };
 
+/* SET's printed TEMP(1) (= Tc (1 + 0.31 D) + dTc, without the local
+ * correction) and TEMP(2) (temperature at the point) of the 12 cases, K. */
+static const double legacy_tinf[12] = { 867.4, 833.7, 1002.1, 1159.4, 1115.7, 1015.3,
+					1140.6, 1098.5, 867.9, 876.6, 1062.3, 1204.7 };
+static const double legacy_talt[12] = { 857.5, 831.1, 995.0, 1148.3, 1105.7, 1008.8,
+					1128.9, 1089.9, 864.7, 868.3, 1050.7, 1191.3 };
+
 static void test_legacy(void)
 {
-	double worst = 0;
+	double worst = 0, worst_t = 0;
 	for (int k = 0; k < 12; k++) {
 		const double *c = legacy[k];
 		double d1950 = c[1] + c[2];
@@ -49,16 +64,120 @@ static void test_legacy(void)
 		struct umb_jb2008_out o;
 		struct umb_err err = { 0 };
 		g_assert_cmpint(umb_jb2008_eval(&p, &ix, &o, &err), ==, UMB_OK);
-		double rel = fabs(o.rho_kg_m3 / c[17] - 1);
-		if (rel > worst)
-			worst = rel;
-		/* 3e-5: the worst of the 12 is 2.35e-5 (case 7), the others 4e-7 .. 1.1e-5;
-		 * the issue's 1e-6 is not reached (see docs/physics.md) */
-		umb_assert_rel(o.rho_kg_m3, c[17], 3e-5, "JB2008 classic case density");
-		g_assert_true(o.t_K < o.t_exo_K && o.t_K > 500);
+		double rel = o.rho_kg_m3 / c[17] - 1;
+		g_test_message("classic case %2d: rho %.8e, reference %.8e, %+.2e rel", k + 1, o.rho_kg_m3, c[17], rel);
+		if (fabs(rel) > worst)
+			worst = fabs(rel);
+		/* Measured per case (1..12): -9.6e-6, +8.2e-6, +1.2e-6, +1.28e-5, +3.2e-6,
+		 * -3.2e-6, +1.47e-5, -2.7e-6, +4.1e-6, +1.08e-5, +3.1e-6, -8.0e-6.  The
+		 * spread is what a T_inf different by 0.001-0.005 K gives here (d ln rho /
+		 * d T_inf = 2.7e-3 .. 5.5e-3 per K); quadrature (converged to 1e-9), the
+		 * gas constant (8314.462 instead of 8314.32 gives 1.8e-4) and the
+		 * hydrogen (dropping it below 500 km gives 9e-5) are excluded; the
+		 * reference code's single-precision arithmetic alone scatters the
+		 * densities by 1e-6 .. 5e-6 (this model evaluated in float).  1.6e-5:
+		 * the largest measured and a margin of 10 %; Orekit's own tolerance on
+		 * the same cases is 2e-5.  The issue's 1e-6 is not reached (open). */
+		umb_assert_rel(o.rho_kg_m3, c[17], 1.6e-5, "JB2008 classic case density");
+		/* SET prints 0.1 K: within the rounding (0.05 K) and 0.005 K (case 12
+		 * is 1204.648 K against a printed 1204.7) */
+		double t1 = o.t_exo_K - o.dtc_local_K;
+		worst_t = fmax(worst_t, fmax(fabs(t1 - legacy_tinf[k]), fabs(o.t_K - legacy_talt[k])));
+		umb_assert_abs(t1, legacy_tinf[k], 0.055, "JB2008 classic case TEMP(1)");
+		umb_assert_abs(o.t_K, legacy_talt[k], 0.055, "JB2008 classic case TEMP(2)");
 	}
-	g_test_message("VALIDATION|JB2008 density, all inputs explicit|JB2008 reference code's 12 classic cases (Orekit testLegacy, 8 digits)|12|%.2e|3e-05|rel",
+	g_test_message("VALIDATION|JB2008 density, all inputs explicit|JB2008 reference code's 12 classic cases (Orekit testLegacy, 8 digits)|12|%.2e|1.6e-05|rel",
 		       worst);
+	g_test_message("VALIDATION|JB2008 temperatures T_inf, T(z)|JB2008 reference code's 12 classic cases (printed to 0.1 K)|24|%.3f|0.055|abs K",
+		       worst_t);
+}
+
+/* Orekit "testDensityWithLocalSolarActivityData": the direct call at 91 km,
+ * every input explicit.  Below 105 km only the barometric integration, the
+ * semiannual and the seasonal-latitudinal terms act (the latter -3.05 %
+ * here: without it the model was 3.2 % high).  Measured 4.8e-6; 6e-6 is
+ * that and a margin (the 8-digit reference is exact to 2e-8). */
+static void test_direct_91km(void)
+{
+	struct umb_jb2008_point p = { 52951.003805740744, 3.046653643566772, -0.285987757544287, 1.28211886851503,
+				      -1.4877186543999, 91.0 };
+	struct umb_jb2008_indices ix = { 91.00, 137.10, 108.80, 123.80, 116.70, 128.50, 168.00, 138.60, 43. };
+	struct umb_jb2008_out o;
+	g_assert_cmpint(umb_jb2008_eval(&p, &ix, &o, NULL), ==, UMB_OK);
+	double rel = fabs(o.rho_kg_m3 / 0.27945654e-05 - 1);
+	g_test_message("91 km: %.8e vs 2.7945654e-06 (%.2e rel), seasonal-latitudinal %.5f (log10)", o.rho_kg_m3,
+		       rel, o.seasonal_lat_log10);
+	umb_assert_rel(o.rho_kg_m3, 0.27945654e-05, 6e-6, "JB2008 91 km direct call");
+	g_assert_true(o.seasonal_lat_log10 < -0.013 && o.seasonal_lat_log10 > -0.014);
+	g_test_message("VALIDATION|JB2008 density at 91 km, all inputs explicit|JB2008 reference code (Orekit testDensityWithLocalSolarActivityData)|1|%.2e|6e-06|rel",
+		       rel);
+}
+
+/* Orekit "testAltitude": 13 geodetic points at TT epochs of 2003 days
+ * 312-317, indices given.  The reference run's Sun is Orekit's ephemeris in
+ * its frames; here the Meeus Sun and GCRF right ascensions (as umbra env
+ * jb2008).  The Sun moves T_inf: the reference's printed TEMP(1) and ours
+ * differ by up to 0.14 K (270 km), which is 3e-4 in density above ~200 km.
+ * Below 200 km the density hardly depends on T_inf: 91-150 km within 6.2e-6
+ * measured (tolerance 1e-5), 220-2300 km within 9.9e-4 (tolerance 1.2e-3,
+ * the Sun's share; Orekit's own tolerance with its ephemeris is 3e-4). */
+struct alt_case {
+	int doy, hh, mm, ss;
+	double lat, lon, alt, in[9], rho;
+};
+static const struct alt_case alt_cases[13] = {
+	{ 312, 0, 6, 33, -85.24, 73.46, 91.0, { 91.00, 137.10, 108.80, 123.80, 116.70, 128.50, 168.00, 138.60, 43 }, 0.27945654e-05 },
+	{ 312, 12, 5, 13, -18.65, 218.68, 110.0, { 91.00, 137.10, 108.80, 123.80, 116.70, 128.50, 168.00, 138.60, 30 }, 0.94115202e-07 },
+	{ 312, 18, 45, 3, -68.05, 145.28, 122.0, { 91.00, 137.10, 108.80, 123.80, 116.70, 128.50, 168.00, 138.60, 67 }, 0.15025977e-07 },
+	{ 313, 0, 6, 44, 37.71, 34.55, 150.0, { 92.70, 136.90, 104.20, 123.70, 109.60, 128.00, 147.90, 138.40, 90 }, 0.21128330e-08 },
+	{ 313, 12, 5, 24, 74.36, 46.25, 220.0, { 92.70, 136.90, 104.20, 123.70, 109.60, 128.00, 147.90, 138.40, 87 }, 0.15227435e-09 },
+	{ 314, 0, 0, 0, -8.85, 216.56, 270.0, { 93.00, 136.80, 102.60, 123.60, 100.20, 127.70, 131.60, 138.10, 115 }, 0.54609767e-10 },
+	{ 314, 12, 8, 0, -39.64, 32.00, 400.0, { 93.00, 136.80, 102.60, 123.60, 100.20, 127.70, 131.60, 138.10, 114 }, 0.45899746e-11 },
+	{ 315, 0, 1, 16, -51.93, 38.83, 550.0, { 94.60, 136.70, 100.30, 123.50, 97.00, 127.60, 122.60, 137.90, 106 }, 0.14922800e-12 },
+	{ 315, 12, 9, 16, -21.25, 213.67, 700.0, { 94.60, 136.70, 100.30, 123.50, 97.00, 127.60, 122.60, 137.90, 148 }, 0.17392987e-13 },
+	{ 316, 0, 7, 49, 46.43, 29.37, 900.0, { 95.60, 136.70, 99.50, 123.50, 95.40, 127.60, 114.30, 137.90, 148 }, 0.35250121e-14 },
+	{ 316, 12, 6, 29, 65.97, 38.12, 1200.0, { 95.60, 136.70, 99.50, 123.50, 95.40, 127.60, 114.30, 137.90, 105 }, 0.13482414e-14 },
+	{ 317, 0, 0, 0, -21.31, 211.78, 1700.0, { 98.70, 136.90, 101.20, 123.60, 95.40, 127.70, 112.70, 137.80, 146 }, 0.77684879e-15 },
+	{ 317, 12, 8, 0, -51.87, 26.64, 2300.0, { 98.70, 136.90, 101.20, 123.60, 95.40, 127.70, 112.70, 137.80, 119 }, 0.19900569e-15 },
+};
+
+static void test_altitude_profile(void)
+{
+	double worst_lo = 0, worst_hi = 0;
+	for (int c = 0; c < 13; c++) {
+		const struct alt_case *r = &alt_cases[c];
+		/* the TT epoch: 2003-01-01 0h TT + day + clock, UTC = TT - 64.184 s */
+		struct umb_utc_cal cal = { 2003, 1, 1, 0, 0, 0.0 };
+		struct umb_time t;
+		g_assert_cmpint(umb_time_from_utc(&cal, 0, &t, NULL), ==, UMB_OK);
+		double day = (r->doy - 1) + (r->hh * 3600.0 + r->mm * 60.0 + r->ss) / 86400.0;
+		g_assert_cmpint(umb_time_add_seconds(&t, day * 86400.0 - 64.184, NULL), ==, UMB_OK);
+		double r_e[3], r_i[3], r_s[3];
+		g_assert_cmpint(umb_geodetic_to_ecef(r->lat * G_PI / 180, r->lon * G_PI / 180, r->alt * 1e3, r_e, NULL),
+				==, UMB_OK);
+		umb_frames_itrf_to_gcrf(&t, NULL, r_e, NULL, r_i, NULL);
+		g_assert_cmpint(umb_sun_pos_gcrf(t.tt[0], t.tt[1], r_s, NULL), ==, UMB_OK);
+		struct umb_jb2008_point p;
+		g_assert_cmpint(umb_jb2008_point_from_vectors(umb_time_mjd(t.utc), r_s, r_i, r->lat * G_PI / 180, r->alt,
+							    &p, NULL), ==, UMB_OK);
+		struct umb_jb2008_indices ix = { r->in[0], r->in[1], r->in[2], r->in[3], r->in[4], r->in[5], r->in[6],
+						 r->in[7], r->in[8] };
+		struct umb_jb2008_out o;
+		g_assert_cmpint(umb_jb2008_eval(&p, &ix, &o, NULL), ==, UMB_OK);
+		double rel = o.rho_kg_m3 / r->rho - 1;
+		g_test_message("altitude %6.0f km: %.8e vs %.8e (%+.2e rel)", r->alt, o.rho_kg_m3, r->rho, rel);
+		if (r->alt < 200) {
+			worst_lo = fmax(worst_lo, fabs(rel));
+			umb_assert_rel(o.rho_kg_m3, r->rho, 1e-5, "JB2008 profile 91-150 km");
+		} else {
+			worst_hi = fmax(worst_hi, fabs(rel));
+			umb_assert_rel(o.rho_kg_m3, r->rho, 1.2e-3, "JB2008 profile 220-2300 km (Meeus Sun)");
+		}
+	}
+	g_test_message("VALIDATION|JB2008 density profile 91-150 km, Meeus Sun|JB2008 reference code via Orekit testAltitude (4 points)|4|%.2e|1e-05|rel",
+		       worst_lo);
+	g_test_message("VALIDATION|JB2008 density profile 220-2300 km, Meeus Sun (T_inf 0.14 K off the reference's Sun)|JB2008 reference code via Orekit testAltitude (9 points)|9|%.2e|1.2e-03|rel",
+		       worst_hi);
 }
 
 static struct umb_jb2008_out at(double z_km, double f10, double dtc, double lst_h, double lat_deg, double doy)
@@ -148,6 +267,8 @@ int main(int argc, char **argv)
 {
 	g_test_init(&argc, &argv, NULL);
 	g_test_add_func("/jb2008/legacy", test_legacy);
+	g_test_add_func("/jb2008/direct-91km", test_direct_91km);
+	g_test_add_func("/jb2008/altitude-profile", test_altitude_profile);
 	g_test_add_func("/jb2008/profile", test_profile);
 	g_test_add_func("/jb2008/errors", test_errors);
 	return g_test_run();

@@ -18,8 +18,9 @@
  *    density at 500 km from T(500)); the integrals of g/T by Gauss-Legendre
  *    panels equally spaced in ln z (see GL_STEP);
  *  - the JB2008 semiannual density term log10 rho += F(z) G(t) with the
- *    81-day-mean solar blends of the paper, and the high-altitude (> 1000 km)
- *    density correction of JB2008.
+ *    81-day-mean solar blends of the paper, the Jacchia (1970)
+ *    seasonal-latitudinal term of the lower thermosphere (up to +-45 % near
+ *    112 km) and the high-altitude (> 1000 km) density correction of JB2008.
  * No code of the distributed model was used; the checks against the model's
  * published outputs are in tests/test-jb2008.c and docs/validation.md.
  */
@@ -233,6 +234,20 @@ static double semiannual(double doy, double z_km, double f10b, double s10b, doub
 	return fz * gt;
 }
 
+/* Seasonal-latitudinal variation of the lower thermosphere (Jacchia 1970,
+ * SAO Special Report 313; JB2006/JB2008 keep it, "convert to a CIRA70
+ * model"): log10 rho += S(z) P(phi, t), S = 0.02 (z - 90) exp(-0.045 (z - 90))
+ * (largest 0.163 at 112 km, 1e-5 at 400 km), P = sgn(phi) sin^2(phi)
+ * sin(2 pi Phi + 1.72), Phi the fraction of the tropical year (365.2422 d)
+ * since MJD 36204 (1958 January 1). */
+static double seasonal_latitudinal(double mjd, double z_km, double lat_rad)
+{
+	double dz = z_km - 90.0;
+	double phase = fmod((mjd - 36204.0) / 365.2422, 1.0);
+	double s = sin(lat_rad);
+	return 0.02 * dz * exp(-0.045 * dz) * (lat_rad < 0.0 ? -1.0 : 1.0) * s * s * sin(2.0 * PI * phase + 1.72);
+}
+
 /* High-altitude density factor of JB2008 (1 below 1000 km, cubic blend to the
  * linear law in z and F10B at 1500 km). */
 static double high_alt_factor(double z_km, double f10b)
@@ -295,7 +310,8 @@ enum umb_status umb_jb2008_eval(const struct umb_jb2008_point *p, const struct u
 	double lst_h = fmod((hour_angle + PI) * 12.0 / PI, 24.0);
 	if (lst_h < 0.0)
 		lst_h += 24.0;
-	double t_inf = tl + ix->dtc_K + local_dtc_K(ix->f10, lst_h, p->lat_rad, p->alt_km);
+	double dtc_local = local_dtc_K(ix->f10, lst_h, p->lat_rad, p->alt_km);
+	double t_inf = tl + ix->dtc_K + dtc_local;
 
 	struct profile pr;
 	profile_init(&pr, t_inf);
@@ -353,8 +369,9 @@ enum umb_status umb_jb2008_eval(const struct umb_jb2008_point *p, const struct u
 	}
 
 	double sa = semiannual(day_of_year(p->mjd_utc), z, ix->f10b, ix->s10b, ix->m10b);
+	double sl = seasonal_latitudinal(p->mjd_utc, z, p->lat_rad);
 	double fex = high_alt_factor(z, ix->f10b);
-	double dl = sa * log(10.0);
+	double dl = (sa + sl) * log(10.0);
 	double sum = 0.0;
 	for (int s = 0; s < NSPEC; s++) {
 		out->n_m3[s] = exp(ln_n[s]);
@@ -364,7 +381,9 @@ enum umb_status umb_jb2008_eval(const struct umb_jb2008_point *p, const struct u
 	out->t_exo_K = t_inf;
 	out->t_K = t_here;
 	out->tc_K = tc;
+	out->dtc_local_K = dtc_local + 0.0; /* no -0 in the output */
 	out->semiannual_log10 = sa;
+	out->seasonal_lat_log10 = sl;
 	out->high_alt_factor = fex;
 	return UMB_OK;
 }

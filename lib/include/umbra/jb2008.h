@@ -108,12 +108,19 @@ struct umb_jb2008_point {
 
 struct umb_jb2008_out {
 	double rho_kg_m3;   /* total mass density */
-	double t_exo_K;     /* exospheric temperature above the point */
+	double t_exo_K;     /* exospheric temperature above the point, the one of
+			     * the profile: Tc (1 + 0.31 D) + dTc + dtc_local_K (SET's
+			     * code prints it without dtc_local_K as TEMP(1)) */
+	double dtc_local_K; /* local-time/latitude/height correction of T_inf
+			     * (JB2006; 0 below 120 and above 800 km) */
 	double t_K;         /* temperature at the point */
 	double tc_K;        /* global nighttime minimum exospheric temperature Tc */
 	double n_m3[6];     /* N2, O2, O, Ar, He, H number densities (before the
-			     * semiannual and high-altitude factors) */
+			     * semiannual, seasonal-latitudinal and high-altitude
+			     * factors) */
 	double semiannual_log10; /* the semiannual term F(z) G(t) (log10 density) */
+	double seasonal_lat_log10; /* Jacchia 1970 seasonal-latitudinal term of the
+				    * lower thermosphere (log10 density) */
 	double high_alt_factor;  /* the > 1000 km correction (1 below 1000 km) */
 };
 
