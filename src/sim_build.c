@@ -217,16 +217,20 @@ static char *default_data_path(const char *rel)
 static int wind_cb(void *ctx, const struct umb_sim_atmos_in *in, double ne[2])
 {
 	const struct sim_wind *w = ctx;
-	struct umb_time t = *in->epoch;
-	int doy;
-	double sec, ap = w->ap;
-	if (umb_time_add_seconds(&t, in->t_s, NULL) || umb_time_doy(&t, &doy, &sec, NULL))
-		return 1;
+	double s = w->sec0 + in->t_s, days = floor(s / UMB_DAY_S), sec = s - days * UMB_DAY_S, ap = w->ap;
+	int doy = w->doy0 + (int)days, mjd_day = w->mjd_day0 + (int)days;
+	if (doy < 1 || doy > w->year_days) { /* another year: the calendar */
+		struct umb_time t = *in->epoch;
+		double mjd;
+		if (umb_time_add_seconds(&t, in->t_s, NULL) || umb_time_doy(&t, &doy, &sec, NULL))
+			return 1;
+		mjd = t.utc[0] - UMB_MJD_OFFSET + t.utc[1];
+		mjd_day = (int)floor(mjd);
+	}
 	if (w->sw) {
-		double mjd = t.utc[0] - UMB_MJD_OFFSET + t.utc[1];
 		struct umb_sw_day d;
-		int day = (int)floor(mjd), slot = (int)floor((mjd - day) * 8.0);
-		if (umb_sw_get_day(w->sw, day, &d, NULL))
+		int slot = (int)floor(sec / (UMB_DAY_S / 8));
+		if (umb_sw_get_day(w->sw, mjd_day, &d, NULL))
 			return 1;
 		ap = d.ap3[slot < 0 ? 0 : slot > 7 ? 7 : slot];
 	}
@@ -262,6 +266,17 @@ static enum umb_status build_winds(const struct scenario *sc, struct sim_run *ru
 		return st;
 	}
 	run->wind.ap = scenario_double(sc, "environment", "", "ap");
+	{
+		struct umb_utc_cal cal;
+		double jan1, next;
+		if ((st = umb_time_doy(&run->field.epoch, &run->wind.doy0, &run->wind.sec0, err)) ||
+		    (st = umb_time_to_utc(&run->field.epoch, &cal, err)) ||
+		    (st = umb_mjd_from_cal(cal.year, 1, 1, &jan1, err)) ||
+		    (st = umb_mjd_from_cal(cal.year + 1, 1, 1, &next, err)))
+			return st;
+		run->wind.year_days = (int)lround(next - jan1);
+		run->wind.mjd_day0 = (int)lround(jan1) + run->wind.doy0 - 1;
+	}
 	run->wind.sw = run->atmos.sw ? run->atmos.sw : run->field.sw;
 	char *path = scenario_path(sc, "environment", "", "space_weather");
 	if (path && !run->wind.sw) {

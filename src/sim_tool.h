@@ -34,6 +34,11 @@ struct sim_wind {
 	const struct umb_sw *sw;   /* 3-hourly ap for DWM07, or NULL: ap */
 	struct umb_sw *sw_own;     /* loaded here when the atmosphere and field did not */
 	double ap;                 /* fixed 3-hour ap when no space-weather file */
+	/* the epoch's UTC day of year, second of the day, MJD of its 0 h and the
+	 * length of its year (days): the step's day and time without a calendar
+	 * conversion (leap seconds, at most 1 s, left out) */
+	int doy0, mjd_day0, year_days;
+	double sec0;
 };
 
 /* Field provider state. */

@@ -258,6 +258,29 @@ static void test_none_unchanged(void)
 	g_free(pz);
 }
 
+/* A run across the end of 2024 (the day of year goes 366 -> 1 on the
+ * calendar path): the wind stays finite, non-zero and smooth. */
+static void test_new_year(void)
+{
+	const char *extra[] = { "--set", "simulation.epoch=2024-12-31T23:58:00", "--set", "environment.winds=hwm14",
+				"--set", "output.channels=time,wind_i", NULL };
+	char *path = run("newyear", extra);
+	struct csv c;
+	csv_read(path, &c);
+	g_assert_cmpint(c.nrow, ==, 61);
+	double prev[3] = { 0 };
+	for (int r = 0; r < c.nrow; r++) {
+		double w[3] = { at(&c, r, 1), at(&c, r, 2), at(&c, r, 3) }, d[3];
+		g_assert_cmpfloat(umb_v3_norm(w), >, 1.0);
+		umb_v3_sub(d, w, prev);
+		if (r > 0 && !(umb_v3_norm(d) < 5.0))
+			g_error("t = %g s: wind_i jumps by %.2f m/s in 5 s", at(&c, r, 0), umb_v3_norm(d));
+		umb_v3_copy(prev, w);
+	}
+	csv_free(&c);
+	g_free(path);
+}
+
 static void test_refused(void)
 {
 	const char *bad[][2] = { { "environment.winds=hwm93", "HWM93 is not implemented yet" },
@@ -280,6 +303,7 @@ int main(int argc, char **argv)
 	tmpdir = g_dir_make_tmp("umbra-hwm14-sim-XXXXXX", NULL);
 	g_test_add_func("/hwm14-sim/drag-with-wind", test_drag_with_wind);
 	g_test_add_func("/hwm14-sim/none-unchanged", test_none_unchanged);
+	g_test_add_func("/hwm14-sim/new-year", test_new_year);
 	g_test_add_func("/hwm14-sim/refused", test_refused);
 	int rc = g_test_run();
 	char *cmd = g_strdup_printf("rm -rf '%s'", tmpdir);
