@@ -62,6 +62,7 @@ rt_tests = [
   'montecarlo',
   'hwm14',
   'hwm14-model',
+  'hwm93',
   'mekf',
 ]
 # preprocessing layer
@@ -226,6 +227,7 @@ bench_programs = [
   ['igrf', [umbra_rt_dep]],
   ['tsyganenko', [umbra_rt_dep]],
   ['hwm14', [umbra_rt_dep, glib_dep]],
+  ['hwm93', [umbra_rt_dep]],
   ['albedo', [umbra_rt_dep]],
   ['startup', []],
   ['telescope', [umbra_rt_dep, glib_dep]],

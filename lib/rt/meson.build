@@ -72,6 +72,8 @@ rt_sources = files(
   'hwm14.c',
   'hwm14_data.c',
   'hwm14_dwm.c',
+  'hwm93.c',
+  'hwm93_data.c',
   'mekf.c',
   'attitude_ekf.c',
 )
