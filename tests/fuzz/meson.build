@@ -17,6 +17,7 @@ fuzz_harnesses = [
   ['readers', [umbra_rt_dep], [], 150000],
   ['jb2008', [umbra_rt_dep], [], 400000],
   ['hwm14', [umbra_rt_dep], [], 8000],
+  ['hwm93', [umbra_rt_dep], [], 20000],
   ['albedo', [umbra_prep_dep], [], 250000],
   ['hil', [umbra_rt_dep], [], 200000],
   ['scenario', [umbra_rt_dep, glib_dep], files('../../src/scenario.c'), 140000],
