@@ -263,9 +263,12 @@ enum umb_status umb_albedo_force_end(struct umb_albedo_force *w, const double dc
 		angles(w);
 		/* the walk's part cannot shrink with the clusters: they are refined
 		 * until their own part is within what the walk leaves of the
-		 * tolerance, and at least within half of it */
+		 * tolerance, and at least within half of it; where the walk's part
+		 * alone is above the tolerance (which no clusters can then meet),
+		 * only until their part is a tenth of the walk's: the bound stays
+		 * within 10 % of the least any clusters could give */
 		double walk = (w->h_m2 * w->walk_spread + 2.0 * w->fmax_m2 * w->walk_edge) / C_LIGHT;
-		double target = fmax(w->tol_N - walk, 0.5 * w->tol_N);
+		double target = fmax(fmax(w->tol_N - walk, 0.5 * w->tol_N), walk > w->tol_N ? 0.1 * walk : 0.0);
 		for (int it = 0;; it++) {
 			double part = w->h_m2 / C_LIGHT * bin(w, it, rad);
 			bound = walk + part;

@@ -18,7 +18,8 @@
  * That bound (bound_N) is computed every call against the full cell sum;
  * the clusters are halved (at most UMB_ALBEDO_FORCE_REFINE times) until
  * their own part is within what the walk's part leaves of the tolerance
- * (and at least within half of it); a bound above the tolerance is
+ * (and at least within half of it; where the walk's part alone is above
+ * the tolerance, until it is a tenth of the walk's); a bound above the tolerance is
  * reported, not hidden.  No allocation after umb_albedo_force_new.
  */
 #ifndef UMBRA_ALBEDO_FORCE_H
