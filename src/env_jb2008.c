@@ -52,10 +52,11 @@ int env_jb2008(int argc, char **argv)
 	};
 	GOptionContext *ctx = g_option_context_new("- Jacchia-Bowman 2008 thermospheric density at one point");
 	g_option_context_set_description(ctx,
-		"Units: latitude/longitude deg, height km; indices sfu, dTc K; density kg/m^3, number densities\n"
-		"per m^3, temperatures K.\n"
-		"Exit status: 0 ok, 2 bad input (an index file's short or malformed line, an epoch outside\n"
-		"the files' span, a height outside 90..2500 km, an index missing).\n"
+		"Units: latitude/longitude deg, height km; indices sfu (40..400), dTc K (0..1000); density\n"
+		"kg/m^3, number densities per m^3, temperatures K.\n"
+		"Exit status: 0 ok, 2 bad input (an index file's short or malformed line or a value outside\n"
+		"the ranges, named file:line:column; an epoch outside the files' span or needing a value SET\n"
+		"marks missing (0.0); a height outside 90..2500 km; an index missing or outside its range).\n"
 		"Example: umbra env jb2008 --utc 2024-05-11T12:00:00 --geodetic 45,45,400 --f107 180 --f107b 170 "
 		"--s10 175 --s10b 165 --m10 172 --m10b 166 --y10 160 --y10b 150 --dtc 60 --json");
 	g_option_context_set_summary(ctx,
@@ -130,6 +131,13 @@ int env_jb2008(int argc, char **argv)
 				  k == 8 ? "or --dtcfile" : "or --solfsmy");
 			goto out;
 		}
+
+	int bad = -1;
+	if (umb_jb2008_indices_check(&ix, &bad, &err) != UMB_OK) {
+		/* a file's values are checked when loaded: this is an option's */
+		tool_fail(CMD, "%s: %s", idx_opt[bad], err.msg);
+		goto out;
+	}
 
 	double r_e[3], r_i[3], r_sun[3];
 	if (umb_geodetic_to_ecef(geo[0] * DEG, geo[1] * DEG, geo[2] * 1000.0, r_e, &err) != UMB_OK) {

@@ -57,8 +57,8 @@ static const struct key schema[] = {
 	/* JB2008 (atmosphere = jb2008 | auto) */
 	{ "environment", "jb2008_solfsmy", K_PATH, 0, 0, 0, "", "", "SET SOLFSMY.TXT (user's file, not shipped): F10, S10, M10, Y10 and 81-day means with the JB2008 lags; empty: jb2008_indices_sfu" },
 	{ "environment", "jb2008_dtcfile", K_PATH, 0, 0, 0, "", "", "SET DTCFILE.TXT: hourly dTc (needs jb2008_solfsmy); empty: jb2008_dtc_K" },
-	{ "environment", "jb2008_indices_sfu", K_VEC, 8, 0, 1000, "150,150,150,150,150,150,150,150", "sfu", "fixed F10, F10B, S10, S10B, M10, M10B, Y10, Y10B when no jb2008_solfsmy" },
-	{ "environment", "jb2008_dtc_K", K_NUM, 0, -2000, 2000, "0", "K", "fixed dTc when no jb2008_dtcfile" },
+	{ "environment", "jb2008_indices_sfu", K_VEC, 8, 40, 400, "150,150,150,150,150,150,150,150", "sfu", "fixed F10, F10B, S10, S10B, M10, M10B, Y10, Y10B when no jb2008_solfsmy" },
+	{ "environment", "jb2008_dtc_K", K_NUM, 0, 0, 1000, "0", "K", "fixed dTc when no jb2008_dtcfile" },
 
 	{ "environment", "harris_priester_n", K_INT, 0, 2, 6, "6", "", "cosine exponent of the Harris-Priester bulge" },
 	{ "environment", "magnetic", K_ENUM, 0, 0, 0, "igrf", "", "none|igrf|dipole|igrf+t89|dipole+t89: internal field, + the Tsyganenko T89c external field (GSM from the dipole and the Sun)" },

@@ -192,6 +192,28 @@ static void test_bad_options(void)
 	}
 }
 
+/* indices outside JB2008's ranges given as options: exit 2 naming the option */
+static void test_option_ranges(void)
+{
+	static const char *const c[][3] = {
+		{ "--f107", "500", "--f107: jb2008: F10 = 500 sfu is outside JB2008's 40 .. 400 sfu" },
+		{ "--s10b", "39", "--s10b: jb2008: S10B = 39 sfu is outside" },
+		{ "--y10", "0", "--y10: jb2008: Y10 = 0 sfu is outside" },
+		{ "--dtc", "-3", "--dtc: jb2008: dTc = -3 K is outside JB2008's 0 .. 1000 K" },
+		{ "--dtc", "1000.5", "--dtc: jb2008: dTc = 1000.5 K is outside" },
+	};
+	for (size_t i = 0; i < G_N_ELEMENTS(c); i++) {
+		char *out = NULL, *err = NULL;
+		/* the later option wins (GLib): the bad value after the good ones */
+		int rc = umb_test_run(&out, &err, "env", "jb2008", "--utc", "2024-03-05T06:30:00", "--geodetic",
+				      "10,20,400", IDX100, "--dtc", "0", c[i][0], c[i][1], NULL);
+		if (rc != 2 || !strstr(err, c[i][2]) || *out)
+			g_error("%s %s: expected exit 2 and '%s', got %d: %s", c[i][0], c[i][1], c[i][2], rc, err);
+		g_free(out);
+		g_free(err);
+	}
+}
+
 static const char *scen_text =
 	"[simulation]\nepoch = 2024-03-05T06:30:00\nduration_s = 120\nstep_s = 10\n"
 	"[environment]\natmosphere = %s\nmagnetic = none\njb2008_indices_sfu = 150,140,145,138,150,141,160,139\njb2008_dtc_K = 40\n%s"
@@ -319,6 +341,7 @@ int main(int argc, char **argv)
 	g_test_add_func("/jb2008-cli/explicit", test_explicit);
 	g_test_add_func("/jb2008-cli/own-files", test_own_files);
 	g_test_add_func("/jb2008-cli/bad-options", test_bad_options);
+	g_test_add_func("/jb2008-cli/option-ranges", test_option_ranges);
 	g_test_add_func("/jb2008-cli/sim", test_sim);
 	int rc = g_test_run();
 	char *cmd = g_strdup_printf("rm -rf '%s'", tmpdir);

@@ -264,6 +264,26 @@ static double high_alt_factor(double z_km, double f10b)
 	return 1.0 + zeta * zeta * (c2 + c3 * zeta);
 }
 
+enum umb_status umb_jb2008_indices_check(const struct umb_jb2008_indices *ix, int *which, struct umb_err *err)
+{
+	if (!ix)
+		return umb_err_set(err, UMB_ERR_INVALID, "jb2008: NULL indices");
+	const double v[9] = { ix->f10, ix->f10b, ix->s10, ix->s10b, ix->m10, ix->m10b, ix->y10, ix->y10b, ix->dtc_K };
+	static const char *const name[9] = { "F10", "F10B (81-day mean)", "S10", "S10B", "M10", "M10B",
+					     "Y10", "Y10B", "dTc" };
+	for (int i = 0; i < 9; i++) {
+		double lo = i < 8 ? UMB_JB2008_INDEX_MIN_SFU : UMB_JB2008_DTC_MIN_K;
+		double hi = i < 8 ? UMB_JB2008_INDEX_MAX_SFU : UMB_JB2008_DTC_MAX_K;
+		if (!(v[i] >= lo && v[i] <= hi)) {
+			if (which)
+				*which = i;
+			return umb_err_set(err, UMB_ERR_INVALID, "jb2008: %s = %g %s is outside JB2008's %g .. %g %s",
+					   name[i], v[i], i < 8 ? "sfu" : "K", lo, hi, i < 8 ? "sfu" : "K");
+		}
+	}
+	return UMB_OK;
+}
+
 enum umb_status umb_jb2008_eval(const struct umb_jb2008_point *p, const struct umb_jb2008_indices *ix,
 				struct umb_jb2008_out *out, struct umb_err *err)
 {
@@ -276,15 +296,9 @@ enum umb_status umb_jb2008_eval(const struct umb_jb2008_point *p, const struct u
 	for (size_t i = 0; i < sizeof in / sizeof in[0]; i++)
 		if (!isfinite(in[i]))
 			return umb_err_set(err, UMB_ERR_INVALID, "jb2008: %s is not finite", in_name[i]);
-	const double sol[] = { ix->f10, ix->f10b, ix->s10, ix->s10b, ix->m10, ix->m10b, ix->y10, ix->y10b };
-	static const char *const sol_name[] = { "F10", "F10B (81-day mean)", "S10", "S10B", "M10", "M10B",
-						"Y10", "Y10B" };
-	for (size_t i = 0; i < 8; i++)
-		if (!isfinite(sol[i]) || sol[i] < 0.0 || sol[i] > 1000.0)
-			return umb_err_set(err, UMB_ERR_INVALID,
-					   "jb2008: %s = %g sfu is outside 0 .. 1000", sol_name[i], sol[i]);
-	if (fabs(ix->dtc_K) > 2000.0)
-		return umb_err_set(err, UMB_ERR_INVALID, "jb2008: dTc = %g K is outside -2000 .. 2000", ix->dtc_K);
+	enum umb_status st = umb_jb2008_indices_check(ix, NULL, err);
+	if (st)
+		return st;
 	if (!(p->alt_km >= UMB_JB2008_ALT_MIN_KM && p->alt_km <= UMB_JB2008_ALT_MAX_KM))
 		return umb_err_set(err, UMB_ERR_RANGE, "jb2008: height %g km is outside the model's %g .. %g km",
 				   p->alt_km, UMB_JB2008_ALT_MIN_KM, UMB_JB2008_ALT_MAX_KM);

@@ -22,7 +22,9 @@ enum { SOL_NIDX = 8 };     /* F10 F81c S10 S81c M10 M81c Y10 Y81c */
 struct umb_jb2008_sol {
 	int mjd0;              /* MJD of 0 h UTC of the first row */
 	size_t n;              /* days */
-	double *v;             /* n * SOL_NIDX */
+	double *v;             /* n * SOL_NIDX; 0.0 = missing in SET's file */
+	int *line;             /* n: the row's line in the file */
+	unsigned char *col;    /* n * SOL_NIDX: the field's column (capped at 255) */
 	char name[256];
 };
 
@@ -119,18 +121,30 @@ static int date_mjd(const char *y, const char *d, int *mjd)
 	return 0;
 }
 
-/* Grow *v (cap rows of `width` doubles) to hold row n. */
-static int grow(double **v, size_t *cap, size_t n, size_t width)
+/* Grow *v (cap rows of `width` doubles) to hold row n; with line and col
+ * (SOLFSMY), also the rows' line numbers and the fields' columns. */
+static int grow(double **v, size_t *cap, size_t n, size_t width, int **line, unsigned char **col)
 {
 	if (n < *cap)
 		return 0;
-	size_t nc, bytes;
-	if (!umb_mul_size(*cap ? *cap : 512, 2, &nc) || !umb_mul3_size(nc, width, sizeof(double), &bytes))
+	size_t nc, bytes, lbytes, cbytes;
+	if (!umb_mul_size(*cap ? *cap : 512, 2, &nc) || !umb_mul3_size(nc, width, sizeof(double), &bytes) ||
+	    !umb_mul_size(nc, sizeof(int), &lbytes) || !umb_mul_size(nc, width, &cbytes))
 		return -1;
 	double *q = realloc(*v, bytes);
 	if (!q)
 		return -1;
 	*v = q;
+	if (line) {
+		int *l = realloc(*line, lbytes);
+		if (!l)
+			return -1;
+		*line = l;
+		unsigned char *c = realloc(*col, cbytes);
+		if (!c)
+			return -1;
+		*col = c;
+	}
 	*cap = nc;
 	return 0;
 }
@@ -210,19 +224,28 @@ enum umb_status umb_jb2008_sol_parse(const char *text, const char *name, struct 
 		}
 		if ((st = check_day(name, lineno, sol->n, sol->mjd0, mjd, err)))
 			goto fail;
-		if (grow(&sol->v, &cap, sol->n, SOL_NIDX)) {
+		if (grow(&sol->v, &cap, sol->n, SOL_NIDX, &sol->line, &sol->col)) {
 			st = umb_err_set(err, UMB_ERR_NOMEM, "%s: out of memory", name);
 			goto fail;
 		}
 		for (int k = 0; k < SOL_NIDX; k++) {
 			double v;
-			if (!number(f[3 + k], &v) || v < 0 || v > 2000) {
-				st = umb_err_set(err, UMB_ERR_PARSE, "%s:%d: %s '%s' is not a number of 0..2000 sfu", name,
-						 lineno, what[k], f[3 + k]);
+			long col = (long)(f[3 + k] - line) + 1;
+			if (!number(f[3 + k], &v)) {
+				st = umb_err_set(err, UMB_ERR_PARSE, "%s:%d:%ld: %s (field %d) '%s' is not a number", name,
+						 lineno, col, what[k], 4 + k, f[3 + k]);
+				goto fail;
+			}
+			if (v != 0.0 && !(v >= UMB_JB2008_INDEX_MIN_SFU && v <= UMB_JB2008_INDEX_MAX_SFU)) {
+				st = umb_err_set(err, UMB_ERR_PARSE, "%s:%d:%ld: %s (field %d) = %s sfu is outside "
+						 "JB2008's %g .. %g sfu (0.0 marks a missing value)", name, lineno, col,
+						 what[k], 4 + k, f[3 + k], UMB_JB2008_INDEX_MIN_SFU, UMB_JB2008_INDEX_MAX_SFU);
 				goto fail;
 			}
 			sol->v[sol->n * SOL_NIDX + (size_t)k] = v;
+			sol->col[sol->n * SOL_NIDX + (size_t)k] = (unsigned char)(col > 255 ? 255 : col);
 		}
+		sol->line[sol->n] = lineno;
 		if (sol->n == 0)
 			sol->mjd0 = mjd;
 		sol->n++;
@@ -276,15 +299,17 @@ enum umb_status umb_jb2008_dtc_parse(const char *text, const char *name, struct 
 		}
 		if ((st = check_day(name, lineno, dtc->n, dtc->mjd0, mjd, err)))
 			goto fail;
-		if (grow(&dtc->v, &cap, dtc->n, 24)) {
+		if (grow(&dtc->v, &cap, dtc->n, 24, NULL, NULL)) {
 			st = umb_err_set(err, UMB_ERR_NOMEM, "%s: out of memory", name);
 			goto fail;
 		}
 		for (int h = 0; h < 24; h++) {
 			double v;
-			if (!number(f[3 + h], &v) || v != floor(v) || fabs(v) > 5000) {
-				st = umb_err_set(err, UMB_ERR_PARSE, "%s:%d: dTc of hour %02d '%s' is not a whole number "
-						 "of K within +-5000", name, lineno, h, f[3 + h]);
+			if (!number(f[3 + h], &v) || v != floor(v) || v < UMB_JB2008_DTC_MIN_K || v > UMB_JB2008_DTC_MAX_K) {
+				st = umb_err_set(err, UMB_ERR_PARSE, "%s:%d:%ld: dTc of hour %02d (field %d) '%s' is not a "
+						 "whole number of K within JB2008's %g .. %g K", name, lineno,
+						 (long)(f[3 + h] - line) + 1, h, 4 + h, f[3 + h], UMB_JB2008_DTC_MIN_K,
+						 UMB_JB2008_DTC_MAX_K);
 				goto fail;
 			}
 			dtc->v[dtc->n * 24 + (size_t)h] = v;
@@ -337,6 +362,8 @@ void umb_jb2008_sol_free(struct umb_jb2008_sol *sol)
 	if (!sol)
 		return;
 	free(sol->v);
+	free(sol->line);
+	free(sol->col);
 	free(sol);
 }
 
@@ -400,9 +427,21 @@ enum umb_status umb_jb2008_indices_at(const struct umb_jb2008_sol *sol, const st
 		int need = iday - lag[k].lag;
 		if (need < sol->mjd0 || need >= sol->mjd0 + (int)sol->n)
 			return out_of_span(sol->name, lag[k].what, need, sol->mjd0, sol->mjd0 + (int)sol->n, err);
-		const double *row = sol->v + (size_t)(need - sol->mjd0) * SOL_NIDX;
-		v[2 * k] = row[2 * k];
-		v[2 * k + 1] = row[2 * k + 1];
+		size_t r = (size_t)(need - sol->mjd0);
+		const double *row = sol->v + r * SOL_NIDX;
+		for (int j = 2 * k; j < 2 * k + 2; j++) {
+			if (row[j] == 0.0) {
+				static const char *const what[SOL_NIDX] = { "F10", "F81c", "S10", "S81c", "M10", "M81c",
+									    "Y10", "Y81c" };
+				char a[32];
+				day_name(need, a, sizeof a);
+				return umb_err_set(err, UMB_ERR_RANGE, "%s:%d:%d: %s of day %s (for %s) is 0.0, SET's mark "
+						   "of a missing value (this file gives no JB2008 density for the epoch)",
+						   sol->name, sol->line[r], sol->col[r * SOL_NIDX + (size_t)j], what[j], a,
+						   lag[k].what);
+			}
+			v[j] = row[j];
+		}
 	}
 	if (dtc) {
 		/* hour h holds at h:00 UT; linear in between */

@@ -34,6 +34,19 @@ extern "C" {
 #define UMB_JB2008_LAG_M10_DAYS 2
 #define UMB_JB2008_LAG_Y10_DAYS 5
 
+/* Valid ranges of the inputs.  Solar indices (F10, S10, M10, Y10 and their
+ * 81-day means): 40 .. 400 sfu.  SET's data release 8_1_0 (1997-2025) spans
+ * 52 .. 336 sfu (Y10 52, F10 64 .. 336); JB2008 was fitted to 1997-2007
+ * (F10 up to ~300); 40 and 400 leave room for quieter and stronger cycles
+ * without accepting the 0.0 that marks a missing value in SET's files (303
+ * days of S81c in 1998) or a misplaced column.  dTc: 0 .. 1000 K (the files
+ * hold 0 .. 579 K, the 2003 and 2024 storms included; the Dst-driven dTc is
+ * not negative). */
+#define UMB_JB2008_INDEX_MIN_SFU 40.0
+#define UMB_JB2008_INDEX_MAX_SFU 400.0
+#define UMB_JB2008_DTC_MIN_K 0.0
+#define UMB_JB2008_DTC_MAX_K 1000.0
+
 /* The inputs of the JB2008 density function for one epoch (sfu, K). */
 struct umb_jb2008_indices {
 	double f10, f10b;   /* F10.7 and its 81-day centred mean, day - 1 */
@@ -43,16 +56,24 @@ struct umb_jb2008_indices {
 	double dtc_K;       /* dTc (K), interpolated between the hourly values */
 };
 
+/* Check every index against the ranges above.  Returns UMB_ERR_INVALID with
+ * the index named ("F10 = 500 sfu is outside JB2008's 40 .. 400 sfu") and
+ * *which (if not NULL) = 0..8 in the order f10, f10b, s10, s10b, m10, m10b,
+ * y10, y10b, dtc_K; UMB_OK otherwise. */
+enum umb_status umb_jb2008_indices_check(const struct umb_jb2008_indices *ix, int *which, struct umb_err *err);
+
 /* One loaded SOLFSMY.TXT (consecutive days). */
 struct umb_jb2008_sol;
 /* One loaded DTCFILE.TXT (consecutive days). */
 struct umb_jb2008_dtc;
 
 /* Load SOLFSMY.TXT.  Returns UMB_ERR_IO (cannot read), UMB_ERR_PARSE with
- * "path:line: ..." for a short or malformed row (a field missing or not a
- * number, a negative or absurd index, a day-of-year or Julian day that
- * disagrees with the date, days not consecutive) or a file without rows.
- * *out untouched on failure. */
+ * "path:line:column: ..." for a short or malformed row (a field missing or
+ * not a number, an index outside UMB_JB2008_INDEX_MIN_SFU ..
+ * UMB_JB2008_INDEX_MAX_SFU, a day-of-year or Julian day that disagrees with
+ * the date, days not consecutive) or a file without rows.  An index of
+ * exactly 0.0 is SET's mark of a missing value: loaded, and refused by
+ * umb_jb2008_indices_at when an epoch needs it.  *out untouched on failure. */
 enum umb_status umb_jb2008_sol_load(const char *path, struct umb_jb2008_sol **out, struct umb_err *err);
 /* The same from text in memory (name used in messages). */
 enum umb_status umb_jb2008_sol_parse(const char *text, const char *name, struct umb_jb2008_sol **out,
@@ -60,7 +81,8 @@ enum umb_status umb_jb2008_sol_parse(const char *text, const char *name, struct 
 void umb_jb2008_sol_free(struct umb_jb2008_sol *sol);
 
 /* Load DTCFILE.TXT; errors as umb_jb2008_sol_load (rows need "DTC", year,
- * day and 24 whole numbers of K). */
+ * day and 24 whole numbers of K within UMB_JB2008_DTC_MIN_K ..
+ * UMB_JB2008_DTC_MAX_K). */
 enum umb_status umb_jb2008_dtc_load(const char *path, struct umb_jb2008_dtc **out, struct umb_err *err);
 enum umb_status umb_jb2008_dtc_parse(const char *text, const char *name, struct umb_jb2008_dtc **out,
 				     struct umb_err *err);
@@ -74,7 +96,8 @@ void umb_jb2008_dtc_span(const struct umb_jb2008_dtc *dtc, int *mjd_first, int *
 /* Indices at mjd_utc (MJD, UTC) with the lags applied.  dtc may be NULL:
  * then out->dtc_K is left as given.  Returns UMB_ERR_RANGE naming the file
  * and the day needed when a lagged day or an hourly value is outside the
- * files' span (dTc after 23 UT of the last day needs the next day);
+ * files' span (dTc after 23 UT of the last day needs the next day), and
+ * "path:line:column: ... missing" when a needed index is SET's 0.0;
  * UMB_ERR_INVALID for NULL or a non-finite epoch.  out untouched on failure. */
 enum umb_status umb_jb2008_indices_at(const struct umb_jb2008_sol *sol, const struct umb_jb2008_dtc *dtc,
 				      double mjd_utc, struct umb_jb2008_indices *out, struct umb_err *err);
@@ -126,7 +149,8 @@ struct umb_jb2008_out {
 
 /* Density, temperatures at one point for the given indices (dtc_K included).
  * Returns UMB_ERR_RANGE for a height outside the range, UMB_ERR_INVALID for
- * NULL, non-finite or negative indices (message names the input).  No
+ * NULL, non-finite inputs or indices outside their ranges
+ * (umb_jb2008_indices_check; the message names the input).  No
  * allocation; thread-safe.  out untouched on failure. */
 enum umb_status umb_jb2008_eval(const struct umb_jb2008_point *p, const struct umb_jb2008_indices *ix,
 				struct umb_jb2008_out *out, struct umb_err *err);
