@@ -708,7 +708,8 @@ static enum umb_status build_controller(const struct scenario *sc, const char *n
 	} else if (strcmp(law, "none")) {
 		struct umb_ctrl_builtin *b = &run->builtin[i];
 		b->law = !strcmp(law, "rate-damping") ? UMB_CTRL_RATE_DAMP :
-			 !strcmp(law, "b-dot") ? UMB_CTRL_BDOT : UMB_CTRL_QUAT_PD;
+			 !strcmp(law, "b-dot") ? UMB_CTRL_BDOT :
+			 !strcmp(law, "magnetic-gg") ? UMB_CTRL_MAG_GG : UMB_CTRL_QUAT_PD;
 		b->kbdot_Am2_s_T = scenario_double(sc, "controller", name, "kbdot_Am2_s_T");
 		b->kp_Nm = scenario_double(sc, "controller", name, "kp_Nm");
 		b->kd_Nms = scenario_double(sc, "controller", name, "kd_Nms");
@@ -723,6 +724,31 @@ static enum umb_status build_controller(const struct scenario *sc, const char *n
 			goto out;
 		}
 		b->wheel_null_gain_1_s = scenario_double(sc, "controller", name, "wheel_null_gain_1_s");
+		if (b->law == UMB_CTRL_MAG_GG) {
+			char *dir = scenario_string(sc, "controller", name, "gg_direction");
+			scenario_doubles(sc, "controller", name, "gg_axis_b", b->gg_axis_b, 3);
+			b->gg_dir = !strcmp(dir, "zenith") ? UMB_CTRL_GG_ZENITH :
+				    !strcmp(dir, "nadir") ? UMB_CTRL_GG_NADIR : UMB_CTRL_GG_NEAREST;
+			g_free(dir);
+			b->gg_kp_1_s2 = scenario_double(sc, "controller", name, "gg_kp_1_s2");
+			b->gg_kd_1_s = scenario_double(sc, "controller", name, "gg_kd_1_s");
+			b->gg_switch_rate_rad_s = scenario_double(sc, "controller", name, "gg_switch_rate_rad_s");
+			b->gg_max_dipole_Am2 = scenario_double(sc, "controller", name, "gg_max_dipole_Am2");
+			if (!(umb_v3_norm(b->gg_axis_b) > 0)) {
+				char *g = *name ? g_strdup_printf("controller %s", name) : g_strdup("controller");
+				st = umb_err_set(err, UMB_ERR_INVALID, "%s: [%s] gg_axis_b: must not be zero", sc->path, g);
+				g_free(g);
+				goto out;
+			}
+			if (!scenario_has_group(sc, "magnetorquer", name) &&
+			    !(scenario_double(sc, "spacecraft", name, "mtq_max_Am2") > 0)) {
+				char *g = *name ? g_strdup_printf("controller %s", name) : g_strdup("controller");
+				st = umb_err_set(err, UMB_ERR_INVALID, "%s: [%s] law = magnetic-gg: needs magnetorquers "
+						 "([magnetorquer] or [spacecraft] mtq_max_Am2)", sc->path, g);
+				g_free(g);
+				goto out;
+			}
+		}
 		cfg->ctrl = umb_ctrl_builtin_step;
 		cfg->ctrl_state = b;
 	}

@@ -149,6 +149,115 @@ static void track_target(const struct umb_ctrl_input *in, const double dq[4], do
 	umb_m3_mul_v3(ff, in->inertia_b, dw_r);
 }
 
+/* B-dot: m = -k dB/dt from the field of the previous step (kept in the caller's struct). */
+static void bdot_step(struct umb_ctrl_builtin *m, const struct umb_ctrl_input *in, double dipole_Am2[3], int command)
+{
+	if (command && m->have_prev && in->dt_s > 0)
+		for (int i = 0; i < 3; i++)
+			dipole_Am2[i] = -m->kbdot_Am2_s_T * (in->b_b_T[i] - m->b_prev_T[i]) / in->dt_s;
+	umb_v3_copy(m->b_prev_T, in->b_b_T);
+	m->have_prev = 1;
+}
+
+/* The dipole m (normal to B) whose torque m x B gives the angular acceleration
+ * closest to alpha: least squares of |I^-1 (m x B) - alpha| over m.  With
+ * S = [B x] the torque is -S m, so (W S)' (W S) m = -(W S)' alpha, W = I^-1; the
+ * normal matrix is singular along B and lam B B' / |B|^2 fixes m . B = 0.  For
+ * I = 1 this is the cross-product law m = (B x I alpha) / |B|^2; for a boom
+ * (I_z << I_x) it keeps the torque the projection leaves about the boom (which
+ * would spin the small inertia up) out.  Returns 0 if I or the system is singular. */
+static int inertia_weighted_dipole(const double inertia_b[3][3], const double b[3], const double alpha[3],
+				   double m[3])
+{
+	double s[3][3] = { { 0, -b[2], b[1] }, { b[2], 0, -b[0] }, { -b[1], b[0], 0 } };
+	double ws[3][3], col[3], x[3], a[3][3], rhs[3], b2 = umb_v3_dot(b, b), tr = 0;
+	for (int j = 0; j < 3; j++) {
+		for (int i = 0; i < 3; i++)
+			col[i] = s[i][j];
+		if (!solve3(inertia_b, col, x))
+			return 0;
+		for (int i = 0; i < 3; i++)
+			ws[i][j] = x[i];
+	}
+	for (int i = 0; i < 3; i++) {
+		rhs[i] = 0;
+		for (int j = 0; j < 3; j++) {
+			a[i][j] = 0;
+			for (int k = 0; k < 3; k++)
+				a[i][j] += ws[k][i] * ws[k][j];
+		}
+		for (int k = 0; k < 3; k++)
+			rhs[i] -= ws[k][i] * alpha[k];
+		tr += a[i][i];
+	}
+	for (int i = 0; i < 3; i++)
+		for (int j = 0; j < 3; j++)
+			a[i][j] += 0.5 * tr * b[i] * b[j] / b2;
+	return solve3(a, rhs, m);
+}
+
+/* Magnetic pointing with gravity-gradient stabilisation (UMB_CTRL_MAG_GG, see
+ * umbra/controller.h): B-dot while the rate relative to the orbit frame is high,
+ * then the cross-product projection of an inertia-scaled PD demand that holds the
+ * boom on the local vertical and damps the librations. */
+static void mag_gg_step(struct umb_ctrl_builtin *c, const struct umb_ctrl_input *in, struct umb_ctrl_output *out)
+{
+	double dcm_bi[3][3], up_b[3], h_i[3], w_o_b[3], w_r[3], a_b[3], d_b[3], e[3], tau[3], t[3];
+	const double *r = in->r_i_m, *b = in->b_b_T;
+	double r2 = umb_v3_dot(r, r), b2 = umb_v3_dot(b, b), rate;
+
+	if (!(r2 > 0) || !in->q_valid) {
+		c->gg_pointing = 0;
+		bdot_step(c, in, out->mtq_dipole_Am2, 1);
+		return;
+	}
+	umb_q_to_dcm(dcm_bi, in->q_bi_meas);
+	umb_m3_mul_v3(up_b, dcm_bi, r);
+	umb_v3_scale(up_b, up_b, 1 / sqrt(r2));
+	/* the orbit frame turns at (r x v) / |r|^2 */
+	umb_v3_cross(h_i, r, in->v_i_m_s);
+	umb_v3_scale(h_i, h_i, 1 / r2);
+	umb_m3_mul_v3(w_o_b, dcm_bi, h_i);
+	umb_v3_sub(w_r, in->w_b_meas_rad_s, w_o_b);
+	if (umb_v3_norm(c->gg_axis_b) > 0)
+		umb_v3_normalize(a_b, c->gg_axis_b);
+	else
+		umb_v3_set(a_b, 0, 0, 1);
+	/* the switch looks at the boom axis' turn relative to the orbit frame, |a x w_r|: a
+	 * spin about the boom (small inertia, no gravity-gradient stiffness) does not keep
+	 * the law in B-dot */
+	umb_v3_cross(e, a_b, w_r);
+	rate = umb_v3_norm(e);
+	if (!c->gg_pointing && rate < c->gg_switch_rate_rad_s) {
+		c->gg_pointing = 1;
+		c->gg_sign = c->gg_dir == UMB_CTRL_GG_ZENITH ? 1.0 :
+			     c->gg_dir == UMB_CTRL_GG_NADIR ? -1.0 :
+			     (umb_v3_dot(a_b, up_b) >= 0 ? 1.0 : -1.0);
+	} else if (c->gg_pointing && rate > 2 * c->gg_switch_rate_rad_s)
+		c->gg_pointing = 0;
+	/* the field's history is kept while pointing, so B-dot resumes with a fresh difference */
+	bdot_step(c, in, out->mtq_dipole_Am2, !c->gg_pointing);
+	if (!c->gg_pointing || !(b2 > 0))
+		return;
+	umb_v3_scale(d_b, up_b, c->gg_sign);
+	/* a x d: the axis of the rotation that turns a onto d, its length the sine of the angle */
+	umb_v3_cross(e, a_b, d_b);
+	for (int i = 0; i < 3; i++)
+		tau[i] = c->gg_kp_1_s2 * e[i] - c->gg_kd_1_s * w_r[i];
+	if (!inertia_weighted_dipole(in->inertia_b, b, tau, out->mtq_dipole_Am2)) {
+		/* no usable inertia: the plain cross-product law m = (B x T) / |B|^2 */
+		umb_m3_mul_v3(t, in->inertia_b, tau);
+		umb_v3_cross(out->mtq_dipole_Am2, b, t);
+		umb_v3_scale(out->mtq_dipole_Am2, out->mtq_dipole_Am2, 1 / b2);
+	}
+	if (c->gg_max_dipole_Am2 > 0) {
+		double big = fmax(fabs(out->mtq_dipole_Am2[0]), fmax(fabs(out->mtq_dipole_Am2[1]),
+								      fabs(out->mtq_dipole_Am2[2])));
+		if (big > c->gg_max_dipole_Am2)
+			umb_v3_scale(out->mtq_dipole_Am2, out->mtq_dipole_Am2, c->gg_max_dipole_Am2 / big);
+	}
+}
+
 int umb_ctrl_builtin_step(void *state, const struct umb_ctrl_input *in,
 			  struct umb_ctrl_output *out)
 {
@@ -163,16 +272,13 @@ int umb_ctrl_builtin_step(void *state, const struct umb_ctrl_input *in,
 	case UMB_CTRL_RATE_DAMP:
 		umb_v3_scale(t, w, -c->kd_Nms);
 		break;
-	case UMB_CTRL_BDOT: {
+	case UMB_CTRL_BDOT:
 		/* the builtin's state is the caller's struct: it keeps the last field */
-		struct umb_ctrl_builtin *m = state;
-		if (m->have_prev && in->dt_s > 0)
-			for (int i = 0; i < 3; i++)
-				out->mtq_dipole_Am2[i] = -c->kbdot_Am2_s_T * (in->b_b_T[i] - m->b_prev_T[i]) / in->dt_s;
-		umb_v3_copy(m->b_prev_T, in->b_b_T);
-		m->have_prev = 1;
+		bdot_step(state, in, out->mtq_dipole_Am2, 1);
 		return 0;
-	}
+	case UMB_CTRL_MAG_GG:
+		mag_gg_step(state, in, out);
+		return 0;
 	case UMB_CTRL_QUAT_PD: {
 		/* error quaternion dq = q_meas (x) conj(q_target) maps target axes
 		 * to body axes; its vector part is half the rotation vector */

@@ -78,6 +78,24 @@ enum umb_ctrl_law {
 			      * (the cross-product law, Camillo & Markley 1980) */
 	UMB_CTRL_BDOT,       /* magnetorquer dipole m = -k dB/dt (Stickler & Alfriend 1976), dB/dt by
 			      * the difference of two measured fields one step apart */
+	UMB_CTRL_MAG_GG,     /* magnetic pointing with gravity-gradient stabilisation: B-dot until the
+			      * rate relative to the orbit frame (LVLH) |w_r| = |w - w_o| falls below
+			      * gg_switch_rate_rad_s (|a x w_r|: a spin about the boom does not count;
+			      * back to B-dot above twice that), then magnetic pointing on the demand
+			      * T = I (kp (a x d) - kd w_r): a the boom axis (body), d the local zenith
+			      * or nadir (body, from r_i and the measured attitude), w_o = (r x v) / |r|^2
+			      * the orbit frame's rate.  The dipole m (normal to B) is the least-squares
+			      * fit of the angular acceleration I^-1 (m x B) to I^-1 T: for an isotropic
+			      * inertia the cross-product law m = (B x T) / |B|^2 (Wisniewski 1996;
+			      * Camillo & Markley 1980).  It is scaled as a whole so no axis exceeds
+			      * gg_max_dipole_Am2 */
+};
+
+/* gg_direction of UMB_CTRL_MAG_GG: where the boom axis is pointed */
+enum umb_ctrl_gg_dir {
+	UMB_CTRL_GG_NEAREST = 0, /* zenith or nadir, whichever is nearer at the switch */
+	UMB_CTRL_GG_ZENITH,
+	UMB_CTRL_GG_NADIR,
 };
 
 struct umb_ctrl_builtin {
@@ -92,6 +110,16 @@ struct umb_ctrl_builtin {
 	double unload_k_1_s;  /* quaternion-pd: magnetic momentum unloading gain k (1/s), 0: off */
 	/* null-space momentum management of more than three wheels (1/s, 0: off) */
 	double wheel_null_gain_1_s;
+	/* magnetic-gg (UMB_CTRL_MAG_GG) parameters */
+	double gg_axis_b[3];          /* boom axis (body; normalised; zero: +z) */
+	enum umb_ctrl_gg_dir gg_dir;
+	double gg_kp_1_s2;            /* pointing gain per unit inertia (rad/s^2 per unit sin) */
+	double gg_kd_1_s;             /* libration damping gain per unit inertia (1/s) */
+	double gg_switch_rate_rad_s;  /* B-dot -> pointing below this |w - w_o| */
+	double gg_max_dipole_Am2;     /* largest dipole per axis (0: no limit) */
+	/* magnetic-gg state (zero-initialised): 1 while pointing, the sign of d (+1 zenith) */
+	int gg_pointing;
+	double gg_sign;
 };
 
 /* umb_ctrl_step_fn for a struct umb_ctrl_builtin passed as state.  Body
