@@ -14,6 +14,7 @@
 #include "umbra/ephem.h"
 #include "umbra/harris_priester.h"
 #include "umbra/hwm14.h"
+#include "umbra/hwm93.h"
 #include "umbra/orbit.h"
 #include "umbra/sha256.h"
 #include "umbra/tsyganenko.h"
@@ -214,10 +215,12 @@ static char *default_data_path(const char *rel)
 /* winds = hwm14: HWM14 at the step's UTC day of year and time of day; DWM07's
  * 3-hour ap from the space-weather file (coverage checked before the run),
  * else the scenario's ap. */
-static int wind_cb(void *ctx, const struct umb_sim_atmos_in *in, double ne[2])
+/* The step's UTC day of year, time of day and MJD day from the epoch's (the
+ * calendar only when the run has left the epoch's year). */
+static int wind_step_day(const struct sim_wind *w, const struct umb_sim_atmos_in *in, int *doy_out,
+			 double *sec_out, int *mjd_day_out)
 {
-	const struct sim_wind *w = ctx;
-	double s = w->sec0 + in->t_s, days = floor(s / UMB_DAY_S), sec = s - days * UMB_DAY_S, ap = w->ap;
+	double s = w->sec0 + in->t_s, days = floor(s / UMB_DAY_S), sec = s - days * UMB_DAY_S;
 	int doy = w->doy0 + (int)days, mjd_day = w->mjd_day0 + (int)days;
 	if (doy < 1 || doy > w->year_days) { /* another year: the calendar */
 		struct umb_time t = *in->epoch;
@@ -227,6 +230,19 @@ static int wind_cb(void *ctx, const struct umb_sim_atmos_in *in, double ne[2])
 		mjd = t.utc[0] - UMB_MJD_OFFSET + t.utc[1];
 		mjd_day = (int)floor(mjd);
 	}
+	*doy_out = doy;
+	*sec_out = sec;
+	*mjd_day_out = mjd_day;
+	return 0;
+}
+
+static int wind_cb(void *ctx, const struct umb_sim_atmos_in *in, double ne[2])
+{
+	const struct sim_wind *w = ctx;
+	double sec, ap = w->ap;
+	int doy, mjd_day;
+	if (wind_step_day(w, in, &doy, &sec, &mjd_day))
+		return 1;
 	if (w->sw) {
 		struct umb_sw_day d;
 		int slot = (int)floor(sec / (UMB_DAY_S / 8));
@@ -243,15 +259,75 @@ static int wind_cb(void *ctx, const struct umb_sim_atmos_in *in, double ne[2])
 	return 0;
 }
 
+/* winds = hwm93: HWM93 at the step's UTC day of year, time of day and
+ * geodetic point, local solar time = UT + lon/15; F10.7 (previous day),
+ * its 81-day mean and the daily Ap as the atmosphere's: the space-weather
+ * file's at the step, else the scenario's f107_sfu, f107a_sfu, ap.  Above
+ * the model's altitude limit the wind is the limit's (the exospheric wind). */
+static int wind93_cb(void *ctx, const struct umb_sim_atmos_in *in, double ne[2])
+{
+	const struct sim_wind *w = ctx;
+	const struct sim_atmos *a = w->atmos;
+	int doy, mjd_day;
+	double sec;
+	if (wind_step_day(w, in, &doy, &sec, &mjd_day))
+		return 1;
+	double f107 = a->f107, f107a = a->f107a, ap = a->ap;
+	if (a->sw) {
+		struct umb_sw_msis sw;
+		if (umb_sw_msis_inputs(a->sw, a->mjd_utc0 + in->t_s / 86400.0, &sw, NULL))
+			return 1;
+		f107 = sw.f107;
+		f107a = sw.f107a;
+		ap = sw.ap;
+	}
+	double alt = fmin(fmax(in->alt_m / 1000.0, 0.0), UMB_HWM93_ALT_MAX_KM), lon = in->lon_rad / DEG;
+	struct umb_hwm93_in hi = { doy, sec, alt, in->lat_rad / DEG, lon, sec / 3600.0 + lon / 15.0, f107a, f107, ap };
+	if (umb_hwm93_check(&hi, NULL))
+		return 1;
+	struct umb_hwm93_out o;
+	umb_hwm93_wind(w->hwm93, &hi, &o);
+	ne[0] = o.meridional_m_s;
+	ne[1] = o.zonal_m_s;
+	return 0;
+}
+
+/* The epoch's day of year, time of day, year length and MJD day for wind_step_day. */
+static enum umb_status wind_epoch_day(struct sim_run *run, struct umb_err *err)
+{
+	struct umb_utc_cal cal;
+	double jan1, next;
+	enum umb_status st;
+	if ((st = umb_time_doy(&run->field.epoch, &run->wind.doy0, &run->wind.sec0, err)) ||
+	    (st = umb_time_to_utc(&run->field.epoch, &cal, err)) ||
+	    (st = umb_mjd_from_cal(cal.year, 1, 1, &jan1, err)) ||
+	    (st = umb_mjd_from_cal(cal.year + 1, 1, 1, &next, err)))
+		return st;
+	run->wind.year_days = (int)lround(next - jan1);
+	run->wind.mjd_day0 = (int)lround(jan1) + run->wind.doy0 - 1;
+	return UMB_OK;
+}
+
 static enum umb_status build_winds(const struct scenario *sc, struct sim_run *run, struct umb_err *err)
 {
 	char *s = scenario_string(sc, "environment", "", "winds");
 	int hwm14 = !strcmp(s, "hwm14"), hwm93 = !strcmp(s, "hwm93");
 	g_free(s);
-	if (hwm93)
-		return umb_err_set(err, UMB_ERR_UNSUPPORTED,
-				   "%s: [environment] winds = hwm93: HWM93 is not implemented yet (use hwm14 or none)",
-				   sc->path);
+	if (hwm93) {
+		char *p = default_data_path("atmosphere/hwm/hwm93_coefficients.txt");
+		enum umb_status st = umb_hwm93_load(p, &run->wind.hwm93, err);
+		g_free(p);
+		if (st) {
+			umb_err_prefix(err, "%s: [environment] winds = hwm93: ", sc->path);
+			return st;
+		}
+		run->wind.atmos = &run->atmos;
+		if ((st = wind_epoch_day(run, err)))
+			return st;
+		run->env.wind = wind93_cb;
+		run->env.wind_ctx = &run->wind;
+		return UMB_OK;
+	}
 	if (!hwm14)
 		return UMB_OK;
 	char *q = default_data_path("atmosphere/hwm/hwm123114.bin");
@@ -266,17 +342,8 @@ static enum umb_status build_winds(const struct scenario *sc, struct sim_run *ru
 		return st;
 	}
 	run->wind.ap = scenario_double(sc, "environment", "", "ap");
-	{
-		struct umb_utc_cal cal;
-		double jan1, next;
-		if ((st = umb_time_doy(&run->field.epoch, &run->wind.doy0, &run->wind.sec0, err)) ||
-		    (st = umb_time_to_utc(&run->field.epoch, &cal, err)) ||
-		    (st = umb_mjd_from_cal(cal.year, 1, 1, &jan1, err)) ||
-		    (st = umb_mjd_from_cal(cal.year + 1, 1, 1, &next, err)))
-			return st;
-		run->wind.year_days = (int)lround(next - jan1);
-		run->wind.mjd_day0 = (int)lround(jan1) + run->wind.doy0 - 1;
-	}
+	if ((st = wind_epoch_day(run, err)))
+		return st;
 	run->wind.sw = run->atmos.sw ? run->atmos.sw : run->field.sw;
 	char *path = scenario_path(sc, "environment", "", "space_weather");
 	if (path && !run->wind.sw) {
@@ -1172,6 +1239,7 @@ void sim_run_finish(struct sim_run *run)
 	umb_igrf_free(run->field.igrf);
 	umb_sw_free(run->field.sw_own);
 	umb_hwm14_free(run->wind.hwm14);
+	umb_hwm93_free(run->wind.hwm93);
 	umb_sw_free(run->wind.sw_own);
 	umb_albedo_free(run->albedo);
 	umb_albedo_free(run->earth_ir);

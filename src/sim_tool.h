@@ -31,6 +31,8 @@ struct sim_atmos {
 /* Wind provider state ([environment] winds). */
 struct sim_wind {
 	struct umb_hwm14 *hwm14;   /* winds = hwm14, else NULL */
+	struct umb_hwm93 *hwm93;   /* winds = hwm93, else NULL */
+	const struct sim_atmos *atmos; /* hwm93: F10.7, F10.7a and daily Ap as the atmosphere's */
 	const struct umb_sw *sw;   /* 3-hourly ap for DWM07, or NULL: ap */
 	struct umb_sw *sw_own;     /* loaded here when the atmosphere and field did not */
 	double ap;                 /* fixed 3-hour ap when no space-weather file */

@@ -103,6 +103,7 @@ tool_tests = [
   'jb2008-cli',
   'hwm14-cli',
   'hwm14-sim',
+  'hwm93-sim',
   'sim-cli',
   'albedo-dspose',
   'sim-hil',

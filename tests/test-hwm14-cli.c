@@ -57,7 +57,7 @@ static void test_bad(void)
 		{ "--doy", "0", "--doy 0: outside 1..366" },
 		{ "--sec", "1e6", "--sec 1e6: outside" },
 		{ "--lon", "1x", "--lon: not a number" },
-		{ "--model", "93", "--model 93: HWM93 is not implemented yet" },
+		{ "--f107", "150", "options of --model 93" },
 		{ "--model", "07", "--model: unknown model '07'" },
 	};
 	for (size_t i = 0; i < G_N_ELEMENTS(bad); i++) {

@@ -5,8 +5,8 @@
  * flow direction v_rel in body axes), the wind being the logged wind_i; and
  * wind_i is `umbra env hwm` at the step's day, time and geodetic point,
  * rotated from north/east to GCRF.  winds = none writes the same numbers as
- * a scenario without the key, with wind_i zero; hwm93 and unknown values
- * are refused naming the key. */
+ * a scenario without the key, with wind_i zero; unknown values are refused
+ * naming the key (winds = hwm93: tests/test-hwm93-sim.c). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -283,8 +283,7 @@ static void test_new_year(void)
 
 static void test_refused(void)
 {
-	const char *bad[][2] = { { "environment.winds=hwm93", "HWM93 is not implemented yet" },
-				 { "environment.winds=hwm07", "winds" } };
+	const char *bad[][2] = { { "environment.winds=hwm07", "winds" } };
 	for (size_t i = 0; i < G_N_ELEMENTS(bad); i++) {
 		char *out = g_build_filename(tmpdir, "bad", NULL), *e = NULL;
 		const char *args[] = { "sim", SCEN, "-o", out, "--duration", "1", "--set", bad[i][0], NULL };

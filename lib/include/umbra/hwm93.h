@@ -74,8 +74,8 @@ void umb_hwm93_free(struct umb_hwm93 *m);
  * below the model's range). */
 enum umb_status umb_hwm93_check(const struct umb_hwm93_in *in, struct umb_err *err);
 
-/* The wind (GWS5).  in must have passed umb_hwm93_check (else the result is
- * NaN).  No allocation. */
+/* The wind (GWS5).  in must have passed umb_hwm93_check (outside it the
+ * result is meaningless).  No allocation, no state. */
 void umb_hwm93_wind(const struct umb_hwm93 *m, const struct umb_hwm93_in *in, struct umb_hwm93_out *out);
 
 /* Convenience: local solar time from UT and longitude (stl = ut/3600 +
