@@ -1,6 +1,7 @@
 /* Benchmark: ns per call of HWM93 (umb_hwm93_wind) in its three altitude
  * regimes (exosphere formula above 200 km, thermospheric spline 100..200 km,
- * lower-atmosphere spline below 100 km).  Prints "BENCH|<case>|<ns per call>|ns". */
+ * lower-atmosphere spline below 100 km), in process CPU time (the host is
+ * shared).  Prints "BENCH|<case>|<ns per call>|ns". */
 #include "umbra/hwm93.h"
 
 #include <stdio.h>
@@ -10,7 +11,7 @@
 static double now_s(void)
 {
 	struct timespec ts;
-	clock_gettime(CLOCK_MONOTONIC, &ts);
+	clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
 	return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
