@@ -48,7 +48,7 @@ static const struct key schema[] = {
 	{ "environment", "gravity_method", K_ENUM, 0, 0, 0, "pines", "", "pines|legendre" },
 	{ "environment", "gravity_gm_m3_s2", K_NUM, 0, 0, 1e16, "0", "m^3/s^2", "GM for files without a header (0: from the file)" },
 	{ "environment", "gravity_radius_m", K_NUM, 0, 0, 1e8, "0", "m", "reference radius for files without a header" },
-	{ "environment", "atmosphere", K_ENUM, 0, 0, 0, "nrlmsise00", "", "none|harris-priester|nrlmsise00|jb2008|auto: auto = NRLMSISE-00 below 120 km, JB2008 from 120 km (docs/physics.md, JB2008)" },
+	{ "environment", "atmosphere", K_ENUM, 0, 0, 0, "nrlmsise00", "", "none|harris-priester|nrlmsise00|jb2008|auto: auto = NRLMSISE-00 below 115 km, JB2008 above 125 km, blended in ln rho between (docs/physics.md, JB2008)" },
 	{ "environment", "winds", K_ENUM, 0, 0, 0, "none", "", "none|hwm14|hwm93: neutral winds added to the co-rotating atmosphere for drag, v_rel = v - omega x r - wind; hwm14 = HWM14 quiet winds + DWM07 disturbance winds driven by the space_weather file's 3-hourly ap, else by ap (docs/physics.md, HWM14); hwm93 = HWM93 with the atmosphere's F10.7, F10.7 81-day mean and daily Ap (the space_weather file's with nrlmsise00/auto, else f107_sfu, f107a_sfu, ap; docs/physics.md, HWM93)" },
 	{ "environment", "f107_sfu", K_NUM, 0, 0, 1000, "150", "sfu", "F10.7 of the previous day (when no space_weather file)" },
 	{ "environment", "f107a_sfu", K_NUM, 0, 0, 1000, "150", "sfu", "81-day mean F10.7" },

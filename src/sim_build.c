@@ -24,10 +24,6 @@
 
 /* ---- environment providers ------------------------------------------------ */
 
-/* atmosphere = auto: NRLMSISE-00 below this height, JB2008 from it (ECSS-E-ST-10-04C
- * recommends JB2008 above 120 km; the jump there is documented in docs/physics.md) */
-#define UMB_SIM_AUTO_SWITCH_KM 120.0
-
 /* JB2008 at the point: indices from the SET files (range checked before the run)
  * or the scenario's fixed values; above the model's top, vacuum for drag. */
 static int jb2008_rho(const struct sim_atmos *a, const struct umb_sim_atmos_in *in, double *rho)
@@ -114,13 +110,22 @@ static int density_cb(void *ctx, const struct umb_sim_atmos_in *in, double *rho)
 		 * for this century), negligible for the bulge's right ascension */
 		return umb_harris_priester_density(in->r_sun_i, in->r_i, a->hp_n, rho, &flags, NULL) != UMB_OK;
 	}
-	if (a->model == 3 || (a->model == 4 && in->alt_m >= UMB_SIM_AUTO_SWITCH_KM * 1000.0))
+	/* auto: NRLMSISE-00 below 115 km, JB2008 above 125 km, blended in ln rho
+	 * between (umb_jb2008_auto_blend) */
+	double w = a->model == 4 ? umb_jb2008_auto_weight(in->alt_m / 1000.0) : 0.0;
+	if (a->model == 3 || (a->model == 4 && w >= 1.0))
 		return jb2008_rho(a, in, rho);
 	if (a->model == 2 || a->model == 4) {
 		struct umb_sim_gas g;
+		double rho_jb;
 		if (msis_gas(a, in, &g))
 			return 1;
 		*rho = g.rho_kg_m3;
+		if (w > 0.0) {
+			if (jb2008_rho(a, in, &rho_jb))
+				return 1;
+			*rho = umb_jb2008_auto_blend(in->alt_m / 1000.0, g.rho_kg_m3, rho_jb);
+		}
 		return 0;
 	}
 	*rho = 0;

@@ -5,7 +5,8 @@
  *  - env with the test's own SOLFSMY/DTCFILE files: the lagged indices and
  *    the interpolated dTc in the JSON;
  *  - umbra sim: the density channel at t = 0 equals umbra env jb2008 at that
- *    point; auto equals jb2008 above 120 km and NRLMSISE-00 below;
+ *    point; auto equals jb2008 above 125 km, NRLMSISE-00 below 115 km and
+ *    their ln-rho blend between;
  *  - bad input: exit 2 naming the option/file:line/key, nothing on stdout or
  *    no output file. */
 #include "testutil.h"
@@ -288,7 +289,7 @@ static void test_sim(void)
 	g_free(geo);
 	g_array_free(jb, TRUE);
 	g_array_free(au, TRUE);
-	/* auto below 120 km is NRLMSISE-00: a 110 km circular orbit (decays, 120 s only) */
+	/* auto below 115 km is NRLMSISE-00: a 110 km circular orbit (decays, 120 s only) */
 	GArray *lo = run_sim("low-auto.ini", "auto", "", "6488137", 0, NULL);
 	GArray *ms = run_sim("low-msis.ini", "nrlmsise00", "", "6488137", 0, NULL);
 	g_assert_cmpuint(lo->len, ==, ms->len);
@@ -296,6 +297,25 @@ static void test_sim(void)
 		g_assert_true(g_array_index(lo, double, i) == g_array_index(ms, double, i));
 	g_array_free(lo, TRUE);
 	g_array_free(ms, TRUE);
+	/* inside the blend (115..125 km): auto = exp((1 - w) ln rho_msis + w ln rho_jb2008)
+	 * of the two models' own runs at t = 0 (same state), 1e-12 */
+	GArray *bm = run_sim("blend-msis.ini", "nrlmsise00", "", "6505000", 0, NULL);
+	GArray *bj = run_sim("blend-jb.ini", "jb2008", "", "6505000", 0, NULL);
+	GArray *ba = run_sim("blend-auto.ini", "auto", "", "6505000", 0, NULL);
+	{
+		const double *rb = &g_array_index(ba, double, 1);
+		umb_frames_gcrf_to_itrf(&t, NULL, rb, NULL, r_e, NULL);
+		g_assert_cmpint(umb_ecef_to_geodetic(r_e, &lat, &lon, &h, NULL), ==, UMB_OK);
+		double w = umb_jb2008_auto_weight(h / 1e3);
+		g_test_message("blend run: %.3f km at t = 0, weight of JB2008 %.4f", h / 1e3, w);
+		g_assert_true(w > 0.05 && w < 0.95);
+		double want = umb_jb2008_auto_blend(h / 1e3, g_array_index(bm, double, 4), g_array_index(bj, double, 4));
+		umb_assert_rel(g_array_index(ba, double, 4), want, 1e-12, "auto in the blend = the blend of the two runs");
+		g_assert_true(g_array_index(ba, double, 4) != g_array_index(bm, double, 4));
+	}
+	g_array_free(bm, TRUE);
+	g_array_free(bj, TRUE);
+	g_array_free(ba, TRUE);
 	/* bad input */
 	char *sol, *dtc;
 	own_files(&sol, &dtc, 0);

@@ -19,6 +19,7 @@
 #include "umbra/ephem.h"
 #include "umbra/frames.h"
 #include "umbra/jb2008.h"
+#include "umbra/nrlmsise.h"
 #include "umbra/time.h"
 #include "testutil.h"
 
@@ -237,6 +238,107 @@ static void test_profile(void)
 	g_assert_cmpint(n, >, 1000);
 }
 
+/* atmosphere = auto: the blend of NRLMSISE-00 and JB2008 over 115..125 km.
+ * The weight: 0 / 1 outside, 1/2 at 120 km, monotonic, flat at both ends.
+ * The density: in 12 cases (4 days / places / local times x F10 70, 150,
+ * 250 with Ap 4, 15, 50 and dTc 0, 40, 150; all JB2008 solar indices =
+ * F10) JB2008 / NRLMSISE-00 at 120 km is measured (the jump the unblended
+ * switch had), and the blended density is continuous: across 115, 120 and
+ * 125 km its ratio over +-1e-9 km is 1 within 1e-9 (the profiles' own
+ * slope moves it by ~2e-10), and on a 0.01 km grid over 114..126 km no
+ * step changes ln rho by more than the steeper model's step plus the
+ * blend's share |ln(JB/MSIS)| max(w') 0.01 km. */
+static double msis_rho(int doy, double lat, double lst, double z, double f10, double ap)
+{
+	struct umb_nrlmsise m;
+	umb_nrlmsise_init(&m);
+	struct umb_nrlmsise_input in = { 0 };
+	in.doy = doy;
+	in.ut_s = 43200;
+	in.alt_km = z;
+	in.lat_deg = lat;
+	in.lon_deg = (lst - 12.0) * 15.0;
+	in.lst_h = lst;
+	in.f107 = in.f107a = f10;
+	in.ap = ap;
+	struct umb_nrlmsise_output o;
+	g_assert_cmpint(umb_nrlmsise_eval(&m, &in, &o, NULL), ==, UMB_OK);
+	return o.rho_eff_kg_m3;
+}
+
+static double jb_rho(int doy, double lat, double lst, double z, double f10, double dtc)
+{
+	struct umb_jb2008_point p = { 60310.5 + doy - 1, 0.0, 0.2, (lst - 12.0) * G_PI / 12, lat * G_PI / 180, z };
+	struct umb_jb2008_indices ix = { f10, f10, f10, f10, f10, f10, f10, f10, dtc };
+	struct umb_jb2008_out o;
+	g_assert_cmpint(umb_jb2008_eval(&p, &ix, &o, NULL), ==, UMB_OK);
+	return o.rho_kg_m3;
+}
+
+static void test_auto_blend(void)
+{
+	g_assert_cmpfloat(umb_jb2008_auto_weight(90), ==, 0);
+	g_assert_cmpfloat(umb_jb2008_auto_weight(115), ==, 0);
+	g_assert_cmpfloat(umb_jb2008_auto_weight(120), ==, 0.5);
+	g_assert_cmpfloat(umb_jb2008_auto_weight(125), ==, 1);
+	g_assert_cmpfloat(umb_jb2008_auto_weight(400), ==, 1);
+	double prev = 0;
+	for (double z = 114; z <= 126; z += 0.01) {
+		double w = umb_jb2008_auto_weight(z);
+		g_assert_true(w >= prev && w >= 0 && w <= 1);
+		prev = w;
+	}
+	/* flat at the ends: w(115 + h) = 3 (h/10)^2 - ... ~ 3e-8 for h = 1e-3 */
+	g_assert_true(umb_jb2008_auto_weight(115.001) < 4e-8 && 1 - umb_jb2008_auto_weight(124.999) < 4e-8);
+	g_assert_true(umb_jb2008_auto_blend(110, 2.0, 3.0) == 2.0 && umb_jb2008_auto_blend(130, 2.0, 3.0) == 3.0);
+	umb_assert_rel(umb_jb2008_auto_blend(120, 2.0, 8.0), 4.0, 1e-15, "geometric mean at 120 km");
+
+	static const int doys[4] = { 15, 100, 200, 300 };
+	static const double lats[4] = { -60, 0, 35, 75 }, lsts[4] = { 3, 9, 15, 21 };
+	static const double f10s[3] = { 70, 150, 250 }, aps[3] = { 4, 15, 50 }, dtcs[3] = { 0, 40, 150 };
+	double ratio_min = INFINITY, ratio_max = 0, worst_jump = 0, worst_step = 0;
+	for (int c = 0; c < 4; c++)
+		for (int a = 0; a < 3; a++) {
+			double r = jb_rho(doys[c], lats[c], lsts[c], 120, f10s[a], dtcs[a]) /
+				   msis_rho(doys[c], lats[c], lsts[c], 120, f10s[a], aps[a]);
+			ratio_min = fmin(ratio_min, r);
+			ratio_max = fmax(ratio_max, r);
+			const double seams[3] = { 115, 120, 125 };
+			for (int k = 0; k < 3; k++) {
+				double z = seams[k], h = 1e-9;
+				double lo = umb_jb2008_auto_blend(z - h, msis_rho(doys[c], lats[c], lsts[c], z - h, f10s[a], aps[a]),
+								  jb_rho(doys[c], lats[c], lsts[c], z - h, f10s[a], dtcs[a]));
+				double hi = umb_jb2008_auto_blend(z + h, msis_rho(doys[c], lats[c], lsts[c], z + h, f10s[a], aps[a]),
+								  jb_rho(doys[c], lats[c], lsts[c], z + h, f10s[a], dtcs[a]));
+				worst_jump = fmax(worst_jump, fabs(hi / lo - 1));
+				if (!(fabs(hi / lo - 1) <= 1e-9))
+					g_error("auto density jumps by %.3g at %g km (case %d, F10 %g)", hi / lo - 1, z, c, f10s[a]);
+			}
+			double pm = 0, pj = 0, pb = 0;
+			for (int i = 0; i <= 1200; i++) {
+				double z = 114 + 0.01 * i;
+				double m = log(msis_rho(doys[c], lats[c], lsts[c], z, f10s[a], aps[a]));
+				double j = log(jb_rho(doys[c], lats[c], lsts[c], z, f10s[a], dtcs[a]));
+				double b = log(umb_jb2008_auto_blend(z, exp(m), exp(j)));
+				if (i > 0) {
+					/* max w' = 1.5 / 10 km */
+					double bound = fmax(fabs(m - pm), fabs(j - pj)) +
+						       fmax(fabs(j - m), fabs(pj - pm)) * 0.15 * 0.01 + 1e-12;
+					worst_step = fmax(worst_step, fabs(b - pb) / bound);
+					if (!(fabs(b - pb) <= bound))
+						g_error("auto: ln rho steps by %.3g at %g km (bound %.3g)", b - pb, z, bound);
+				}
+				pm = m;
+				pj = j;
+				pb = b;
+			}
+		}
+	g_test_message("auto: JB2008 / NRLMSISE-00 at 120 km %.3f .. %.3f (the jump without the blend); "
+		       "blended: jump %.2e, worst grid step %.3f of its bound", ratio_min, ratio_max, worst_jump, worst_step);
+	g_test_message("VALIDATION|atmosphere = auto, continuity of the NRLMSISE-00/JB2008 blend|density ratio over +-1e-9 km at 115, 120, 125 km (12 solar/geomagnetic cases)|36|%.2e|1e-09|rel",
+		       worst_jump);
+}
+
 static void test_errors(void)
 {
 	struct umb_jb2008_point p = { 60310.0, 0.0, 0.2, 0.0, 0.0, 89.0 };
@@ -269,6 +371,7 @@ int main(int argc, char **argv)
 	g_test_add_func("/jb2008/legacy", test_legacy);
 	g_test_add_func("/jb2008/direct-91km", test_direct_91km);
 	g_test_add_func("/jb2008/altitude-profile", test_altitude_profile);
+	g_test_add_func("/jb2008/auto-blend", test_auto_blend);
 	g_test_add_func("/jb2008/profile", test_profile);
 	g_test_add_func("/jb2008/errors", test_errors);
 	return g_test_run();

@@ -420,3 +420,26 @@ enum umb_status umb_jb2008_point_from_vectors(double mjd_utc, const double r_sun
 	p->alt_km = alt_km;
 	return UMB_OK;
 }
+
+double umb_jb2008_auto_weight(double alt_km)
+{
+	double t = (alt_km - (UMB_JB2008_AUTO_SWITCH_KM - UMB_JB2008_AUTO_HALF_WIDTH_KM)) /
+		   (2.0 * UMB_JB2008_AUTO_HALF_WIDTH_KM);
+	if (!(t > 0.0))
+		return 0.0;
+	if (t >= 1.0)
+		return 1.0;
+	return t * t * (3.0 - 2.0 * t);
+}
+
+double umb_jb2008_auto_blend(double alt_km, double rho_msis_kg_m3, double rho_jb2008_kg_m3)
+{
+	double w = umb_jb2008_auto_weight(alt_km);
+	if (w <= 0.0)
+		return rho_msis_kg_m3;
+	if (w >= 1.0)
+		return rho_jb2008_kg_m3;
+	if (!(rho_msis_kg_m3 > 0.0 && rho_jb2008_kg_m3 > 0.0))
+		return (1.0 - w) * rho_msis_kg_m3 + w * rho_jb2008_kg_m3;
+	return exp((1.0 - w) * log(rho_msis_kg_m3) + w * log(rho_jb2008_kg_m3));
+}

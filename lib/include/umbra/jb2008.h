@@ -164,6 +164,21 @@ enum umb_status umb_jb2008_point_from_vectors(double mjd_utc, const double r_sun
 					      double lat_rad, double alt_km, struct umb_jb2008_point *p,
 					      struct umb_err *err);
 
+/* atmosphere = auto: NRLMSISE-00 below, JB2008 above UMB_JB2008_AUTO_SWITCH_KM
+ * (ECSS-E-ST-10-04C recommends JB2008 above 120 km), blended in ln rho over
+ * switch +- UMB_JB2008_AUTO_HALF_WIDTH_KM with the weight of JB2008
+ * w = 3 t^2 - 2 t^3, t = (z - (switch - half)) / (2 half): 0 below 115 km,
+ * 1 above 125 km, 1/2 at 120 km, w' = 0 at both ends, so the density and
+ * its height derivative are continuous (docs/physics.md). */
+#define UMB_JB2008_AUTO_SWITCH_KM 120.0
+#define UMB_JB2008_AUTO_HALF_WIDTH_KM 5.0
+
+/* The weight of JB2008 at a height (km). */
+double umb_jb2008_auto_weight(double alt_km);
+/* exp((1 - w) ln rho_msis + w ln rho_jb2008) with w = umb_jb2008_auto_weight;
+ * either density alone where its weight is 1 (also when the other is 0). */
+double umb_jb2008_auto_blend(double alt_km, double rho_msis_kg_m3, double rho_jb2008_kg_m3);
+
 #ifdef __cplusplus
 }
 #endif
