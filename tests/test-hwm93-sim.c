@@ -4,7 +4,8 @@
  * simulator's [environment] winds = hwm93 logs as wind_i the wind of
  * `umbra env hwm --model 93` at the step's day, time and geodetic point
  * (north/east rotated to GCRF), horizontal, with the scenario's F10.7 and
- * Ap. */
+ * Ap keys or, with a space_weather file, the file's indices at the step
+ * (read back through umbra env msis --utc). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -112,13 +113,18 @@ static void test_cli_bad(void)
 	}
 }
 
-static void test_sim_wind(void)
+/* One run; with_sw: the indices from the space-weather file (as NRLMSISE-00's,
+ * read back through umbra env msis --utc), else the scenario's keys. */
+static double sim_wind(int with_sw)
 {
-	char *dir = g_build_filename(tmpdir, "wind93", NULL);
+	char *dir = g_build_filename(tmpdir, with_sw ? "wind93-sw" : "wind93", NULL);
 	const char *args[] = { "sim", SCEN, "-o", dir, "--duration", "300", "--set", "output.every=50",
 			       "--set", "environment.winds=hwm93", "--set", "environment.ap=40",
 			       "--set", "environment.f107_sfu=180", "--set", "environment.f107a_sfu=160",
-			       "--set", "output.channels=time,r_i,wind_i", NULL };
+			       "--set", "output.channels=time,r_i,wind_i",
+			       with_sw ? "--set" : NULL, "environment.space_weather=../spaceweather/sw19571001.txt",
+			       NULL };
+	double worst = 0;
 	char *err = NULL;
 	int rc = umb_test_run_argv(NULL, &err, args);
 	if (rc)
@@ -160,12 +166,25 @@ static void test_sim_wind(void)
 		g_assert_cmpint(umb_test_run(&out, NULL, "env", "frames", "--utc", utc, "--gcrf", wt, NULL), ==, 0);
 		json_nums(out, "r_itrf_m", wi, 3);
 		g_free(out);
+		char *ap = g_strdup("40"), *f107 = g_strdup("180"), *f107a = g_strdup("160");
+		if (with_sw) {
+			g_assert_cmpint(umb_test_run(&out, NULL, "env", "msis", "--utc", utc, "--alt-km", "400", "--lat",
+						     "0", "--lon", "0", NULL), ==, 0);
+			g_free(ap);
+			g_free(f107);
+			g_free(f107a);
+			ap = umb_test_strdup_printf_c("%.17g", json_num(out, "ap"));
+			f107 = umb_test_strdup_printf_c("%.17g", json_num(out, "f107_sfu"));
+			f107a = umb_test_strdup_printf_c("%.17g", json_num(out, "f107a_sfu"));
+			g_assert_cmpstr(ap, !=, "40");
+			g_free(out);
+		}
 		char *doy = g_strdup_printf("%d", EPOCH_DOY), *sec = umb_test_strdup_printf_c("%.17g", v[0]);
 		char *alt = umb_test_strdup_printf_c("%.17g", geo[2] / 1000.0);
 		char *lat = umb_test_strdup_printf_c("%.17g", geo[0]), *lon = umb_test_strdup_printf_c("%.17g", geo[1]);
 		g_assert_cmpint(umb_test_run(&out, NULL, "env", "hwm", "--model", "93", "--doy", doy, "--sec", sec,
-					     "--alt-km", alt, "--lat", lat, "--lon", lon, "--ap", "40", "--f107", "180",
-					     "--f107a", "160", "--json", NULL), ==, 0);
+					     "--alt-km", alt, "--lat", lat, "--lon", lon, "--ap", ap, "--f107", f107,
+					     "--f107a", f107a, "--json", NULL), ==, 0);
 		double mer = json_num(out, "meridional_m_s"), zon = json_num(out, "zonal_m_s");
 		g_free(out);
 		double la = geo[0] * G_PI / 180, lo = geo[1] * G_PI / 180;
@@ -176,6 +195,8 @@ static void test_sim_wind(void)
 		umb_assert_abs(east, zon, 1e-6, "wind_i east = umbra env hwm --model 93 zonal (m/s)");
 		umb_assert_abs(up, 0, 1e-6, "wind_i horizontal (m/s)");
 		g_assert_cmpfloat(hypot(mer, zon), >, 1.0);
+		worst = fmax(worst, fmax(fabs(north - mer), fabs(east - zon)));
+		g_free(ap); g_free(f107); g_free(f107a);
 		g_free(utc); g_free(rt); g_free(wt); g_free(doy); g_free(sec); g_free(alt); g_free(lat); g_free(lon);
 	}
 	g_assert_cmpint(rows, ==, 61);
@@ -184,6 +205,14 @@ static void test_sim_wind(void)
 	g_free(text);
 	g_free(csv);
 	g_free(dir);
+	return worst;
+}
+
+static void test_sim_wind(void)
+{
+	double w = fmax(sim_wind(0), sim_wind(1));
+	g_test_message("VALIDATION|HWM93 winds in the simulator|wind_i rotated to north/east = umbra env hwm --model 93 at "
+		       "the step (HST orbit; scenario indices and space-weather file)|6|%.2g|1e-6|m/s", w);
 }
 
 int main(int argc, char **argv)
