@@ -128,22 +128,33 @@ int analyze_csv(const struct csv *c, const char *path, const struct analyze_opts
 
 	/* APE over the whole file (settling), statistics over the span */
 	if (quat_columns(c, "q_bi", qc) == 0) {
-		int have_tc = quat_columns(c, "q_target_bi", tc) == 0;
-		if (!o->have_target && !have_tc && o->target_optional)
+		int have_tc = quat_columns(c, "q_target_bi", tc) == 0, sc[4];
+		/* a [slew] reference (slew_q_ref_bi, NaN before the start) is the target where it is set */
+		int have_slew = !o->have_target && quat_columns(c, "slew_q_ref_bi", sc) == 0;
+		if (!o->have_target && !have_tc && !have_slew && o->target_optional)
 			goto budgets;
-		if (!o->have_target && !have_tc) {
+		if (!o->have_target && !have_tc && !have_slew) {
 			tool_fail(cmd, "%s: no target attitude: add 'q_target_bi' to [output] channels or give --target W,X,Y,Z",
 				  path);
 			goto out;
 		}
 		r->has_att = 1;
-		r->target_from = o->have_target ? "--target" : "q_target_bi columns";
+		r->target_from = o->have_target ? "--target" :
+				 !have_slew ? "q_target_bi columns" :
+				 have_tc ? "slew_q_ref_bi columns (q_target_bi before the slew)" : "slew_q_ref_bi columns";
 		double *all = g_new(double, 4 * c->rows);
 		for (size_t i = 0; i < c->rows; i++) {
 			double q[4], qt[4];
+			int from_slew = have_slew && isfinite(cell(c, i, sc[0]));
+			if (have_slew && !from_slew && !have_tc) {
+				tool_fail(cmd, "%s: row %zu (t = %.9g s): no reference before the slew starts: add 'q_target_bi' to "
+					  "[output] channels or give --target W,X,Y,Z", path, i + 1, cell(c, i, tcol));
+				g_free(all);
+				goto out;
+			}
 			for (int k = 0; k < 4; k++) {
 				q[k] = cell(c, i, qc[k]);
-				qt[k] = o->have_target ? o->target_bi[k] : cell(c, i, tc[k]);
+				qt[k] = o->have_target ? o->target_bi[k] : from_slew ? cell(c, i, sc[k]) : cell(c, i, tc[k]);
 			}
 			umb_att_error_b(q, qt, e3 + 3 * i);
 		}

@@ -212,7 +212,7 @@ int cmd_analyze(int argc, char **argv)
 		{ "window", 0, 0, G_OPTION_ARG_STRING, &window, "RPE/MPE window length (s, default 10)", "S" },
 		{ "from", 0, 0, G_OPTION_ARG_STRING, &from, "Statistics over t >= S only (s since the epoch; default: all)", "S" },
 		{ "settle-deg", 0, 0, G_OPTION_ARG_STRING, &settle, "Settling bound on the APE angle (deg, default 0.1)", "DEG" },
-		{ "target", 0, 0, G_OPTION_ARG_STRING, &target, "Target attitude q_bi (default: the q_target_bi columns)", "W,X,Y,Z" },
+		{ "target", 0, 0, G_OPTION_ARG_STRING, &target, "Target attitude q_bi (default: the slew_q_ref_bi columns where set, else q_target_bi)", "W,X,Y,Z" },
 		{ "estimate", 0, 0, G_OPTION_ARG_STRING, &estimate, "Estimated-attitude channel for the AKE (default ekf_q_bi, else st_q_bi)", "CHANNEL" },
 		{ "series", 0, 0, G_OPTION_ARG_FILENAME, &series, "Write the indices per sample as CSV (for umbra plot)", "FILE.csv" },
 		{ "json", 0, 0, G_OPTION_ARG_NONE, &as_json, "JSON output", NULL },
@@ -234,6 +234,7 @@ int cmd_analyze(int argc, char **argv)
 	g_option_context_add_main_entries(ctx, entries, NULL);
 	g_option_context_set_description(ctx,
 		"Reads a CSV of umbra sim (columns time_s, q_bi_w..z, and q_target_bi_w..z or --target;\n"
+		"a [slew] reference slew_q_ref_bi_w..z is the target from the slew's start on;\n"
 		"st_q_bi/ekf_q_bi for the knowledge error; h_w_K_Nms; t_ctrl_b/t_srp_b/t_drag_b/t_gg_b/\n"
 		"t_mag_b/t_albedo_b) and prints the ECSS-E-ST-60-10C indices: APE (target to actual),\n"
 		"MPE (mean of the APE over consecutive windows of --window s from the first sample),\n"

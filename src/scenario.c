@@ -40,6 +40,7 @@ static const struct key schema[] = {
 	{ "simulation", "hil_listen", K_STR, 0, 0, 0, "127.0.0.1:47100", "", "address:port the simulator receives actuator packets on" },
 	{ "simulation", "hil_peer", K_STR, 0, 0, 0, "127.0.0.1:47101", "", "address:port sensor packets are sent to" },
 	{ "simulation", "hil_wait_s", K_NUM, 0, 0, 10, "0.05", "s", "longest wait for the actuator packet of a step" },
+	{ "simulation", "hil_version", K_INT, 0, 1, 2, "2", "", "sensor packet layout: 2 carries the controller's target (a [slew] reference, its rate and acceleration); 1 for peers built against the first layout (docs/hil-protocol.md)" },
 	{ "simulation", "hil_timeout_s", K_NUM, 0, 0, 1e6, "0.5", "s", "time without a valid command before the safe zero command" },
 
 	{ "environment", "gravity_model", K_PATH, 0, 0, 0, "", "", "gravity field file (.gfc or n m C S), or simple6 (zonal J2..J6 of EGM2008); empty: point mass" },

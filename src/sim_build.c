@@ -1063,6 +1063,20 @@ static enum umb_status build_spacecraft(const struct scenario *sc, const char *n
 		cfg.mb_command = sim_mb_command;
 		cfg.mb_command_ctx = run->mbs[i];
 	}
+	/* burnt propellant changes the hub's mass properties after every step; the
+	 * multi-body system has no way to take them yet, so refuse rather than fly a
+	 * tank that never empties (thr_mass would lie) */
+	if (cfg.mb && scenario_has_group(sc, "thrusters", name) &&
+	    scenario_double(sc, "thrusters", name, "propellant_kg") > 0) {
+		char *g = *name ? g_strdup_printf("thrusters %s", name) : g_strdup("thrusters");
+		st = umb_err_set(err, UMB_ERR_INVALID, "%s: [%s] propellant_kg: a multi-body spacecraft ([body:NAME] or "
+				 "[tank:NAME]) keeps its mass properties fixed, so burnt propellant cannot be taken out: "
+				 "set propellant_kg = 0 (the propellant used is still counted) or fly it rigid",
+				 sc->path, g);
+		g_free(g);
+		umb_mb_free(cfg.mb);
+		return st;
+	}
 	st = umb_sim_add_spacecraft(&run->sim, &cfg, r, v, q, w, h0, NULL, err);
 	if (st) {
 		umb_mb_free(cfg.mb); /* the simulation owns it only once added */
@@ -1208,6 +1222,10 @@ enum umb_status sim_build(const struct scenario *sc, const char *controller_path
 		g_free(listen);
 		g_free(peer);
 		if (st)
+			return st;
+		/* the schema ranges hil_version to 1..2 */
+		if ((st = umb_hil_link_set_sensor_version(&run->hil.link,
+							  (unsigned)scenario_int(sc, "simulation", "", "hil_version"), err)))
 			return st;
 	}
 	for (size_t i = 0; i < n_sc; i++)

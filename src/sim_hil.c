@@ -77,9 +77,9 @@ int sim_hil_step(void *state, const struct umb_ctrl_input *in, struct umb_ctrl_o
 	uint8_t pkt[UMB_HIL_SENSOR_SIZE], buf[512];
 	double deadline = tool_now_s() + h->wait_s;
 
-	umb_hil_link_sensor(&h->link, in, pkt);
+	size_t len = umb_hil_link_sensor(&h->link, in, pkt);
 	/* a sensor packet that cannot be sent shows up as a lost command */
-	(void)sendto(h->fd, pkt, sizeof pkt, 0, (struct sockaddr *)(void *)h->peer, h->peer_len);
+	(void)sendto(h->fd, pkt, len, 0, (struct sockaddr *)(void *)h->peer, h->peer_len);
 	for (;;) {
 		double left = deadline - tool_now_s();
 		struct pollfd p = { h->fd, POLLIN, 0 };

@@ -152,6 +152,62 @@ static void test_settling(void)
 	g_free(csv);
 }
 
+/* A [slew] reference in the CSV (slew_q_ref_bi, NaN before the start) is the target
+ * where it is set, q_target_bi before: the body at 0.2 rad about y, the fixed target at
+ * the identity, the reference equal to the body from t = 5 s on.  Known answers: APE
+ * 0.2 rad before 5 s and 0 after, settled at 5 s.  Without q_target_bi the rows before
+ * the start have no reference: exit 2 naming the row. */
+static void test_slew_reference(void)
+{
+	char *csv = tpath("slew.csv"), *out = NULL, *err = NULL;
+	const double yax[3] = { 0, 1, 0 };
+	double q[4];
+	umb_q_from_axis_angle(q, yax, 0.2);
+	for (int with_target = 1; with_target >= 0; with_target--) {
+		GString *s = g_string_new(with_target ? "time_s,q_bi_w,q_bi_x,q_bi_y,q_bi_z,q_target_bi_w,q_target_bi_x,"
+							 "q_target_bi_y,q_target_bi_z,slew_q_ref_bi_w,slew_q_ref_bi_x,"
+							 "slew_q_ref_bi_y,slew_q_ref_bi_z\n"
+						      : "time_s,q_bi_w,q_bi_x,q_bi_y,q_bi_z,slew_q_ref_bi_w,slew_q_ref_bi_x,"
+							"slew_q_ref_bi_y,slew_q_ref_bi_z\n");
+		for (int i = 0; i <= 100; i++) {
+			double t = 0.1 * i;
+			char *row = umb_test_strdup_printf_c("%.17g,%.17g,%.17g,%.17g,%.17g", t, q[0], q[1], q[2], q[3]);
+			g_string_append(s, row);
+			g_free(row);
+			if (with_target)
+				g_string_append(s, ",1,0,0,0");
+			if (t < 5 - 1e-9)
+				g_string_append(s, ",nan,nan,nan,nan\n");
+			else {
+				row = umb_test_strdup_printf_c(",%.17g,%.17g,%.17g,%.17g\n", q[0], q[1], q[2], q[3]);
+				g_string_append(s, row);
+				g_free(row);
+			}
+		}
+		g_assert_true(g_file_set_contents(csv, s->str, (gssize)s->len, NULL));
+		g_string_free(s, TRUE);
+		if (!with_target) {
+			g_assert_cmpint(umb_test_run(&out, &err, "analyze", csv, "--json", NULL), ==, 2);
+			g_assert_nonnull(strstr(err, "row 1 "));
+			g_assert_nonnull(strstr(err, "before the slew starts"));
+			g_free(out);
+			g_free(err);
+			continue;
+		}
+		g_assert_cmpint(umb_test_run(&out, NULL, "analyze", csv, "--settle-deg", "0.01", "--json", NULL), ==, 0);
+		g_assert_nonnull(strstr(out, "slew_q_ref_bi columns (q_target_bi before the slew)"));
+		umb_assert_rel(J(out, "ape", "angle", "max_rad"), 0.2, 1e-12, "APE against q_target_bi before the slew");
+		umb_assert_abs(J(out, "ape_final_rad"), 0, 1e-15, "APE against the slew reference");
+		umb_assert_abs(J(out, "settling", "time_s"), 5, 1e-9, "settled when the reference is set");
+		g_free(out);
+		/* --target still wins */
+		g_assert_cmpint(umb_test_run(&out, NULL, "analyze", csv, "--target", "1,0,0,0", "--json", NULL), ==, 0);
+		umb_assert_rel(J(out, "ape_final_rad"), 0.2, 1e-12, "--target");
+		g_free(out);
+	}
+	g_free(csv);
+}
+
 /* A real run: the PD scenario with the target channel; the APE is finite and below the
  * initial error. */
 static void test_sim_csv(void)
@@ -205,6 +261,7 @@ int main(int argc, char **argv)
 	tmpdir = g_dir_make_tmp("umbra-analyze-XXXXXX", NULL);
 	g_test_add_func("/analyze/synthetic", test_synthetic);
 	g_test_add_func("/analyze/settling", test_settling);
+	g_test_add_func("/analyze/slew-reference", test_slew_reference);
 	g_test_add_func("/analyze/sim-csv", test_sim_csv);
 	g_test_add_func("/analyze/bad-input", test_bad_input);
 	int rc = g_test_run();

@@ -161,6 +161,45 @@ static void test_sensors(void)
 }
 
 
+/* quaternion-pd's gyroscopic term is w x H with the total angular momentum
+ * H = I w + sum J_k w_rel,k a_k: I (inertia_b) holds the wheels' spin inertia, so the
+ * wheels add their momentum relative to the body (adding the absolute h_k would count
+ * J_k (a_k . w) twice).  kp = kd = 0 at the target: the body torque is the term alone. */
+static void test_gyroscopic_term(void)
+{
+	const double I[3][3] = { { 20, 0.5, 0 }, { 0.5, 25, 0.2 }, { 0, 0.2, 14 } };
+	/* unequal wheels: with equal ones on orthogonal axes the double count J w is along w */
+	const double J[3] = { 0.05, 0.02, 0.08 }, w[3] = { 0.1, -0.05, 0.08 }, w_rel[3] = { 300, -150, 40 };
+	struct umb_ctrl_builtin c = { UMB_CTRL_QUAT_PD, 0, 0, 0 };
+	struct umb_ctrl_input in;
+	struct umb_ctrl_output out;
+	double H[3], want[3], body[3] = { 0, 0, 0 };
+	memset(&in, 0, sizeof in);
+	in.abi_version = UMB_CTRL_ABI_VERSION;
+	in.size = sizeof in;
+	umb_q_identity(in.q_bi_meas);
+	umb_q_identity(in.q_target_bi);
+	in.q_valid = 1;
+	memcpy(in.w_b_meas_rad_s, w, sizeof w);
+	memcpy(in.inertia_b, I, sizeof I);
+	in.n_wheels = 3;
+	for (int k = 0; k < 3; k++) {
+		in.wheel_axis_b[k][k] = 1;
+		in.wheel_speed_rad_s[k] = w_rel[k];
+		in.wheel_inertia_kgm2[k] = J[k];
+		in.wheel_momentum_Nms[k] = J[k] * (w_rel[k] + w[k]);
+	}
+	g_assert_cmpint(umb_ctrl_builtin_step(&c, &in, &out), ==, 0);
+	umb_m3_mul_v3(H, I, w);
+	for (int k = 0; k < 3; k++)
+		H[k] += J[k] * w_rel[k];
+	umb_v3_cross(want, w, H);
+	for (int k = 0; k < 3; k++)
+		umb_v3_axpy(body, body, -out.wheel_torque_Nm[k], in.wheel_axis_b[k]);
+	for (int i = 0; i < 3; i++)
+		umb_assert_abs(body[i], want[i], 1e-15, "w x (I w + sum J w_rel a)");
+}
+
 /* x = a^-1 y by the adjugate (a regular 3x3) */
 static void solve3_cramer(const double a[3][3], const double y[3], double x[3])
 {
@@ -349,6 +388,7 @@ int main(int argc, char **argv)
 	g_test_add_func("/controller/quat-pd-slew", test_quat_pd_slew);
 	g_test_add_func("/controller/rate-damping", test_rate_damping);
 	g_test_add_func("/controller/magnetic-gg", test_magnetic_gg);
+	g_test_add_func("/controller/gyroscopic-term", test_gyroscopic_term);
 	g_test_add_func("/sensors/rng", test_rng);
 	g_test_add_func("/sensors/models", test_sensors);
 	return g_test_run();

@@ -203,10 +203,69 @@ static void test_actuator_range(void)
 	g_assert_cmpuint(l.clamped, ==, 1);
 }
 
+/* Sensor packet version 2 carries the controller's target (a [slew] reference, its
+ * rate and acceleration); version 1 is still written on request, byte for byte the
+ * first layout (bytes 0..243 of version 2 but the version field, the CRC at 244), and
+ * both are read; a packet whose size does not match its version is refused. */
+static void test_sensor_versions(void)
+{
+	struct umb_ctrl_input in, back;
+	struct umb_hil_link l;
+	struct umb_err err = { 0 };
+	uint8_t v2[UMB_HIL_SENSOR_SIZE], v1[UMB_HIL_SENSOR_SIZE];
+	uint32_t seq;
+
+	fill_input(&in);
+	in.q_target_bi[0] = 0.9659258262890683;
+	in.q_target_bi[1] = 0.25881904510252074;
+	in.w_target_rad_s[0] = -8.7e-3;
+	in.dw_target_rad_s2[0] = -4.4e-4;
+	g_assert_cmpuint(umb_hil_encode_sensor_version(&in, 9, 2, v2), ==, 332);
+	g_assert_cmpuint(umb_hil_encode_sensor_version(&in, 9, 1, v1), ==, 248);
+	g_assert_cmpuint(v2[4], ==, 2);
+	g_assert_cmpuint(v1[4], ==, 1);
+	g_assert_cmpint(memcmp(v1 + 6, v2 + 6, 244 - 6), ==, 0);
+	g_assert_cmpint(memcmp(v1, "UMBS", 4), ==, 0);
+
+	g_assert_cmpint(umb_hil_decode_sensor(v2, 332, &back, &seq), ==, 0);
+	g_assert_cmpuint(seq, ==, 9);
+	for (int k = 0; k < 4; k++)
+		g_assert_cmpfloat(back.q_target_bi[k], ==, in.q_target_bi[k]);
+	g_assert_cmpfloat(back.w_target_rad_s[0], ==, -8.7e-3);
+	g_assert_cmpfloat(back.dw_target_rad_s2[0], ==, -4.4e-4);
+	g_assert_cmpfloat(back.wheel_speed_rad_s[1], ==, 150);
+
+	g_assert_cmpint(umb_hil_decode_sensor(v1, 248, &back, &seq), ==, 0);
+	g_assert_cmpfloat(back.q_bi_meas[1], ==, -0.5);
+	g_assert_cmpfloat(back.q_target_bi[0], ==, 0);
+	g_assert_cmpfloat(back.w_target_rad_s[0], ==, 0);
+
+	/* sizes that do not match the version */
+	g_assert_cmpint(umb_hil_decode_sensor(v2, 248, &back, &seq), ==, -1);
+	g_assert_cmpint(umb_hil_decode_sensor(v1, 332, &back, &seq), ==, -1);
+	/* every flipped byte of a version-2 packet is caught */
+	for (size_t i = 0; i < sizeof v2; i++) {
+		v2[i] ^= 0x04;
+		g_assert_cmpint(umb_hil_decode_sensor(v2, sizeof v2, &back, &seq), ==, -1);
+		v2[i] ^= 0x04;
+	}
+
+	/* the link writes version 2 unless told otherwise */
+	umb_hil_link_init(&l, 0.5);
+	g_assert_cmpuint(umb_hil_link_sensor(&l, &in, v2), ==, 332);
+	g_assert_cmpint(umb_hil_link_set_sensor_version(&l, 1, &err), ==, UMB_OK);
+	g_assert_cmpuint(umb_hil_link_sensor(&l, &in, v1), ==, 248);
+	g_assert_cmpint(umb_hil_decode_sensor(v1, 248, &back, &seq), ==, 0);
+	g_assert_cmpuint(seq, ==, 2);
+	g_assert_cmpint(umb_hil_link_set_sensor_version(&l, 3, &err), ==, UMB_ERR_INVALID);
+	g_assert_nonnull(strstr(err.msg, "version 3"));
+}
+
 int main(int argc, char **argv)
 {
 	g_test_init(&argc, &argv, NULL);
 	g_test_add_func("/hil/roundtrip", test_roundtrip);
+	g_test_add_func("/hil/sensor-versions", test_sensor_versions);
 	g_test_add_func("/hil/link-rules", test_link_rules);
 	g_test_add_func("/hil/seq-wrap", test_seq_wrap);
 	g_test_add_func("/hil/actuator-range", test_actuator_range);

@@ -202,13 +202,14 @@ static void test_rocket_equation(void)
 	run(dir, b, "coast", &coast);
 	run(dir, e, "empty", &empty);
 	/* mass flow closed form: two 10 N thrusters on for the whole run */
-	/* a row's actuator channels are those of the step that starts at its time: the
-	 * mass after it is m0 - mdot (t + dt) */
+	/* thr_mass, thr_propellant, thr_impulse: the firings integrated up to the row's time
+	 * (the last row's own firing is never integrated, so it is not counted: the mass
+	 * is the one the state at t_end flew with, m0 - mdot t) */
 	double t_end = col(&burn, "time_s"), m_end = col(&burn, "thr_mass_kg");
 	double m_closed = 100 - mdot * t_end;
-	umb_assert_rel(m_end, 100 - mdot * (t_end + step), 1e-12, "mass = m0 - F t / (Isp g0)");
-	umb_assert_rel(col(&burn, "thr_propellant_kg"), mdot * (t_end + step), 1e-12, "propellant used");
-	umb_assert_rel(col(&burn, "thr_impulse_Ns"), F * (t_end + step), 1e-12, "impulse");
+	umb_assert_rel(m_end, m_closed, 1e-12, "mass = m0 - F t / (Isp g0)");
+	umb_assert_rel(col(&burn, "thr_propellant_kg"), mdot * t_end, 1e-12, "propellant used");
+	umb_assert_rel(col(&burn, "thr_impulse_Ns"), F * t_end, 1e-12, "impulse");
 	/* rocket equation on the velocity change against the coasting twin; the CSV row
 	 * at t_end holds the state after the last step, whose mass is m at t_end */
 	double dv = col(&burn, "v_i_x_m_s") - col(&coast, "v_i_x_m_s");
@@ -284,6 +285,38 @@ static void test_bad(void)
 	g_free(dir);
 }
 
+/* A multi-body spacecraft cannot take burnt propellant out of its mass properties
+ * (yet): [thrusters] propellant_kg > 0 with a [body:NAME] is refused, exit 2 naming the
+ * group and key, nothing written; with propellant_kg = 0 it runs. */
+static void test_multibody_refused(void)
+{
+	char *dir = g_dir_make_tmp("umbra-propellant-XXXXXX", NULL);
+	char *ini = write_scenario(dir, "mb.ini", 10, 0.5, 5, "0,0,0", "20,0,0", "0,0,0", "10,12,8");
+	char *text = NULL, *out = g_build_filename(dir, "mb", NULL), *csv = g_build_filename(out, "out.csv", NULL);
+	char *err = NULL;
+	g_assert_true(g_file_get_contents(ini, &text, NULL, NULL));
+	char *with = g_strconcat(text, "[body:boom]\njoint = fixed\nposition_m = 0, 0, 0.5\nmass_kg = 1\n"
+				 "com_m = 0, 0, 1\ninertia_kgm2 = 0.1, 0.1, 0.01\n", NULL);
+	g_assert_true(g_file_set_contents(ini, with, -1, NULL));
+	const char *sim[] = { "sim", ini, "-o", out, "--quiet", NULL };
+	g_assert_cmpint(umb_test_run_argv(NULL, &err, sim), ==, 2);
+	g_test_message("%s", err);
+	g_assert_nonnull(strstr(err, "[thrusters] propellant_kg"));
+	g_assert_nonnull(strstr(err, "multi-body"));
+	g_assert_false(g_file_test(csv, G_FILE_TEST_EXISTS));
+	g_free(err);
+	const char *sim0[] = { "sim", ini, "-o", out, "--quiet", "--set", "thrusters.propellant_kg=0", NULL };
+	g_assert_cmpint(umb_test_run_argv(NULL, &err, sim0), ==, 0);
+	g_free(err);
+	g_free(text);
+	g_free(with);
+	g_free(ini);
+	g_free(csv);
+	umb_test_rm_rf(dir);
+	g_free(out);
+	g_free(dir);
+}
+
 int main(int argc, char **argv)
 {
 	g_test_init(&argc, &argv, NULL);
@@ -291,5 +324,6 @@ int main(int argc, char **argv)
 	g_test_add_func("/mission/propellant/rocket-equation", test_rocket_equation);
 	g_test_add_func("/mission/propellant/spin-rate", test_spin_rate_kept);
 	g_test_add_func("/mission/propellant/bad", test_bad);
+	g_test_add_func("/mission/propellant/multibody-refused", test_multibody_refused);
 	return g_test_run();
 }

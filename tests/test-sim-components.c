@@ -179,9 +179,21 @@ static void test_star_tracker_channels(void)
 			for (int i = 0; i < 11; i++)
 				v[i] = g_ascii_strtod(f[i], NULL);
 			g_strfreev(f);
-			for (int i = 0; i < 3; i++) {
+			for (int i = 0; i < 3; i++)
 				umb_assert_abs(v[1 + i], v[4 + i], 1e-15, "body torque = thrusters' torque");
-				umb_assert_abs(v[7 + i], 0, 1e-12, "selection meets the command");
+			/* the selection meets the command (residual 0), or beyond the 5 N it is scaled
+			 * as a whole (umb_thr_limit): the residual (1 - f) tau is along the torque f tau */
+			{
+				const double *tq = v + 4, *res = v + 7;
+				double cx = tq[1] * res[2] - tq[2] * res[1], cy = tq[2] * res[0] - tq[0] * res[2],
+				       cz = tq[0] * res[1] - tq[1] * res[0];
+				double nt = sqrt(tq[0] * tq[0] + tq[1] * tq[1] + tq[2] * tq[2]);
+				double nr = sqrt(res[0] * res[0] + res[1] * res[1] + res[2] * res[2]);
+				if (nr > 1e-12) {
+					umb_assert_abs(sqrt(cx * cx + cy * cy + cz * cz) / (nt * nr), 0, 1e-12,
+						       "saturated: the residual along the torque");
+					g_assert_cmpfloat(tq[0] * res[0] + tq[1] * res[1] + tq[2] * res[2], >, 0);
+				}
 			}
 			g_assert_cmpfloat(v[10], >=, last);
 			last = v[10];

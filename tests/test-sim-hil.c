@@ -5,6 +5,7 @@
  * overruns (a wall-clock figure, so only logged here: bench-sim measures it),
  * and the closed loop must damp the rate. */
 #include <arpa/inet.h>
+#include <math.h>
 #include <netinet/in.h>
 #include <poll.h>
 #include <string.h>
@@ -66,7 +67,7 @@ static void test_loopback(void)
 	sim_addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
 
 	uint32_t seq = 0;
-	int answered = 0, malformed_sent = 0, dup_sent = 0;
+	int answered = 0, malformed_sent = 0, dup_sent = 0, no_target = 0;
 	double w_first = -1, w_last = -1;
 	uint8_t last_pkt[UMB_HIL_ACTUATOR_SIZE];
 	/* the simulation's stderr is read as it comes: its end (the process has
@@ -99,6 +100,11 @@ static void test_loopback(void)
 			continue;
 		double w = sqrt(in.w_b_meas_rad_s[0] * in.w_b_meas_rad_s[0] + in.w_b_meas_rad_s[1] * in.w_b_meas_rad_s[1] +
 				in.w_b_meas_rad_s[2] * in.w_b_meas_rad_s[2]);
+		/* version 2: the controller's target (the scenario's target_q_bi, a unit quaternion) */
+		double qt = sqrt(in.q_target_bi[0] * in.q_target_bi[0] + in.q_target_bi[1] * in.q_target_bi[1] +
+				 in.q_target_bi[2] * in.q_target_bi[2] + in.q_target_bi[3] * in.q_target_bi[3]);
+		if (n != UMB_HIL_SENSOR_SIZE || !(fabs(qt - 1) < 1e-12))
+			no_target++;
 		if (w_first < 0)
 			w_first = w;
 		w_last = w;
@@ -133,6 +139,7 @@ static void test_loopback(void)
 	g_assert_true(g_file_get_contents(sum, &text, NULL, NULL));
 	g_test_message("peer answered %d, malformed %d, duplicates %d; summary: %s", answered, malformed_sent, dup_sent, text);
 	g_assert_cmpint(answered, >=, 100);
+	g_assert_cmpint(no_target, ==, 0);
 	/* overruns depend on the machine's load: reported, never asserted */
 	g_assert_nonnull(strstr(text, "\"overruns\": "));
 	char want[64];

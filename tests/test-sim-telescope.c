@@ -1,8 +1,11 @@
 /* The compact telescope satellite (data/scenarios/telescope-pointing.ini): four wheels
  * in a pyramid, star tracker + IMU + multiplicative EKF feeding the quaternion-PD
- * controller; a 30 deg slew from rest, then inertial fine pointing.  Checked: the slew
- * completes (APE below 0.01 deg from 400 s on, through umbra analyze), the APE it holds,
- * the EKF's knowledge error and its NEES, the wheels within their limits. */
+ * controller; a 30 deg [slew] from rest (20 s hold, then 0.5 deg/s, 0.025 deg/s^2:
+ * T = theta / w + w / a = 80 s), then inertial fine pointing.  Checked: umbra analyze
+ * measures against the slew reference (slew_q_ref_bi) and the body tracks it within
+ * 0.01 deg all along; against the fixed end attitude it settles when the reference ends
+ * (t = 20 + 80 s); the APE it holds from 400 s on, the EKF's knowledge error and its
+ * NEES, the wheels within their limits. */
 #include <glib.h>
 #include <math.h>
 #include <string.h>
@@ -53,6 +56,27 @@ static void test_telescope(void)
 	g_assert_cmpfloat(hmax, <, 1.5);
 	g_test_message("VALIDATION|telescope satellite, 30 deg slew + fine pointing (star tracker, IMU, EKF, 4 wheels)|APE below 0.01 deg from 400 s (issue 10)|1|%.3g|0.01|deg",
 		       ape * 180 / G_PI);
+	g_free(out);
+
+	/* the whole run against the slew reference: tracked within 0.01 deg (measured 23
+	 * arcsec, the fine-pointing level: the reference's rate and feed-forward torque) */
+	const char *an0[] = { "analyze", csv, "--window", "10", "--settle-deg", "0.01", "--json", NULL };
+	g_assert_cmpint(umb_test_run_argv(&out, NULL, an0), ==, 0);
+	g_assert_nonnull(strstr(out, "slew_q_ref_bi columns"));
+	double track = json_after(out, "\"ape\"", "\"angle\"", "\"max_rad\"");
+	g_free(out);
+	/* against the end attitude: within 0.01 deg when the reference arrives, at 100 s
+	 * (the last 0.9 s of braking are within 0.01 deg of the end) */
+	const char *an1[] = { "analyze", csv, "--window", "10", "--settle-deg", "0.01", "--target", "1,0,0,0", "--json", NULL };
+	g_assert_cmpint(umb_test_run_argv(&out, NULL, an1), ==, 0);
+	double settle_end = json_after(out, "\"settling\"", "\"time_s\"", NULL);
+	g_test_message("slew: tracking error max %.2f arcsec over the run; at the end attitude from %.1f s (reference ends at 100 s)",
+		       track * 206264.8, settle_end);
+	g_assert_cmpfloat(track, <, 0.01 * G_PI / 180);
+	g_assert_cmpfloat(settle_end, >, 95);
+	g_assert_cmpfloat(settle_end, <=, 101);
+	g_test_message("VALIDATION|telescope satellite, [slew] 30 deg tracked (quaternion PD with the reference's rate and feed-forward)|APE against the slew reference over the whole run below 0.01 deg|1|%.3g|0.01|deg",
+		       track * 180 / G_PI);
 	g_free(out);
 
 	/* the EKF: valid from the start; its attitude NEES averaged over the 501 samples of

@@ -203,6 +203,61 @@ static void test_bad(void)
 	g_assert_nonnull(strstr(err.msg, "directions: thruster 2 has a zero direction"));
 }
 
+/* The component's step: a command beyond the thrust scales the whole selection (the
+ * torque keeps its direction; clipping each thruster alone turns it), and the impulse
+ * channel counts the firings integrated up to the row's time: a row's own firing (of the
+ * step that starts there) shows in the next row. */
+static void test_component_limit(void)
+{
+	struct umb_thr_config c = six();
+	struct umb_thr t;
+	struct umb_rb_body body;
+	struct umb_comp_setup setup;
+	struct umb_comp_io io;
+	struct umb_ctrl_output cmd;
+	struct umb_rng rng;
+	struct umb_err err = { 0 };
+	const double I[3][3] = { { 10, 0, 0 }, { 0, 10, 0 }, { 0, 0, 10 } };
+	double tb[3] = { 0, 0, 0 }, fb[3] = { 0, 0, 0 }, cross[3];
+
+	g_assert_cmpint(umb_rb_body_init(&body, 100, I, com0, NULL, 0, &err), ==, UMB_OK);
+	memset(&setup, 0, sizeof setup);
+	setup.body = &body;
+	setup.dt_s = 1;
+	memset(&t, 0, sizeof t);
+	g_assert_cmpint(umb_thrusters_type.init(&t, &c, &setup, &err), ==, UMB_OK);
+	umb_rng_seed(&rng, 1);
+	memset(&io, 0, sizeof io);
+	memset(&cmd, 0, sizeof cmd);
+	io.dt_s = 1;
+	io.body = &body;
+	io.cmd = &cmd;
+	io.torque_b = tb;
+	io.force_b = fb;
+	/* 3 N m about x and 0.5 about y: levels 6 N and 1 N for 1 N thrusters */
+	umb_v3_set(cmd.torque_b_Nm, 3, 0.5, 0);
+	umb_thrusters_type.step(&t, &io, &rng);
+	umb_v3_cross(cross, t.torque_b, cmd.torque_b_Nm);
+	g_test_message("commanded (3, 0.5, 0) N m: thrusters give (%.6g, %.6g, %.6g) N m", t.torque_b[0], t.torque_b[1],
+		       t.torque_b[2]);
+	umb_assert_abs(umb_v3_norm(cross) / (umb_v3_norm(t.torque_b) * umb_v3_norm(cmd.torque_b_Nm)), 0, 1e-15,
+		       "saturated torque along the command");
+	umb_assert_rel(t.torque_b[0], 0.5, 1e-15, "the largest level at the thrust: 1 N x 0.5 m");
+	umb_assert_rel(t.torque_b[1], 0.5 / 6, 1e-15, "the other scaled by 1/6");
+	for (int i = 0; i < 3; i++)
+		umb_assert_abs(t.residual_b[i], cmd.torque_b_Nm[i] - t.torque_b[i], 1e-15, "residual after the limit");
+	/* the first row's impulse: nothing integrated yet; the next row has the first firing */
+	g_assert_cmpfloat(t.impulse_row_Ns, ==, 0);
+	double fired = t.impulse_Ns;
+	umb_assert_rel(fired, 1 + 1.0 / 6, 1e-15, "impulse of the first step");
+	io.t_s = 1;
+	umb_thrusters_type.step(&t, &io, &rng);
+	g_assert_cmpfloat(t.impulse_row_Ns, ==, fired);
+	umb_assert_rel(t.propellant_row_kg, fired / (220 * 9.80665), 1e-15, "propellant integrated up to the row");
+	umb_assert_rel(t.mass_row_kg, 100, 0, "fixed mass (propellant_kg = 0)");
+	umb_thrusters_type.finish(&t);
+}
+
 int main(int argc, char **argv)
 {
 	g_test_init(&argc, &argv, NULL);
@@ -210,5 +265,6 @@ int main(int argc, char **argv)
 	g_test_add_func("/thrusters/selection", test_selection);
 	g_test_add_func("/thrusters/noise", test_noise);
 	g_test_add_func("/thrusters/bad-config", test_bad);
+	g_test_add_func("/thrusters/component-limit", test_component_limit);
 	return g_test_run();
 }

@@ -298,18 +298,25 @@ int umb_ctrl_builtin_step(void *state, const struct umb_ctrl_input *in,
 				for (int i = 0; i < 3; i++)
 					t[i] = c->kp_Nm * s * dq[1 + i] - c->kd_Nms * w[i];
 		}
-		/* gyroscopic compensation w x (I w + h_w) */
+		/* gyroscopic compensation w x H: H = I w + sum J_k w_rel,k a_k, I holding the
+		 * wheels' spin inertia already (their absolute momentum h_k = J_k (w_rel,k + a_k . w)
+		 * on top of I w would count J_k (a_k . w) twice) */
+		double hrel[3] = { 0, 0, 0 };
 		umb_m3_mul_v3(iw, in->inertia_b, w);
-		for (uint32_t k = 0; k < in->n_wheels && k < UMB_CTRL_MAX_WHEELS; k++)
+		for (uint32_t k = 0; k < in->n_wheels && k < UMB_CTRL_MAX_WHEELS; k++) {
 			umb_v3_axpy(h, h, in->wheel_momentum_Nms[k], in->wheel_axis_b[k]);
-		/* magnetic unloading of the wheels' momentum (h: wheels only here) */
+			umb_v3_axpy(hrel, hrel, in->wheel_inertia_kgm2[k] > 0 ?
+					  in->wheel_inertia_kgm2[k] * in->wheel_speed_rad_s[k] : in->wheel_momentum_Nms[k],
+				    in->wheel_axis_b[k]);
+		}
+		/* magnetic unloading of the wheels' (absolute) momentum */
 		double b2 = umb_v3_dot(in->b_b_T, in->b_b_T);
 		if (c->unload_k_1_s > 0 && b2 > 0) {
 			double hxb[3];
 			umb_v3_cross(hxb, h, in->b_b_T);
 			umb_v3_scale(out->mtq_dipole_Am2, hxb, c->unload_k_1_s / b2);
 		}
-		umb_v3_add(h, h, iw);
+		umb_v3_add(h, hrel, iw);
 		umb_v3_cross(gyro, w, h);
 		umb_v3_add(t, t, gyro);
 		break;

@@ -23,11 +23,12 @@ static int get_vec(const uint8_t *p, double *v, int n)
 	return ok;
 }
 
-void umb_hil_encode_sensor(const struct umb_ctrl_input *in, uint32_t seq, uint8_t *buf)
+size_t umb_hil_encode_sensor_version(const struct umb_ctrl_input *in, uint32_t seq, unsigned version, uint8_t *buf)
 {
-	memset(buf, 0, UMB_HIL_SENSOR_SIZE);
+	size_t size = version == 1 ? UMB_HIL_SENSOR_V1_SIZE : UMB_HIL_SENSOR_SIZE;
+	memset(buf, 0, size);
 	memcpy(buf, "UMBS", 4);
-	put_u16(buf + 4, UMB_HIL_VERSION);
+	put_u16(buf + 4, version == 1 ? 1 : UMB_HIL_SENSOR_VERSION);
 	put_u16(buf + 6, (uint16_t)(in->n_wheels > UMB_CTRL_MAX_WHEELS ? UMB_CTRL_MAX_WHEELS : in->n_wheels));
 	put_u32(buf + 8, seq);
 	put_f64(buf + 16, in->t_s);
@@ -39,15 +40,31 @@ void umb_hil_encode_sensor(const struct umb_ctrl_input *in, uint32_t seq, uint8_
 	put_vec(buf + 152, in->v_i_m_s, 3);
 	put_vec(buf + 176, in->wheel_speed_rad_s, 8);
 	put_u32(buf + 240, (in->q_valid ? 1u : 0u) | (in->sun_valid ? 2u : 0u));
-	put_u32(buf + 244, umb_crc32(0, buf, 244));
+	if (version != 1) {
+		/* version 2: the controller's target (a [slew] reference while it turns) */
+		put_vec(buf + 248, in->q_target_bi, 4);
+		put_vec(buf + 280, in->w_target_rad_s, 3);
+		put_vec(buf + 304, in->dw_target_rad_s2, 3);
+	}
+	put_u32(buf + size - 4, umb_crc32(0, buf, size - 4));
+	return size;
+}
+
+void umb_hil_encode_sensor(const struct umb_ctrl_input *in, uint32_t seq, uint8_t *buf)
+{
+	umb_hil_encode_sensor_version(in, seq, UMB_HIL_SENSOR_VERSION, buf);
 }
 
 int umb_hil_decode_sensor(const uint8_t *buf, size_t len, struct umb_ctrl_input *in, uint32_t *seq)
 {
 	struct umb_ctrl_input t;
 	uint32_t flags;
-	if (len != UMB_HIL_SENSOR_SIZE || memcmp(buf, "UMBS", 4) || get_u16(buf + 4) != UMB_HIL_VERSION ||
-	    get_u32(buf + 244) != umb_crc32(0, buf, 244) || get_u16(buf + 6) > UMB_CTRL_MAX_WHEELS)
+	unsigned version;
+	if (len < UMB_HIL_SENSOR_V1_SIZE || memcmp(buf, "UMBS", 4))
+		return -1;
+	version = get_u16(buf + 4);
+	if (!((version == 1 && len == UMB_HIL_SENSOR_V1_SIZE) || (version == UMB_HIL_SENSOR_VERSION && len == UMB_HIL_SENSOR_SIZE)) ||
+	    get_u32(buf + len - 4) != umb_crc32(0, buf, len - 4) || get_u16(buf + 6) > UMB_CTRL_MAX_WHEELS)
 		return -1;
 	memset(&t, 0, sizeof t);
 	t.abi_version = UMB_CTRL_ABI_VERSION;
@@ -57,6 +74,9 @@ int umb_hil_decode_sensor(const uint8_t *buf, size_t len, struct umb_ctrl_input 
 	if (!isfinite(t.t_s) || !get_vec(buf + 24, t.q_bi_meas, 4) || !get_vec(buf + 56, t.w_b_meas_rad_s, 3) ||
 	    !get_vec(buf + 80, t.sun_b, 3) || !get_vec(buf + 104, t.b_b_T, 3) || !get_vec(buf + 128, t.r_i_m, 3) ||
 	    !get_vec(buf + 152, t.v_i_m_s, 3) || !get_vec(buf + 176, t.wheel_speed_rad_s, 8))
+		return -1;
+	if (version != 1 && (!get_vec(buf + 248, t.q_target_bi, 4) || !get_vec(buf + 280, t.w_target_rad_s, 3) ||
+			     !get_vec(buf + 304, t.dw_target_rad_s2, 3)))
 		return -1;
 	flags = get_u32(buf + 240);
 	t.q_valid = (flags & 1u) != 0;
@@ -71,7 +91,7 @@ void umb_hil_encode_actuator(const struct umb_ctrl_output *out, uint32_t seq, ui
 {
 	memset(buf, 0, UMB_HIL_ACTUATOR_SIZE);
 	memcpy(buf, "UMBA", 4);
-	put_u16(buf + 4, UMB_HIL_VERSION);
+	put_u16(buf + 4, UMB_HIL_ACTUATOR_VERSION);
 	put_u32(buf + 8, seq);
 	put_u32(buf + 12, ack_seq);
 	put_vec(buf + 16, out->wheel_torque_Nm, 8);
@@ -84,7 +104,7 @@ int umb_hil_decode_actuator(const uint8_t *buf, size_t len, struct umb_ctrl_outp
 			    uint32_t *seq, uint32_t *ack_seq)
 {
 	struct umb_ctrl_output t;
-	if (len != UMB_HIL_ACTUATOR_SIZE || memcmp(buf, "UMBA", 4) || get_u16(buf + 4) != UMB_HIL_VERSION ||
+	if (len != UMB_HIL_ACTUATOR_SIZE || memcmp(buf, "UMBA", 4) || get_u16(buf + 4) != UMB_HIL_ACTUATOR_VERSION ||
 	    get_u32(buf + 128) != umb_crc32(0, buf, 128))
 		return -1;
 	if (!get_vec(buf + 16, t.wheel_torque_Nm, 8) || !get_vec(buf + 80, t.mtq_dipole_Am2, 3) ||
@@ -101,14 +121,27 @@ void umb_hil_link_init(struct umb_hil_link *l, double timeout_s)
 	memset(l, 0, sizeof *l);
 	l->timeout_s = timeout_s;
 	l->safe = 1; /* nothing received yet: zero command */
+	l->sensor_version = UMB_HIL_SENSOR_VERSION;
 }
 
-void umb_hil_link_sensor(struct umb_hil_link *l, const struct umb_ctrl_input *in, uint8_t *buf)
+enum umb_status umb_hil_link_set_sensor_version(struct umb_hil_link *l, unsigned version, struct umb_err *err)
 {
+	if (version != 1 && version != UMB_HIL_SENSOR_VERSION)
+		return umb_err_set(err, UMB_ERR_INVALID, "HiL sensor packet version %u: this simulator writes 1 or %u",
+				   version, UMB_HIL_SENSOR_VERSION);
+	l->sensor_version = version;
+	return UMB_OK;
+}
+
+size_t umb_hil_link_sensor(struct umb_hil_link *l, const struct umb_ctrl_input *in, uint8_t *buf)
+{
+	size_t n;
 	l->sensor_seq++;
 	l->fresh = 0;
-	umb_hil_encode_sensor(in, l->sensor_seq, buf);
+	n = umb_hil_encode_sensor_version(in, l->sensor_seq, l->sensor_version ? l->sensor_version : UMB_HIL_SENSOR_VERSION,
+					  buf);
 	l->sent++;
+	return n;
 }
 
 void umb_hil_link_set_limits(struct umb_hil_link *l, double max_torque_Nm)

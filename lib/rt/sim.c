@@ -809,6 +809,7 @@ static enum umb_status evaluate_sc(struct umb_sim *sim, struct umb_sim_sc *sc, c
 		for (size_t k = 0; k < sc->body.n_wheels; k++) {
 			in->wheel_speed_rad_s[k] = umb_rb_wheel_speed(&sc->body, sc->y, k);
 			in->wheel_momentum_Nms[k] = sc->y[UMB_RB_HW + k];
+			in->wheel_inertia_kgm2[k] = sc->body.wheels[k].inertia_kgm2;
 			umb_v3_copy(in->wheel_axis_b[k], sc->body.wheels[k].axis_b);
 		}
 		memcpy(in->q_target_bi, sc->q_target_bi, sizeof in->q_target_bi);

@@ -33,10 +33,10 @@ static const struct umb_comp_channel channels[] = {
 	{ "thr_on_time", UMB_THR_MAX, "s", "thrusters: on-time of each in the last step", OUT(on_time_s), 1 },
 	{ "thr_force_b", 3, "N", "thrusters: mean force of the step, body", OUT(force_b) },
 	{ "thr_torque_b", 3, "Nm", "thrusters: mean torque of the step about the centre of mass, body", OUT(torque_b) },
-	{ "thr_residual_b", 3, "Nm", "thrusters: commanded minus selected torque, body", OUT(residual_b) },
-	{ "thr_impulse", 1, "Ns", "thrusters: total impulse since the start", OUT(impulse_Ns) },
-	{ "thr_propellant", 1, "kg", "thrusters: propellant used since the start", OUT(propellant_kg) },
-	{ "thr_mass", 1, "kg", "thrusters: spacecraft mass after the step (propellant_kg > 0; else the fixed mass)", OUT(mass_kg) },
+	{ "thr_residual_b", 3, "Nm", "thrusters: commanded minus selected torque (after the thrust limit), body", OUT(residual_b) },
+	{ "thr_impulse", 1, "Ns", "thrusters: total impulse of the firings integrated up to the row's time", OUT(impulse_row_Ns) },
+	{ "thr_propellant", 1, "kg", "thrusters: propellant used up to the row's time", OUT(propellant_row_kg) },
+	{ "thr_mass", 1, "kg", "thrusters: spacecraft mass at the row's time (propellant_kg > 0; else the fixed mass)", OUT(mass_row_kg) },
 };
 #undef OUT
 
@@ -191,6 +191,20 @@ double umb_thr_select(const struct umb_thr *t, const double tau_b[3], const doub
 		b[3 + i] = f_b ? f_b[i] : 0;
 	}
 	return nnls(a, f_b ? 6 : 3, t->n, b, u_N);
+}
+
+double umb_thr_limit(const struct umb_thr *t, double *u_N)
+{
+	double big = 0, f;
+	for (int k = 0; k < t->n; k++)
+		if (isfinite(u_N[k]))
+			big = fmax(big, u_N[k]);
+	if (!(big > t->cfg.thrust_N))
+		return 1;
+	f = t->cfg.thrust_N / big;
+	for (int k = 0; k < t->n; k++)
+		u_N[k] *= f;
+	return f;
 }
 
 static const char *const axis_name[6] = { "+x", "-x", "+y", "-y", "+z", "-z" };
@@ -351,7 +365,12 @@ static void comp_step(void *state, struct umb_comp_io *io, struct umb_rng *rng)
 	for (int i = 0; i < 3; i++)
 		tau[i] = isfinite(io->cmd->torque_b_Nm[i]) ? io->cmd->torque_b_Nm[i] : 0;
 	umb_thr_select(t, tau, t->cfg.control_force ? t->cfg.force_cmd_b_N : NULL, com, u);
+	umb_thr_limit(t, u);
 	columns(t, com, a);
+	/* the rows show what has been integrated up to their time */
+	t->impulse_row_Ns = t->impulse_Ns;
+	t->propellant_row_kg = t->propellant_kg;
+	t->mass_row_kg = io->body->mass_kg;
 	for (int i = 0; i < 3; i++) {
 		t->residual_b[i] = tau[i];
 		for (int k = 0; k < t->n; k++)

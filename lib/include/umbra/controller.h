@@ -53,6 +53,10 @@ struct umb_ctrl_input {
 	 * of the target frame (reference axes; zero for a fixed target) */
 	double w_target_rad_s[3];
 	double dw_target_rad_s2[3];
+	/* appended: spin-axis inertia of each wheel (kg m^2; 0 where not known).  The
+	 * total angular momentum is inertia_b w + sum J_k w_rel,k a_k (inertia_b holds
+	 * the wheels' J a a' already) */
+	double wheel_inertia_kgm2[UMB_CTRL_MAX_WHEELS];
 };
 
 struct umb_ctrl_output {
@@ -68,7 +72,10 @@ typedef int (*umb_ctrl_step_fn)(void *state, const struct umb_ctrl_input *in,
 enum umb_ctrl_law {
 	UMB_CTRL_NONE = 0,   /* all commands zero */
 	UMB_CTRL_RATE_DAMP,  /* T = -kd w, through the wheels */
-	UMB_CTRL_QUAT_PD,    /* T = kp sgn(dq0) dq_v - kd w + w x (I w + h_w), dq = q_bi (x) conj(q_target);
+	UMB_CTRL_QUAT_PD,    /* T = kp sgn(dq0) dq_v - kd w + w x H, dq = q_bi (x) conj(q_target), H the
+			      * total angular momentum I w + sum J_k w_rel,k a_k (I includes the wheels' spin
+			      * inertia, so the wheels add their momentum relative to the body; with
+			      * wheel_inertia_kgm2 unknown (0) their absolute momentum h_w);
 			      * with a moving target (w_target, dw_target in target axes, C = dcm(dq) from
 			      * target to body, w_r = C w_target) it tracks: w_e = w - w_r replaces w in the
 			      * damping term and the feed-forward I (C dw_target - w_e x w_r) is added

@@ -5,9 +5,10 @@
  * fixed size, with a sequence number and a CRC-32 (IEEE, as umb_crc32) over
  * every byte before the CRC.  Layout (docs/hil-protocol.md):
  *
- *   sensor packet (UMB_HIL_SENSOR_SIZE bytes)
+ *   sensor packet (version 2: UMB_HIL_SENSOR_SIZE bytes; version 1:
+ *   UMB_HIL_SENSOR_V1_SIZE, bytes 0..243 the same, the CRC at 244)
  *     0  char[4]  magic "UMBS"
- *     4  u16      version (UMB_HIL_VERSION)
+ *     4  u16      version (UMB_HIL_SENSOR_VERSION, or 1)
  *     6  u16      n_wheels
  *     8  u32      seq          (increments by 1 per step, from 1)
  *    12  u32      reserved (0)
@@ -20,11 +21,15 @@
  *   152  f64[3]   v_i_m_s
  *   176  f64[8]   wheel_speed_rad_s
  *   240  u32      flags        (bit 0 q_valid, bit 1 sun_valid)
- *   244  u32      crc32
+ *   244  u32      reserved (0)   (version 1: crc32, end)
+ *   248  f64[4]   q_target_bi      the controller's target ([slew] reference)
+ *   280  f64[3]   w_target_rad_s   its rate (reference axes; 0 for a fixed target)
+ *   304  f64[3]   dw_target_rad_s2 its acceleration
+ *   328  u32      crc32
  *
  *   actuator packet (UMB_HIL_ACTUATOR_SIZE bytes)
  *     0  char[4]  magic "UMBA"
- *     4  u16      version
+ *     4  u16      version (UMB_HIL_ACTUATOR_VERSION, 1)
  *     6  u16      reserved (0)
  *     8  u32      seq          (peer's own counter, increasing)
  *    12  u32      ack_seq      (sensor seq this command answers)
@@ -52,21 +57,34 @@
 #include <stdint.h>
 
 #include "umbra/controller.h"
+#include "umbra/status.h"
 
 #ifdef __cplusplus
 extern "C" {
 #endif
 
-#define UMB_HIL_VERSION 1u
-#define UMB_HIL_SENSOR_SIZE 248u
+/* Packet versions: the sensor packet is at version 2 (the controller's target
+ * appended); the simulator still writes version 1 on request
+ * (umb_hil_link_set_sensor_version, [simulation] hil_version = 1) and the
+ * decoder reads both.  The actuator packet is unchanged at version 1. */
+#define UMB_HIL_SENSOR_VERSION 2u
+#define UMB_HIL_ACTUATOR_VERSION 1u
+#define UMB_HIL_VERSION UMB_HIL_ACTUATOR_VERSION /* the version-1 name, kept for old peers */
+#define UMB_HIL_SENSOR_SIZE 332u
+#define UMB_HIL_SENSOR_V1_SIZE 248u
 #define UMB_HIL_ACTUATOR_SIZE 132u
 /* Largest magnitude of any actuator value (N m, A m^2) a packet may carry. */
 #define UMB_HIL_MAX_ABS 1e9
 
-/* Serialise the sensor packet of one step into buf[UMB_HIL_SENSOR_SIZE]. */
+/* Serialise the sensor packet of one step into buf[UMB_HIL_SENSOR_SIZE] (version 2). */
 void umb_hil_encode_sensor(const struct umb_ctrl_input *in, uint32_t seq, uint8_t *buf);
 
-/* Parse a sensor packet (for test peers and external computers written in C).
+/* The same in the given layout version (1 or 2; anything else writes 2) into
+ * buf[UMB_HIL_SENSOR_SIZE]; returns the packet's size. */
+size_t umb_hil_encode_sensor_version(const struct umb_ctrl_input *in, uint32_t seq, unsigned version, uint8_t *buf);
+
+/* Parse a sensor packet of version 1 or 2 (for test peers and external computers
+ * written in C); a version-1 packet leaves the target fields zero.
  * Returns 0, or -1 if malformed. */
 int umb_hil_decode_sensor(const uint8_t *buf, size_t len, struct umb_ctrl_input *in, uint32_t *seq);
 
@@ -87,6 +105,7 @@ struct umb_hil_link {
 	uint32_t sensor_seq;         /* seq of the last sensor packet sent */
 	int fresh;                   /* a valid command arrived for the current step */
 	int safe;                    /* the command is the safe zero after a time-out */
+	unsigned sensor_version;     /* layout of the sensor packets sent (2; 1 for old peers) */
 	/* counters */
 	uint64_t sent, accepted, malformed, duplicate, late, lost, timeouts, out_of_range, clamped;
 };
@@ -98,8 +117,13 @@ void umb_hil_link_init(struct umb_hil_link *l, double timeout_s);
  * dipoles are limited by the simulator's actuators. */
 void umb_hil_link_set_limits(struct umb_hil_link *l, double max_torque_Nm);
 
-/* Before the step at t_s: encode the sensor packet with the next seq into buf. */
-void umb_hil_link_sensor(struct umb_hil_link *l, const struct umb_ctrl_input *in, uint8_t *buf);
+/* Layout version of the sensor packets to send (1 or UMB_HIL_SENSOR_VERSION, the
+ * default); UMB_ERR_INVALID for another. */
+enum umb_status umb_hil_link_set_sensor_version(struct umb_hil_link *l, unsigned version, struct umb_err *err);
+
+/* Before the step at t_s: encode the sensor packet with the next seq into
+ * buf[UMB_HIL_SENSOR_SIZE]; returns its size. */
+size_t umb_hil_link_sensor(struct umb_hil_link *l, const struct umb_ctrl_input *in, uint8_t *buf);
 
 /* A datagram arrived: classify and, if valid, take it as the command. */
 void umb_hil_link_receive(struct umb_hil_link *l, const uint8_t *buf, size_t len, double t_s);

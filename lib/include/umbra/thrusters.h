@@ -38,8 +38,10 @@
  * Scenario group [thrusters]; the controller's ideal body torque is replaced
  * by the thrusters' torque; outputs thr_on_time (s per thruster), thr_force_b,
  * thr_torque_b, thr_residual_b (commanded minus selected torque),
- * thr_impulse (N s, total since the start), thr_propellant (kg used),
- * thr_mass (kg, the spacecraft's mass after the step). */
+ * thr_impulse (N s, of the firings integrated up to the row's time: the
+ * last row's firing is never integrated and not counted), thr_propellant
+ * (kg used up to it), thr_mass (kg, the spacecraft's mass at the row's time).
+ * Levels above thrust_N scale the whole selection down (umb_thr_limit). */
 #ifndef UMBRA_THRUSTERS_H
 #define UMBRA_THRUSTERS_H
 
@@ -73,6 +75,9 @@ struct umb_thr {
 	double force_b[3], torque_b[3], residual_b[3];
 	double impulse_Ns, propellant_kg;
 	double mass_kg;
+	/* the channels thr_impulse, thr_propellant, thr_mass: the firings integrated up to
+	 * the row's time (the step that starts there is in impulse_Ns, propellant_kg) */
+	double impulse_row_Ns, propellant_row_kg, mass_row_kg;
 	/* model */
 	struct umb_thr_config cfg;
 	int n;
@@ -102,6 +107,11 @@ enum umb_status umb_thr_set_wet(struct umb_thr *t, double mass_kg, const double 
  * Returns the residual |A u - b| (N m and N together). */
 double umb_thr_select(const struct umb_thr *t, const double tau_b[3], const double f_b[3], const double com_b[3],
 		      double *u_N);
+
+/* Levels above thrust_N: all of u_N[count] scaled by thrust_N / max u_k, so the
+ * torque and force keep their direction (a thruster clipped alone would turn
+ * them); returns the factor (1 when none is above). */
+double umb_thr_limit(const struct umb_thr *t, double *u_N);
 
 /* Mass properties with used_kg (kg, 0 <= used_kg < mass0) of the
  * propellant taken out of the wet spacecraft of umb_thr_init: mass (kg),
