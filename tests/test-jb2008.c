@@ -69,12 +69,13 @@ static void test_legacy(void)
 		g_test_message("classic case %2d: rho %.8e, reference %.8e, %+.2e rel", k + 1, o.rho_kg_m3, c[17], rel);
 		if (fabs(rel) > worst)
 			worst = fabs(rel);
-		/* Measured per case (1..12): -9.6e-6, +8.2e-6, +1.2e-6, +1.28e-5, +3.2e-6,
-		 * -3.2e-6, +1.47e-5, -2.7e-6, +4.1e-6, +1.08e-5, +3.1e-6, -8.0e-6.  The
+		/* Measured per case (1..12): -1.06e-5, +7.4e-6, +1.1e-6, +1.28e-5, +3.1e-6,
+		 * -3.3e-6, +1.47e-5, -2.8e-6, +3.6e-6, +1.02e-5, +3.0e-6, -8.0e-6.  The
 		 * spread is what a T_inf different by 0.001-0.005 K gives here (d ln rho /
 		 * d T_inf = 2.7e-3 .. 5.5e-3 per K); quadrature (converged to 1e-9), the
 		 * gas constant (8314.462 instead of 8314.32 gives 1.8e-4) and the
-		 * hydrogen (dropping it below 500 km gives 9e-5) are excluded; the
+		 * hydrogen (dropping it below 500 km gives 9e-5; n_H(500 km) from T(500)
+		 * instead of T_inf moves these by < 1e-6) are excluded; the
 		 * reference code's single-precision arithmetic alone scatters the
 		 * densities by 1e-6 .. 5e-6 (this model evaluated in float).  1.6e-5:
 		 * the largest measured and a margin of 10 %; Orekit's own tolerance on
@@ -119,9 +120,12 @@ static void test_direct_91km(void)
  * its frames; here the Meeus Sun and GCRF right ascensions (as umbra env
  * jb2008).  The Sun moves T_inf: the reference's printed TEMP(1) and ours
  * differ by up to 0.14 K (270 km), which is 3e-4 in density above ~200 km.
- * Below 200 km the density hardly depends on T_inf: 91-150 km within 6.2e-6
- * measured (tolerance 1e-5), 220-2300 km within 9.9e-4 (tolerance 1.2e-3,
- * the Sun's share; Orekit's own tolerance with its ephemeris is 3e-4). */
+ * Below 200 km the density hardly depends on T_inf: 91-150 km within 4.8e-6
+ * measured (tolerance 1e-5), 220-2300 km within 3.0e-4 (tolerance 4e-4,
+ * the Sun's share; Orekit's own tolerance with its ephemeris is 3e-4).
+ * With the Sun's right ascension moved until the model's TEMP(1) equals
+ * the reference run's printed one (0.01 K, so +-0.005 K: up to ~5e-5 in
+ * density at 550-700 km) all 13 within 1e-4. */
 struct alt_case {
 	int doy, hh, mm, ss;
 	double lat, lon, alt, in[9], rho;
@@ -142,9 +146,55 @@ static const struct alt_case alt_cases[13] = {
 	{ 317, 12, 8, 0, -51.87, 26.64, 2300.0, { 98.70, 136.90, 101.20, 123.60, 95.40, 127.70, 112.70, 137.80, 119 }, 0.19900569e-15 },
 };
 
+/* SET's printed TEMP(1) (T_inf without the local correction, 0.01 K) of the
+ * reference run of the 13 points (Orekit's 2016 JB2008Test tInfRef). */
+static const double alt_tinf[13] = { 955.24, 825.33, 941.87, 860.71, 948.95, 1104.19, 1094.84,
+				     913.21, 913.36, 902.48, 961.74, 1130.35, 1079.56 };
+
+/* The point with the Sun's right ascension moved (secant) until the model's
+ * TEMP(1) equals the reference run's: the reference's exospheric state at
+ * the reference's point, whatever its Sun. */
+static int match_tinf(struct umb_jb2008_point *p, double *knob, const struct umb_jb2008_indices *ix, double tref,
+		      struct umb_jb2008_out *o)
+{
+	const double k0 = *knob;
+	double d0 = 0, d1 = 1e-3, f0, f1;
+	g_assert_cmpint(umb_jb2008_eval(p, ix, o, NULL), ==, UMB_OK);
+	f0 = o->t_exo_K - o->dtc_local_K - tref;
+	for (int it = 0; it < 30 && fabs(f0) > 1e-6; it++) {
+		*knob = k0 + d1;
+		g_assert_cmpint(umb_jb2008_eval(p, ix, o, NULL), ==, UMB_OK);
+		f1 = o->t_exo_K - o->dtc_local_K - tref;
+		if (fabs(f1) <= 1e-6 || f1 == f0)
+			break;
+		double d2 = d1 - f1 * (d1 - d0) / (f1 - f0);
+		d0 = d1;
+		f0 = f1;
+		d1 = d2;
+	}
+	/* matched with a Sun moved by < 0.6 deg */
+	if (fabs(o->t_exo_K - o->dtc_local_K - tref) < 1e-5 && fabs(*knob - k0) < 0.01)
+		return 1;
+	*knob = k0;
+	return 0;
+}
+
+/* The point with the Sun's right ascension (or, where T_inf hardly depends
+ * on it, its declination) moved until the model's TEMP(1) equals the
+ * reference run's: the reference's exospheric state at the reference's
+ * point, whatever its Sun. */
+static struct umb_jb2008_out at_reference_tinf(struct umb_jb2008_point p, const struct umb_jb2008_indices *ix,
+					       double tref)
+{
+	struct umb_jb2008_out o;
+	if (!match_tinf(&p, &p.sun_ra_rad, ix, tref, &o) && !match_tinf(&p, &p.sun_dec_rad, ix, tref, &o))
+		g_error("TEMP(1) %.3f cannot be moved to %.2f by a Sun within 0.6 deg", o.t_exo_K - o.dtc_local_K, tref);
+	return o;
+}
+
 static void test_altitude_profile(void)
 {
-	double worst_lo = 0, worst_hi = 0;
+	double worst_lo = 0, worst_hi = 0, worst_ref = 0;
 	for (int c = 0; c < 13; c++) {
 		const struct alt_case *r = &alt_cases[c];
 		/* the TT epoch: 2003-01-01 0h TT + day + clock, UTC = TT - 64.184 s */
@@ -166,19 +216,26 @@ static void test_altitude_profile(void)
 		struct umb_jb2008_out o;
 		g_assert_cmpint(umb_jb2008_eval(&p, &ix, &o, NULL), ==, UMB_OK);
 		double rel = o.rho_kg_m3 / r->rho - 1;
-		g_test_message("altitude %6.0f km: %.8e vs %.8e (%+.2e rel)", r->alt, o.rho_kg_m3, r->rho, rel);
+		struct umb_jb2008_out oref = at_reference_tinf(p, &ix, alt_tinf[c]);
+		double rel_ref = oref.rho_kg_m3 / r->rho - 1;
+		g_test_message("altitude %6.0f km: %.8e vs %.8e (%+.2e rel); at the reference's T_inf %+.2e", r->alt,
+			       o.rho_kg_m3, r->rho, rel, rel_ref);
+		worst_ref = fmax(worst_ref, fabs(rel_ref));
+		umb_assert_rel(oref.rho_kg_m3, r->rho, 1e-4, "JB2008 profile at the reference's T_inf");
 		if (r->alt < 200) {
 			worst_lo = fmax(worst_lo, fabs(rel));
 			umb_assert_rel(o.rho_kg_m3, r->rho, 1e-5, "JB2008 profile 91-150 km");
 		} else {
 			worst_hi = fmax(worst_hi, fabs(rel));
-			umb_assert_rel(o.rho_kg_m3, r->rho, 1.2e-3, "JB2008 profile 220-2300 km (Meeus Sun)");
+			umb_assert_rel(o.rho_kg_m3, r->rho, 4e-4, "JB2008 profile 220-2300 km (Meeus Sun)");
 		}
 	}
 	g_test_message("VALIDATION|JB2008 density profile 91-150 km, Meeus Sun|JB2008 reference code via Orekit testAltitude (4 points)|4|%.2e|1e-05|rel",
 		       worst_lo);
-	g_test_message("VALIDATION|JB2008 density profile 220-2300 km, Meeus Sun (T_inf 0.14 K off the reference's Sun)|JB2008 reference code via Orekit testAltitude (9 points)|9|%.2e|1.2e-03|rel",
+	g_test_message("VALIDATION|JB2008 density profile 220-2300 km, Meeus Sun (T_inf 0.14 K off the reference's Sun)|JB2008 reference code via Orekit testAltitude (9 points)|9|%.2e|4e-04|rel",
 		       worst_hi);
+	g_test_message("VALIDATION|JB2008 density profile 91-2300 km at the reference run's printed T_inf (0.01 K)|JB2008 reference code via Orekit testAltitude (13 points)|13|%.2e|1e-04|rel",
+		       worst_ref);
 }
 
 static struct umb_jb2008_out at(double z_km, double f10, double dtc, double lst_h, double lat_deg, double doy)

@@ -15,7 +15,7 @@
  *    rho = 3.46e-6 kg/m^3 at 90 km to 105 km with the CIRA-72 mean molecular
  *    mass, dissociation of O2 at 105 km, then diffusive equilibrium of N2, O2,
  *    O, Ar, He (thermal diffusion factor -0.38) and H (Jacchia 1971: number
- *    density at 500 km from T(500)); the integrals of g/T by Gauss-Legendre
+ *    density at 500 km from T_inf); the integrals of g/T by Gauss-Legendre
  *    panels equally spaced in ln z (see GL_STEP);
  *  - the JB2008 semiannual density term log10 rho += F(z) G(t) with the
  *    81-day-mean solar blends of the paper, the Jacchia (1970)
@@ -375,8 +375,11 @@ enum umb_status umb_jb2008_eval(const struct umb_jb2008_point *p, const struct u
 			for (int s = 0; s < H1; s++)
 				ln_n[s] += -(1.0 + thermal_diff[s]) * log(t4 / t2) - k * mol_mass[s] * (i3 + i4);
 		}
-		double lt = log10(t500);
-		/* Jacchia (1971): log10 n_H(500 km) in cm^-3; + 6 for m^-3 */
+		/* Jacchia (1971): log10 n_H(500 km) in cm^-3 as a function of the
+		 * exospheric temperature (not T(500 km): with T(500) the model was
+		 * 2.6e-4 .. 1e-3 high at 900-2300 km against the reference code);
+		 * + 6 for m^-3 */
+		double lt = log10(t_inf);
 		ln_h500 = log(10.0) * (73.13 - (39.4 - 5.5 * lt) * lt + 6.0);
 		ln_n[H1] = ln_h500 - (1.0 + thermal_diff[H1]) * log(t_sat / t500) - k * mol_mass[H1] * i_h;
 		t_here = t_sat;
