@@ -8,6 +8,7 @@
 #include <glib.h>
 
 #include "umbra/cnum.h"
+#include "umbra/joint.h"
 #include "umbra/tablegen.h"
 #include "json.h"
 #include "tables_tool.h"
@@ -46,11 +47,26 @@ static int options_from_table(const struct umb_table *t, struct umb_tablegen_opt
 	if (o->kind == UMB_TABLEGEN_SRP && !prov_double(t, "tablegen.bounces", &b))
 		o->bounces = (int)b;
 	memcpy(o->r_ref_m, t->r_ref_m, sizeof o->r_ref_m);
+	for (size_t j = 0; j < t->n_x; j++) {
+		const struct umb_table_axis *a = &t->x[j];
+		if (o->kind == UMB_TABLEGEN_DRAG && !strcmp(a->name, UMB_TABLE_AXIS_SPEED_RATIO)) {
+			o->speed_ratios = a->nodes;
+			o->n_speed_ratios = a->n;
+		} else if (o->kind == UMB_TABLEGEN_DRAG && !strcmp(a->name, UMB_TABLE_AXIS_TEMP_RATIO)) {
+			o->temp_ratios = a->nodes;
+			o->n_temp_ratios = a->n;
+		} else if (strcmp(a->name, UMB_JOINT_AXIS_NAME) || t->n_x != 1) {
+			return tool_fail(CMD, "%s: cannot check the extra axis '%s' (umbra table check knows "
+					 "speed_ratio and temp_ratio of drag tables and joint_angle)", path,
+					 a->name);
+		}
+	}
 	if (o->kind == UMB_TABLEGEN_DRAG) {
-		o->speed_ratio = t->speed_ratio;
+		if (!o->n_speed_ratios) /* with the axis the nodes are the speed ratios */
+			o->speed_ratio = t->speed_ratio;
 		if (prov_double(t, "tablegen.freestream_temp_K", &o->freestream_temp_K))
 			o->freestream_temp_K = 0;
-		if (prov_double(t, "tablegen.temp_ratio", &o->temp_ratio))
+		if (!o->n_temp_ratios && prov_double(t, "tablegen.temp_ratio", &o->temp_ratio))
 			o->temp_ratio = t->temp_ratio;
 	}
 	return 0;
@@ -84,11 +100,152 @@ static int mesh_units(const struct umb_table *t, const char *path, const char *u
 	return 0;
 }
 
+/* Progress over the joint angle nodes: offset = samples of the nodes done. */
+struct check_progress {
+	struct tool_progress *bar;
+	double offset;
+};
+
 static int on_progress(void *user, size_t done, size_t total)
 {
+	struct check_progress *cp = user;
 	(void)total;
-	tool_progress_update(user, (double)done);
+	tool_progress_update(cp->bar, cp->offset + (double)done);
 	return 0;
+}
+
+/* A part's table (provenance joint.part, umbra tables --part): the loaded
+ * facets, and with the joint_angle axis the joint to pose the mesh by. */
+struct part_joint {
+	uint8_t *mask;   /* [n_facets] part facets, NULL for a whole-mesh table */
+	uint8_t *loaded; /* [n_facets] facets that carry the loads */
+	int joint;       /* the table has the joint_angle axis */
+	struct umb_joint j;
+	enum umb_joint_loads loads;
+};
+
+static int part_setup(const struct umb_table *t, const char *path, const struct tables_model *m,
+		      struct part_joint *pj)
+{
+	const char *part = umb_table_get_prov(t, "joint.part");
+	const char *loads = umb_table_get_prov(t, "joint.loads");
+	const size_t nf = m->mesh->n_facets;
+	struct umb_err e = { 0 };
+	pj->joint = t->n_x == 1 && !strcmp(t->x[0].name, UMB_JOINT_AXIS_NAME);
+	if (!part) {
+		if (pj->joint)
+			return tool_fail(CMD, "%s: a joint_angle table without joint.part in its provenance",
+					 path);
+		return 0;
+	}
+	pj->loads = UMB_JOINT_LOADS_PART;
+	if (loads && umb_joint_loads_parse(loads, &pj->loads))
+		return tool_fail(CMD, "%s: provenance joint.loads '%s' is not part or rest", path, loads);
+	pj->mask = g_malloc(nf ? nf : 1);
+	pj->loaded = g_malloc(nf ? nf : 1);
+	if (umb_joint_part_select(m->mesh, part, pj->mask, NULL, &e)) {
+		umb_err_prefix(&e, "provenance joint.part: ");
+		return tool_fail_err(CMD, &e);
+	}
+	for (size_t k = 0; k < nf; k++)
+		pj->loaded[k] = (pj->mask[k] != 0) == (pj->loads == UMB_JOINT_LOADS_PART);
+	if (pj->joint) {
+		const char *ax = umb_table_get_prov(t, "joint.axis");
+		const char *pv = umb_table_get_prov(t, "joint.pivot_m");
+		if (!ax || tool_parse_doubles(ax, pj->j.axis, 3) || !pv ||
+		    tool_parse_doubles(pv, pj->j.pivot_m, 3))
+			return tool_fail(CMD, "%s: provenance joint.axis / joint.pivot_m missing or not X,Y,Z",
+					 path);
+	}
+	return 0;
+}
+
+static void part_finish(struct part_joint *pj)
+{
+	g_free(pj->mask);
+	g_free(pj->loaded);
+}
+
+static double max_rel_of(const struct umb_tablegen_check *r, size_t nk, size_t c)
+{
+	double w = 0;
+	for (size_t k = 0; k < nk; k++)
+		w = fmax(w, r[k].scale[c] > 0 ? r[k].max_abs[c] / r[k].scale[c] : 0);
+	return w;
+}
+
+/* Over all slices: the largest max |err| (and where), the RMS over every
+ * sample of every slice, the largest scale. */
+static void combine(const struct umb_tablegen_check *r, size_t nk, struct umb_tablegen_check *all)
+{
+	*all = r[0];
+	for (size_t c = 0; c < r[0].n_channels; c++) {
+		double s2 = 0;
+		for (size_t k = 0; k < nk; k++) {
+			s2 += r[k].rms[c] * r[k].rms[c];
+			all->scale[c] = fmax(all->scale[c], r[k].scale[c]);
+			if (r[k].max_abs[c] > all->max_abs[c]) {
+				all->max_abs[c] = r[k].max_abs[c];
+				all->worst_az_rad[c] = r[k].worst_az_rad[c];
+				all->worst_el_rad[c] = r[k].worst_el_rad[c];
+			}
+		}
+		all->rms[c] = sqrt(s2 / (double)nk);
+	}
+}
+
+/* "speed_ratio = 7, temp_ratio = 0.3" or "joint_angle = 30 deg" */
+static void slice_label(const struct umb_table *t, size_t k, char *buf, size_t n)
+{
+	size_t ix[UMB_TABLE_MAX_X], len = 0;
+	umb_table_slice_index(t, k, ix);
+	buf[0] = 0;
+	for (size_t j = 0; j < t->n_x && len < n; j++) {
+		double v = t->x[j].nodes[ix[j]];
+		int rad = !strcmp(t->x[j].unit, "rad");
+		len += (size_t)umb_snprintf_c(buf + len, n - len, "%s%s = %.10g%s", j ? ", " : "",
+					      t->x[j].name, rad ? v * 180.0 / M_PI : v,
+					      rad ? " deg" : strcmp(t->x[j].unit, "1") && t->x[j].unit[0] ?
+					      t->x[j].unit : "");
+	}
+}
+
+/* The extra-axis coordinates of slice k as JSON keys: name, with the unit
+ * as a suffix when it has one (joint_angle_rad). */
+static void json_slice_coords(struct json *j, const struct umb_table *t, size_t k)
+{
+	size_t ix[UMB_TABLE_MAX_X];
+	umb_table_slice_index(t, k, ix);
+	for (size_t a = 0; a < t->n_x; a++) {
+		char key[UMB_TABLE_NAME_LEN + UMB_TABLE_UNIT_LEN + 2];
+		const char *u = t->x[a].unit;
+		if (u[0] && strcmp(u, "1"))
+			snprintf(key, sizeof key, "%s_%s", t->x[a].name, u);
+		else
+			snprintf(key, sizeof key, "%s", t->x[a].name);
+		json_kv_double(j, key, t->x[a].nodes[ix[a]]);
+	}
+}
+
+/* "channels": per channel of r; max_rel over the slices rs[nk]. */
+static void json_channels(struct json *j, const struct umb_table *t, const struct umb_tablegen_check *r,
+			  const struct umb_tablegen_check *rs, size_t nk)
+{
+	json_key(j, "channels");
+	json_begin_array(j);
+	for (size_t c = 0; c < r->n_channels; c++) {
+		json_begin_object(j);
+		json_kv_string(j, "name", t->channels[c].name);
+		json_kv_string(j, "unit", t->channels[c].unit);
+		json_kv_double(j, "max_abs", r->max_abs[c]);
+		json_kv_double(j, "rms", r->rms[c]);
+		json_kv_double(j, "scale", r->scale[c]);
+		json_kv_double(j, "max_rel", max_rel_of(rs, nk, c));
+		json_kv_double(j, "worst_az_deg", r->worst_az_rad[c] * 180 / M_PI);
+		json_kv_double(j, "worst_el_deg", r->worst_el_rad[c] * 180 / M_PI);
+		json_end_object(j);
+	}
+	json_end_array(j);
 }
 
 int table_check(int argc, char **argv)
@@ -123,7 +280,8 @@ int table_check(int argc, char **argv)
 	struct tables_model model = { 0 };
 	struct umb_tablegen_options o;
 	struct umb_mesh_load_options lo = { UMB_UNIT_M, 1.0, 0, 0, 0.0 };
-	struct umb_tablegen_check res;
+	struct umb_tablegen_check *res = NULL;
+	struct part_joint pj = { 0 };
 	struct tool_progress bar;
 	int rc = TOOL_EXIT_USAGE, model_ok = 0;
 
@@ -141,6 +299,10 @@ int table_check(int argc, char **argv)
 		"symmetry is judged against the torque a force at the model's edge would make; other\n"
 		"channels: the largest |value|.  The shadows mode (sampled or exact) and spacing are\n"
 		"the table's own (provenance tablegen.shadows, tablegen.spacing_m).\n"
+		"Extra axes: every node of a speed_ratio / temp_ratio axis (drag) or of the joint_angle\n"
+		"axis (a --part table, the mesh posed at each angle) is checked as a table of its own\n"
+		"(scales over that node's directions); the report lists each node, then the largest\n"
+		"error over them (JSON: \"slices\", each with its axis coordinates).\n"
 		"Units: errors in the channel's unit (force m^2, torque m^3, area m^2 per unit pressure)\n"
 		"and relative (1 = 100 %); directions in deg.\n"
 		"Exit status: 0 ok, 1 an error above --max-rel-error, 2 bad input.\n"
@@ -189,22 +351,63 @@ int table_check(int argc, char **argv)
 		goto out;
 	}
 	o.threads = (unsigned)threads;
-	tool_progress_start(&bar, "check", samples ? samples : 1, quiet || json);
-	o.progress = on_progress;
-	o.progress_user = &bar;
-	enum umb_interp method = bicubic ? UMB_INTERP_BICUBIC : UMB_INTERP_BILINEAR;
-	if (umb_tablegen_check(model.scene, model.surf, &o, t, (size_t)samples, method, &res, &err)) {
-		tool_progress_end(&bar);
-		rc = tool_fail_err(CMD, &err);
+	const size_t nk = t->n_slices ? t->n_slices : 1;
+	res = g_new0(struct umb_tablegen_check, nk);
+	if (part_setup(t, args[0], &model, &pj))
 		goto out;
+	o.facet_mask = pj.loaded;
+	tool_progress_start(&bar, "check", (double)(samples ? samples : 1) * (pj.joint ? nk : 1),
+			    quiet || json);
+	struct check_progress cp = { &bar, 0 };
+	o.progress = on_progress;
+	o.progress_user = &cp;
+	enum umb_interp method = bicubic ? UMB_INTERP_BICUBIC : UMB_INTERP_BILINEAR;
+	if (!pj.joint) {
+		if (umb_tablegen_check_slices(model.scene, model.surf, &o, t, 0, nk, (size_t)samples, method,
+					      res, &err)) {
+			tool_progress_end(&bar);
+			rc = tool_fail_err(CMD, &err);
+			goto out;
+		}
+	} else {
+		/* one posed mesh per joint angle node, as umbra tables made them */
+		size_t rays = 0;
+		for (size_t k = 0; k < nk; k++) {
+			struct umb_mesh *pm = NULL;
+			struct umb_scene *sc = NULL;
+			enum umb_status st;
+			cp.offset = (double)k * res[0].n_samples;
+			st = umb_joint_pose_mesh(model.mesh, pj.mask, &pj.j, t->x[0].nodes[k], pj.loads, &pm,
+						 &err);
+			if (!st)
+				st = umb_scene_new(pm, &sc, &err);
+			if (!st)
+				st = umb_tablegen_check_slices(sc, model.surf, &o, t, k, 1, (size_t)samples,
+							       method, &res[k], &err);
+			umb_scene_free(sc);
+			umb_mesh_free(pm);
+			if (st) {
+				char g[UMB_FMT_G17_LEN];
+				tool_progress_end(&bar);
+				umb_err_prefix(&err, "joint angle %s deg: ",
+					       umb_fmt_g17(g, t->x[0].nodes[k] * 180.0 / M_PI));
+				rc = tool_fail_err(CMD, &err);
+				goto out;
+			}
+			rays += res[k].rays;
+		}
+		for (size_t k = 0; k < nk; k++)
+			res[k].rays = rays;
 	}
-	bar.total = (double)res.n_samples;
+	bar.total = (double)res[0].n_samples * (pj.joint ? nk : 1);
 	tool_progress_end(&bar);
 
-	int over = 0;
+	struct umb_tablegen_check all;
 	double worst_rel = 0;
-	for (size_t c = 0; c < res.n_channels; c++) {
-		double rel = res.scale[c] > 0 ? res.max_abs[c] / res.scale[c] : 0;
+	combine(res, nk, &all);
+	int over = 0;
+	for (size_t c = 0; c < all.n_channels; c++) {
+		double rel = max_rel_of(res, nk, c);
 		worst_rel = fmax(worst_rel, rel);
 		if (max_rel > 0 && rel > max_rel)
 			over = 1;
@@ -216,42 +419,57 @@ int table_check(int argc, char **argv)
 		json_kv_string(&j, "table", args[0]);
 		json_kv_string(&j, "mesh", args[1]);
 		json_kv_string(&j, "interpolation", bicubic ? "bicubic" : "bilinear");
-		json_kv_int(&j, "candidates", (long long)res.n_candidates);
-		json_kv_int(&j, "samples", (long long)res.n_samples);
-		json_kv_int(&j, "rays", (long long)res.rays);
+		json_kv_int(&j, "candidates", (long long)all.n_candidates);
+		json_kv_int(&j, "samples", (long long)all.n_samples);
+		json_kv_int(&j, "rays", (long long)all.rays);
 		json_kv_double(&j, "max_rel_error", worst_rel);
-		json_key(&j, "channels");
-		json_begin_array(&j);
-		for (size_t c = 0; c < res.n_channels; c++) {
-			json_begin_object(&j);
-			json_kv_string(&j, "name", t->channels[c].name);
-			json_kv_string(&j, "unit", t->channels[c].unit);
-			json_kv_double(&j, "max_abs", res.max_abs[c]);
-			json_kv_double(&j, "rms", res.rms[c]);
-			json_kv_double(&j, "scale", res.scale[c]);
-			json_kv_double(&j, "max_rel", res.scale[c] > 0 ? res.max_abs[c] / res.scale[c] : 0);
-			json_kv_double(&j, "worst_az_deg", res.worst_az_rad[c] * 180 / M_PI);
-			json_kv_double(&j, "worst_el_deg", res.worst_el_rad[c] * 180 / M_PI);
-			json_end_object(&j);
+		json_channels(&j, t, &all, res, nk);
+		if (t->n_x) {
+			json_key(&j, "slices");
+			json_begin_array(&j);
+			for (size_t k = 0; k < nk; k++) {
+				double wr = 0;
+				for (size_t c = 0; c < all.n_channels; c++)
+					wr = fmax(wr, max_rel_of(&res[k], 1, c));
+				json_begin_object(&j);
+				json_slice_coords(&j, t, k);
+				json_kv_double(&j, "max_rel_error", wr);
+				json_channels(&j, t, &res[k], &res[k], 1);
+				json_end_object(&j);
+			}
+			json_end_array(&j);
 		}
-		json_end_array(&j);
 		json_end_object(&j);
 		json_finish(&j);
 	} else {
 		printf("%s: %s interpolation error at %zu of %zu between-node directions (%zu rays)\n",
-		       args[0], bicubic ? "bicubic" : "bilinear", res.n_samples, res.n_candidates, res.rays);
-		printf("%-10s %-5s %12s %12s %12s %10s  %s\n", "channel", "unit", "max |err|", "rms",
-		       "scale", "max/scale", "worst at az, el (deg)");
-		for (size_t c = 0; c < res.n_channels; c++)
-			printf("%-10s %-5s %12.4g %12.4g %12.4g %10.3g  %.2f, %.2f\n", t->channels[c].name,
-			       t->channels[c].unit, res.max_abs[c], res.rms[c], res.scale[c],
-			       res.scale[c] > 0 ? res.max_abs[c] / res.scale[c] : 0,
-			       res.worst_az_rad[c] * 180 / M_PI, res.worst_el_rad[c] * 180 / M_PI);
+		       args[0], bicubic ? "bicubic" : "bilinear", all.n_samples, all.n_candidates, all.rays);
+		if (t->n_x)
+			printf("at each of the %zu extra-axis nodes, then the largest over them:\n", nk);
+		for (size_t k = 0; k < (t->n_x ? nk + 1 : 1); k++) {
+			const struct umb_tablegen_check *r = k < nk && t->n_x ? &res[k] : &all;
+			if (t->n_x && k < nk) {
+				char at[160];
+				slice_label(t, k, at, sizeof at);
+				printf("at %s\n", at);
+			} else if (t->n_x) {
+				printf("over all %zu nodes\n", nk);
+			}
+			printf("%-10s %-5s %12s %12s %12s %10s  %s\n", "channel", "unit", "max |err|", "rms",
+			       "scale", "max/scale", "worst at az, el (deg)");
+			for (size_t c = 0; c < r->n_channels; c++)
+				printf("%-10s %-5s %12.4g %12.4g %12.4g %10.3g  %.2f, %.2f\n",
+				       t->channels[c].name, t->channels[c].unit, r->max_abs[c], r->rms[c],
+				       r->scale[c], r == &all ? max_rel_of(res, nk, c) : max_rel_of(r, 1, c),
+				       r->worst_az_rad[c] * 180 / M_PI, r->worst_el_rad[c] * 180 / M_PI);
+		}
 		printf("largest relative error %.3g%s\n", worst_rel,
 		       over ? " (above --max-rel-error)" : "");
 	}
 	rc = over ? TOOL_EXIT_PROBLEMS : TOOL_EXIT_OK;
 out:
+	g_free(res);
+	part_finish(&pj);
 	if (model_ok)
 		tables_model_free(&model);
 	umb_table_free(t);

@@ -1,11 +1,70 @@
 /* umbra table export TABLE --csv|--spad|--hdf5 OUT, and umbra table merge PARTS... -o OUT. */
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
 #include <glib.h>
+#include <glib/gstdio.h>
 
+#include "umbra/cnum.h"
 #include "table_tool.h"
 #include "tool.h"
+
+/* File of slice k of a SPAD export to OUT: "STEM-NAME-VALUE[-NAME-VALUE]EXT"
+ * (EXT the extension of OUT's file name, VALUE %.10g, angles in deg with
+ * "deg" appended): out/drag.spo -> out/drag-speed_ratio-7.spo. */
+static char *spad_slice_path(const struct umb_table *t, size_t k, const char *out)
+{
+	const char *base = strrchr(out, '/');
+	const char *dot = strrchr(base ? base + 1 : out, '.');
+	size_t stem = dot && dot != (base ? base + 1 : out) ? (size_t)(dot - out) : strlen(out);
+	size_t ix[UMB_TABLE_MAX_X];
+	GString *p = g_string_new_len(out, (gssize)stem);
+	umb_table_slice_index(t, k, ix);
+	for (size_t j = 0; j < t->n_x; j++) {
+		char v[48];
+		int rad = !strcmp(t->x[j].unit, "rad");
+		double x = t->x[j].nodes[ix[j]];
+		umb_snprintf_c(v, sizeof v, "%.10g%s", rad ? x * 180.0 / M_PI : x, rad ? "deg" : "");
+		g_string_append_printf(p, "-%s-%s", t->x[j].name, v);
+	}
+	if (stem < strlen(out))
+		g_string_append(p, out + stem);
+	return g_string_free(p, FALSE);
+}
+
+/* A SPAD export of a table with extra axes: one file per node (SPAD has no
+ * third axis); on an error the files already written are removed. */
+static enum umb_status export_spad_slices(const struct umb_table *t, const char *out,
+					  struct umb_err *err)
+{
+	const size_t ns = t->n_slices;
+	char **paths = g_new0(char *, ns + 1);
+	enum umb_status st = UMB_OK;
+	size_t done = 0;
+	for (size_t k = 0; k < ns; k++) {
+		paths[k] = spad_slice_path(t, k, out);
+		for (size_t i = 0; i < k; i++)
+			if (!strcmp(paths[i], paths[k])) {
+				st = umb_err_set(err, UMB_ERR_UNSUPPORTED,
+						 "%s: two extra-axis nodes give the same file name %s "
+						 "(nodes closer than 10 digits)", out, paths[k]);
+				goto done;
+			}
+	}
+	for (; done < ns; done++)
+		if ((st = umb_table_export_spad_slice(t, done, paths[done], err)))
+			break;
+	if (st)
+		for (size_t i = 0; i < done; i++)
+			g_unlink(paths[i]);
+	else
+		for (size_t k = 0; k < ns; k++)
+			fprintf(stderr, "umbra table export: wrote %s\n", paths[k]);
+done:
+	g_strfreev(paths);
+	return st;
+}
 
 int table_export(int argc, char **argv)
 {
@@ -25,7 +84,11 @@ int table_export(int argc, char **argv)
 	g_option_context_add_main_entries(ctx, entries, NULL);
 	g_option_context_set_description(ctx,
 		"Formats: docs/table-format.md.  Outputs are written atomically, their folder created\n"
-		"if missing.\n"
+		"if missing.  A table with extra axes (speed_ratio, temp_ratio, joint_angle): CSV has a\n"
+		"column per axis, HDF5 a leading dimension per axis with its coordinate variable,\n"
+		"and --spad OUT writes one SPAD file per node (SPAD has no third axis), named\n"
+		"STEM-AXIS-VALUE.EXT after OUT (out/drag.spo -> out/drag-speed_ratio-7.spo; joint\n"
+		"angles in deg: out/arm-joint_angle-30deg.spo); on an error none is left.\n"
 		"Units: as in the table: angles deg, force per unit pressure m^2, torque m^3, area m^2.\n"
 		"Exit status: 0 written, 2 bad input (nothing written).\n"
 		"Example: umbra table export tables/kepler-srp-10deg.utab --csv out/kepler-srp.csv");
@@ -51,6 +114,8 @@ int table_export(int argc, char **argv)
 		st = UMB_ERR_IO;
 	else if (csv)
 		st = umb_table_export_csv(t, csv, &err);
+	else if (spad && t->n_x)
+		st = export_spad_slices(t, spad, &err);
 	else if (spad)
 		st = umb_table_export_spad(t, spad, &err);
 	else
@@ -59,7 +124,11 @@ int table_export(int argc, char **argv)
 		rc = tool_fail_err("table export", &err);
 		goto out;
 	}
-	fprintf(stderr, "umbra table export: wrote %s (%zu directions)\n", outp, umb_table_n_dirs(t));
+	if (spad && t->n_x)
+		fprintf(stderr, "umbra table export: %zu SPAD files (%zu directions each)\n", t->n_slices,
+			umb_table_n_dirs(t));
+	else
+		fprintf(stderr, "umbra table export: wrote %s (%zu directions)\n", outp, umb_table_n_dirs(t));
 	rc = TOOL_EXIT_OK;
 out:
 	if (gerr)

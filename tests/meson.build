@@ -90,6 +90,7 @@ tool_tests = [
   'render-cli',
   'tables-cli',
   'joint-table-cli',
+  'table-check-x',
   'info',
   'table-cmd',
   'table-spad',

@@ -84,20 +84,35 @@ static void mirror_node(const struct umb_table *t, size_t a, size_t e, size_t *m
 	*me = t->n_el - 1 - e;
 }
 
-/* Values of node (a, e), pole rows replaced by their mean (what the
- * interpolation uses). */
-static const double *node_values(const struct umb_table *t, const double *pole, size_t a,
-				 size_t e)
+/* Values of node (a, e) of slice k, pole rows replaced by their mean (what
+ * the interpolation uses). */
+static const double *node_values(const struct umb_table *t, size_t k, const double *pole,
+				 size_t a, size_t e)
 {
 	if (e == 0 && t->el[0] == -M_PI_2)
 		return pole;
 	if (e == t->n_el - 1 && t->el[e] == M_PI_2)
 		return pole + t->n_channels;
-	return umb_table_values_const(t, e * t->n_az + a);
+	return umb_table_values_x_const(t, k, e * t->n_az + a);
 }
 
-enum umb_status umb_table_export_spad(const struct umb_table *t, const char *path,
-				      struct umb_err *err)
+/* Pole-row means of slice k, [2][n_channels] (south, north), summed in
+ * azimuth order as umb_table_prepare does (the same doubles). */
+static void pole_means(const struct umb_table *t, size_t k, double *pole)
+{
+	for (int p = 0; p < 2; p++) {
+		size_t iel = p == 0 ? 0 : t->n_el - 1;
+		for (size_t ic = 0; ic < t->n_channels; ic++) {
+			double s = 0.0;
+			for (size_t ia = 0; ia < t->n_az; ia++)
+				s += umb_table_values_x_const(t, k, iel * t->n_az + ia)[ic];
+			pole[p * t->n_channels + ic] = s / (double)t->n_az;
+		}
+	}
+}
+
+static enum umb_status export_spad(const struct umb_table *t, size_t k, const char *path,
+				   struct umb_err *err)
 {
 	struct umb_atomic_file af = { 0 };
 	enum umb_status st;
@@ -107,26 +122,25 @@ enum umb_status umb_table_export_spad(const struct umb_table *t, const char *pat
 
 	if ((st = need_whole(t, path, err)))
 		return st;
-	if (t->n_x)
-		return umb_err_set(err, UMB_ERR_UNSUPPORTED,
-				   "%s: a SPAD file holds one (azimuth, elevation) grid; this table has "
-				   "the extra axis '%s' (export it as CSV)", path, t->x[0].name);
-	for (int k = 0; k < 3; k++) {
-		ic[k] = umb_table_channel_index(t, cname[k]);
-		if (ic[k] < 0)
+	if (k >= (t->n_x ? t->n_slices : 1))
+		return umb_err_set(err, UMB_ERR_INVALID, "%s: no slice %zu (the table has %zu)", path, k,
+				   t->n_x ? t->n_slices : 1);
+	for (int c = 0; c < 3; c++) {
+		ic[c] = umb_table_channel_index(t, cname[c]);
+		if (ic[c] < 0)
 			return umb_err_set(err, UMB_ERR_UNSUPPORTED,
 					   "%s: a SPAD area-vector file needs the force channels Fx, Fy, Fz "
-					   "(this %s table has no %s)", path, t->kind, cname[k]);
-		if (strcmp(t->channels[ic[k]].unit, "m^2"))
+					   "(this %s table has no %s)", path, t->kind, cname[c]);
+		if (strcmp(t->channels[ic[c]].unit, "m^2"))
 			return umb_err_set(err, UMB_ERR_UNSUPPORTED,
 					   "%s: channel %s is in '%s', SPAD export needs m^2", path,
-					   cname[k], t->channels[ic[k]].unit);
+					   cname[c], t->channels[ic[c]].unit);
 	}
 	/* torque columns when the table has all three in m^3 */
 	int nt = 0;
-	for (int k = 3; k < 6; k++) {
-		ic[k] = umb_table_channel_index(t, cname[k]);
-		nt += ic[k] >= 0 && !strcmp(t->channels[ic[k]].unit, "m^3");
+	for (int c = 3; c < 6; c++) {
+		ic[c] = umb_table_channel_index(t, cname[c]);
+		nt += ic[c] >= 0 && !strcmp(t->channels[ic[c]].unit, "m^3");
 	}
 	if (nt == 3)
 		n_vec = 6;
@@ -147,20 +161,12 @@ enum umb_status umb_table_export_spad(const struct umb_table *t, const char *pat
 				   "%s: SPAD drag export needs an even number of azimuth nodes (%zu here) "
 				   "so that the opposite direction of every node is a node", path,
 				   t->n_az);
-	struct umb_table tmp_prepared;
-	const double *pole = NULL;
-	double *pole_buf = NULL;
-	if (t->prepared && t->pole_avg) {
-		pole = t->pole_avg;
-	} else {
-		tmp_prepared = *t;
-		tmp_prepared.pole_avg = NULL;
-		if ((st = umb_table_prepare(&tmp_prepared, err)))
-			return st;
-		pole = pole_buf = tmp_prepared.pole_avg;
-	}
+	double *pole = malloc(2 * t->n_channels * sizeof *pole);
+	if (!pole)
+		return umb_err_set(err, UMB_ERR_NOMEM, "%s: out of memory", path);
+	pole_means(t, k, pole);
 	if ((st = umb_atomic_open(&af, path, err))) {
-		free(pole_buf);
+		free(pole);
 		return st;
 	}
 	FILE *f = af.f;
@@ -188,14 +194,31 @@ enum umb_status umb_table_export_spad(const struct umb_table *t, const char *pat
 			size_t sa = a, se = ie;
 			if (drag)
 				mirror_node(t, a, ie, &sa, &se);
-			const double *v = node_values(t, pole, sa, se);
+			const double *v = node_values(t, k, pole, sa, se);
 			umb_fprintf_c(f, "%.10g %.10g", az_deg, el_deg);
 			/* %.17g: the value read back is the table's double */
-			for (int k = 0; k < n_vec; k++)
-				umb_fprintf_c(f, " %.17g", drag ? -v[ic[k]] + 0.0 : v[ic[k]]);
+			for (int c = 0; c < n_vec; c++)
+				umb_fprintf_c(f, " %.17g", drag ? -v[ic[c]] + 0.0 : v[ic[c]]);
 			fputc('\n', f);
 		}
 	}
-	free(pole_buf);
+	free(pole);
 	return umb_atomic_commit(&af, err);
+}
+
+enum umb_status umb_table_export_spad(const struct umb_table *t, const char *path,
+				      struct umb_err *err)
+{
+	if (t && t->n_x)
+		return umb_err_set(err, UMB_ERR_UNSUPPORTED,
+				   "%s: a SPAD file holds one (azimuth, elevation) grid; this table has "
+				   "the extra axis '%s' (umb_table_export_spad_slice writes one node)",
+				   path ? path : "SPAD", t->x[0].name);
+	return export_spad(t, 0, path, err);
+}
+
+enum umb_status umb_table_export_spad_slice(const struct umb_table *t, size_t k, const char *path,
+					    struct umb_err *err)
+{
+	return export_spad(t, k, path, err);
 }

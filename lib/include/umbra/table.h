@@ -389,9 +389,19 @@ enum umb_status umb_table_export_csv(const struct umb_table *t, const char *path
  * Drag tables: the record at d holds -F_n(-d), -T_n(-d), because GMAT
  * looks the drag file up at -v_rel and negates the vector; needs an even
  * number of azimuth nodes.  Full-sphere uniform grids only, whole tables
- * only; UMB_ERR_UNSUPPORTED otherwise.  Atomic. */
+ * only; UMB_ERR_UNSUPPORTED otherwise (also for a table with extra axes:
+ * see umb_table_export_spad_slice).  Atomic. */
 enum umb_status umb_table_export_spad(const struct umb_table *t, const char *path,
 				      struct umb_err *err);
+
+/* The same for slice k of a table with extra axes (k < n_slices; the
+ * slice's own pole means), one SPAD file per extra-axis node: SPAD (GMAT,
+ * STK's area-vector file) has no axis beyond azimuth and elevation.  A
+ * table without extra axes has only k = 0 (then the same as
+ * umb_table_export_spad).  Errors as umb_table_export_spad, UMB_ERR_INVALID
+ * for k out of range. */
+enum umb_status umb_table_export_spad_slice(const struct umb_table *t, size_t k, const char *path,
+					    struct umb_err *err);
 
 #ifdef __cplusplus
 }

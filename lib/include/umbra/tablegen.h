@@ -191,7 +191,8 @@ struct umb_tablegen_check {
  * directly at between-node directions (centres of the grid cells and
  * midpoints of their edges; when there are more than max_samples of them an
  * evenly spread subset of max_samples, 0 meaning all) are compared with
- * umb_table_interp(method).  Runs in o->threads threads; o->progress is
+ * umb_table_interp(method); a table with extra axes is refused
+ * (UMB_ERR_INVALID: use umb_tablegen_check_slices).  Runs in o->threads threads; o->progress is
  * called as in umb_tablegen_fill.  res: out.  Errors as
  * umb_tablegen_direction, UMB_ERR_INVALID for a part or a mismatched kind,
  * UMB_ERR_CANCELLED. */
@@ -199,6 +200,24 @@ enum umb_status umb_tablegen_check(const struct umb_scene *scene, const struct u
 				   const struct umb_tablegen_options *o, const struct umb_table *t,
 				   size_t max_samples, enum umb_interp method,
 				   struct umb_tablegen_check *res, struct umb_err *err);
+
+/* Interpolation error of slices k0 .. k0 + nk - 1 of a whole, prepared
+ * table t with extra axes (or of a plain table: k0 = 0, nk = 1), each
+ * slice checked as umb_tablegen_check checks a plain table (same
+ * between-node directions, the interpolation at the slice's own extra-axis
+ * node coordinates, the scales over the slice's nodes).  When o has flow
+ * axes (speed_ratios / temp_ratios, drag) they must be t's extra axes and
+ * one ray cast per direction gives every slice (k0 + nk <= t->n_slices);
+ * without them o computes one slice (nk = 1) and the caller gives the scene
+ * of slice k0 (e.g. the mesh posed at a joint angle node, with o->facet_mask
+ * the loaded facets).  res: out [nk]; rays counts the whole run.  Errors as
+ * umb_tablegen_check, UMB_ERR_INVALID for slices or axes that do not fit. */
+enum umb_status umb_tablegen_check_slices(const struct umb_scene *scene,
+					  const struct umb_surface *surf,
+					  const struct umb_tablegen_options *o,
+					  const struct umb_table *t, size_t k0, size_t nk,
+					  size_t max_samples, enum umb_interp method,
+					  struct umb_tablegen_check *res, struct umb_err *err);
 
 #ifdef __cplusplus
 }
