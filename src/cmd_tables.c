@@ -76,7 +76,7 @@ struct opts {
 	char *kind, *materials, *az, *el, *ref, *shard, *out, *unit, *scale, *shadows, *band;
 	char *part, *joint, *joint_axis, *joint_pivot, *joint_loads;
 	char *speed_ratio, *temp_ratio;
-	double spacing, freestream_K, step_deg;
+	double spacing, freestream_K, step_deg, adaptive, adaptive_coarse;
 	int rays_across, bounces, threads, quiet;
 	char **args;
 };
@@ -192,6 +192,7 @@ static int tables_run(int argc, char **argv)
 	op.spacing = 0;
 	op.step_deg = 5;
 	op.bounces = 0;
+	op.adaptive_coarse = NAN; /* not given */
 	GOptionEntry entries[] = {
 		{ "kind", 'k', 0, G_OPTION_ARG_STRING, &op.kind, "srp | drag | area (default srp)", "KIND" },
 		{ "band", 0, 0, G_OPTION_ARG_STRING, &op.band,
@@ -212,6 +213,13 @@ static int tables_run(int argc, char **argv)
 		{ "shadows", 0, 0, G_OPTION_ARG_STRING, &op.shadows,
 		  "sampled (default: one ray per cell of --spacing) or exact (lit polygons by clipping, "
 		  "no spacing)", "MODE" },
+		{ "adaptive", 0, 0, G_OPTION_ARG_DOUBLE, &op.adaptive,
+		  "sampled shadows, adaptive across directions: a coarse grid (--adaptive-coarse) sampled in "
+		  "full; between its nodes a sample cell on which every corner agrees is decided without a "
+		  "ray, except guard cells TOL x the facet's longest edge apart, which must agree (else the "
+		  "facet is sampled whole) (0 < TOL <= 1; default: off)", "TOL" },
+		{ "adaptive-coarse", 0, 0, G_OPTION_ARG_DOUBLE, &op.adaptive_coarse,
+		  "with --adaptive: step of the coarse direction grid (degrees, default 4)", "DEG" },
 		{ "rays-across", 0, 0, G_OPTION_ARG_INT, &op.rays_across,
 		  "ray spacing = model size (bounding-box diagonal) / N", "N" },
 		{ "bounces", 0, 0, G_OPTION_ARG_INT, &op.bounces,
@@ -311,6 +319,23 @@ static int tables_run(int argc, char **argv)
 			tool_fail(CMD, "--shadows: %s", err.msg);
 			goto out;
 		}
+	}
+	if (op.adaptive != 0 || !isnan(op.adaptive_coarse)) {
+		if (!(op.adaptive > 0 && op.adaptive <= 1)) {
+			tool_fail(CMD, "--adaptive TOL must be in (0, 1] (a fraction of a facet's longest edge)%s",
+				  op.adaptive == 0 ? "; --adaptive-coarse needs it" : "");
+			goto out;
+		}
+		if (!isnan(op.adaptive_coarse) && !(op.adaptive_coarse > 0 && op.adaptive_coarse <= 90)) {
+			tool_fail(CMD, "--adaptive-coarse DEG must be in (0, 90]");
+			goto out;
+		}
+		if (o.shadows != UMB_SHADOWS_SAMPLED) {
+			tool_fail(CMD, "--adaptive applies to --shadows sampled, not exact");
+			goto out;
+		}
+		o.adaptive_tol = op.adaptive;
+		o.adaptive_coarse_deg = isnan(op.adaptive_coarse) ? 0 : op.adaptive_coarse;
 	}
 	if (op.spacing != 0 && op.rays_across != 0) {
 		tool_fail(CMD, "give --spacing or --rays-across, not both");
@@ -548,6 +573,9 @@ static int tables_run(int argc, char **argv)
 		}
 		MPI_Reduce(&rays, &rays_all, 1, MPI_UNSIGNED_LONG_LONG, MPI_SUM, 0, MPI_COMM_WORLD);
 		MPI_Reduce(&traced, &traced_all, 1, MPI_UNSIGNED_LONG_LONG, MPI_SUM, 0, MPI_COMM_WORLD);
+		unsigned long long dec = stats.facets_decided, dec_all = 0, co = stats.coarse, co_all = 0;
+		MPI_Reduce(&dec, &dec_all, 1, MPI_UNSIGNED_LONG_LONG, MPI_SUM, 0, MPI_COMM_WORLD);
+		MPI_Reduce(&co, &co_all, 1, MPI_UNSIGNED_LONG_LONG, MPI_SUM, 0, MPI_COMM_WORLD);
 		if (rank != 0) {
 			unsigned long long l = len;
 			MPI_Send(&l, 1, MPI_UNSIGNED_LONG_LONG, 0, 1, MPI_COMM_WORLD);
@@ -591,6 +619,8 @@ static int tables_run(int argc, char **argv)
 		}
 		stats.rays = rays_all;
 		stats.rays_traced = traced_all;
+		stats.facets_decided = (size_t)dec_all;
+		stats.coarse = (size_t)co_all; /* summed over the ranks: a coarse node may count twice */
 		stats.directions = umb_table_n_dirs(t);
 	}
 #endif
@@ -615,6 +645,10 @@ static int tables_run(int argc, char **argv)
 		       "a ray), %.2f s, %.3g traced rays/s -> %s\n",
 		       stats.directions, stats.directions == 1 ? "" : "s", where, stats.rays, stats.rays_traced, secs,
 		       secs > 0 ? (double)stats.rays_traced / secs : 0.0, op.out);
+		if (o.adaptive_tol > 0 && stats.directions)
+			printf("umbra tables: adaptive: %zu coarse directions sampled in full, %.0f sample cells "
+			       "per direction decided from them\n", stats.coarse,
+			       (double)stats.facets_decided / (double)stats.directions);
 	}
 	rc = TOOL_EXIT_OK;
 out:

@@ -12,6 +12,11 @@
  *      exact shadows (--shadows exact) against the sampled default on the same
  *      directions: a 30-degree grid, then the 5-degree table in both modes;
  *      the 1-degree exact table with --exact-1deg (~20 min here).
+ *  (e) with --adaptive-only (benchmark 'tables-adaptive'): the adaptive mode
+ *      (umb_tablegen_options.adaptive_tol) against the uniform default, both
+ *      against exact shadows at 200 nodes; 5-degree table (both modes timed)
+ *      then the 1-degree one (adaptive timed; --uniform-1deg times the uniform
+ *      one too, ~200 s; --only-1deg: only the 1-degree table at TOL 0.5).
  * Arguments: [--no-full] skips (c), [--no-1deg] the 1-degree table.  Figures
  * (wall and process CPU time) are printed; nothing is asserted except that
  * the generator ran. */
@@ -253,6 +258,105 @@ static int full_table(const struct umb_scene *s, const struct umb_surface *surf,
 	return 0;
 }
 
+/* (e): adaptive sampling against the uniform default and both against a
+ * fine reference (exact shadows) at n_ref table nodes spread evenly over
+ * the nodes that are not coarse (the ones the adaptive mode decides).
+ * Errors of the force channels relative to the largest |F| of the
+ * reference: max and RMS over the reference nodes and the three components.
+ * uniform_table: also time the uniform table of the same step. */
+struct ferr {
+	double max, rms;
+};
+
+static struct ferr force_err(const double *a, const double *ref, size_t n, size_t nch)
+{
+	double fm = 0, m = 0, s2 = 0;
+	for (size_t i = 0; i < n; i++)
+		fm = fmax(fm, sqrt(ref[i * nch] * ref[i * nch] + ref[i * nch + 1] * ref[i * nch + 1] +
+				   ref[i * nch + 2] * ref[i * nch + 2]));
+	for (size_t i = 0; i < n; i++)
+		for (int c = 0; c < 3; c++) {
+			double e = fabs(a[i * nch + c] - ref[i * nch + c]) / fm;
+			m = fmax(m, e);
+			s2 += e * e;
+		}
+	struct ferr r = { m, sqrt(s2 / (3.0 * (double)n)) };
+	return r;
+}
+
+static int adaptive_case(const struct umb_scene *s, const struct umb_surface *surf,
+			 const struct umb_tablegen_options *o, double step_deg, double coarse_deg,
+			 const double *tols, size_t n_tol, size_t n_ref, int uniform_table)
+{
+	struct umb_err err = { 0 };
+	struct umb_tablegen_stats st;
+	struct umb_tablegen_work *w = NULL;
+	const size_t nch = 7;
+	struct umb_table *t = new_table(step_deg, step_deg, 0);
+	if (!t || umb_tablegen_work_new(s, &w, &err))
+		return 1;
+	size_t nd = umb_table_n_dirs(t), *nodes = malloc(n_ref * sizeof *nodes);
+	double *ref = malloc(n_ref * nch * sizeof *ref), *uni = malloc(n_ref * nch * sizeof *uni);
+	double *ada = malloc(n_ref * nch * sizeof *ada);
+	/* reference nodes: every (nd / n_ref)-th node off the coarse grid */
+	size_t k = (size_t)floor(coarse_deg / step_deg + 0.5), m = 0;
+	for (size_t i = 0; m < n_ref && i < nd; i++) {
+		size_t d = (size_t)((double)i * (double)nd / (double)n_ref) % nd;
+		while (k > 1 && (d / t->n_az) % k == 0 && (d % t->n_az) % k == 0)
+			d = (d + 1) % nd;
+		nodes[m++] = d;
+	}
+	n_ref = m;
+	struct umb_tablegen_options x = *o, u1 = *o;
+	x.shadows = UMB_SHADOWS_EXACT;
+	u1.adaptive_tol = 0;
+	double c0 = cpu_s();
+	for (size_t i = 0; i < n_ref; i++) {
+		double u[3];
+		umb_table_dir(t, nodes[i], u, NULL, NULL);
+		if (umb_tablegen_direction(s, surf, &x, u, w, ref + i * nch, NULL, NULL, &err) ||
+		    umb_tablegen_direction(s, surf, &u1, u, w, uni + i * nch, NULL, NULL, &err)) {
+			fprintf(stderr, "bench-tables: %s\n", err.msg);
+			return 1;
+		}
+	}
+	printf("(e) %g-degree table, reference: exact shadows at %zu nodes off the coarse grid "
+	       "(%.1f s CPU with the uniform values there)\n", step_deg, n_ref, cpu_s() - c0);
+	struct ferr eu = force_err(uni, ref, n_ref, nch);
+	printf("    uniform (default spacing) vs exact: force max %.3g, RMS %.3g of max|F|\n", eu.max,
+	       eu.rms);
+	if (uniform_table && full_table(s, surf, &u1, step_deg))
+		return 1;
+	for (size_t q = 0; q < n_tol; q++) {
+		struct umb_tablegen_options a = *o;
+		a.adaptive_tol = tols[q];
+		a.adaptive_coarse_deg = coarse_deg;
+		double t0 = now_s(), ca = cpu_s();
+		if (umb_tablegen_fill(s, surf, &a, t, &st, &err)) {
+			fprintf(stderr, "bench-tables: %s\n", err.msg);
+			return 1;
+		}
+		double wall = now_s() - t0, cpu = cpu_s() - ca;
+		for (size_t i = 0; i < n_ref; i++)
+			memcpy(ada + i * nch, umb_table_values_const(t, nodes[i]), nch * sizeof *ada);
+		struct ferr ea = force_err(ada, ref, n_ref, nch), eau = force_err(ada, uni, n_ref, nch);
+		printf("    adaptive TOL %g (coarse %g deg), %d threads: %.1f s wall, %.1f s CPU, %zu coarse "
+		       "directions, %.0f cells/direction decided from them, %zu rays traced (%.0f per direction)\n",
+		       tols[q], coarse_deg, NT, wall, cpu, st.coarse,
+		       (double)st.facets_decided / (double)nd, st.rays_traced,
+		       (double)st.rays_traced / (double)nd);
+		printf("      vs exact: force max %.3g, RMS %.3g; vs uniform: max %.3g, RMS %.3g (of max|F|)\n",
+		       ea.max, ea.rms, eau.max, eau.rms);
+	}
+	free(nodes);
+	free(ref);
+	free(uni);
+	free(ada);
+	umb_tablegen_work_free(w);
+	umb_table_free(t);
+	return 0;
+}
+
 int main(int argc, char **argv)
 {
 	const char *top = getenv("UMBRA_SOURCE_DIR");
@@ -261,8 +365,12 @@ int main(int argc, char **argv)
 	struct umb_materials *mats = NULL;
 	struct umb_scene *s = NULL;
 	struct umb_err err = { 0 };
-	int full = 1, one_deg = 1, exact_only = 0, exact_1deg = 0;
+	int full = 1, one_deg = 1, exact_only = 0, exact_1deg = 0, adaptive_only = 0, uniform_1deg = 0;
+	int only_1deg = 0;
 	for (int i = 1; i < argc; i++) {
+		adaptive_only |= strcmp(argv[i], "--adaptive-only") == 0;
+		only_1deg |= strcmp(argv[i], "--only-1deg") == 0;
+		uniform_1deg |= strcmp(argv[i], "--uniform-1deg") == 0;
 		full &= strcmp(argv[i], "--no-full") != 0;
 		one_deg &= strcmp(argv[i], "--no-1deg") != 0;
 		exact_only |= strcmp(argv[i], "--exact-only") == 0;
@@ -287,6 +395,18 @@ int main(int argc, char **argv)
 	umb_tablegen_default_ref(m, o.r_ref_m);
 	o.threads = NT;
 
+	if (adaptive_only) {
+		/* (e): adaptive against uniform and exact, 5- then 1-degree table */
+		static const double tols[] = { 0.5, 0.25 };
+		int bad = (!only_1deg && adaptive_case(s, surf, &o, 5, 20, tols, 2, 200, 1)) ||
+			  (one_deg && adaptive_case(s, surf, &o, 1, 4, tols, only_1deg ? 1 : 2, 200,
+						    uniform_1deg));
+		free(surf);
+		umb_scene_free(s);
+		umb_materials_free(mats);
+		umb_mesh_free(m);
+		return bad;
+	}
 	if (exact_only) {
 		/* (d): exact against sampled, same directions, same run */
 		struct umb_tablegen_options x = o;

@@ -89,6 +89,7 @@ tool_tests = [
   'check',
   'render-cli',
   'tables-cli',
+  'tables-adaptive',
   'joint-table-cli',
   'table-check-x',
   'info',
@@ -240,6 +241,8 @@ foreach b : bench_programs
   if b[0] == 'tables'
     # exact shadows against the sampled default (bench-tables.c (d))
     benchmark('tables-exact', exe, args: ['--exact-only'], env: test_env, timeout: 3600)
+    # adaptive sampling across directions against uniform and exact (bench-tables.c (e))
+    benchmark('tables-adaptive', exe, args: ['--adaptive-only'], env: test_env, timeout: 3600)
   endif
 endforeach
 

@@ -30,6 +30,12 @@
  * neighbour (shared edges included) can be hit, whatever the grazing angle,
  * as long as eps exceeds the float error of the coordinates (scene.c).
  * Sample points are cell centroids, never on an edge.
+ *
+ * Adaptive tables (umb_illum_compute_prior, tablegen_adaptive.c): the cells
+ * do not depend on the direction, so a mask may record every cell's
+ * outcome as a bit, and a nearby direction may take the cells on which the
+ * recorded corners agree without a ray (guard cells excepted); the tallies
+ * are the same integers, so the results stay independent of the order.
  */
 #include "illum_internal.h"
 #include "umbra-config.h"
@@ -145,11 +151,18 @@ static void batch_flush(struct batch *b)
 		return;
 	umb_occ_packet_trace(b->scene, &b->pk, &b->ctx);
 	for (int i = 0; i < b->pk.n; i++) {
-		if (umb_occ_packet_hit(&b->pk, i))
+		int hit = umb_occ_packet_hit(&b->pk, i) != 0;
+		if (b->guard[i] && hit != (b->guard[i] == 1))
+			b->bad[b->facet[i]] = 1;
+		if (hit)
 			continue;
 		b->ty->count[b->facet[i]] += 1.0;
 		b->ty->lit[b->strip[i]] += 1;
 		b->ty->odd[b->strip[i]] += 2 * (uint64_t)b->cell[i] + 1;
+		if (b->bits) {
+			size_t k = b->cellbase[b->strip[i]] + b->cell[i];
+			b->bits[k >> 6] |= (uint64_t)1 << (k & 63);
+		}
 	}
 	b->rays += (size_t)b->pk.n;
 	umb_occ_packet_clear(&b->pk);
@@ -169,20 +182,28 @@ static inline void cell_origin(const struct umb_scene *scene, const double A[3],
 
 /* Queue the ray of cell j of strip s (global index) of facet f, from the
  * cell centroid A + si e1 + ti e2 moved by off_b. */
-static inline void batch_add(struct batch *b, size_t f, size_t s, unsigned j, const double A[3],
-			     const double e1[3], const double e2[3], double si, double ti,
-			     const double off_b[3])
+static inline void batch_add_g(struct batch *b, size_t f, size_t s, unsigned j, const double A[3],
+			       const double e1[3], const double e2[3], double si, double ti,
+			       const double off_b[3], uint8_t guard)
 {
 	float o_l[3];
 	int lane;
 
 	cell_origin(b->scene, A, e1, e2, si, ti, off_b, o_l);
 	lane = umb_occ_packet_add(&b->pk, o_l, INFINITY);
+	b->guard[lane] = guard;
 	b->facet[lane] = (uint32_t)f;
 	b->strip[lane] = s;
 	b->cell[lane] = j;
 	if (b->pk.n == UMB_PACKET)
 		batch_flush(b);
+}
+
+static inline void batch_add(struct batch *b, size_t f, size_t s, unsigned j, const double A[3],
+			     const double e1[3], const double e2[3], double si, double ti,
+			     const double off_b[3])
+{
+	batch_add_g(b, f, s, j, A, e1, e2, si, ti, off_b, 0);
 }
 
 void umb_illum_queue_cells(struct batch *b, size_t f, const struct layout *lay, const double e1[3],
@@ -311,9 +332,189 @@ static void facet_result(const struct tally *ty, size_t f, const struct layout *
 			      (st / w_sum) * (lay->c[q] - lay->a[q]);
 }
 
+void umb_illum_cell_offsets(const struct umb_mesh *m, double spacing_m, size_t *cell0)
+{
+	size_t n = 0;
+	for (size_t f = 0; f < m->n_facets; f++) {
+		struct layout lay;
+		cell0[f] = n;
+		layout_of(m, f, spacing_m, &lay);
+		n += facet_cells(&lay);
+	}
+	cell0[m->n_facets] = n;
+}
+
+static inline int bit_at(const uint64_t *b, size_t k)
+{
+	return (int)((b[k >> 6] >> (k & 63)) & 1u);
+}
+
+/* 1 when every corner has every cell of [k0, k1) lit (want 1) or none lit
+ * (want 0). */
+static int range_uniform(const struct umb_illum_prior *pr, size_t k0, size_t k1, int want)
+{
+	for (size_t w = k0 >> 6; w <= (k1 - 1) >> 6; w++) {
+		uint64_t mask = ~(uint64_t)0;
+		if (w == k0 >> 6)
+			mask &= ~(uint64_t)0 << (k0 & 63);
+		if (w == (k1 - 1) >> 6 && (k1 & 63))
+			mask &= ~(uint64_t)0 >> (64 - (k1 & 63));
+		for (unsigned c = 0; c < pr->n; c++) {
+			uint64_t v = pr->lit[c][w] & mask;
+			if (want ? v != mask : v != 0)
+				return 0;
+		}
+	}
+	return 1;
+}
+
+/* Facet f from the prior (see umb_illum_compute_prior): cells every corner
+ * agrees on are tallied (lit) or skipped (shadowed) without a ray, except
+ * the guard lattice, which is traced and checked; the rest is traced.
+ * Returns the cells decided without a ray. */
+static size_t prior_facet(struct batch *b, const struct umb_illum_prior *pr, size_t f,
+			  const struct layout *lay)
+{
+	const struct umb_mesh *m = b->scene->mesh;
+	struct tally *ty = b->ty;
+	double e1[3], e2[3], off[3];
+	size_t decided = 0, k = pr->cell0[f];
+	double gd = floor(pr->guard_rel * lay->cells_per_u);
+	unsigned g = gd < 1 ? 1 : gd > 65536 ? 65536 : (unsigned)gd;
+	unsigned gi = ((lay->m - 1) / 2) % g;
+	umb_v3_sub(e1, lay->b, lay->a);
+	umb_v3_sub(e2, lay->c, lay->a);
+	umb_v3_scale(off, m->normals + 3 * f, b->scene->eps_m);
+	size_t k1 = pr->cell0[f + 1];
+	int all_lit = range_uniform(pr, k, k1, 1), none_lit = !all_lit && range_uniform(pr, k, k1, 0);
+	if (all_lit || none_lit) {
+		/* the whole facet agreed on: tally it, trace only its guards */
+		for (unsigned i = 0; i < lay->m; i++) {
+			unsigned n = strip_cells(lay, i), gj = ((n - 1) / 2) % g;
+			size_t s = ty->strip0[f] + i, ng = 0;
+			double U = strip_u(i, lay->m);
+			uint64_t lit = n, odd = (uint64_t)n * n; /* sum of 2j+1 over j < n */
+			if (i % g == gi)
+				for (unsigned j = gj; j < n; j += g) {
+					double si, ti;
+					cell_st(U, n, j, &si, &ti);
+					batch_add_g(b, f, s, j, lay->a, e1, e2, si, ti, off,
+						    (uint8_t)(all_lit ? 2 : 1));
+					lit -= 1;
+					odd -= 2 * (uint64_t)j + 1;
+					ng++;
+				}
+			decided += n - ng;
+			if (all_lit) {
+				ty->count[f] += (double)lit;
+				ty->lit[s] += lit;
+				ty->odd[s] += odd;
+			}
+		}
+		return decided;
+	}
+	uint64_t lit_f = 0;
+	for (unsigned i = 0; i < lay->m; i++) {
+		unsigned n = strip_cells(lay, i), gj = ((n - 1) / 2) % g;
+		double U = strip_u(i, lay->m);
+		size_t s = ty->strip0[f] + i;
+		if (i % g != gi) {
+			/* no guard in this strip: a word of cells at a time */
+			size_t k0 = k, k1s = k + n;
+			uint64_t lit = 0, odd = 0;
+			for (size_t w = k0 >> 6; w <= (k1s - 1) >> 6; w++) {
+				uint64_t mask = ~(uint64_t)0, a = ~(uint64_t)0, o = 0;
+				if (w == k0 >> 6)
+					mask &= ~(uint64_t)0 << (k0 & 63);
+				if (w == (k1s - 1) >> 6 && (k1s & 63))
+					mask &= ~(uint64_t)0 >> (64 - (k1s & 63));
+				for (unsigned c = 0; c < pr->n; c++) {
+					a &= pr->lit[c][w];
+					o |= pr->lit[c][w];
+				}
+				uint64_t L = a & mask, Und = o & ~a & mask;
+				/* j of bit q of word w: w * 64 + q - k0 */
+				int64_t base = (int64_t)(w * 64) - (int64_t)k0;
+				uint64_t cnt = (uint64_t)__builtin_popcountll(L), pos = 0;
+				static const uint64_t bitm[6] = { 0xAAAAAAAAAAAAAAAAull, 0xCCCCCCCCCCCCCCCCull,
+								  0xF0F0F0F0F0F0F0F0ull, 0xFF00FF00FF00FF00ull,
+								  0xFFFF0000FFFF0000ull, 0xFFFFFFFF00000000ull };
+				for (int q = 0; q < 6; q++)
+					pos += (uint64_t)__builtin_popcountll(L & bitm[q]) << q;
+				lit += cnt;
+				/* sum of 2j + 1 over the lit bits */
+				odd += 2 * (pos + (uint64_t)((int64_t)cnt * base)) + cnt;
+				decided += (size_t)__builtin_popcountll(mask & ~Und);
+				while (Und) {
+					unsigned q = (unsigned)__builtin_ctzll(Und);
+					Und &= Und - 1;
+					unsigned j = (unsigned)(base + (int64_t)q);
+					double si, ti;
+					cell_st(U, n, j, &si, &ti);
+					batch_add_g(b, f, s, j, lay->a, e1, e2, si, ti, off, 0);
+				}
+			}
+			lit_f += lit;
+			ty->lit[s] += lit;
+			ty->odd[s] += odd;
+			k += n;
+			continue;
+		}
+		for (unsigned j = 0; j < n; j++, k++) {
+			int all = 1, any = 0;
+			for (unsigned c = 0; c < pr->n; c++) {
+				int v = bit_at(pr->lit[c], k);
+				all &= v;
+				any |= v;
+			}
+			int guard = i % g == gi && j % g == gj;
+			if ((all || !any) && !guard) {
+				decided++;
+				if (all) {
+					lit_f++;
+					ty->lit[s] += 1;
+					ty->odd[s] += 2 * (uint64_t)j + 1;
+				}
+				continue;
+			}
+			double si, ti;
+			cell_st(U, n, j, &si, &ti);
+			batch_add_g(b, f, s, j, lay->a, e1, e2, si, ti, off,
+				    (uint8_t)(all ? 2 : !any ? 1 : 0));
+		}
+	}
+	ty->count[f] += (double)lit_f; /* whole numbers: exact in any order */
+	return decided;
+}
+
+static enum umb_status compute_core(const struct umb_scene *scene, const double dir[3],
+				    double spacing_m, enum umb_illum_method method,
+				    const struct umb_illum_prior *prior, uint64_t *bits_lit,
+				    uint64_t *bits_front, struct umb_illum *il, struct umb_err *err);
+
 enum umb_status umb_illum_compute_method(const struct umb_scene *scene, const double dir[3],
 					 double spacing_m, enum umb_illum_method method,
 					 struct umb_illum *il, struct umb_err *err)
+{
+	return compute_core(scene, dir, spacing_m, method, NULL, NULL, NULL, il, err);
+}
+
+enum umb_status umb_illum_compute_prior(const struct umb_scene *scene, const double dir[3],
+					double spacing_m, const struct umb_illum_prior *prior,
+					uint64_t *bits_lit, uint64_t *bits_front,
+					struct umb_illum *il, struct umb_err *err)
+{
+	if (!(spacing_m > 0.0) || (prior && !(prior->n >= 1 && prior->n <= 4 && prior->guard_rel > 0)) ||
+	    (!bits_lit != !bits_front))
+		return umb_err_set(err, UMB_ERR_INVALID, "illumination: bad prior or bit outputs");
+	return compute_core(scene, dir, spacing_m, bits_lit ? UMB_ILLUM_REGULAR : UMB_ILLUM_CULLED, prior,
+			    bits_lit, bits_front, il, err);
+}
+
+static enum umb_status compute_core(const struct umb_scene *scene, const double dir[3],
+				    double spacing_m, enum umb_illum_method method,
+				    const struct umb_illum_prior *prior, uint64_t *bits_lit,
+				    uint64_t *bits_front, struct umb_illum *il, struct umb_err *err)
 {
 	const struct umb_mesh *m;
 	double u[3];
@@ -363,7 +564,8 @@ enum umb_status umb_illum_compute_method(const struct umb_scene *scene, const do
 		if (umb_v3_dot(m->normals + 3 * f, u) > 0.0) {
 			const struct layout *lay = &ty.lay[f];
 			layout_of(m, f, spacing_m, &ty.lay[f]);
-			ty.cells[f] = facet_cells(lay);
+			/* the prior's offsets hold every facet's cell count */
+			ty.cells[f] = prior ? prior->cell0[f + 1] - prior->cell0[f] : facet_cells(lay);
 			total += (double)ty.cells[f];
 			n_cull += ty.cells[f] >= min_cells;
 			n_strips += lay->m;
@@ -387,6 +589,48 @@ enum umb_status umb_illum_compute_method(const struct umb_scene *scene, const do
 		return umb_err_set(err, UMB_ERR_NOMEM, "out of memory for the mask of %zu facets", nf);
 	}
 	memset(b, 0, sizeof *b);
+	size_t *cellbase = NULL, n_decided = 0;
+	uint8_t *bad = NULL;
+	if (prior || bits_lit) {
+		const size_t *cell0 = prior ? prior->cell0 : NULL;
+		size_t *own0 = NULL;
+		if (!cell0 && (own0 = malloc((nf + 1) * sizeof *own0)))
+			umb_illum_cell_offsets(m, spacing_m, own0);
+		cellbase = malloc((n_strips ? n_strips : 1) * sizeof *cellbase);
+		bad = calloc(nf ? nf : 1, 1);
+		if (!cellbase || !bad || (!cell0 && !own0)) {
+			free(own0);
+			free(cellbase);
+			free(bad);
+			free(b);
+			tally_free(&ty);
+			return umb_err_set(err, UMB_ERR_NOMEM, "out of memory for the mask of %zu facets", nf);
+		}
+		for (size_t f = 0; bits_lit && f < nf; f++) { /* only the bits need them */
+			size_t k = (cell0 ? cell0 : own0)[f];
+			for (unsigned i = 0; ty.cells[f] && i < ty.lay[f].m; i++) {
+				cellbase[ty.strip0[f] + i] = k;
+				k += strip_cells(&ty.lay[f], i);
+			}
+		}
+		free(own0);
+		b->cellbase = cellbase;
+		b->bad = bad;
+		b->bits = bits_lit;
+		if (bits_lit) {
+			size_t total_cells = 0;
+			for (size_t f = 0; f < nf; f++) {
+				struct layout lay;
+				layout_of(m, f, spacing_m, &lay);
+				total_cells += facet_cells(&lay);
+			}
+			memset(bits_lit, 0, (total_cells + 63) / 64 * sizeof *bits_lit);
+			memset(bits_front, 0, (nf + 63) / 64 * sizeof *bits_front);
+			for (size_t f = 0; f < nf; f++)
+				if (ty.cells[f])
+					bits_front[f >> 6] |= (uint64_t)1 << (f & 63);
+		}
+	}
 	int culling = method != UMB_ILLUM_REGULAR && n_cull > 0;
 	if (culling && !(cu = umb_cull_new(scene, u, mmax, n_cull > CULL_SCAN_MAX))) {
 		free(b);
@@ -412,10 +656,41 @@ enum umb_status umb_illum_compute_method(const struct umb_scene *scene, const do
 			continue;
 		}
 		il->cls[f] = UMB_FACET_LIT; /* provisional, settled below */
+		if (prior) {
+			int front_all = 1;
+			for (unsigned c = 0; c < prior->n; c++)
+				front_all &= bit_at(prior->front[c], f);
+			if (front_all) {
+				n_decided += prior_facet(b, prior, f, &ty.lay[f]);
+				continue;
+			}
+		}
 		if (!culling || ty.cells[f] < min_cells || umb_cull_facet(cu, b, f, &ty.lay[f]))
 			sample_facet(b, f, &ty.lay[f]);
 	}
 	batch_flush(b);
+	if (prior) {
+		/* a guard that disagrees with the corners: the facet is sampled whole */
+		size_t redo = 0;
+		for (size_t f = 0; f < nf; f++) {
+			if (!bad[f])
+				continue;
+			ty.count[f] = 0;
+			for (unsigned i = 0; i < ty.lay[f].m; i++) {
+				ty.lit[ty.strip0[f] + i] = 0;
+				ty.odd[ty.strip0[f] + i] = 0;
+			}
+			redo++;
+		}
+		if (redo) {
+			b->bad = NULL; /* no guards queued now */
+			for (size_t f = 0; f < nf; f++)
+				if (bad[f])
+					sample_facet(b, f, &ty.lay[f]);
+			batch_flush(b);
+			/* the decided cells of those facets were traced after all */
+		}
+	}
 	umb_fp_leave(fp);
 	umb_cull_free(cu);
 
@@ -441,7 +716,10 @@ enum umb_status umb_illum_compute_method(const struct umb_scene *scene, const do
 	il->spacing_m = spacing_m;
 	il->rays = (size_t)total;
 	il->rays_traced = b->rays;
+	il->decided = n_decided;
 	free(b);
+	free(cellbase);
+	free(bad);
 	tally_free(&ty);
 	return UMB_OK;
 }

@@ -100,6 +100,14 @@ struct batch {
 	const struct umb_scene *scene;
 	struct tally *ty;
 	size_t rays;
+	/* umb_illum_compute_prior: the lit bit of each traced cell (bits, with
+	 * the first cell of each strip in cellbase), and guard lanes (guard[i]:
+	 * 0 none, 1 predicted shadowed, 2 predicted lit) marking bad[f] when
+	 * the ray disagrees; all NULL otherwise */
+	uint64_t *bits;
+	const size_t *cellbase;
+	uint8_t *bad;
+	uint8_t guard[UMB_PACKET];
 };
 
 /* Queue cells j0..j1 of strip i of facet f (offset off off the facet,
@@ -107,6 +115,37 @@ struct batch {
 void umb_illum_queue_cells(struct batch *b, size_t f, const struct layout *lay, const double e1[3],
 			   const double e2[3], const double off[3], unsigned i, unsigned j0,
 			   unsigned j1);
+
+/* Cell outcomes of nearby directions for umb_illum_compute_prior
+ * (adaptive tables, tablegen_adaptive.c).  Cells are numbered over the
+ * whole mesh at one spacing: facet f's cells are cell0[f] .. cell0[f+1]-1,
+ * strip by strip (umb_illum_cell_offsets); their layout does not depend on
+ * the direction. */
+struct umb_illum_prior {
+	const size_t *cell0;       /* [n_facets + 1] */
+	const uint64_t *lit[4];    /* lit bit of every cell at each corner direction */
+	const uint64_t *front[4];  /* front-facing bit of every facet at each corner */
+	unsigned n;                /* corners (1..4) */
+	double guard_rel;          /* guard cells about guard_rel x the facet's longest edge apart */
+};
+
+/* cell0[f] for every facet at spacing_m (front or not); cell0[n_facets] is
+ * the total.  cell0: [n_facets + 1]. */
+void umb_illum_cell_offsets(const struct umb_mesh *m, double spacing_m, size_t *cell0);
+
+/* umb_illum_compute at spacing_m (> 0) that (a) with bits_lit/bits_front
+ * not NULL also records, for every cell, whether its ray is unoccluded
+ * (cells of back-facing facets 0) and, for every facet, whether it faces
+ * u (the whole mask then traced regularly, the same mask); (b) with prior
+ * not NULL decides a cell without a ray where every corner agrees on it
+ * and its facet faces all of them, tracing the others and the guard cells
+ * (every G-th strip and cell, G = guard_rel x longest edge / spacing); a
+ * facet whose guard disagrees with its prediction is sampled whole.
+ * il->decided counts the cells decided without a ray. */
+enum umb_status umb_illum_compute_prior(const struct umb_scene *scene, const double dir[3],
+					double spacing_m, const struct umb_illum_prior *prior,
+					uint64_t *bits_lit, uint64_t *bits_front,
+					struct umb_illum *il, struct umb_err *err);
 
 /* Which facets are culled: those of at least max(CULL_MIN_CELLS, facets /
  * CULL_FACETS_PER_CELL) cells; the others are traced whole, which is cheaper

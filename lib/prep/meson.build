@@ -7,6 +7,7 @@ prep_sources = files(
   'shadow_exact.c',
   'orient.c',
   'tablegen.c',
+  'tablegen_adaptive.c',
   'joint.c',
   'mesh_load.c',
   'mesh_prescan.c',

@@ -16,6 +16,7 @@
 #include "umbra/drag.h"
 #include "umbra/srp.h"
 #include "umbra/vecmath.h"
+#include "tablegen_internal.h"
 
 static const struct umb_table_channel force_channels[] = {
 	{ UMB_TABLE_CH_FX, "m^2" }, { UMB_TABLE_CH_FY, "m^2" }, { UMB_TABLE_CH_FZ, "m^2" },
@@ -137,6 +138,7 @@ int umb_tablegen_default_ref(const struct umb_mesh *mesh, double r_ref_m[3])
 struct umb_tablegen_work {
 	struct umb_illum il;
 	size_t rays_traced;   /* Embree rays actually traced (masks + bounces) */
+	size_t decided;       /* facets taken whole by adaptive decisions */
 };
 
 enum umb_status umb_tablegen_work_new(const struct umb_scene *scene,
@@ -178,6 +180,16 @@ static enum umb_status check_options(const struct umb_tablegen_options *o, struc
 				   (int)o->shadows);
 	if (!isfinite(o->spacing_m))
 		return umb_err_set(err, UMB_ERR_INVALID, "tablegen: spacing is not finite");
+	if (!(o->adaptive_tol >= 0.0 && o->adaptive_tol <= 1.0))
+		return umb_err_set(err, UMB_ERR_INVALID,
+				   "tablegen: adaptive tolerance %g must be in (0, 1] (0: off)", o->adaptive_tol);
+	if (!(o->adaptive_coarse_deg >= 0.0 && o->adaptive_coarse_deg <= 90.0))
+		return umb_err_set(err, UMB_ERR_INVALID,
+				   "tablegen: adaptive coarse step %g deg must be in (0, 90]",
+				   o->adaptive_coarse_deg);
+	if (o->adaptive_tol > 0 && o->shadows != UMB_SHADOWS_SAMPLED)
+		return umb_err_set(err, UMB_ERR_INVALID,
+				   "tablegen: adaptive sampling applies to sampled shadows, not exact ones");
 	for (int i = 0; i < 3; i++)
 		if (!isfinite(o->r_ref_m[i]))
 			return umb_err_set(err, UMB_ERR_INVALID, "tablegen: reference point is not finite");
@@ -448,11 +460,19 @@ static void sum_facets(const struct umb_scene *scene, const struct umb_surface *
 	}
 }
 
+/* The mask call of an adaptive table's direction (umb_illum_compute_prior):
+ * a coarse node records its cell bits, another direction uses its prior. */
+struct adapt_call {
+	const struct umb_illum_prior *prior;
+	uint64_t *bits_lit, *bits_front;
+};
+
+/* ac: NULL, or the adaptive mask call. */
 static enum umb_status direction_flows(const struct umb_scene *scene,
 				       const struct umb_surface *surf,
 				       const struct umb_tablegen_options *o, const double u_b[3],
 				       struct umb_tablegen_work *w, const struct flow *fl,
-				       size_t n_fl, double *values, size_t *rays,
+				       size_t n_fl, const struct adapt_call *ac, double *values, size_t *rays,
 				       double *lit_area_m2, struct umb_err *err)
 {
 	const struct umb_mesh *m = umb_scene_mesh(scene);
@@ -467,10 +487,16 @@ static enum umb_status direction_flows(const struct umb_scene *scene,
 		return umb_err_set(err, UMB_ERR_INVALID, "tablegen: no surface properties given");
 	if (!(umb_v3_normalize(u, u_b) > 0) || !isfinite(u[0] + u[1] + u[2]))
 		return umb_err_set(err, UMB_ERR_INVALID, "tablegen: zero or non-finite direction");
-	st = umb_illum_compute_shadows(scene, u, o->spacing_m, o->shadows, il, err);
+	if (ac)
+		st = umb_illum_compute_prior(scene, u,
+					     o->spacing_m > 0 ? o->spacing_m : umb_illum_default_spacing(scene),
+					     ac->prior, ac->bits_lit, ac->bits_front, il, err);
+	else
+		st = umb_illum_compute_shadows(scene, u, o->spacing_m, o->shadows, il, err);
 	if (st)
 		return st;
 	nr = il->rays;
+	w->decided += il->decided;
 	w->rays_traced += il->rays_traced;
 	umb_tablegen_channels(o->kind, &ch, &nch);
 	sum_facets(scene, surf, o, u, il, fl, n_fl, nch, values, &a_lit);
@@ -507,7 +533,7 @@ enum umb_status umb_tablegen_direction(const struct umb_scene *scene,
 				       double *lit_area_m2, struct umb_err *err)
 {
 	struct flow fl = { o->speed_ratio, o->freestream_temp_K > 0 ? NAN : o->temp_ratio };
-	return direction_flows(scene, surf, o, u_b, w, &fl, 1, values, rays, lit_area_m2, err);
+	return direction_flows(scene, surf, o, u_b, w, &fl, 1, NULL, values, rays, lit_area_m2, err);
 }
 
 enum umb_status umb_tablegen_direction_x(const struct umb_scene *scene,
@@ -527,7 +553,7 @@ enum umb_status umb_tablegen_direction_x(const struct umb_scene *scene,
 		return umb_err_set(err, UMB_ERR_NOMEM, "tablegen: out of memory");
 	for (size_t k = 0; k < ns; k++)
 		fl[k] = slice_flow(o, k);
-	st = direction_flows(scene, surf, o, u_b, w, fl, ns, values, rays, lit_area_m2, err);
+	st = direction_flows(scene, surf, o, u_b, w, fl, ns, NULL, values, rays, lit_area_m2, err);
 	free(fl);
 	return st;
 }
@@ -553,6 +579,14 @@ struct fill_job {
 	size_t err_d;              /* direction of the first error (lowest d) */
 	struct umb_err err;
 	int running;               /* workers still running */
+	/* adaptive tables: the coarse codes, and the directions of the phase
+	 * being run (NULL: d0 + i); in the coarse phase a direction outside
+	 * [d0, d1) is a mask only */
+	struct umb_adapt *ad;
+	const size_t *items;
+	size_t n_items;
+	int coarse_phase;
+	atomic_size_t decided;
 };
 
 static void job_error(struct fill_job *j, size_t d, const struct umb_err *e)
@@ -566,24 +600,60 @@ static void job_error(struct fill_job *j, size_t d, const struct umb_err *e)
 	atomic_store(&j->stop, 1);
 }
 
+/* Direction d of an adaptive table's coarse phase outside the table's
+ * range: only its mask, for its codes. */
+static enum umb_status coarse_mask(const struct fill_job *j, size_t d, struct umb_tablegen_work *w,
+				   struct umb_err *e)
+{
+	double u[3];
+	umb_table_dir(j->t, d, u, NULL, NULL);
+	uint64_t *b = umb_adapt_slot(j->ad, d);
+	double sp = j->o->spacing_m > 0 ? j->o->spacing_m : umb_illum_default_spacing(j->scene);
+	enum umb_status st = umb_illum_compute_prior(j->scene, u, sp, NULL, b, b + j->ad->w_lit, &w->il, e);
+	if (!st)
+		w->rays_traced += w->il.rays_traced;
+	return st;
+}
+
 static void *fill_worker(void *arg)
 {
 	struct fill_job *j = arg;
 	struct umb_tablegen_work *w = NULL;
 	struct umb_err e = { 0 };
+	const size_t nd = j->items ? j->n_items : j->t->d1 - j->t->d0;
 	if (umb_tablegen_work_new(j->scene, &w, &e)) {
 		job_error(j, 0, &e);
 		goto out;
 	}
 	for (;;) {
-		size_t d = atomic_fetch_add(&j->next, 1) + j->t->d0, rays = 0;
-		double u[3];
-		if (d >= j->t->d1 || atomic_load(&j->stop))
+		size_t i = atomic_fetch_add(&j->next, 1), rays = 0;
+		if (i >= nd || atomic_load(&j->stop))
 			break;
+		size_t d = j->items ? j->items[i] : j->t->d0 + i;
+		double u[3];
+		if (d < j->t->d0 || d >= j->t->d1) {
+			if (coarse_mask(j, d, w, &e)) {
+				umb_err_prefix(&e, "direction %zu: ", d);
+				job_error(j, d, &e);
+				break;
+			}
+			continue;
+		}
 		umb_table_dir(j->t, d, u, NULL, NULL);
-		size_t i = d - j->t->d0;
-		if (direction_flows(j->scene, j->surf, j->o, u, w, j->fl, j->ns,
-				    j->vals + i * j->ns * j->nch, &rays, j->lit + i, &e)) {
+		size_t r = d - j->t->d0;
+		struct umb_illum_prior pr;
+		struct adapt_call ac = { NULL, NULL, NULL }, *acp = NULL;
+		if (j->ad && j->coarse_phase) {
+			ac.bits_lit = umb_adapt_slot(j->ad, d);
+			ac.bits_front = ac.bits_lit + j->ad->w_lit;
+			acp = &ac;
+		} else if (j->ad) {
+			umb_adapt_prior(j->ad, d, j->o->adaptive_tol, &pr);
+			ac.prior = &pr;
+			acp = &ac;
+		}
+		if (direction_flows(j->scene, j->surf, j->o, u, w, j->fl, j->ns, acp,
+				    j->vals + r * j->ns * j->nch, &rays, j->lit + r, &e)) {
 			umb_err_prefix(&e, "direction %zu: ", d);
 			job_error(j, d, &e);
 			break;
@@ -592,14 +662,56 @@ static void *fill_worker(void *arg)
 		atomic_fetch_add(&j->done, 1);
 	}
 out:
-	if (w)
+	if (w) {
 		atomic_fetch_add(&j->rays_traced, w->rays_traced);
+		atomic_fetch_add(&j->decided, w->decided);
+	}
 	umb_tablegen_work_free(w);
 	pthread_mutex_lock(&j->lock);
 	j->running--;
 	pthread_cond_signal(&j->cond);
 	pthread_mutex_unlock(&j->lock);
 	return NULL;
+}
+
+/* Run nt workers over the current phase of j; progress over nd directions.
+ * Returns the number of threads started (0: none could be) and sets
+ * *cancelled. */
+static unsigned run_pool(struct fill_job *j, pthread_t *tid, unsigned nt, size_t nd,
+			 int *cancelled)
+{
+	const struct umb_tablegen_options *o = j->o;
+	unsigned started;
+	atomic_store(&j->next, 0);
+	j->running = (int)nt;
+	for (started = 0; started < nt; started++)
+		if (pthread_create(&tid[started], NULL, fill_worker, j))
+			break;
+	pthread_mutex_lock(&j->lock);
+	j->running -= (int)(nt - started);
+	while (j->running > 0) {
+		struct timespec ts;
+		clock_gettime(CLOCK_REALTIME, &ts);
+		ts.tv_nsec += 100000000L;
+		if (ts.tv_nsec >= 1000000000L) {
+			ts.tv_sec++;
+			ts.tv_nsec -= 1000000000L;
+		}
+		pthread_cond_timedwait(&j->cond, &j->lock, &ts);
+		if (o->progress && !*cancelled) {
+			size_t dn = atomic_load(&j->done);
+			pthread_mutex_unlock(&j->lock);
+			if (o->progress(o->progress_user, dn, nd)) {
+				*cancelled = 1;
+				atomic_store(&j->stop, 1);
+			}
+			pthread_mutex_lock(&j->lock);
+		}
+	}
+	pthread_mutex_unlock(&j->lock);
+	for (unsigned i = 0; i < started; i++)
+		pthread_join(tid[i], NULL);
+	return started;
 }
 
 static unsigned n_threads(unsigned want, size_t n_dirs)
@@ -628,6 +740,12 @@ static enum umb_status set_provenance(const struct umb_tablegen_options *o, doub
 	/* only when exact: sampled tables keep the bytes they had before the mode existed */
 	if (o->shadows == UMB_SHADOWS_EXACT)
 		PROV("tablegen.shadows", "%s", umb_illum_shadows_str(o->shadows));
+	/* only when adaptive: other tables keep their bytes */
+	if (o->adaptive_tol > 0) {
+		PROV("tablegen.adaptive_tol", "%.17g", o->adaptive_tol);
+		PROV("tablegen.adaptive_coarse_deg", "%.17g",
+		     o->adaptive_coarse_deg > 0 ? o->adaptive_coarse_deg : UMB_TABLEGEN_ADAPTIVE_COARSE_DEG);
+	}
 	PROV("tablegen.ref_point_m", "%.17g,%.17g,%.17g", o->r_ref_m[0], o->r_ref_m[1], o->r_ref_m[2]);
 	if (o->kind == UMB_TABLEGEN_SRP)
 		PROV("tablegen.bounces", "%d", o->bounces);
@@ -698,7 +816,7 @@ enum umb_status umb_tablegen_fill(const struct umb_scene *scene, const struct um
 	j.vals = nv ? calloc(nv, sizeof *j.vals) : NULL;
 	j.lit = calloc(nd ? nd : 1, sizeof *j.lit);
 	nt = n_threads(o->threads, nd);
-	tid = calloc(nt, sizeof *tid);
+	tid = calloc(n_threads(o->threads, (size_t)-1), sizeof *tid); /* any phase's threads */
 	if (!j.vals || !j.lit || !tid || !fl) {
 		st = umb_err_set(err, UMB_ERR_NOMEM, "tablegen: out of memory for %zu directions", nd);
 		goto done;
@@ -707,38 +825,41 @@ enum umb_status umb_tablegen_fill(const struct umb_scene *scene, const struct um
 	atomic_init(&j.done, 0);
 	atomic_init(&j.rays, 0);
 	atomic_init(&j.rays_traced, 0);
+	atomic_init(&j.decided, 0);
 	atomic_init(&j.stop, 0);
 	pthread_mutex_init(&j.lock, NULL);
 	pthread_cond_init(&j.cond, NULL);
-	j.running = (int)nt;
-	for (started = 0; started < nt; started++)
-		if (pthread_create(&tid[started], NULL, fill_worker, &j))
-			break;
-	pthread_mutex_lock(&j.lock);
-	j.running -= (int)(nt - started);
 	int cancelled = 0;
-	while (j.running > 0) {
-		struct timespec ts;
-		clock_gettime(CLOCK_REALTIME, &ts);
-		ts.tv_nsec += 100000000L;
-		if (ts.tv_nsec >= 1000000000L) {
-			ts.tv_sec++;
-			ts.tv_nsec -= 1000000000L;
+	size_t *fine = NULL;
+	if (o->adaptive_tol > 0) {
+		/* the coarse nodes first (every one the range needs), then the rest */
+		double cdeg = o->adaptive_coarse_deg > 0 ? o->adaptive_coarse_deg
+							 : UMB_TABLEGEN_ADAPTIVE_COARSE_DEG;
+		if ((st = umb_adapt_new(t, umb_scene_mesh(scene), spacing, cdeg, &j.ad, err)) ||
+		    !(fine = malloc((nd ? nd : 1) * sizeof *fine))) {
+			if (!st)
+				st = umb_err_set(err, UMB_ERR_NOMEM, "tablegen: out of memory");
+			pthread_mutex_destroy(&j.lock);
+			pthread_cond_destroy(&j.cond);
+			goto done;
 		}
-		pthread_cond_timedwait(&j.cond, &j.lock, &ts);
-		if (o->progress && !cancelled) {
-			size_t dn = atomic_load(&j.done);
-			pthread_mutex_unlock(&j.lock);
-			if (o->progress(o->progress_user, dn, nd)) {
-				cancelled = 1;
-				atomic_store(&j.stop, 1);
-			}
-			pthread_mutex_lock(&j.lock);
-		}
+		j.items = j.ad->items;
+		j.n_items = j.ad->n_items;
+		j.coarse_phase = 1;
+		started = run_pool(&j, tid, n_threads(o->threads, j.n_items), nd, &cancelled);
+		size_t nfine = 0;
+		for (size_t d = t->d0; d < t->d1; d++)
+			if (!umb_adapt_is_coarse(j.ad, d))
+				fine[nfine++] = d;
+		j.items = fine;
+		j.n_items = nfine;
+		j.coarse_phase = 0;
+		if (started && !atomic_load(&j.stop) && nfine)
+			started = run_pool(&j, tid, n_threads(o->threads, nfine), nd, &cancelled);
+	} else {
+		started = run_pool(&j, tid, nt, nd, &cancelled);
 	}
-	pthread_mutex_unlock(&j.lock);
-	for (unsigned i = 0; i < started; i++)
-		pthread_join(tid[i], NULL);
+	free(fine);
 	pthread_mutex_destroy(&j.lock);
 	pthread_cond_destroy(&j.cond);
 
@@ -791,8 +912,11 @@ enum umb_status umb_tablegen_fill(const struct umb_scene *scene, const struct um
 		stats->directions = nd;
 		stats->rays = atomic_load(&j.rays);
 		stats->rays_traced = atomic_load(&j.rays_traced);
+		stats->coarse = j.ad ? j.ad->n_items : 0;
+		stats->facets_decided = atomic_load(&j.decided);
 	}
 done:
+	umb_adapt_free(j.ad);
 	free(tid);
 	free(fl);
 	free(j.vals);

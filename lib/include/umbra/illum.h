@@ -66,6 +66,7 @@ struct umb_illum {
 	size_t rays;             /* sample rays the mask stands for: one per sample point of
 				  * every front-facing facet (what UMB_ILLUM_REGULAR traces) */
 	size_t rays_traced;      /* of those, rays actually traced with Embree */
+	size_t decided;          /* cells decided from nearby directions (adaptive tables; else 0) */
 };
 
 /* How umb_illum_compute_method decides the samples (results are identical). */

@@ -79,7 +79,19 @@ struct umb_tablegen_options {
 				* caller checks, as umb_joint_table_fill does over all angles) */
 	umb_tablegen_progress_fn progress; /* may be NULL */
 	void *progress_user;
+	/* Adaptive sampling across directions (sampled shadows only; docs/physics.md,
+	 * lib/prep/tablegen_adaptive.c): with adaptive_tol > 0 the nodes of a coarse
+	 * grid of about adaptive_coarse_deg are sampled in full, and a direction
+	 * between them decides each sample cell on which every corner of its
+	 * coarse cell agrees without a ray, tracing the rest and a lattice of guard
+	 * cells adaptive_tol x the facet's longest edge apart (a facet whose guard
+	 * disagrees is sampled whole).
+	 * adaptive_tol in (0, 1]; 0 (default): every direction sampled in full. */
+	double adaptive_tol;
+	double adaptive_coarse_deg; /* > 0; 0: UMB_TABLEGEN_ADAPTIVE_COARSE_DEG */
 };
+
+#define UMB_TABLEGEN_ADAPTIVE_COARSE_DEG 4.0
 
 /* Defaults: srp, default spacing, no bounces, r_ref at the origin,
  * s = 7.5 and T_w/T = 0.3 (atomic oxygen at ~1000 K, 7.7 km/s, 300 K wall),
@@ -147,6 +159,10 @@ struct umb_tablegen_stats {
 				* casts them, + bounces): the work measure of a table */
 	size_t rays_traced;    /* of them actually traced by Embree (the culled masks decide
 				* most samples without a ray, see umbra/illum.h) */
+	size_t coarse;         /* adaptive: coarse directions sampled in full (some outside a
+				* part's range) */
+	size_t facets_decided; /* adaptive: sample cells decided from the coarse corners without a
+				* ray, summed over the directions */
 };
 
 /* Fill the payload of table t (directions [t->d0, t->d1), whole or part),

@@ -1,0 +1,53 @@
+/* Internal to lib/prep/tablegen*.c: the coarse-direction codes of an
+ * adaptive table (tablegen_adaptive.c; see the top of that file). */
+#ifndef UMBRA_TABLEGEN_INTERNAL_H
+#define UMBRA_TABLEGEN_INTERNAL_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "illum_internal.h"
+#include "umbra/illum.h"
+#include "umbra/status.h"
+#include "umbra/table.h"
+
+struct umb_adapt {
+	const struct umb_table *t;
+	size_t nf;                 /* facets */
+	size_t k_az, k_el;         /* table nodes per coarse cell */
+	size_t *el_c, *az_c;       /* [n_el_c], [n_az_c] coarse node indices */
+	size_t n_el_c, n_az_c;
+	uint32_t *el_lo, *el_hi;   /* [n_el] coarse positions below/above each node (equal on one) */
+	uint32_t *az_lo, *az_hi;   /* [n_az]; az_hi == n_az_c: the cell that wraps to 0 */
+	int32_t *slot;             /* [n_el_c n_az_c] slot of a needed coarse node, or -1 */
+	size_t *cell0;             /* [nf + 1] first sample cell of each facet */
+	size_t w_lit, w_front;     /* words of the cell bits and of the facing bits */
+	size_t stride;             /* w_lit + w_front */
+	uint64_t *bits;            /* [n_slots][stride]: lit bits of the cells, then facing bits */
+	size_t n_slots;
+	size_t *items;             /* [n_items] directions of the needed coarse nodes, increasing */
+	size_t n_items;
+};
+
+/* The coarse grid of table t (whole or part: the coarse nodes its
+ * directions [d0, d1) need) at about coarse_deg, for mesh m sampled at
+ * spacing_m (> 0).  UMB_ERR_NOMEM, or UMB_ERR_RANGE when the bits would
+ * take more than 2 GiB. */
+enum umb_status umb_adapt_new(const struct umb_table *t, const struct umb_mesh *m, double spacing_m,
+			      double coarse_deg, struct umb_adapt **out, struct umb_err *err);
+void umb_adapt_free(struct umb_adapt *a);
+
+/* Non-zero when direction d is a coarse node (sampled in full). */
+int umb_adapt_is_coarse(const struct umb_adapt *a, size_t d);
+
+/* The bits of coarse node d, for umb_illum_compute_prior's bits_lit (the
+ * start) and bits_front (w_lit words on), or NULL when d is not a needed
+ * coarse node.  Distinct d are distinct memory (threads may fill them at
+ * once). */
+uint64_t *umb_adapt_slot(struct umb_adapt *a, size_t d);
+
+/* The prior of direction d (every coarse node around it filled). */
+void umb_adapt_prior(const struct umb_adapt *a, size_t d, double guard_rel,
+		     struct umb_illum_prior *pr);
+
+#endif
