@@ -154,6 +154,7 @@ static const struct key schema[] = {
  * digits, '_' and '-'; [body:NAME sat2] belongs to spacecraft sat2. */
 static const struct key mb_schema[] = {
 	{ "multibody", "los_b", K_VEC, 3, -1, 1, "0,0,1", "", "telescope line of sight, unit vector in hub axes (channel los_i)" },
+	{ "multibody", "joint_table_body", K_STR, 0, 0, 0, "", "", "the [body:NAME] whose joint angle the joint_angle axis of [spacecraft] srp_table / drag_table follows (tables of the rest of the mesh: umbra tables --part NAME --joint ... --joint-loads rest)" },
 
 	{ "body", "parent", K_STR, 0, 0, 0, "hub", "", "hub, or the NAME of another [body:NAME]" },
 	{ "body", "joint", K_ENUM, 0, 0, 0, "fixed", "", "fixed|revolute|prismatic|spherical|flexible: joint to the parent (flexible: an appendage clamped to it, in hybrid coordinates)" },
@@ -176,6 +177,9 @@ static const struct key mb_schema[] = {
 	{ "body", "motor_kp", K_NUM, 0, 0, 1e12, "0", "N m/rad or N/m", "motor position gain: tau = clamp(kp (x_c - x) + kd (x_c' - x'), +-motor_max)" },
 	{ "body", "motor_kd", K_NUM, 0, 0, 1e12, "0", "N m s/rad or N s/m", "motor rate gain" },
 	{ "body", "motor_max", K_NUM, 0, 0, 1e9, "0", "N m or N", "motor torque (force) limit, > 0 for a driven joint" },
+	{ "body", "initial_pos", K_NUM, 0, -1e6, 1e6, "0", "rad or m", "revolute/prismatic: joint coordinate at the start" },
+	{ "body", "srp_table", K_PATH, 0, 0, 0, "", "", "SRP table of the body's own facets (umbra tables --part NAME, optionally --joint over its joint angle): part frame = the mesh frame with every joint at zero; applied to the body" },
+	{ "body", "drag_table", K_PATH, 0, 0, 0, "", "", "drag table of the body's own facets (as srp_table)" },
 	{ "body", "modal_file", K_PATH, 0, 0, 0, "", "", "flexible: rigid mass properties and constrained modes from a modal data file (docs/modal-data.md)" },
 	{ "body", "modal_freq_hz", K_LIST, 16, -1e9, 1e9, "", "Hz", "flexible: constrained (cantilever) mode frequencies, > 0, with mass_kg, com_m, inertia_kgm2" },
 	{ "body", "modal_zeta", K_LIST, 16, 0, 10, "", "", "flexible: damping ratio of each mode (one per frequency)" },

@@ -623,12 +623,17 @@ static enum umb_status parse_disturbances(const char *text, const char *path, co
 /* No silent zeros: a disturbance named in the list without the data it
  * needs is an error naming the key; from the default list (or "all") it is
  * switched off and said so on stderr. */
-static enum umb_status check_disturbances(const struct scenario *sc, const char *grp, const struct sim_run *run,
-					  struct umb_sim_sc *cfg, unsigned named, struct umb_err *err)
+static enum umb_status check_disturbances(const struct scenario *sc, const char *grp, const char *name,
+					  const struct sim_run *run, struct umb_sim_sc *cfg, unsigned named,
+					  struct umb_err *err)
 {
+	/* a multi-body spacecraft's bodies may carry their own tables */
+	int body_srp = sim_mb_body_gives(sc, name, "srp_table"), body_drag = sim_mb_body_gives(sc, name, "drag_table");
 	const struct { unsigned bit; const char *name; int ok; const char *need; } d[] = {
-		{ UMB_DIST_SRP, "srp", cfg->srp != NULL, "srp_table (an SRP or area table, umbra tables --kind srp|area)" },
-		{ UMB_DIST_DRAG, "drag", cfg->drag != NULL, "drag_table (a drag or area table, umbra tables --kind drag|area)" },
+		{ UMB_DIST_SRP, "srp", cfg->srp != NULL || body_srp,
+		  "srp_table (an SRP or area table, umbra tables --kind srp|area)" },
+		{ UMB_DIST_DRAG, "drag", cfg->drag != NULL || body_drag,
+		  "drag_table (a drag or area table, umbra tables --kind drag|area)" },
 		{ UMB_DIST_DRAG, "drag", run->env.density != NULL, "[environment] atmosphere other than none" },
 		{ UMB_DIST_ALBEDO, "albedo", run->env.albedo != NULL, "[environment] albedo (a reflectivity grid)" },
 		{ UMB_DIST_ALBEDO, "albedo", cfg->srp != NULL, "srp_table (albedo pushes through the SRP table)" },
@@ -1026,7 +1031,7 @@ static enum umb_status build_spacecraft(const struct scenario *sc, const char *n
 	g_free(dist);
 	if (!scenario_given(sc, "spacecraft", name, "disturbances"))
 		named = 0;
-	if (st || (st = check_disturbances(sc, grp, run, &cfg, named, err)))
+	if (st || (st = check_disturbances(sc, grp, name, run, &cfg, named, err)))
 		return st;
 	double alb_tol = scenario_double(sc, "spacecraft", name, "albedo_tolerance_N");
 	if (alb_tol > 0.0 && (cfg.dist_mask & UMB_DIST_ALBEDO) && cfg.srp && i < 16 &&
@@ -1062,6 +1067,10 @@ static enum umb_status build_spacecraft(const struct scenario *sc, const char *n
 	if (cfg.mb) {
 		cfg.mb_command = sim_mb_command;
 		cfg.mb_command_ctx = run->mbs[i];
+		if ((st = sim_mb_tables(sc, name, run->mbs[i], &cfg, err))) {
+			umb_mb_free(cfg.mb); /* the simulation owns it only once added */
+			return st;
+		}
 	}
 	/* burnt propellant changes the hub's mass properties after every step; the
 	 * multi-body system has no way to take them yet, so refuse rather than fly a

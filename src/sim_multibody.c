@@ -8,6 +8,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "umbra/cnum.h"
+#include "umbra/table.h"
 #include "umbra/vecmath.h"
 
 #define MAX_PROFILE 64
@@ -23,6 +25,11 @@ struct sim_mb {
 	int has_tip[UMB_MB_MAX_BODIES];          /* beam generator: tip shapes known */
 	double tip[UMB_MB_MAX_BODIES][10][6];
 	double los_b[3];
+	size_t nb;                               /* [body:NAME] groups (the first nb definitions) */
+	struct umb_table *tables[2 * UMB_MB_MAX_BODIES];
+	size_t n_tables;
+	struct umb_sim_body_table bt[UMB_MB_MAX_BODIES];
+	size_t n_bt;
 };
 
 void sim_mb_free(struct sim_mb *m)
@@ -31,6 +38,8 @@ void sim_mb_free(struct sim_mb *m)
 		return;
 	for (size_t i = 0; i < m->n; i++)
 		g_free(m->names[i]);
+	for (size_t i = 0; i < m->n_tables; i++)
+		umb_table_free(m->tables[i]);
 	free(m);
 }
 
@@ -331,6 +340,7 @@ enum umb_status sim_mb_build(const struct scenario *sc, const char *name, const 
 		m->names[i] = g_strdup(bodies[i] + strlen("body:"));
 		m->n = i + 1;
 	}
+	m->nb = nb;
 	/* names unique over bodies and tanks' bodies */
 	for (size_t i = 0; i < nb; i++) {
 		const char *grp = bodies[i];
@@ -373,6 +383,13 @@ enum umb_status sim_mb_build(const struct scenario *sc, const char *name, const 
 		d->stiffness = scenario_double(sc, grp, name, "stiffness");
 		d->damping = scenario_double(sc, grp, name, "damping");
 		d->rest = scenario_double(sc, grp, name, "rest");
+		d->initial_pos = scenario_double(sc, grp, name, "initial_pos");
+		if (scenario_given(sc, grp, name, "initial_pos") && d->type != UMB_MB_REVOLUTE &&
+		    d->type != UMB_MB_PRISMATIC) {
+			st = GERR(UMB_ERR_INVALID, GRP_FMT "initial_pos: only a revolute or prismatic joint has one "
+				  "coordinate to start from", GRP_ARGS);
+			goto done;
+		}
 		d->lower = scenario_double(sc, grp, name, "lower");
 		d->upper = scenario_double(sc, grp, name, "upper");
 		d->limit_stiffness = scenario_double(sc, grp, name, "limit_stiffness");
@@ -438,6 +455,196 @@ done:
 	*out = m;
 	return st;
 }
+
+/* ---- surface tables of the bodies ---- */
+
+int sim_mb_body_gives(const struct scenario *sc, const char *name, const char *key)
+{
+	char **bodies = scenario_mb_groups(sc, "body:", name);
+	int given = 0;
+	for (size_t i = 0; bodies[i] && !given; i++)
+		given = scenario_given(sc, bodies[i], name, key);
+	g_strfreev(bodies);
+	return given;
+}
+
+/* "x,y,z" of a table's provenance entry; 0 if missing or malformed. */
+static int prov_vec(const struct umb_table *t, const char *key, double v[3])
+{
+	const char *p = umb_table_get_prov(t, key);
+	char *end;
+	if (!p)
+		return 0;
+	for (int i = 0; i < 3; i++) {
+		v[i] = umb_strtod_c(p, &end);
+		if (end == p || !isfinite(v[i]) || (i < 2 && *end != ','))
+			return 0;
+		p = end + (i < 2);
+	}
+	return *end == 0;
+}
+
+/* Open the table of key in group grp (NULL if the key is not given). */
+static enum umb_status open_table(const struct scenario *sc, const char *grp, const char *name, const char *key,
+				  struct sim_mb *m, struct umb_table **out, struct umb_err *err)
+{
+	char *path = scenario_path(sc, grp, name, key);
+	enum umb_status st;
+	*out = NULL;
+	if (!path)
+		return UMB_OK;
+	st = umb_table_open(path, 0, out, err);
+	if (st) {
+		umb_err_prefix(err, GRP_FMT "%s: ", GRP_ARGS, key);
+		g_free(path);
+		return st;
+	}
+	m->tables[m->n_tables++] = *out;
+	if ((*out)->part_count != 1)
+		st = GERR(UMB_ERR_INVALID, GRP_FMT "%s: %s is a part of a sharded table (merge it first)", GRP_ARGS, key,
+			  path);
+	g_free(path);
+	return st;
+}
+
+/* Body k (definition index i) turns about a revolute joint whose parent
+ * chain to the hub is welded: the only relative motion of the body and
+ * the hub is its joint angle (what a joint table is over). */
+static const char *joint_table_misfit(const struct sim_mb *m, size_t i)
+{
+	if (m->defs[i].type != UMB_MB_REVOLUTE)
+		return "is not on a revolute joint";
+	for (int p = m->defs[i].parent; p; p = m->defs[p - 1].parent)
+		if (m->defs[p - 1].type != UMB_MB_FIXED)
+			return "hangs from a moving joint (the parent chain to the hub must be fixed)";
+	return NULL;
+}
+
+/* A joint-angle table t (extra axis joint_angle) for body i: a revolute
+ * joint with its axis and pivot (hub frame at zero pose) those of the
+ * table's joint.axis / joint.pivot_m, and its loads (joint.loads) the
+ * expected side. */
+static enum umb_status check_joint_table(const struct scenario *sc, const char *grp, const char *name,
+					 const char *key, const struct sim_mb *m, size_t i, const struct umb_table *t,
+					 const char *loads, const double C0[3][3], const double r0[3],
+					 struct umb_err *err)
+{
+	const char *why = joint_table_misfit(m, i), *side = umb_table_get_prov(t, "joint.loads");
+	double ax[3], pv[3], a_h[3], d[3], c[3];
+	if (why)
+		return GERR(UMB_ERR_INVALID, GRP_FMT "%s: a table over joint_angle, but [body:%s] %s", GRP_ARGS, key,
+			    m->names[i], why);
+	if (!side || strcmp(side, loads) || !prov_vec(t, "joint.axis", ax) || !prov_vec(t, "joint.pivot_m", pv))
+		return GERR(UMB_ERR_INVALID, GRP_FMT "%s: not a joint table of %s loads (umbra tables --part NAME "
+			    "--joint ... --joint-loads %s: joint.loads %s)", GRP_ARGS, key, loads, loads,
+			    side ? side : "missing");
+	umb_m3t_mul_v3(a_h, C0, m->defs[i].axis_c);
+	umb_v3_normalize(ax, ax);
+	umb_v3_sub(d, r0, pv);
+	umb_v3_cross(c, d, ax);
+	if (!(umb_v3_dot(ax, a_h) > 1 - 1e-9) || !(umb_v3_norm(c) <= 1e-6))
+		return GERR(UMB_ERR_INVALID, GRP_FMT "%s: the table's joint (axis %.6g,%.6g,%.6g through %.6g,%.6g,%.6g m) "
+			    "is not [body:%s]'s (axis %.6g,%.6g,%.6g through %.6g,%.6g,%.6g m, hub frame at zero angle)",
+			    GRP_ARGS, key, ax[0], ax[1], ax[2], pv[0], pv[1], pv[2], m->names[i], a_h[0], a_h[1], a_h[2],
+			    r0[0], r0[1], r0[2]);
+	return UMB_OK;
+}
+
+enum umb_status sim_mb_tables(const struct scenario *sc, const char *scname, struct sim_mb *m,
+			      struct umb_sim_sc *cfg, struct umb_err *err)
+{
+	static const char *const keys[2] = { "srp_table", "drag_table" };
+	const char *name = scname;
+	enum umb_status st = UMB_OK;
+	char grp[256];
+	for (size_t i = 0; i < m->nb; i++) {
+		struct umb_table *t[2];
+		g_snprintf(grp, sizeof grp, "body:%s", m->names[i]);
+		if ((st = open_table(sc, grp, name, keys[0], m, &t[0], err)) ||
+		    (st = open_table(sc, grp, name, keys[1], m, &t[1], err)))
+			return st;
+		if (!t[0] && !t[1])
+			continue;
+		struct umb_sim_body_table *bt = &m->bt[m->n_bt];
+		memset(bt, 0, sizeof *bt);
+		bt->body = (i + 1);
+		bt->srp = t[0];
+		bt->drag = t[1];
+		if ((st = umb_mb_zero_pose_b(cfg->mb, (i + 1), bt->C0_kb, bt->r0_kb_m)))
+			return GERR(st, "out of memory");
+		for (int k = 0; k < 2; k++) {
+			const char *part;
+			if (!t[k])
+				continue;
+			if (strcmp(t[k]->kind, k ? "drag" : "srp"))
+				return GERR(UMB_ERR_INVALID, GRP_FMT "%s: a %s table, not %s", GRP_ARGS, keys[k], t[k]->kind,
+					    k ? "drag" : "srp");
+			part = umb_table_get_prov(t[k], "joint.part");
+			if (!part || strcmp(umb_table_get_prov(t[k], "joint.loads") ?
+					    umb_table_get_prov(t[k], "joint.loads") : "", "part"))
+				return GERR(UMB_ERR_INVALID, GRP_FMT "%s: not a table of the body's part (make it with "
+					    "umbra tables --part NAME [--joint-loads part]; joint.part %s)", GRP_ARGS,
+					    keys[k], part ? part : "missing");
+			if (t[k]->n_x > 1 || (t[k]->n_x == 1 && strcmp(t[k]->x[0].name, "joint_angle")))
+				return GERR(UMB_ERR_INVALID, GRP_FMT "%s: extra axis '%s': a body's table is over directions, "
+					    "or over its joint angle (--joint)", GRP_ARGS, keys[k], t[k]->x[0].name);
+			if (t[k]->n_x == 1) {
+				size_t po, np, ro, nr;
+				if ((st = check_joint_table(sc, grp, name, keys[k], m, i, t[k], "part",
+							    (const double(*)[3])bt->C0_kb, bt->r0_kb_m, err)))
+					return st;
+				umb_mb_coord(cfg->mb, (i + 1), &po, &np, &ro, &nr);
+				bt->joint_pos_off = po;
+			}
+		}
+		m->n_bt++;
+	}
+	cfg->body_tables = m->n_bt ? m->bt : NULL;
+	cfg->n_body_tables = m->n_bt;
+
+	/* the hub's tables over one body's joint angle */
+	char *jb = scenario_string(sc, "multibody", name, "joint_table_body");
+	int hub_joint = (cfg->srp && cfg->srp->n_x == 1 && !strcmp(cfg->srp->x[0].name, "joint_angle")) ||
+			(cfg->drag && cfg->drag->n_x >= 1 && !strcmp(cfg->drag->x[0].name, "joint_angle"));
+	if (!jb || !*jb) {
+		g_free(jb);
+		if (hub_joint)
+			return umb_err_set(err, UMB_ERR_INVALID, "%s: [spacecraft%s%s] srp_table/drag_table: a table over "
+					   "joint_angle: name its body in [multibody] joint_table_body", sc->path,
+					   *name ? " " : "", name);
+		return UMB_OK;
+	}
+	const char *g0 = "multibody";
+#undef GRP_ARGS
+#define GRP_ARGS sc->path, g0, *name ? " " : "", name
+	int k = parent_index(m, m->nb, jb);
+	if (k <= 0) {
+		st = GERR(UMB_ERR_INVALID, GRP_FMT "joint_table_body: no [body:%s]", GRP_ARGS, jb);
+		g_free(jb);
+		return st;
+	}
+	g_free(jb);
+	if (!hub_joint)
+		return GERR(UMB_ERR_INVALID, GRP_FMT "joint_table_body: [spacecraft] srp_table / drag_table have no "
+			    "joint_angle axis (umbra tables --part NAME --joint ... --joint-loads rest)", GRP_ARGS);
+	{
+		double C0[3][3], r0[3];
+		size_t po, np, ro, nr;
+		const struct umb_table *ht[2] = { cfg->srp, cfg->drag };
+		if ((st = umb_mb_zero_pose_b(cfg->mb, (size_t)k, C0, r0)))
+			return GERR(st, "out of memory");
+		for (int s = 0; s < 2; s++)
+			if (ht[s] && ht[s]->n_x && !strcmp(ht[s]->x[0].name, "joint_angle") &&
+			    (st = check_joint_table(sc, g0, name, "joint_table_body", m, (size_t)k - 1, ht[s], "rest",
+						    (const double(*)[3])C0, r0, err)))
+				return st;
+		umb_mb_coord(cfg->mb, (size_t)k, &po, &np, &ro, &nr);
+		cfg->joint_table_pos_off = po;
+	}
+	return UMB_OK;
+}
+#undef GRP_ARGS
+#define GRP_ARGS sc->path, grp, *name ? " " : "", name
 
 /* Profile value and slope at t (held after the last node). */
 static void profile_at(const struct sim_mb *m, size_t i, double t, double *x, double *xd)

@@ -19,6 +19,18 @@ enum umb_status sim_mb_build(const struct scenario *sc, const char *name, const 
 			     struct sim_mb **out, struct umb_mb **mb_out, struct umb_err *err);
 void sim_mb_free(struct sim_mb *m);
 
+/* Some [body:NAME] of spacecraft name gives key (e.g. srp_table). */
+int sim_mb_body_gives(const struct scenario *sc, const char *name, const char *key);
+
+/* The surface tables of the bodies ([body:NAME] srp_table / drag_table, part
+ * tables of umbra tables --part) and the hub's joint table ([multibody]
+ * joint_table_body): loaded, checked against the joints and put into
+ * cfg->body_tables / joint_table_pos_off (m keeps the tables).  cfg->mb
+ * must be m's system; cfg->srp / cfg->drag the hub's tables.  Errors name
+ * the scenario group and key. */
+enum umb_status sim_mb_tables(const struct scenario *sc, const char *name, struct sim_mb *m,
+			      struct umb_sim_sc *cfg, struct umb_err *err);
+
 /* umb_sim_sc.mb_command: the drive profiles at t_s (ctx: the struct sim_mb). */
 void sim_mb_command(void *ctx, double t_s, struct umb_mb_loads *loads);
 

@@ -121,6 +121,7 @@ tool_tests = [
   'mission-nanosat',
   'mission-telescope',
   'sim-multibody',
+  'sim-multibody-tables',
   'sim-telescope-flex',
   'sim-spin-slosh',
   'cli-tour',

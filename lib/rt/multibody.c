@@ -390,6 +390,9 @@ int umb_mb_deriv(struct umb_mb *mb, const struct umb_mb_loads *loads,
 				b->pb[r + 3] -= t2[r];
 			}
 		}
+		if (loads->body_wrench_on) /* external load on the body: p -= f_ext */
+			for (int r = 0; r < 6; r++)
+				b->pb[r] -= loads->body_wrench[b->def][r];
 		memcpy(b->pA, b->pb, sizeof b->pA);
 		memcpy(b->IA, b->Ie, sizeof b->IA);
 	}

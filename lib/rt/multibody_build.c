@@ -227,6 +227,7 @@ enum umb_status umb_mb_new(const struct umb_rb_body *hub, const struct umb_mb_bo
 			b->k = d->stiffness;
 			b->c = d->damping;
 			b->rest = d->rest;
+			b->x0 = d->type == UMB_MB_REVOLUTE || d->type == UMB_MB_PRISMATIC ? d->initial_pos : 0.0;
 			b->limited = d->lower < d->upper && (d->type == UMB_MB_REVOLUTE || d->type == UMB_MB_PRISMATIC);
 			b->lo = d->lower;
 			b->hi = d->upper;
@@ -348,6 +349,35 @@ void umb_mb_state_init(const struct umb_mb *mb, const double *y_rb, double *y)
 	for (size_t i = 1; i <= mb->n; i++)
 		if (mb->b[i].type == UMB_MB_SPHERICAL)
 			y[mb->b[i].pos_off] = 1;
+		else if (mb->b[i].type == UMB_MB_REVOLUTE || mb->b[i].type == UMB_MB_PRISMATIC)
+			y[mb->b[i].pos_off] = mb->b[i].x0;
+}
+
+void umb_mb_poses_b(struct umb_mb *mb, const double *y, double C_kb[][3][3], double r_kb_m[][3])
+{
+	umb_mb_pose(mb, y);
+	for (size_t i = 1; i <= mb->n; i++) {
+		const struct mb_body *b = &mb->b[i];
+		memcpy(C_kb[b->def], b->Ckb, sizeof b->Ckb);
+		umb_v3_copy(r_kb_m[b->def], b->rkb);
+	}
+}
+
+enum umb_status umb_mb_zero_pose_b(struct umb_mb *mb, size_t k, double C_kb[3][3], double r_kb_m[3])
+{
+	double *y = calloc(mb->n_state, sizeof *y);
+	if (!y)
+		return UMB_ERR_NOMEM;
+	y[UMB_RB_Q] = 1;
+	for (size_t i = 1; i <= mb->n; i++)
+		if (mb->b[i].type == UMB_MB_SPHERICAL)
+			y[mb->b[i].pos_off] = 1;
+	umb_mb_pose(mb, y);
+	const struct mb_body *b = &mb->b[mb->by_def[k - 1]];
+	memcpy(C_kb, b->Ckb, sizeof b->Ckb);
+	umb_v3_copy(r_kb_m, b->rkb);
+	free(y);
+	return UMB_OK;
 }
 
 static double quad(const double I[6][6], const double v[6])

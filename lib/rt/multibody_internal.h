@@ -20,7 +20,7 @@ struct mb_body {
 	int e_identity;              /* E is the identity at every coordinate */
 	double mass, mc[3];          /* mass and first moment m c (body frame) */
 	double E0[3][3], pos_p[3], axis[3];
-	double k, c, rest, lo, hi, kl, cl;
+	double k, c, rest, lo, hi, kl, cl, x0;
 	int limited, driven;
 	double kp, kd, tmax;
 	/* modal */

@@ -17,7 +17,7 @@
 #define UMB_SIM_MAX_CHANNELS 64
 
 /* umb_sim_sc.drag_axis: what an extra axis of the drag table is looked up at */
-enum { DRAG_AXIS_SPEED = 0, DRAG_AXIS_TEMP = 1 };
+enum { DRAG_AXIS_SPEED = 0, DRAG_AXIS_TEMP = 1, DRAG_AXIS_JOINT = 2 };
 /* Fixed-step substeps per external step beyond which a run is refused: 1e6
  * RK4 steps of a 13-state body cost ~1 s of CPU per external step. */
 #define UMB_SIM_MAX_SUBSTEPS 1e6
@@ -139,15 +139,22 @@ static enum umb_status resolve_channels(const struct umb_table *t, const char *w
  * speed_ratio at the step's speed ratio, temp_ratio at wall_temp_K / T. */
 static enum umb_status resolve_drag_axes(struct umb_sim_sc *sc, struct umb_err *err)
 {
-	if (sc->srp && sc->srp->n_x)
+	if (sc->srp && sc->srp->n_x &&
+	    !(sc->joint_table_pos_off && sc->srp->n_x == 1 && !strcmp(sc->srp->x[0].name, "joint_angle")))
 		return umb_err_set(err, UMB_ERR_INVALID,
 				   "SRP table has the extra axis '%s': the simulator looks up SRP tables "
-				   "over directions only", sc->srp->x[0].name);
+				   "over directions only, or over the joint_angle of a multi-body joint",
+				   sc->srp->x[0].name);
+	if (sc->srp && sc->srp->n_x && sc->albedo_force)
+		return umb_err_set(err, UMB_ERR_INVALID, "the clustered albedo force does not take an SRP table "
+				   "over the joint angle");
 	if (!sc->drag)
 		return UMB_OK;
 	for (size_t j = 0; j < sc->drag->n_x; j++) {
 		const char *name = sc->drag->x[j].name;
-		if (!strcmp(name, UMB_TABLE_AXIS_SPEED_RATIO)) {
+		if (sc->joint_table_pos_off && !strcmp(name, "joint_angle")) {
+			sc->drag_axis[j] = DRAG_AXIS_JOINT;
+		} else if (!strcmp(name, UMB_TABLE_AXIS_SPEED_RATIO)) {
 			sc->drag_axis[j] = DRAG_AXIS_SPEED;
 		} else if (!strcmp(name, UMB_TABLE_AXIS_TEMP_RATIO)) {
 			if (!(sc->wall_temp_K > 0) || !isfinite(sc->wall_temp_K))
@@ -158,7 +165,42 @@ static enum umb_status resolve_drag_axes(struct umb_sim_sc *sc, struct umb_err *
 		} else {
 			return umb_err_set(err, UMB_ERR_INVALID,
 					   "drag table has the extra axis '%s': the simulator knows speed_ratio "
-					   "and temp_ratio", name);
+					   "and temp_ratio (and joint_angle of a multi-body joint)", name);
+		}
+	}
+	return UMB_OK;
+}
+
+/* The bodies' own tables: force/torque channels in the standard order
+ * (Fx..Tz first, as every srp/drag table writes them), no extra axis or
+ * joint_angle alone. */
+static enum umb_status check_body_tables(const struct umb_sim_sc *sc, struct umb_err *err)
+{
+	static const char *const names[6] = { UMB_TABLE_CH_FX, UMB_TABLE_CH_FY, UMB_TABLE_CH_FZ,
+					       UMB_TABLE_CH_TX, UMB_TABLE_CH_TY, UMB_TABLE_CH_TZ };
+	if (sc->n_body_tables && !sc->mb)
+		return umb_err_set(err, UMB_ERR_INVALID, "body tables without a multi-body system");
+	for (size_t i = 0; i < sc->n_body_tables; i++) {
+		const struct umb_sim_body_table *bt = &sc->body_tables[i];
+		if (bt->body < 1 || bt->body > umb_mb_body_count(sc->mb))
+			return umb_err_set(err, UMB_ERR_INVALID, "body table %zu: no body %zu", i + 1, bt->body);
+		const struct umb_table *t[2] = { bt->srp, bt->drag };
+		for (int k = 0; k < 2; k++) {
+			if (!t[k])
+				continue;
+			if (!t[k]->prepared || t[k]->n_channels < 6 || t[k]->n_channels > UMB_SIM_MAX_CHANNELS)
+				return umb_err_set(err, UMB_ERR_INVALID, "body %zu: %s table is not a force table", bt->body,
+						   k ? "drag" : "SRP");
+			for (int c = 0; c < 6; c++)
+				if (strcmp(t[k]->channels[c].name, names[c]))
+					return umb_err_set(err, UMB_ERR_INVALID, "body %zu: %s table has no channel %s "
+							   "in place %d (a force table, not an area table)", bt->body,
+							   k ? "drag" : "SRP", names[c], c + 1);
+			if (t[k]->n_x > 1 || (t[k]->n_x == 1 && (strcmp(t[k]->x[0].name, "joint_angle") ||
+								 !bt->joint_pos_off)))
+				return umb_err_set(err, UMB_ERR_INVALID, "body %zu: %s table has the extra axis '%s' "
+						   "(a body's table is over directions, or over its joint_angle)",
+						   bt->body, k ? "drag" : "SRP", t[k]->x[0].name);
 		}
 	}
 	return UMB_OK;
@@ -199,6 +241,8 @@ enum umb_status umb_sim_add_spacecraft(struct umb_sim *sim, const struct umb_sim
 			st = umb_err_set(err, UMB_ERR_INVALID, "infrared table: an area table; give an SRP "
 					 "table of the infrared optical properties (umbra tables --band ir)");
 	}
+	if (!st)
+		st = check_body_tables(sc, err);
 	if (st)
 		return st;
 	if ((sc->srp_is_area && !(isfinite(sc->cr) && sc->cr >= 0)) ||
@@ -540,8 +584,9 @@ static void albedo_source(void *ctx, const double u_e[3], double e_W_m2)
 	if (a->st)
 		return;
 	umb_m3_mul_v3(u_b, a->dcm_be, u_e);
-	a->st = table_load(a->sim, &a->use, &a->sc->body, u_b, NULL, e_W_m2 / UMB_SPEED_OF_LIGHT_M_S, f, t, NULL,
-			   a->err);
+	double x = a->sc->joint_table_pos_off ? a->sc->y[a->sc->joint_table_pos_off] : 0.0;
+	a->st = table_load(a->sim, &a->use, &a->sc->body, u_b, a->use.t->n_x ? &x : NULL,
+			   e_W_m2 / UMB_SPEED_OF_LIGHT_M_S, f, t, NULL, a->err);
 	umb_v3_add(a->f_b, a->f_b, f);
 	umb_v3_add(a->t_b, a->t_b, t);
 }
@@ -573,6 +618,77 @@ static void actuators(struct umb_sim_sc *sc, const struct umb_ctrl_output *cmd, 
 	umb_v3_copy(sc->mtq_dipole_b_Am2, m);
 	for (int i = 0; i < 3; i++)
 		t_ctrl_b[i] += isfinite(cmd->torque_b_Nm[i]) ? cmd->torque_b_Nm[i] : 0;
+}
+
+/* Loads per unit pressure of a body's table for the direction u_k (body
+ * axes): force F_k (m^2) and torque T_k about the body origin (m^3), body
+ * axes.  The part frame is the body's zero pose: x_k = C0 (x_p - r0). */
+static enum umb_status body_table_load(const struct umb_sim *sim, const struct umb_sim_sc *sc,
+				       const struct umb_sim_body_table *bt, const struct umb_table *t,
+				       const double u_k[3], double F_k[3], double T_k[3], struct umb_err *err)
+{
+	double u_p[3], ch[UMB_SIM_MAX_CHANNELS], r[3], arm[3], Tp[3], x = 0;
+	umb_m3t_mul_v3(u_p, bt->C0_kb, u_k);
+	if (t->n_x)
+		x = sc->y[bt->joint_pos_off];
+	enum umb_status st = umb_table_interp_x(t, u_p, t->n_x ? &x : NULL, sim->env->table_interp, ch);
+	if (st)
+		return umb_err_set(err, st, "body %zu: table lookup failed for direction (%g, %g, %g)%s", bt->body,
+				   u_p[0], u_p[1], u_p[2], t->n_x ? " and joint angle" : "");
+	umb_m3_mul_v3(F_k, bt->C0_kb, ch);
+	umb_m3_mul_v3(Tp, bt->C0_kb, ch + 3);
+	umb_v3_sub(r, t->r_ref_m, bt->r0_kb_m);
+	umb_m3_mul_v3(arm, bt->C0_kb, r);
+	umb_v3_cross(T_k, arm, F_k);
+	umb_v3_add(T_k, T_k, Tp);
+	return UMB_OK;
+}
+
+/* Surface loads of the bodies with their own tables (Sun and flow only:
+ * albedo and infrared push through the hub's table): applied to each body
+ * through umb_mb_loads.body_wrench; the totals join the SRP and drag
+ * outputs (hub axes, torques about the hub's centre of mass). */
+static enum umb_status body_surface_loads(const struct umb_sim *sim, struct umb_sim_sc *sc, struct umb_err *err)
+{
+	struct umb_sim_out *o = &sc->out;
+	struct umb_mb_loads *l = &sc->mb_loads;
+	double C_kb[UMB_MB_MAX_BODIES][3][3], r_kb[UMB_MB_MAX_BODIES][3];
+	double p_srp = (sc->dist_mask & UMB_DIST_SRP) ? o->srp_pressure_Pa : 0.0;
+	double p_drag = (sc->dist_mask & UMB_DIST_DRAG) ? o->dyn_pressure_Pa : 0.0;
+	umb_mb_poses_b(sc->mb, sc->y, C_kb, r_kb);
+	memset(l->body_wrench, 0, sizeof l->body_wrench);
+	l->body_wrench_on = 1;
+	for (size_t i = 0; i < sc->n_body_tables; i++) {
+		const struct umb_sim_body_table *bt = &sc->body_tables[i];
+		const size_t k = bt->body - 1;
+		const struct umb_table *t[2] = { bt->srp, bt->drag };
+		const double *dir_b[2] = { o->sun_b, o->flow_b }, p[2] = { p_srp, p_drag };
+		double *f_out[2] = { o->f_srp_b, o->f_drag_b }, *t_out[2] = { o->t_srp_b, o->t_drag_b };
+		for (int s = 0; s < 2; s++) {
+			double u_k[3], F[3], T[3], F_b[3], T_b[3], arm[3], m[3];
+			if (!t[s] || !(p[s] > 0))
+				continue;
+			umb_m3_mul_v3(u_k, (const double(*)[3])C_kb[k], dir_b[s]);
+			enum umb_status st = body_table_load(sim, sc, bt, t[s], u_k, F, T, err);
+			if (st)
+				return st;
+			for (int r = 0; r < 3; r++) {
+				F[r] *= p[s];
+				T[r] *= p[s];
+				l->body_wrench[k][r] += T[r];
+				l->body_wrench[k][3 + r] += F[r];
+			}
+			/* outputs: hub axes, about the hub's centre of mass */
+			umb_m3t_mul_v3(F_b, (const double(*)[3])C_kb[k], F);
+			umb_m3t_mul_v3(T_b, (const double(*)[3])C_kb[k], T);
+			umb_v3_sub(arm, r_kb[k], sc->body.com_b);
+			umb_v3_cross(m, arm, F_b);
+			umb_v3_add(T_b, T_b, m);
+			umb_v3_add(f_out[s], f_out[s], F_b);
+			umb_v3_add(t_out[s], t_out[s], T_b);
+		}
+	}
+	return UMB_OK;
 }
 
 static enum umb_status evaluate_sc(struct umb_sim *sim, struct umb_sim_sc *sc, const struct umb_time *now,
@@ -684,8 +800,9 @@ static enum umb_status evaluate_sc(struct umb_sim *sim, struct umb_sim_sc *sc, c
 	if (sc->srp) { /* the cross-section is output whether or not the force acts */
 		struct table_use use = srp_use(sc);
 		int on = (sc->dist_mask & UMB_DIST_SRP) && o->srp_pressure_Pa > 0;
-		st = table_load(sim, &use, &sc->body, o->sun_b, NULL, on ? o->srp_pressure_Pa : 0, o->f_srp_b,
-				o->t_srp_b, &o->area_sun_m2, err);
+		double x = sc->joint_table_pos_off ? sc->y[sc->joint_table_pos_off] : 0.0;
+		st = table_load(sim, &use, &sc->body, o->sun_b, sc->srp->n_x ? &x : NULL, on ? o->srp_pressure_Pa : 0,
+				o->f_srp_b, o->t_srp_b, &o->area_sun_m2, err);
 		if (st)
 			return st;
 	}
@@ -694,7 +811,9 @@ static enum umb_status evaluate_sc(struct umb_sim *sim, struct umb_sim_sc *sc, c
 		int on = (sc->dist_mask & UMB_DIST_DRAG) && o->dyn_pressure_Pa > 0;
 		double x[UMB_TABLE_MAX_X] = { 0 };
 		for (size_t j = 0; j < sc->drag->n_x; j++) /* axes checked by umb_sim_add_spacecraft */
-			x[j] = sc->drag_axis[j] == DRAG_AXIS_SPEED ? o->speed_ratio : sc->wall_temp_K / o->gas_temp_K;
+			x[j] = sc->drag_axis[j] == DRAG_AXIS_SPEED ? o->speed_ratio :
+			       sc->drag_axis[j] == DRAG_AXIS_JOINT ? sc->y[sc->joint_table_pos_off] :
+			       sc->wall_temp_K / o->gas_temp_K;
 		st = table_load(sim, &use, &sc->body, o->flow_b, x, on ? o->dyn_pressure_Pa : 0, o->f_drag_b,
 				o->t_drag_b, &o->area_flow_m2, err);
 		if (st)
@@ -761,6 +880,8 @@ static enum umb_status evaluate_sc(struct umb_sim *sim, struct umb_sim_sc *sc, c
 	umb_v3_add(t_b, o->t_srp_b, o->t_drag_b);
 	umb_v3_add(t_b, t_b, o->t_albedo_b);
 	umb_v3_add(t_b, t_b, o->t_ir_b);
+	if (sc->n_body_tables && (st = body_surface_loads(sim, sc, err)))
+		return st;
 	toc(sim, UMB_SIMP_TABLES, &t0);
 
 	/* the gravity-gradient torque and the controller see the whole

@@ -82,6 +82,7 @@ struct umb_mb_body_def {
 	int driven;
 	double motor_kp, motor_kd;  /* N m/rad, N m s/rad (or N/m, N s/m) */
 	double motor_max;           /* N m or N, > 0 */
+	double initial_pos;         /* revolute/prismatic: coordinate of umb_mb_state_init (rad or m) */
 	/* modal joint: constrained (cantilever) modes of the appendage */
 	size_t n_modes;
 	double freq_rad_s[UMB_MB_MAX_MODES];    /* Omega > 0 */
@@ -104,6 +105,13 @@ struct umb_mb_loads {
 	int joint_cmd_ramp;
 	double joint_cmd_t0_s;
 	double joint_torque[UMB_MB_MAX_BODIES];   /* extra torque/force on 1-dof joints (N m or N) */
+	/* external loads on the bodies (surface forces from their own tables):
+	 * body_wrench[k - 1] = [torque about the body origin (N m); force (N)],
+	 * body k's axes, held over the step; read only when body_wrench_on.  A
+	 * flexible body takes it on its undeformed (clamped) frame: no modal
+	 * forcing. */
+	int body_wrench_on;
+	double body_wrench[UMB_MB_MAX_BODIES][6];
 };
 
 struct umb_mb;
@@ -127,8 +135,9 @@ void umb_mb_coord(const struct umb_mb *mb, size_t k, size_t *pos_offset, size_t 
 		  size_t *rate_offset, size_t *n_rate);
 
 /* Initial state: hub from the rigid-body state y_rb (13 + n_wheels values,
- * umbra/rigidbody.h), every joint at zero (spherical: identity), at rest
- * relative to its parent; y has umb_mb_state_size() values. */
+ * umbra/rigidbody.h), every revolute/prismatic joint at its initial_pos,
+ * the others at zero (spherical: identity), at rest relative to the
+ * parent; y has umb_mb_state_size() values. */
 void umb_mb_state_init(const struct umb_mb *mb, const double *y_rb, double *y);
 
 /* Derivative of the state.  gravity (may be NULL) is evaluated at the
@@ -161,6 +170,16 @@ void umb_mb_inertia_b(struct umb_mb *mb, const double *y, double J_b[3][3], doub
 
 /* Body k (1..n): attitude q_ki (body from GCRF) and rate w_k (rad/s, its axes). */
 void umb_mb_body_attitude(struct umb_mb *mb, const double *y, size_t k, double q_ki[4], double w_k[3]);
+
+/* Poses of all bodies relative to the hub for the state y: C_kb[k - 1]
+ * (body k from hub axes) and r_kb_m[k - 1] (body k's origin in the hub
+ * frame, m), k = 1..n.  No allocation. */
+void umb_mb_poses_b(struct umb_mb *mb, const double *y, double C_kb[][3][3], double r_kb_m[][3]);
+
+/* Pose of body k (1..n) with every joint coordinate at zero (spherical:
+ * identity; modal: undeformed): the frame in which a mesh of the whole
+ * spacecraft is drawn.  Allocates a state (setup only); UMB_ERR_NOMEM. */
+enum umb_status umb_mb_zero_pose_b(struct umb_mb *mb, size_t k, double C_kb[3][3], double r_kb_m[3]);
 
 /* Joint load of the last umb_mb_deriv call for body k (1..n): passive +
  * motor + extra torque on a 1-dof joint (N m or N), and the motor part. */

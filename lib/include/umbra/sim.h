@@ -165,6 +165,23 @@ struct umb_sim_out {
 	struct umb_ctrl_output cmd;      /* actuator commands in force */
 };
 
+/* Surface tables of one body of a multi-body spacecraft (a part table of
+ * umbra tables --part, docs/table-format.md): force and torque per unit
+ * pressure of the body's facets in the PART frame, the frame the whole
+ * mesh is drawn in with every joint coordinate at zero.  At each external
+ * step the Sun and flow directions are turned into that frame from the
+ * body's pose, the loads turned back into the body's axes and applied to
+ * the body (umb_mb_loads.body_wrench).  A table with the extra axis
+ * joint_angle (one axis only) is looked up at the body's joint coordinate
+ * y[joint_pos_off]. */
+struct umb_sim_body_table {
+	size_t body;                        /* body number 1..n (definition order) */
+	const struct umb_table *srp, *drag; /* force/torque tables, NULL: none */
+	double C0_kb[3][3], r0_kb_m[3];     /* the body's pose at zero joint coordinates
+					     * (umb_mb_zero_pose_b): part frame -> body frame */
+	size_t joint_pos_off;               /* state offset of its joint angle (tables with joint_angle) */
+};
+
 /* One spacecraft.  Fill the configuration fields, then umb_sim_add_spacecraft(). */
 struct umb_sim_sc {
 	/* configuration */
@@ -211,6 +228,14 @@ struct umb_sim_sc {
 	 * joint_torque of the loads (held over the step); NULL: none */
 	void (*mb_command)(void *ctx, double t_s, struct umb_mb_loads *loads);
 	void *mb_command_ctx;
+	/* multi-body surface loads per body (owned by the caller; n_body_tables
+	 * 0: none); the srp and drag tables above then hold the hub's facets.
+	 * joint_table_pos_off > 0: srp/drag tables with the extra axis
+	 * joint_angle (umbra tables --joint-loads rest) are looked up at the
+	 * joint coordinate y[joint_table_pos_off]. */
+	const struct umb_sim_body_table *body_tables;
+	size_t n_body_tables;
+	size_t joint_table_pos_off;
 	/* state (set by umb_sim_set_state), owned by the simulation */
 	double *y;                       /* [13 + n_wheels] see umbra/rigidbody.h (multi-body: umbra/multibody.h) */
 	size_t n;
