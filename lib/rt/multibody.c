@@ -146,8 +146,10 @@ static void xt_inertia_x_add(double P[6][6], const double E[3][3], const double 
 		}
 }
 
-/* Cholesky factor of the n x n matrix a (row stride 6) into l; 0 if not
- * positive definite. */
+/* Cholesky factor of the n x n matrix a (row stride 6) into l, with the
+ * reciprocal of each diagonal element stored on the diagonal (one division
+ * per row instead of one per element: the divisions were most of the
+ * hub's 6 x 6 solve); 0 if not positive definite. */
 static int chol(size_t n, const double *a, size_t lda, double l[6][6])
 {
 	for (size_t i = 0; i < n; i++)
@@ -158,9 +160,9 @@ static int chol(size_t n, const double *a, size_t lda, double l[6][6])
 			if (i == j) {
 				if (!(s > 0))
 					return 0;
-				l[i][i] = sqrt(s);
+				l[i][i] = 1.0 / sqrt(s);
 			} else {
-				l[i][j] = s / l[j][j];
+				l[i][j] = s * l[j][j];
 			}
 		}
 	return 1;
@@ -173,13 +175,13 @@ static void chol_solve(size_t n, const double l[6][6], const double *b, double *
 		double s = b[i];
 		for (size_t k = 0; k < i; k++)
 			s -= l[i][k] * y[k];
-		y[i] = s / l[i][i];
+		y[i] = s * l[i][i];
 	}
 	for (size_t i = n; i-- > 0;) {
 		double s = y[i];
 		for (size_t k = i + 1; k < n; k++)
 			s -= l[k][i] * x[k];
-		x[i] = s / l[i][i];
+		x[i] = s * l[i][i];
 	}
 }
 
@@ -274,6 +276,7 @@ static void modal_inertia(struct mb_body *b, const double *y)
 		return;
 	for (size_t j = 0; j < b->nm; j++)
 		umb_v3_axpy(s, s, y[b->pos_off + j], b->P[j] + 3);
+	umb_v3_copy(b->s_mod, s);
 	/* + [0 s~; -s~ 0] */
 	b->Ie[0][4] += -s[2]; b->Ie[0][5] += s[1];
 	b->Ie[1][3] += s[2];  b->Ie[1][5] += -s[0];
@@ -394,7 +397,8 @@ int umb_mb_deriv(struct umb_mb *mb, const struct umb_mb_loads *loads,
 			for (int r = 0; r < 6; r++)
 				b->pb[r] -= loads->body_wrench[b->def][r];
 		memcpy(b->pA, b->pb, sizeof b->pA);
-		memcpy(b->IA, b->Ie, sizeof b->IA);
+		if (b->type != UMB_MB_MODAL) /* a modal body (a leaf) goes to its parent by XRX */
+			memcpy(b->IA, b->Ie, sizeof b->IA);
 	}
 	{
 		double h[6], f_b[3], m[3];
@@ -434,10 +438,37 @@ int umb_mb_deriv(struct umb_mb *mb, const struct umb_mb_loads *loads,
 				for (int r = 0; r < 6; r++)
 					pa[r] += b->P[j][r] * b->u[j];
 			}
-			/* Ie - P'P = (I - P'P) + the deformation's first moment */
+			/* Ia = Ie - P'P = (I - P'P) + the deformation's first moment
+			 * [0 s~; -s~ 0]; to the parent: X'(I - P'P)X is constant (a
+			 * modal joint is clamped, R, E and r never change) and the
+			 * first moment turns into [-(r~h~ + h~r~) h~; -h~ 0], h = E's */
+			double (*PI)[6] = b->parent ? mb->b[b->parent].IA : mb->IA0, h[3], rh;
+			double *pp = b->parent ? mb->b[b->parent].pA : mb->pA0;
+			if (!b->xrx_ok) {
+				memset(b->XRX, 0, sizeof b->XRX);
+				xt_inertia_x_add(b->XRX, b->E, b->r, (const double(*)[6])b->R, b->e_identity);
+				b->xrx_ok = 1;
+			}
+			umb_m3t_mul_v3(h, b->E, b->s_mod);
+			rh = umb_v3_dot(b->r, h);
 			for (int r = 0; r < 6; r++)
 				for (int c = 0; c < 6; c++)
-					Ia[r][c] = b->R[r][c] + (b->Ie[r][c] - b->I[r][c]);
+					PI[r][c] += b->XRX[r][c];
+			for (int r = 0; r < 3; r++)
+				for (int c = 0; c < 3; c++)
+					PI[r][c] -= h[r] * b->r[c] + b->r[r] * h[c];
+			for (int r = 0; r < 3; r++)
+				PI[r][r] += 2 * rh;
+			PI[0][4] += -h[2]; PI[0][5] += h[1];
+			PI[1][3] += h[2];  PI[1][5] += -h[0];
+			PI[2][3] += -h[1]; PI[2][4] += h[0];
+			PI[4][0] += -h[2]; PI[5][0] += h[1];  /* the transpose */
+			PI[3][1] += h[2];  PI[5][1] += -h[0];
+			PI[3][2] += -h[1]; PI[4][2] += h[0];
+			umb_mb_xt_force(t, b->E, b->r, pa);
+			for (int r = 0; r < 6; r++)
+				pp[r] += t[r];
+			continue;
 		} else if (b->ndof > 0) {
 			double D[3][6] = { { 0 } }, tq[3] = { b->tau, 0, 0 };
 			size_t nd = b->ndof;

@@ -33,6 +33,9 @@ struct mb_body {
 	double IA[6][6], pA[6];
 	double U[6][3], Dinv[3][3], u[UMB_MB_MAX_MODES];
 	double pb[6], qdd[UMB_MB_MAX_MODES];
+	double s_mod[3];             /* modal: first moment of the deformation P_t eta (body frame) */
+	int xrx_ok;                  /* modal: XRX holds X' R X (constant: R, E and r are) */
+	double XRX[6][6];
 	double tau, tau_m;
 	int singular;
 };
