@@ -22,6 +22,7 @@ struct sim_mb {
 	size_t np[UMB_MB_MAX_BODIES];
 	double pt[UMB_MB_MAX_BODIES][MAX_PROFILE], pv[UMB_MB_MAX_BODIES][MAX_PROFILE];
 	double pint[UMB_MB_MAX_BODIES][MAX_PROFILE]; /* rate profile: its integral at each node */
+	struct umb_mb_points *points[UMB_MB_MAX_BODIES]; /* modal file: its named points (NULL: none) */
 	int has_tip[UMB_MB_MAX_BODIES];          /* beam generator: tip shapes known */
 	double tip[UMB_MB_MAX_BODIES][10][6];
 	double los_b[3];
@@ -40,6 +41,8 @@ void sim_mb_free(struct sim_mb *m)
 		g_free(m->names[i]);
 	for (size_t i = 0; i < m->n_tables; i++)
 		umb_table_free(m->tables[i]);
+	for (size_t i = 0; i < UMB_MB_MAX_BODIES; i++)
+		g_free(m->points[i]);
 	free(m);
 }
 
@@ -153,8 +156,14 @@ static enum umb_status flexible(const struct scenario *sc, const char *grp, cons
 			    "(with mass_kg, com_m, inertia_kgm2) or beam_length_m (got %d)", GRP_ARGS, sources);
 	}
 	if (file) {
-		st = umb_mb_modal_read(file, d, err);
+		struct umb_mb_points *pts = g_new0(struct umb_mb_points, 1);
+		st = umb_mb_modal_read_points(file, d, pts, err);
 		g_free(file);
+		if (st || pts->n == 0) {
+			g_free(pts);
+			pts = NULL;
+		}
+		m->points[i] = pts;
 		if (st)
 			umb_err_prefix(err, GRP_FMT "modal_file: ", GRP_ARGS);
 		return st;
@@ -699,6 +708,7 @@ static const struct sim_mb_channel mb_channels[] = {
 	{ "modal", "", "modal coordinates eta of each flexible body (kg^0.5 m): modal_NAME_1 .." },
 	{ "modal_rate", "", "modal rates eta' (kg^0.5 m/s)" },
 	{ "tip", "", "beam-generator bodies: tip rotation (rad) and deflection (m), body axes: tip_NAME_rx_rad .. tip_NAME_dz_m" },
+	{ "point", "", "named points of modal-file bodies (docs/modal-data.md): rotation (rad) and deflection (m), body axes: point_NAME_POINT_rx_rad .. point_NAME_POINT_dz_m" },
 	{ "joint_force", "", "interface load of the parent on each body through its joint at the last integrator stage: torque about the joint point (N m), force (N), body axes" },
 	{ "h_total_i", "Nms", "total angular momentum about the centre of mass, GCRF (bodies, wheels, modes)" },
 	{ "energy", "J", "total energy in the centre-of-mass frame (kinetic, springs, modal strain)" },
@@ -782,6 +792,10 @@ void sim_mb_columns(const struct sim_mb *m, const char *ch, GPtrArray *cols)
 		else if (!strcmp(ch, "tip") && m->has_tip[i])
 			for (int k = 0; k < 6; k++)
 				add_col(cols, "tip_%s_%s", nm, tipn[k]);
+		else if (!strcmp(ch, "point") && m->points[i])
+			for (size_t p = 0; p < m->points[i]->n; p++)
+				for (int k = 0; k < 6; k++)
+					add_col(cols, "point_%s_%s_%s", nm, m->points[i]->name[p], tipn[k]);
 		else if (!strcmp(ch, "joint_force"))
 			for (int k = 0; k < 6; k++)
 				add_col(cols, "joint_force_%s_%s", nm, ifn[k]);
@@ -852,6 +866,17 @@ size_t sim_mb_values(const struct sim_mb *m, struct umb_sim_sc *s, const char *c
 				v[n + r] = t;
 			}
 			n += 6;
+		} else if (!strcmp(ch, "point") && m->points[i]) {
+			const struct umb_mb_points *pt = m->points[i];
+			for (size_t p = 0; p < pt->n && n + 6 <= max; p++) {
+				for (int r = 0; r < 6; r++) {
+					double t = 0;
+					for (size_t k = 0; k < npos; k++)
+						t += pt->shape[p][k][r] * y[po + k];
+					v[n + r] = t;
+				}
+				n += 6;
+			}
 		} else if (!strcmp(ch, "joint_force")) {
 			memcpy(v + n, f[i], 6 * sizeof *v);
 			n += 6;

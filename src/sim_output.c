@@ -327,7 +327,7 @@ void sim_csv_row(struct sim_csv *c, const struct sim_run *run, size_t isc)
 {
 	int first = 1;
 	for (int i = 0; run->channels[i]; i++) {
-		double v[UMB_MB_MAX_MODES * UMB_MB_MAX_BODIES + 16];
+		double v[UMB_MB_MAX_POINTS * 6 * UMB_MB_MAX_BODIES + 16]; /* the widest per-body channel: point */
 		struct chref ch;
 		int n;
 		find(run->channels[i], &ch);

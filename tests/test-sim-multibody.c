@@ -16,6 +16,7 @@
 #include <glib.h>
 #include <glib/gstdio.h>
 
+#include "umbra/multibody.h"
 #include "testutil.h"
 
 static char *tmpdir;
@@ -338,10 +339,121 @@ static void test_bad_input(void)
 		       "[body:a] motor_max: a driven joint needs a motor limit > 0");
 	expect_refused("axis", HUB "[body:a]\njoint = revolute\naxis = 1,1,0\nmass_kg = 1\ninertia_kgm2 = 1,1,1\n",
 		       "[body:a] axis: (1, 1, 0) is not a unit vector");
+	{
+		/* named points: a shape of an undeclared point, a point short of a mode */
+		static const char *const bad[][2] = {
+			{ "shape tip 1 0 0 0 0 0 1\n", "shape of point tip before its 'point' record" },
+			{ "point tip 0 2 0\n", "point tip has no shape for mode 1" },
+			{ "point tip 0 2 0\nshape tip 1 0 0 0 0 0 1\nshape tip 2 0 0 0 0 0 1\n", "mode 2, the file has 1 modes" },
+			{ "point t.p 0 2 0\n", "point needs a point name" },
+		};
+		for (size_t k = 0; k < G_N_ELEMENTS(bad); k++) {
+			char *pf = g_strdup_printf("%s/points%zu.modal", tmpdir, k), *tag = g_strdup_printf("points%zu", k);
+			char *txt = g_strconcat("umbra-modal 1\nmass_kg 6\ncom_m 0 1 0\ninertia_kgm2 2 0 2 0 0 0\n"
+						"mode 2.4 0.005 2.787 0 0 0 0 1.918\n", bad[k][0], NULL);
+			g_assert_true(g_file_set_contents(pf, txt, -1, NULL));
+			char *sc = g_strdup_printf(HUB "[body:p]\njoint = flexible\nmodal_file = %s\n", pf);
+			expect_refused(tag, sc, bad[k][1]);
+			g_free(sc);
+			g_free(txt);
+			g_free(tag);
+			g_free(pf);
+		}
+	}
 	expect_refused("name", HUB "[body:a.b]\nmass_kg = 1\ninertia_kgm2 = 1,1,1\n",
 		       "a body or tank name is letters");
 	expect_refused("key", HUB "[body:a]\nmass_kg = 1\ninertia_kgm2 = 1,1,1\nstifness = 3\n",
 		       "[body:a] unknown key 'stifness' (did you mean 'stiffness'");
+	g_free(mf);
+}
+
+/* Named points of a modal file (docs/modal-data.md point / shape records):
+ * the cantilever generator's data written to a file with a point "tip"
+ * that carries the generator's tip shapes; the hub spun up so that the
+ * rotation excites the modes.  The file body's point_panel_tip columns must
+ * equal the generator body's tip columns (%.17g round trip: exact, bound
+ * 1e-12 of the largest deflection), which the issue names as the check. */
+static void test_modal_points(void)
+{
+	struct umb_mb_body_def d;
+	struct umb_err err = { 0 };
+	double tip[10][6];
+	const double axis[3] = { 0, 1, 0 }, bend[3] = { 0, 0, 1 };
+	memset(&d, 0, sizeof d);
+	g_assert_cmpint(umb_mb_cantilever(&d, 2.0, 6.0, 900.0, 3, 0.002, axis, bend, tip, &err), ==, UMB_OK);
+	GString *f = g_string_new("umbra-modal 1\n");
+	char *t = umb_test_strdup_printf_c("mass_kg %.17g\ncom_m %.17g %.17g %.17g\ninertia_kgm2 %.17g %.17g %.17g %.17g "
+					   "%.17g %.17g\n", d.mass_kg, d.com_c[0], d.com_c[1], d.com_c[2],
+					   d.inertia_c[0][0], d.inertia_c[1][1], d.inertia_c[2][2], d.inertia_c[0][1],
+					   d.inertia_c[0][2], d.inertia_c[1][2]);
+	g_string_append(f, t);
+	g_free(t);
+	for (size_t k = 0; k < d.n_modes; k++) {
+		t = umb_test_strdup_printf_c("mode %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n",
+					     d.freq_rad_s[k] / (2 * G_PI), d.zeta[k], d.partic[k][0], d.partic[k][1],
+					     d.partic[k][2], d.partic[k][3], d.partic[k][4], d.partic[k][5]);
+		g_string_append(f, t);
+		g_free(t);
+	}
+	g_string_append(f, "point root 0 0 0   # the clamp: no deflection\npoint tip 0 2 0\n");
+	for (size_t k = 0; k < d.n_modes; k++) {
+		t = umb_test_strdup_printf_c("shape tip %zu %.17g %.17g %.17g %.17g %.17g %.17g\nshape root %zu 0 0 0 0 0 0\n",
+					     k + 1, tip[k][0], tip[k][1], tip[k][2], tip[k][3], tip[k][4], tip[k][5], k + 1);
+		g_string_append(f, t);
+		g_free(t);
+	}
+	char *mf = g_strdup_printf("%s/panel.modal", tmpdir);
+	g_assert_true(g_file_set_contents(mf, f->str, -1, NULL));
+	g_string_free(f, TRUE);
+	const char *hub = "[spacecraft]\nmass_kg = 60\ninertia_kgm2 = 10, 12, 8\ndisturbances = none\n";
+	char *gen_txt = g_strconcat(hub, "[body:panel]\njoint = flexible\nposition_m = 0, 0.5, 0\naxis = 0,1,0\n"
+				    "bend_axis = 0,0,1\nbeam_length_m = 2\nbeam_mass_kg = 6\nbeam_ei_Nm2 = 900\n"
+				    "beam_modes = 3\nbeam_zeta = 0.002\n", NULL);
+	char *file_txt = g_strdup_printf("%s[body:panel]\njoint = flexible\nposition_m = 0, 0.5, 0\nmodal_file = %s\n",
+					 hub, mf);
+	char *pg = write_scenario("points-gen", gen_txt), *pf = write_scenario("points-file", file_txt);
+	const char *xg[] = { "--set", "simulation.step_s=0.01", "--set", "output.every=10", "--set",
+			     "output.channels=time,tip", "--set", "attitude.w_b_rad_s=0.02,0.01,0.05", "--duration", "60",
+			     NULL };
+	const char *xf[] = { "--set", "simulation.step_s=0.01", "--set", "output.every=10", "--set",
+			     "output.channels=time,point", "--set", "attitude.w_b_rad_s=0.02,0.01,0.05", "--duration", "60",
+			     NULL };
+	char *cg = run_ok("points-gen", pg, xg), *cf = run_ok("points-file", pf, xf), **hg = NULL, **hf = NULL;
+	GPtrArray *rg = rows(cg, &hg), *rf = rows(cf, &hf);
+	static const char *const comp[6] = { "rx_rad", "ry_rad", "rz_rad", "dx_m", "dy_m", "dz_m" };
+	double scale = 0, worst = 0, root = 0;
+	g_assert_cmpuint(rg->len, ==, rf->len);
+	for (int c = 0; c < 6; c++) {
+		char *ng = g_strdup_printf("tip_panel_%s", comp[c]), *nf = g_strdup_printf("point_panel_tip_%s", comp[c]);
+		char *nr = g_strdup_printf("point_panel_root_%s", comp[c]);
+		int ig = col_of(hg, ng), jf = col_of(hf, nf), jr = col_of(hf, nr);
+		for (guint i = 0; i < rg->len; i++) {
+			if (c >= 3)
+				scale = fmax(scale, fabs(AT(rg, i, ig)));
+			worst = fmax(worst, fabs(AT(rg, i, ig) - AT(rf, i, jf)));
+			root = fmax(root, fabs(AT(rf, i, jr)));
+		}
+		g_free(ng);
+		g_free(nf);
+		g_free(nr);
+	}
+	g_test_message("modal-file point tip vs generator tip: max diff %.3g, largest deflection %.3g m, root %.3g",
+		       worst, scale, root);
+	g_test_message("VALIDATION|modal-file named point|point 'tip' (generator's tip shapes in the file) = cantilever "
+		       "generator's tip channel, spinning hub|%u|%.2g|1e-12|rel", rg->len * 6, worst / scale);
+	g_assert_cmpfloat(scale, >, 1e-7);
+	g_assert_cmpfloat(worst, <=, 1e-12 * scale);
+	g_assert_cmpfloat(root, ==, 0);
+	g_ptr_array_unref(rg);
+	g_ptr_array_unref(rf);
+	g_strfreev(hg);
+	g_strfreev(hf);
+	g_free(cg);
+	g_free(cf);
+	g_free(pg);
+	g_free(pf);
+	g_free(gen_txt);
+	g_free(file_txt);
 	g_free(mf);
 }
 
@@ -354,6 +466,7 @@ int main(int argc, char **argv)
 	g_test_add_func("/sim-multibody/spring-frequency", test_spring_frequency);
 	g_test_add_func("/sim-multibody/driven-joint", test_driven_joint);
 	g_test_add_func("/sim-multibody/conservation", test_conservation);
+	g_test_add_func("/sim-multibody/modal-points", test_modal_points);
 	g_test_add_func("/sim-multibody/bad-input", test_bad_input);
 	rc = g_test_run();
 	umb_test_rm_rf(tmpdir);

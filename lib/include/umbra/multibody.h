@@ -230,8 +230,30 @@ enum umb_status umb_mb_slosh_spring(struct umb_mb_body_def out[2], int parent, i
  * modal data file (docs/modal-data.md) into *d (type UMB_MB_MODAL; the
  * joint fields are kept).  Returns UMB_ERR_IO, or UMB_ERR_PARSE naming
  * file:line (unknown record, wrong count of numbers, frequency <= 0,
- * negative damping, more than UMB_MB_MAX_MODES modes); *d untouched then. */
+ * negative damping, more than UMB_MB_MAX_MODES modes); *d untouched then.
+ * Named points of the file are checked and left out. */
 enum umb_status umb_mb_modal_read(const char *path, struct umb_mb_body_def *d, struct umb_err *err);
+
+/* Named points of a flexible appendage (modal file records point / shape):
+ * position (m, body frame) and, per mode, the rotation (rad) and
+ * deflection (m) of the point per unit modal coordinate, body axes.  The
+ * point's deformation is then shape' eta (linear model). */
+#define UMB_MB_MAX_POINTS 8
+#define UMB_MB_POINT_NAME_LEN 32
+struct umb_mb_points {
+	size_t n;
+	char name[UMB_MB_MAX_POINTS][UMB_MB_POINT_NAME_LEN];
+	double pos_m[UMB_MB_MAX_POINTS][3];
+	double shape[UMB_MB_MAX_POINTS][UMB_MB_MAX_MODES][6]; /* [rx ry rz (rad), dx dy dz (m)] */
+};
+
+/* umb_mb_modal_read with the named points into *pts (may be NULL).  Extra
+ * errors (UMB_ERR_PARSE, file:line): a point name that is not letters,
+ * digits, '_' or '-', a point given twice, more than UMB_MB_MAX_POINTS, a
+ * shape of an undeclared point or of a mode the file does not have, a
+ * point without a shape for every mode. */
+enum umb_status umb_mb_modal_read_points(const char *path, struct umb_mb_body_def *d, struct umb_mb_points *pts,
+					 struct umb_err *err);
 
 /* Renormalise the hub and spherical-joint quaternions (after each step). */
 void umb_mb_normalize(const struct umb_mb *mb, double *y);
