@@ -26,7 +26,7 @@ static const struct channel channels[] = {
 	{ "r_i", 3, "m", "position, GCRF" },
 	{ "v_i", 3, "m_s", "velocity, GCRF" },
 	{ "q_bi", 4, "", "attitude quaternion (w x y z)" },
-	{ "q_target_bi", 4, "", "target attitude of the controller (w x y z; umbra analyze's APE reference)" },
+	{ "q_target_bi", 4, "", "attitude the controller is commanded to (w x y z): the [slew] reference while one runs, else [controller] target_q_bi; umbra analyze's APE reference" },
 	{ "rate_b", 3, "rad_s", "body rate relative to inertial, body axes (alias w_b)" },
 	{ "h_w", N_WHEELS, "Nms", "wheel momenta (absolute, spin axis)" },
 	{ "wheel_speed", N_WHEELS, "rad_s", "wheel speeds relative to the body" },
@@ -235,7 +235,8 @@ static int values(const struct chref *r, const struct sim_run *run, size_t isc, 
 	else if (!strcmp(name, "r_i")) CP(y + UMB_RB_R);
 	else if (!strcmp(name, "v_i")) CP(y + UMB_RB_V);
 	else if (!strcmp(name, "q_bi")) CP(y + UMB_RB_Q);
-	else if (!strcmp(name, "q_target_bi")) CP(sc->q_target_bi);
+	/* the controller's input (a [slew] replaces the scenario's target there) */
+	else if (!strcmp(name, "q_target_bi")) CP(sc->ctrl_in.q_target_bi);
 	else if (!strcmp(name, "rate_b")) CP(y + UMB_RB_W);
 	else if (!strcmp(name, "h_w")) CP(y + UMB_RB_HW);
 	else if (!strcmp(name, "wheel_speed"))

@@ -6,7 +6,8 @@
  * reference quaternion's derivative is -1/2 [0 w_ref] (x) q_ref.  In closed
  * loop (umbra sim, ideal sensors, quaternion-pd with feed-forward) a 30 deg
  * rest-to-rest slew about a principal axis is tracked to the integration
- * error, its peak body rate is the rate limit, and it ends at T; bad keys
+ * error, its peak body rate is the rate limit, and it ends at T; the
+ * q_target_bi channel is that reference while it runs; bad keys
  * exit 2 naming [slew] and the key, nothing written. */
 #include <math.h>
 #include <string.h>
@@ -248,6 +249,106 @@ static void test_closed_loop(void)
 	g_assert_cmpfloat(r.worst_end_rad, <=, 0.002 * DEG);
 }
 
+/* Text from `from` to `to` (exclusive) of s, newly allocated. */
+static char *between(const char *s, const char *from, const char *to)
+{
+	const char *a = strstr(s, from), *b = a ? strstr(a, to) : NULL;
+	g_assert_nonnull(a);
+	g_assert_nonnull(b);
+	return g_strndup(a, (gsize)(b - a));
+}
+
+/* The q_target_bi channel is what the controller is commanded to: the
+ * scenario's target_q_bi before the [slew] starts, its reference (the same
+ * bytes as slew_q_ref_bi) from the start on, the end attitude after it.
+ * umbra analyze then gives the same indices from q_target_bi alone as from
+ * the slew_q_ref_bi columns. */
+static void test_target_channel(void)
+{
+	static const char *const old_ch = "channels = time,q_bi,rate_b,slew_q_ref_bi,slew_w_ref,slew_angle,slew_active,t_ctrl_b\n";
+	char *scen = write_scenario("target.ini", ""), *text, *csv_text, **lines;
+	char *out = g_build_filename(tmpdir, "out-target", NULL), *csv = g_build_filename(out, "slew.csv", NULL);
+	char *csv2 = g_build_filename(tmpdir, "target-only.csv", NULL), *j1 = NULL, *j2 = NULL;
+	const double q_scen[4] = { 0.9659258262890683, 0.25881904510252074, 0, 0 };
+	GString *s, *stripped = g_string_new("");
+	int n_before = 0, n_slew = 0;
+	double worst_before = 0;
+	g_assert_true(g_file_get_contents(scen, &text, NULL, NULL));
+	char *p = strstr(text, old_ch);
+	g_assert_nonnull(p);
+	s = g_string_new_len(text, p - text);
+	g_string_append(s, "channels = time,q_bi,q_target_bi,slew_q_ref_bi\n");
+	g_string_append(s, p + strlen(old_ch));
+	g_assert_true(g_file_set_contents(scen, s->str, -1, NULL));
+	g_assert_cmpint(umb_test_run(NULL, NULL, "sim", scen, "-o", out, NULL), ==, 0);
+	g_assert_true(g_file_get_contents(csv, &csv_text, NULL, NULL));
+	lines = g_strsplit(csv_text, "\n", -1);
+	for (int i = 0; lines[i]; i++) {
+		char **f;
+		double t, qt[4];
+		if (!*lines[i] || lines[i][0] == '#') {
+			g_string_append_printf(stripped, "%s\n", lines[i]);
+			continue;
+		}
+		f = g_strsplit(lines[i], ",", -1);
+		g_assert_cmpuint(g_strv_length(f), ==, 13);
+		/* the same CSV without the slew columns (header included) */
+		g_string_append_printf(stripped, "%s,%s,%s,%s,%s,%s,%s,%s,%s\n", f[0], f[1], f[2], f[3], f[4], f[5],
+				       f[6], f[7], f[8]);
+		if (lines[i][0] == 't') {
+			g_assert_cmpstr(f[5], ==, "q_target_bi_w");
+			g_assert_cmpstr(f[9], ==, "slew_q_ref_bi_w");
+			g_strfreev(f);
+			continue;
+		}
+		g_assert_cmpint(umb_test_sscanf_c(f[0], "%lf", &t), ==, 1);
+		for (int k = 0; k < 4; k++)
+			g_assert_cmpint(umb_test_sscanf_c(f[5 + k], "%lf", &qt[k]), ==, 1);
+		if (t < 10) {
+			for (int k = 0; k < 4; k++)
+				worst_before = fmax(worst_before, fabs(qt[k] - q_scen[k]));
+			n_before++;
+		} else {
+			/* the reference the controller follows, printed identically */
+			for (int k = 0; k < 4; k++)
+				g_assert_cmpstr(f[5 + k], ==, f[9 + k]);
+			if (t >= 95) {
+				g_assert_cmpfloat(qt[0], ==, 1);
+				g_assert_cmpfloat(qt[1], ==, 0);
+			}
+			n_slew++;
+		}
+		g_strfreev(f);
+	}
+	g_assert_cmpint(n_before, ==, 100);
+	g_assert_cmpint(n_slew, ==, 1301);
+	g_assert_cmpfloat(worst_before, <=, 1e-16);
+	g_assert_true(g_file_set_contents(csv2, stripped->str, -1, NULL));
+	/* analyze: slew_q_ref_bi columns (q_target_bi before) vs q_target_bi alone */
+	g_assert_cmpint(umb_test_run(&j1, NULL, "analyze", csv, "--json", NULL), ==, 0);
+	g_assert_cmpint(umb_test_run(&j2, NULL, "analyze", csv2, "--json", NULL), ==, 0);
+	g_assert_nonnull(strstr(j1, "slew_q_ref_bi columns (q_target_bi before the slew)"));
+	g_assert_nonnull(strstr(j2, "\"q_target_bi columns\""));
+	char *i1 = between(j1, "\"window_s\"", "\"momentum\""), *i2 = between(j2, "\"window_s\"", "\"momentum\"");
+	g_assert_cmpstr(i1, ==, i2);
+	g_test_message("q_target_bi: scenario target before the slew (%d rows, within %.2g), = slew_q_ref_bi "
+		       "byte for byte on %d rows; umbra analyze indices identical from either", n_before, worst_before,
+		       n_slew);
+	g_free(i1);
+	g_free(i2);
+	g_free(j1);
+	g_free(j2);
+	g_strfreev(lines);
+	g_string_free(stripped, TRUE);
+	g_string_free(s, TRUE);
+	g_free(csv_text);
+	g_free(text);
+	g_free(csv2);
+	g_free(csv);
+	g_free(out);
+	g_free(scen);
+}
+
 /* Bad [slew] keys: exit 2 naming the group and the key, nothing written. */
 static void test_bad_keys(void)
 {
@@ -302,6 +403,7 @@ int main(int argc, char **argv)
 	g_test_add_func("/slew/profile/bang-bang", test_profile_bang_bang);
 	g_test_add_func("/slew/reference/kinematics", test_reference_kinematics);
 	g_test_add_func("/slew/closed-loop/30deg", test_closed_loop);
+	g_test_add_func("/slew/target-channel", test_target_channel);
 	g_test_add_func("/slew/bad-keys", test_bad_keys);
 	rc = g_test_run();
 	umb_test_rm_rf(tmpdir);
