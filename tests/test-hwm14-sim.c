@@ -17,6 +17,7 @@
 #include "umbra/frames.h"
 #include "umbra/vecmath.h"
 #include "testutil.h"
+#include "test_csv.h"
 
 #define SCEN "data/scenarios/hst-benchmark.ini"
 #define AREA "../../tables/cubesat-1u-area-10deg.utab"
@@ -24,82 +25,6 @@
 #define AP "80"
 
 static char *tmpdir;
-
-struct csv {
-	char **head;
-	int ncol, nrow;
-	double *v;
-	char *data; /* the lines after the '#' header, as written */
-};
-
-static void csv_read(const char *path, struct csv *c)
-{
-	char *text;
-	g_assert_true(g_file_get_contents(path, &text, NULL, NULL));
-	char **lines = g_strsplit(text, "\n", -1);
-	GString *data = g_string_new("");
-	memset(c, 0, sizeof *c);
-	for (int i = 0; lines[i]; i++) {
-		if (!lines[i][0] || lines[i][0] == '#')
-			continue;
-		g_string_append(data, lines[i]);
-		g_string_append_c(data, '\n');
-		if (!c->head) {
-			c->head = g_strsplit(lines[i], ",", -1);
-			c->ncol = (int)g_strv_length(c->head);
-			continue;
-		}
-		char **f = g_strsplit(lines[i], ",", -1);
-		g_assert_cmpint((int)g_strv_length(f), ==, c->ncol);
-		c->v = g_realloc(c->v, sizeof(double) * (size_t)(c->nrow + 1) * (size_t)c->ncol);
-		for (int k = 0; k < c->ncol; k++)
-			g_assert_cmpint(umb_test_sscanf_c(f[k], "%lf", &c->v[(size_t)c->nrow * c->ncol + k]), ==, 1);
-		c->nrow++;
-		g_strfreev(f);
-	}
-	c->data = g_string_free(data, FALSE);
-	g_strfreev(lines);
-	g_free(text);
-}
-
-static int col(const struct csv *c, const char *name)
-{
-	for (int k = 0; k < c->ncol; k++)
-		if (!strcmp(c->head[k], name))
-			return k;
-	g_error("column %s missing", name);
-}
-
-static double at(const struct csv *c, int row, int k)
-{
-	return c->v[(size_t)row * c->ncol + k];
-}
-
-static void csv_free(struct csv *c)
-{
-	g_strfreev(c->head);
-	g_free(c->v);
-	g_free(c->data);
-}
-
-/* n numbers of a JSON key ("key": x or "key": [x, y, z]). */
-static void json_nums(const char *json, const char *key, double *v, int n)
-{
-	char *pat = g_strdup_printf("\"%s\":", key);
-	const char *p = strstr(json, pat);
-	if (!p)
-		g_error("key %s missing in %s", key, json);
-	p += strlen(pat);
-	for (int i = 0; i < n; i++) {
-		while (*p == ' ' || *p == '[' || *p == ',')
-			p++;
-		char *end;
-		v[i] = g_ascii_strtod(p, &end);
-		g_assert_true(end != p);
-		p = end;
-	}
-	g_free(pat);
-}
 
 static char *run(const char *tag, const char *const *extra)
 {
@@ -132,7 +57,7 @@ static void pole_gcrf(double p[3])
 	char *out = NULL;
 	g_assert_cmpint(umb_test_run(&out, NULL, "env", "frames", "--utc", "2024-06-21T00:00:00", "--itrf",
 				     "0,0,6378137", NULL), ==, 0);
-	json_nums(out, "r_gcrf_m", p, 3);
+	umb_test_json_nums(out, "r_gcrf_m", p, 3);
 	umb_v3_normalize(p, p);
 	g_free(out);
 }
@@ -147,29 +72,29 @@ static void test_drag_with_wind(void)
 				NULL };
 	const double cd = 2.4;
 	char *path = run("wind", extra);
-	struct csv c;
-	csv_read(path, &c);
+	struct umb_test_csv c;
+	umb_test_csv_read(path, &c);
 	g_assert_cmpint(c.nrow, ==, 61);
 	double pole[3], w_i[3];
 	pole_gcrf(pole);
 	umb_v3_scale(w_i, pole, UMB_EARTH_OMEGA_RAD_S);
-	int kt = col(&c, "time_s"), kr = col(&c, "r_i_x_m"), kv = col(&c, "v_i_x_m_s"), kq = col(&c, "q_bi_w"),
-	    kw = col(&c, "wind_i_x_m_s"), kd = col(&c, "density_kg_m3"), kp = col(&c, "dyn_pressure_Pa"),
-	    kf = col(&c, "flow_b_x"), kF = col(&c, "f_drag_b_x_N"), ka = col(&c, "area_flow_m2");
+	int kt = umb_test_csv_col(&c, "time_s"), kr = umb_test_csv_col(&c, "r_i_x_m"), kv = umb_test_csv_col(&c, "v_i_x_m_s"), kq = umb_test_csv_col(&c, "q_bi_w"),
+	    kw = umb_test_csv_col(&c, "wind_i_x_m_s"), kd = umb_test_csv_col(&c, "density_kg_m3"), kp = umb_test_csv_col(&c, "dyn_pressure_Pa"),
+	    kf = umb_test_csv_col(&c, "flow_b_x"), kF = umb_test_csv_col(&c, "f_drag_b_x_N"), ka = umb_test_csv_col(&c, "area_flow_m2");
 	double worst = 0, wmin = INFINITY, shift = INFINITY;
 	for (int r = 0; r < c.nrow; r++) {
 		double ri[3], vi[3], q[4], wind[3], rot[3], vrel[3], vrel0[3], dcm[3][3], u[3];
 		for (int i = 0; i < 3; i++) {
-			ri[i] = at(&c, r, kr + i);
-			vi[i] = at(&c, r, kv + i);
-			wind[i] = at(&c, r, kw + i);
+			ri[i] = umb_test_csv_at(&c, r, kr + i);
+			vi[i] = umb_test_csv_at(&c, r, kv + i);
+			wind[i] = umb_test_csv_at(&c, r, kw + i);
 		}
 		for (int i = 0; i < 4; i++)
-			q[i] = at(&c, r, kq + i);
+			q[i] = umb_test_csv_at(&c, r, kq + i);
 		umb_v3_cross(rot, w_i, ri);
 		umb_v3_sub(vrel0, vi, rot);
 		umb_v3_sub(vrel, vrel0, wind);
-		double s = umb_v3_norm(vrel), rho = at(&c, r, kd), qdyn = 0.5 * rho * s * s;
+		double s = umb_v3_norm(vrel), rho = umb_test_csv_at(&c, r, kd), qdyn = 0.5 * rho * s * s;
 		/* the wind is horizontal (geodetic up is within 0.2 deg of radial) */
 		g_assert_cmpfloat(fabs(umb_v3_dot(wind, ri)) / umb_v3_norm(ri), <, 4e-3 * umb_v3_norm(wind));
 		wmin = fmin(wmin, umb_v3_norm(wind));
@@ -178,14 +103,14 @@ static void test_drag_with_wind(void)
 		umb_q_to_dcm(dcm, q);
 		umb_m3_mul_v3(u, dcm, vrel);
 		umb_v3_scale(u, u, 1.0 / s);
-		double e = fabs(at(&c, r, kp) - qdyn) / qdyn;
-		double fn = qdyn * cd * at(&c, r, ka);
+		double e = fabs(umb_test_csv_at(&c, r, kp) - qdyn) / qdyn;
+		double fn = qdyn * cd * umb_test_csv_at(&c, r, ka);
 		for (int i = 0; i < 3; i++) {
-			e = fmax(e, fabs(at(&c, r, kf + i) - u[i]));
-			e = fmax(e, fabs(at(&c, r, kF + i) + fn * u[i]) / fn);
+			e = fmax(e, fabs(umb_test_csv_at(&c, r, kf + i) - u[i]));
+			e = fmax(e, fabs(umb_test_csv_at(&c, r, kF + i) + fn * u[i]) / fn);
 		}
 		if (!(e < 1e-9))
-			g_error("t = %g s: drag at v - omega x r - wind off by %.3g (rel)", at(&c, r, kt), e);
+			g_error("t = %g s: drag at v - omega x r - wind off by %.3g (rel)", umb_test_csv_at(&c, r, kt), e);
 		worst = fmax(worst, e);
 	}
 	g_assert_cmpfloat(wmin, >, 1.0);
@@ -199,19 +124,19 @@ static void test_drag_with_wind(void)
 	const int rows[] = { 0, 30, 60 };
 	for (size_t k = 0; k < G_N_ELEMENTS(rows); k++) {
 		int r = rows[k];
-		double t = at(&c, r, kt), geo[3], n_e[2], itrf_w[3];
+		double t = umb_test_csv_at(&c, r, kt), geo[3], n_e[2], itrf_w[3];
 		char *utc = utc_at(t), *out = NULL;
-		char *rt = umb_test_strdup_printf_c("%.17g,%.17g,%.17g", at(&c, r, kr), at(&c, r, kr + 1),
-						    at(&c, r, kr + 2));
-		char *wt = umb_test_strdup_printf_c("%.17g,%.17g,%.17g", at(&c, r, kw), at(&c, r, kw + 1),
-						    at(&c, r, kw + 2));
+		char *rt = umb_test_strdup_printf_c("%.17g,%.17g,%.17g", umb_test_csv_at(&c, r, kr), umb_test_csv_at(&c, r, kr + 1),
+						    umb_test_csv_at(&c, r, kr + 2));
+		char *wt = umb_test_strdup_printf_c("%.17g,%.17g,%.17g", umb_test_csv_at(&c, r, kw), umb_test_csv_at(&c, r, kw + 1),
+						    umb_test_csv_at(&c, r, kw + 2));
 		g_assert_cmpint(umb_test_run(&out, NULL, "env", "frames", "--utc", utc, "--gcrf", rt, NULL), ==, 0);
-		json_nums(out, "lat_deg", &geo[0], 1);
-		json_nums(out, "lon_deg", &geo[1], 1);
-		json_nums(out, "h_m", &geo[2], 1);
+		umb_test_json_nums(out, "lat_deg", &geo[0], 1);
+		umb_test_json_nums(out, "lon_deg", &geo[1], 1);
+		umb_test_json_nums(out, "h_m", &geo[2], 1);
 		g_free(out);
 		g_assert_cmpint(umb_test_run(&out, NULL, "env", "frames", "--utc", utc, "--gcrf", wt, NULL), ==, 0);
-		json_nums(out, "r_itrf_m", itrf_w, 3);
+		umb_test_json_nums(out, "r_itrf_m", itrf_w, 3);
 		g_free(out);
 		char *doy = g_strdup_printf("%d", EPOCH_DOY);
 		char *sec = umb_test_strdup_printf_c("%.17g", t);
@@ -220,8 +145,8 @@ static void test_drag_with_wind(void)
 		char *lon = umb_test_strdup_printf_c("%.17g", geo[1]);
 		g_assert_cmpint(umb_test_run(&out, NULL, "env", "hwm", "--doy", doy, "--sec", sec, "--alt-km", alt,
 					     "--lat", lat, "--lon", lon, "--ap", AP, "--json", NULL), ==, 0);
-		json_nums(out, "meridional_m_s", &n_e[0], 1);
-		json_nums(out, "zonal_m_s", &n_e[1], 1);
+		umb_test_json_nums(out, "meridional_m_s", &n_e[0], 1);
+		umb_test_json_nums(out, "zonal_m_s", &n_e[1], 1);
 		g_free(out);
 		double la = geo[0] * G_PI / 180, lo = geo[1] * G_PI / 180;
 		double north = -sin(la) * cos(lo) * itrf_w[0] - sin(la) * sin(lo) * itrf_w[1] + cos(la) * itrf_w[2];
@@ -230,7 +155,7 @@ static void test_drag_with_wind(void)
 		umb_assert_abs(east, n_e[1], 1e-6, "wind_i east = umbra env hwm zonal (m/s)");
 		g_free(utc); g_free(rt); g_free(wt); g_free(doy); g_free(sec); g_free(alt); g_free(lat); g_free(lon);
 	}
-	csv_free(&c);
+	umb_test_csv_free(&c);
 	g_free(path);
 }
 
@@ -242,17 +167,17 @@ static void test_none_unchanged(void)
 	const char *b[] = { "--set", ch, "--set", "environment.winds=none", NULL };
 	const char *z[] = { "--set", "output.channels=time,wind_i", "--set", "environment.winds=none", NULL };
 	char *pa = run("default", a), *pb = run("none", b), *pz = run("zero", z);
-	struct csv ca, cb, cz;
-	csv_read(pa, &ca);
-	csv_read(pb, &cb);
-	csv_read(pz, &cz);
+	struct umb_test_csv ca, cb, cz;
+	umb_test_csv_read(pa, &ca);
+	umb_test_csv_read(pb, &cb);
+	umb_test_csv_read(pz, &cz);
 	g_assert_cmpstr(ca.data, ==, cb.data);
 	for (int r = 0; r < cz.nrow; r++)
 		for (int i = 1; i < 4; i++)
-			g_assert_cmpfloat(at(&cz, r, i), ==, 0.0);
-	csv_free(&ca);
-	csv_free(&cb);
-	csv_free(&cz);
+			g_assert_cmpfloat(umb_test_csv_at(&cz, r, i), ==, 0.0);
+	umb_test_csv_free(&ca);
+	umb_test_csv_free(&cb);
+	umb_test_csv_free(&cz);
 	g_free(pa);
 	g_free(pb);
 	g_free(pz);
@@ -265,19 +190,19 @@ static void test_new_year(void)
 	const char *extra[] = { "--set", "simulation.epoch=2024-12-31T23:58:00", "--set", "environment.winds=hwm14",
 				"--set", "output.channels=time,wind_i", NULL };
 	char *path = run("newyear", extra);
-	struct csv c;
-	csv_read(path, &c);
+	struct umb_test_csv c;
+	umb_test_csv_read(path, &c);
 	g_assert_cmpint(c.nrow, ==, 61);
 	double prev[3] = { 0 };
 	for (int r = 0; r < c.nrow; r++) {
-		double w[3] = { at(&c, r, 1), at(&c, r, 2), at(&c, r, 3) }, d[3];
+		double w[3] = { umb_test_csv_at(&c, r, 1), umb_test_csv_at(&c, r, 2), umb_test_csv_at(&c, r, 3) }, d[3];
 		g_assert_cmpfloat(umb_v3_norm(w), >, 1.0);
 		umb_v3_sub(d, w, prev);
 		if (r > 0 && !(umb_v3_norm(d) < 5.0))
-			g_error("t = %g s: wind_i jumps by %.2f m/s in 5 s", at(&c, r, 0), umb_v3_norm(d));
+			g_error("t = %g s: wind_i jumps by %.2f m/s in 5 s", umb_test_csv_at(&c, r, 0), umb_v3_norm(d));
 		umb_v3_copy(prev, w);
 	}
-	csv_free(&c);
+	umb_test_csv_free(&c);
 	g_free(path);
 }
 

@@ -14,37 +14,12 @@
 #include <glib/gstdio.h>
 
 #include "testutil.h"
+#include "test_csv.h"
 
 #define SCEN "data/scenarios/hst-benchmark.ini"
 #define EPOCH_DOY 173 /* 2024-06-21, the scenario's epoch at 00:00:00 UTC */
 
 static char *tmpdir;
-
-/* n numbers of a JSON key ("key": x or "key": [x, y, z]). */
-static void json_nums(const char *json, const char *key, double *v, int n)
-{
-	char *pat = g_strdup_printf("\"%s\":", key);
-	const char *p = strstr(json, pat);
-	if (!p)
-		g_error("key %s missing in %s", key, json);
-	p += strlen(pat);
-	for (int i = 0; i < n; i++) {
-		while (*p == ' ' || *p == '[' || *p == ',')
-			p++;
-		char *end;
-		v[i] = g_ascii_strtod(p, &end);
-		g_assert_true(end != p);
-		p = end;
-	}
-	g_free(pat);
-}
-
-static double json_num(const char *json, const char *key)
-{
-	double v;
-	json_nums(json, key, &v, 1);
-	return v;
-}
 
 /* Hedin's driver, printed to 0.01 m/s (tolerance as tests/test-hwm93.c). */
 static void test_cli_driver(void)
@@ -53,28 +28,28 @@ static void test_cli_driver(void)
 	g_assert_cmpint(umb_test_run(&out, NULL, "env", "hwm", "--model", "93", "--doy", "172", "--sec", "29000",
 				     "--alt-km", "400", "--lat", "60", "--lon", "-70", "--stl-h", "16", "--json", NULL),
 			==, 0);
-	umb_assert_abs(json_num(out, "meridional_m_s"), 23.58, 0.0051, "case 1 meridional");
-	umb_assert_abs(json_num(out, "zonal_m_s"), -66.62, 0.0051, "case 1 zonal");
-	umb_assert_abs(json_num(out, "disturbed_zonal_m_s"), 0, 0, "case 1 (Ap 4) disturbed");
+	umb_assert_abs(umb_test_json_num(out, "meridional_m_s"), 23.58, 0.0051, "case 1 meridional");
+	umb_assert_abs(umb_test_json_num(out, "zonal_m_s"), -66.62, 0.0051, "case 1 zonal");
+	umb_assert_abs(umb_test_json_num(out, "disturbed_zonal_m_s"), 0, 0, "case 1 (Ap 4) disturbed");
 	g_assert_nonnull(strstr(out, "\"model\": \"HWM93\""));
 	g_free(out);
 	g_assert_cmpint(umb_test_run(&out, NULL, "env", "hwm", "--model", "93", "--doy", "172", "--sec", "29000",
 				     "--alt-km", "400", "--lat", "60", "--lon", "-70", "--stl-h", "16", "--ap", "40",
 				     "--json", NULL), ==, 0);
-	double m = json_num(out, "meridional_m_s"), z = json_num(out, "zonal_m_s");
+	double m = umb_test_json_num(out, "meridional_m_s"), z = umb_test_json_num(out, "zonal_m_s");
 	umb_assert_abs(m, 90.77, 0.0051, "case 10 meridional");
 	umb_assert_abs(z, -132.60, 0.0051, "case 10 zonal");
 	/* quiet part = case 1, disturbed = total - quiet */
-	umb_assert_abs(json_num(out, "quiet_meridional_m_s"), 23.58, 0.0051, "case 10 quiet = case 1");
-	umb_assert_abs(json_num(out, "quiet_zonal_m_s"), -66.62, 0.0051, "case 10 quiet = case 1");
-	umb_assert_abs(json_num(out, "disturbed_meridional_m_s") + json_num(out, "quiet_meridional_m_s"), m, 1e-12,
+	umb_assert_abs(umb_test_json_num(out, "quiet_meridional_m_s"), 23.58, 0.0051, "case 10 quiet = case 1");
+	umb_assert_abs(umb_test_json_num(out, "quiet_zonal_m_s"), -66.62, 0.0051, "case 10 quiet = case 1");
+	umb_assert_abs(umb_test_json_num(out, "disturbed_meridional_m_s") + umb_test_json_num(out, "quiet_meridional_m_s"), m, 1e-12,
 		       "quiet + disturbed");
 	g_free(out);
 	g_assert_cmpint(umb_test_run(&out, NULL, "env", "hwm", "--model", "93", "--doy", "182", "--sec", "29000",
 				     "--alt-km", "0", "--lat", "45", "--lon", "-90", "--stl-h", "0", "--json", NULL),
 			==, 0);
-	umb_assert_abs(json_num(out, "meridional_m_s"), 0.00, 0.0051, "case 20 meridional");
-	umb_assert_abs(json_num(out, "zonal_m_s"), 1.74, 0.0051, "case 20 zonal");
+	umb_assert_abs(umb_test_json_num(out, "meridional_m_s"), 0.00, 0.0051, "case 20 meridional");
+	umb_assert_abs(umb_test_json_num(out, "zonal_m_s"), 1.74, 0.0051, "case 20 zonal");
 	g_free(out);
 }
 
@@ -159,12 +134,12 @@ static double sim_wind(int with_sw)
 		char *out = NULL;
 		double geo[3], wi[3];
 		g_assert_cmpint(umb_test_run(&out, NULL, "env", "frames", "--utc", utc, "--gcrf", rt, NULL), ==, 0);
-		geo[0] = json_num(out, "lat_deg");
-		geo[1] = json_num(out, "lon_deg");
-		geo[2] = json_num(out, "h_m");
+		geo[0] = umb_test_json_num(out, "lat_deg");
+		geo[1] = umb_test_json_num(out, "lon_deg");
+		geo[2] = umb_test_json_num(out, "h_m");
 		g_free(out);
 		g_assert_cmpint(umb_test_run(&out, NULL, "env", "frames", "--utc", utc, "--gcrf", wt, NULL), ==, 0);
-		json_nums(out, "r_itrf_m", wi, 3);
+		umb_test_json_nums(out, "r_itrf_m", wi, 3);
 		g_free(out);
 		char *ap = g_strdup("40"), *f107 = g_strdup("180"), *f107a = g_strdup("160");
 		if (with_sw) {
@@ -173,9 +148,9 @@ static double sim_wind(int with_sw)
 			g_free(ap);
 			g_free(f107);
 			g_free(f107a);
-			ap = umb_test_strdup_printf_c("%.17g", json_num(out, "ap"));
-			f107 = umb_test_strdup_printf_c("%.17g", json_num(out, "f107_sfu"));
-			f107a = umb_test_strdup_printf_c("%.17g", json_num(out, "f107a_sfu"));
+			ap = umb_test_strdup_printf_c("%.17g", umb_test_json_num(out, "ap"));
+			f107 = umb_test_strdup_printf_c("%.17g", umb_test_json_num(out, "f107_sfu"));
+			f107a = umb_test_strdup_printf_c("%.17g", umb_test_json_num(out, "f107a_sfu"));
 			g_assert_cmpstr(ap, !=, "40");
 			g_free(out);
 		}
@@ -185,7 +160,7 @@ static double sim_wind(int with_sw)
 		g_assert_cmpint(umb_test_run(&out, NULL, "env", "hwm", "--model", "93", "--doy", doy, "--sec", sec,
 					     "--alt-km", alt, "--lat", lat, "--lon", lon, "--ap", ap, "--f107", f107,
 					     "--f107a", f107a, "--json", NULL), ==, 0);
-		double mer = json_num(out, "meridional_m_s"), zon = json_num(out, "zonal_m_s");
+		double mer = umb_test_json_num(out, "meridional_m_s"), zon = umb_test_json_num(out, "zonal_m_s");
 		g_free(out);
 		double la = geo[0] * G_PI / 180, lo = geo[1] * G_PI / 180;
 		double north = -sin(la) * cos(lo) * wi[0] - sin(la) * sin(lo) * wi[1] + cos(la) * wi[2];

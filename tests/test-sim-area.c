@@ -13,68 +13,12 @@
 #include <glib/gstdio.h>
 
 #include "testutil.h"
+#include "test_csv.h"
 
 #define SCEN "data/scenarios/hst-benchmark.ini"
 #define AREA "../../tables/cubesat-1u-area-10deg.utab"
 
 static char *tmpdir;
-
-/* The CSV of a run: header names and rows of numbers. */
-struct csv {
-	char **head;
-	int ncol, nrow;
-	double *v; /* nrow * ncol */
-};
-
-static void csv_read(const char *path, struct csv *c)
-{
-	char *text;
-	g_assert_true(g_file_get_contents(path, &text, NULL, NULL));
-	char **lines = g_strsplit(text, "\n", -1);
-	memset(c, 0, sizeof *c);
-	for (int i = 0; lines[i]; i++) {
-		if (!lines[i][0] || lines[i][0] == '#')
-			continue;
-		if (!c->head) {
-			c->head = g_strsplit(lines[i], ",", -1);
-			c->ncol = (int)g_strv_length(c->head);
-			continue;
-		}
-		char **f = g_strsplit(lines[i], ",", -1);
-		g_assert_cmpint((int)g_strv_length(f), ==, c->ncol);
-		c->v = g_realloc(c->v, sizeof(double) * (size_t)(c->nrow + 1) * (size_t)c->ncol);
-		for (int k = 0; k < c->ncol; k++) {
-			double *x = &c->v[(size_t)c->nrow * (size_t)c->ncol + (size_t)k];
-			if (!strcmp(f[k], "nan") || !strcmp(f[k], "-nan") || !strcmp(f[k], "NaN"))
-				*x = NAN;
-			else
-				g_assert_cmpint(umb_test_sscanf_c(f[k], "%lf", x), ==, 1);
-		}
-		c->nrow++;
-		g_strfreev(f);
-	}
-	g_strfreev(lines);
-	g_free(text);
-}
-
-static int col(const struct csv *c, const char *name)
-{
-	for (int k = 0; k < c->ncol; k++)
-		if (!strcmp(c->head[k], name))
-			return k;
-	g_error("column %s missing", name);
-}
-
-static double at(const struct csv *c, int row, int k)
-{
-	return c->v[(size_t)row * (size_t)c->ncol + (size_t)k];
-}
-
-static void csv_free(struct csv *c)
-{
-	g_strfreev(c->head);
-	g_free(c->v);
-}
 
 /* area_lit of `umbra table get` at the directions (x y z rows) of dirs. */
 static void table_areas(const char *table, const char *dirs, int n, double *area)
@@ -130,17 +74,17 @@ static void test_area_law(void)
 				NULL };
 	const double cd = 2.4, cr = 1.3, off[3] = { 0.05, -0.02, 0.1 };
 	char *path = run("area", extra);
-	struct csv c;
-	csv_read(path, &c);
+	struct umb_test_csv c;
+	umb_test_csv_read(path, &c);
 	g_assert_cmpint(c.nrow, ==, 61);
 	GString *df = g_string_new(""), *ds = g_string_new("");
-	int fl = col(&c, "flow_b_x"), su = col(&c, "sun_b_x");
+	int fl = umb_test_csv_col(&c, "flow_b_x"), su = umb_test_csv_col(&c, "sun_b_x");
 	for (int r = 0; r < c.nrow; r++)
 		for (int i = 0; i < 3; i++) { /* C-locale numbers (the suite also runs under de_DE) */
 			char b[G_ASCII_DTOSTR_BUF_SIZE];
-			g_string_append(df, g_ascii_formatd(b, sizeof b, "%.17g", at(&c, r, fl + i)));
+			g_string_append(df, g_ascii_formatd(b, sizeof b, "%.17g", umb_test_csv_at(&c, r, fl + i)));
 			g_string_append_c(df, i < 2 ? ' ' : '\n');
-			g_string_append(ds, g_ascii_formatd(b, sizeof b, "%.17g", at(&c, r, su + i)));
+			g_string_append(ds, g_ascii_formatd(b, sizeof b, "%.17g", umb_test_csv_at(&c, r, su + i)));
 			g_string_append_c(ds, i < 2 ? ' ' : '\n');
 		}
 	char *fdirs = g_build_filename(tmpdir, "flow.txt", NULL), *sdirs = g_build_filename(tmpdir, "sun.txt", NULL);
@@ -158,22 +102,22 @@ static void test_area_law(void)
 	double worst = 0;
 	int checked = 0;
 	for (int l = 0; l < 2; l++) {
-		int kf = col(&c, law[l].f), kt = col(&c, law[l].t), kp = col(&c, law[l].p), ku = col(&c, law[l].u),
-		    ka = col(&c, law[l].a);
+		int kf = umb_test_csv_col(&c, law[l].f), kt = umb_test_csv_col(&c, law[l].t), kp = umb_test_csv_col(&c, law[l].p), ku = umb_test_csv_col(&c, law[l].u),
+		    ka = umb_test_csv_col(&c, law[l].a);
 		for (int r = 0; r < c.nrow; r++) {
-			double p = at(&c, r, kp), a = law[l].area[r], f[3], t[3], fn;
-			umb_assert_rel(at(&c, r, ka), a, 1e-15, "cross-section channel = umbra table get");
+			double p = umb_test_csv_at(&c, r, kp), a = law[l].area[r], f[3], t[3], fn;
+			umb_assert_rel(umb_test_csv_at(&c, r, ka), a, 1e-15, "cross-section channel = umbra table get");
 			g_assert_cmpfloat(p, >, 0);
 			for (int i = 0; i < 3; i++)
-				f[i] = -p * law[l].coef * a * at(&c, r, ku + i);
+				f[i] = -p * law[l].coef * a * umb_test_csv_at(&c, r, ku + i);
 			fn = sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
 			g_assert_cmpfloat(fn, >, 0);
 			t[0] = off[1] * f[2] - off[2] * f[1];
 			t[1] = off[2] * f[0] - off[0] * f[2];
 			t[2] = off[0] * f[1] - off[1] * f[0];
 			for (int i = 0; i < 3; i++) {
-				double e = fabs(at(&c, r, kf + i) - f[i]) / fn;
-				double et = fabs(at(&c, r, kt + i) - t[i]) / (fn * 0.1140175425099138); /* |off| */
+				double e = fabs(umb_test_csv_at(&c, r, kf + i) - f[i]) / fn;
+				double et = fabs(umb_test_csv_at(&c, r, kt + i) - t[i]) / (fn * 0.1140175425099138); /* |off| */
 				worst = fmax(worst, fmax(e, et));
 				if (!(e < 1e-12 && et < 1e-12))
 					g_error("%s row %d axis %d: force error %.3g, torque error %.3g of |F|", law[l].f, r, i, e, et);
@@ -189,7 +133,7 @@ static void test_area_law(void)
 	g_free(as);
 	g_free(fdirs);
 	g_free(sdirs);
-	csv_free(&c);
+	umb_test_csv_free(&c);
 	g_free(path);
 }
 
@@ -199,18 +143,18 @@ static void test_area_channels_full_tables(void)
 {
 	const char *extra[] = { "--set", "output.channels=time,area_flow,area_sun", NULL };
 	char *path = run("full", extra);
-	struct csv c;
-	csv_read(path, &c);
-	int kf = col(&c, "area_flow_m2"), ks = col(&c, "area_sun_m2");
+	struct umb_test_csv c;
+	umb_test_csv_read(path, &c);
+	int kf = umb_test_csv_col(&c, "area_flow_m2"), ks = umb_test_csv_col(&c, "area_sun_m2");
 	double fmin = INFINITY, fmax_ = 0;
 	for (int r = 0; r < c.nrow; r++) {
-		double a = at(&c, r, kf), s = at(&c, r, ks);
+		double a = umb_test_csv_at(&c, r, kf), s = umb_test_csv_at(&c, r, ks);
 		g_assert_true(isfinite(a) && a > 0 && isfinite(s) && s > 0);
 		fmin = fmin < a ? fmin : a;
 		fmax_ = fmax(fmax_, a);
 	}
 	g_test_message("HST flow cross-section over 300 s: %.3f .. %.3f m^2", fmin, fmax_);
-	csv_free(&c);
+	umb_test_csv_free(&c);
 	g_free(path);
 }
 

@@ -185,6 +185,26 @@ static const double probe[][2] = {
  * pole probes have azimuth 0 so that a partial grid, where the azimuth still
  * matters there, sees the same direction) */
 
+/* A reader's "name value" line against the channel's line of umbra table
+ * get ("  name value unit") in got, to 1e-12: the same bilinear formula; the
+ * weights and the pole means may differ in the last bits.  Returns 1 when
+ * the line was a channel (worst updated), 0 for any other line. */
+static int compare_channel(const char *line, const char *got, double *worst)
+{
+	char name[40];
+	double v;
+	if (umb_test_sscanf_c(line, "%39s %lf", name, &v) != 2)
+		return 0;
+	char *key = g_strdup_printf("  %s ", name), *p = strstr(got, key);
+	if (!p)
+		g_error("umbra table get has no channel %s", name);
+	double want = g_ascii_strtod(p + strlen(key), NULL);
+	umb_assert_abs(v, want, 1e-12, name);
+	*worst = fmax(*worst, fabs(v - want));
+	g_free(key);
+	return 1;
+}
+
 /* "name value" lines of a reader, compared with umbra table get --azel at
  * probe k (the reader prints the block "P k" before each direction). */
 static void compare_interp(const char *out, const char *path, const char *reader)
@@ -203,21 +223,8 @@ static void compare_interp(const char *out, const char *path, const char *reader
 					==, 0);
 			continue;
 		}
-		char name[40];
-		double v;
-		if (k < 0 || umb_test_sscanf_c(lines[i], "%39s %lf", name, &v) != 2)
-			continue;
-		/* the channel's line of umbra table get: "  name value unit" */
-		char *key = g_strdup_printf("  %s ", name), *p = strstr(got, key);
-		if (!p)
-			g_error("umbra table get has no channel %s", name);
-		double want = g_ascii_strtod(p + strlen(key), NULL);
-		/* 1e-12: the same bilinear formula; the weights and the pole
-		 * means may differ in the last bits */
-		umb_assert_abs(v, want, 1e-12, name);
-		worst = fmax(worst, fabs(v - want));
-		n++;
-		g_free(key);
+		if (k >= 0)
+			n += compare_channel(lines[i], got, &worst);
 	}
 	g_assert_cmpint(n, >=, (int)G_N_ELEMENTS(probe));
 	g_test_message("VALIDATION|table interpolation, %s|umbra table get (C, bilinear), %s|%d|%.3g|"
@@ -380,18 +387,8 @@ static void compare_interp_x(const char *out, const char *path, const char *read
 						  NULL), ==, 0);
 			continue;
 		}
-		char name[40];
-		double v;
-		if (k < 0 || umb_test_sscanf_c(lines[i], "%39s %lf", name, &v) != 2)
-			continue;
-		char *key = g_strdup_printf("  %s ", name), *p = strstr(got, key);
-		if (!p)
-			g_error("umbra table get has no channel %s", name);
-		double want = g_ascii_strtod(p + strlen(key), NULL);
-		umb_assert_abs(v, want, 1e-12, name);
-		worst = fmax(worst, fabs(v - want));
-		n++;
-		g_free(key);
+		if (k >= 0)
+			n += compare_channel(lines[i], got, &worst);
 	}
 	g_assert_cmpint(n, >=, (int)(G_N_ELEMENTS(probe) * G_N_ELEMENTS(x_s)));
 	g_test_message("VALIDATION|table interpolation over an extra axis, %s|umbra table get --at (C), speed_ratio below, on, between and above the nodes|%d|%.3g|1e-12|channel unit",
