@@ -15,6 +15,7 @@
 #include <string.h>
 
 #include "testutil.h"
+#include "test_csv.h"
 
 static double json_vec(const char *json, const char *key, int i)
 {
@@ -56,36 +57,20 @@ static void test_srp_table(void)
 static void test_scenario_torques(void)
 {
 	char *dir = g_dir_make_tmp("umbra-telescope-XXXXXX", NULL), *csv = g_build_filename(dir, "telescope.csv", NULL);
-	char *text = NULL, **lines, **head = NULL;
 	const char *sim[] = { "sim", "data/scenarios/telescope-pointing.ini", "-o", dir, "--quiet", "--duration", "200", NULL };
 	double srp = 0, drag = 0;
-	int cs = -1, cd = -1;
+	struct umb_test_csv c;
 	g_assert_cmpint(umb_test_run_argv(NULL, NULL, sim), ==, 0);
-	g_assert_true(g_file_get_contents(csv, &text, NULL, NULL));
-	lines = g_strsplit(text, "\n", -1);
-	for (int l = 0; lines[l]; l++) {
-		if (!*lines[l] || lines[l][0] == '#')
-			continue;
-		char **f = g_strsplit(lines[l], ",", -1);
-		if (!head) {
-			head = f;
-			for (int k = 0; head[k]; k++) {
-				if (!strcmp(head[k], "t_srp_b_x_Nm"))
-					cs = k;
-				if (!strcmp(head[k], "t_drag_b_x_Nm"))
-					cd = k;
-			}
-			g_assert_true(cs >= 0 && cd >= 0);
-			continue;
-		}
+	umb_test_csv_read(csv, &c);
+	int cs = umb_test_csv_col(&c, "t_srp_b_x_Nm"), cd = umb_test_csv_col(&c, "t_drag_b_x_Nm");
+	for (int r = 0; r < c.nrow; r++) {
 		double s2 = 0, d2 = 0;
 		for (int i = 0; i < 3; i++) {
-			s2 += pow(g_ascii_strtod(f[cs + i], NULL), 2);
-			d2 += pow(g_ascii_strtod(f[cd + i], NULL), 2);
+			s2 += pow(umb_test_csv_at(&c, r, cs + i), 2);
+			d2 += pow(umb_test_csv_at(&c, r, cd + i), 2);
 		}
 		srp = fmax(srp, sqrt(s2));
 		drag = fmax(drag, sqrt(d2));
-		g_strfreev(f);
 	}
 	g_test_message("telescope: max |t_srp_b| %.3g N m, max |t_drag_b| %.3g N m", srp, drag);
 	/* 4.6e-6 Pa x ~2 m^2 x ~0.5 m arm; drag at 600 km of the same order */
@@ -93,9 +78,7 @@ static void test_scenario_torques(void)
 	g_assert_cmpfloat(srp, <, 1e-5);
 	g_assert_cmpfloat(drag, >, 1e-8);
 	g_assert_cmpfloat(drag, <, 1e-5);
-	g_strfreev(head);
-	g_strfreev(lines);
-	g_free(text);
+	umb_test_csv_free(&c);
 	umb_test_rm_rf(dir);
 	g_free(dir);
 	g_free(csv);

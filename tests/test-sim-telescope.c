@@ -11,6 +11,7 @@
 #include <string.h>
 
 #include "testutil.h"
+#include "test_csv.h"
 
 static double json_after(const char *json, const char *a, const char *b, const char *c)
 {
@@ -84,44 +85,24 @@ static void test_telescope(void)
 	 * looser than the 99.9 % region of independent samples (2.72 .. 3.30) because the
 	 * samples 1 s apart are correlated through the filter (time constant ~70 s), and the
 	 * IMU's bias instability is modelled in the filter only as a rate random walk */
-	char *text = NULL;
-	g_assert_true(g_file_get_contents(csv, &text, NULL, NULL));
-	char **lines = g_strsplit(text, "\n", -1), **h = NULL;
-	int c_nees = -1, c_valid = -1, c_t = -1;
+	struct umb_test_csv c;
+	umb_test_csv_read(csv, &c);
+	int c_nees = umb_test_csv_col(&c, "ekf_nees"), c_valid = umb_test_csv_col(&c, "ekf_valid"),
+	    c_t = umb_test_csv_col(&c, "time_s");
 	double sum = 0;
-	int n = 0, rows = 0;
-	for (int l = 0; lines[l]; l++) {
-		if (!*lines[l] || lines[l][0] == '#')
-			continue;
-		char **f = g_strsplit(lines[l], ",", -1);
-		if (!h) {
-			h = f;
-			for (int k = 0; h[k]; k++) {
-				if (!strcmp(h[k], "ekf_nees"))
-					c_nees = k;
-				if (!strcmp(h[k], "ekf_valid"))
-					c_valid = k;
-				if (!strcmp(h[k], "time_s"))
-					c_t = k;
-			}
-			g_assert_true(c_nees >= 0 && c_valid >= 0 && c_t >= 0);
-			continue;
-		}
-		rows++;
-		g_assert_cmpfloat(g_ascii_strtod(f[c_valid], NULL), ==, 1);
-		if (g_ascii_strtod(f[c_t], NULL) >= 400) {
-			sum += g_ascii_strtod(f[c_nees], NULL);
+	int n = 0;
+	for (int r = 0; r < c.nrow; r++) {
+		g_assert_cmpfloat(umb_test_csv_at(&c, r, c_valid), ==, 1);
+		if (umb_test_csv_at(&c, r, c_t) >= 400) {
+			sum += umb_test_csv_at(&c, r, c_nees);
 			n++;
 		}
-		g_strfreev(f);
 	}
 	g_test_message("EKF NEES mean over %d samples of the fine pointing: %.2f", n, sum / n);
 	g_assert_cmpint(n, >, 400);
 	g_assert_cmpfloat(sum / n, <, 6);
 	g_assert_cmpfloat(sum / n, >, 1.5);
-	g_strfreev(h);
-	g_strfreev(lines);
-	g_free(text);
+	umb_test_csv_free(&c);
 	umb_test_rm_rf(dir);
 	g_free(dir);
 	g_free(csv);
