@@ -10,25 +10,10 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
+#include "bench_util.h"
 #include "umbra/table.h"
 #include "umbra/table_joint.h"
-
-static double now_s(void)
-{
-	struct timespec ts;
-	clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static double uniform(unsigned long long *s)
-{
-	*s ^= *s >> 12;
-	*s ^= *s << 25;
-	*s ^= *s >> 27;
-	return (double)((*s * 2685821657736338717ull) >> 11) * (1.0 / 9007199254740992.0);
-}
 
 #define NDIR 65536
 enum { WIN = 1024, NWIN = 1024, KIND_JOINT = 0, KIND_X = 1, KIND_2D = 2 };
@@ -46,7 +31,7 @@ static void bench(const struct umb_table *t, int kind, double *sink, double *bes
 	double out[16] = { 0 }, F[3], T[3];
 	for (int i = 0; i < NWIN; i++) {
 		int base = (i * WIN) % NDIR;
-		double t0 = now_s();
+		double t0 = umb_bench_cpu_s();
 		for (int k = 0; k < WIN; k++) {
 			int j = base + k;
 			if (kind == KIND_JOINT) {
@@ -60,16 +45,9 @@ static void bench(const struct umb_table *t, int kind, double *sink, double *bes
 				*sink += out[0];
 			}
 		}
-		w[i] = (now_s() - t0) / WIN * 1e9;
+		w[i] = (umb_bench_cpu_s() - t0) / WIN * 1e9;
 	}
-	for (int i = 1; i < NWIN; i++)
-		for (int j = i; j > 0 && w[j] < w[j - 1]; j--) {
-			double x = w[j];
-			w[j] = w[j - 1];
-			w[j - 1] = x;
-		}
-	*best = w[0];
-	*median = w[NWIN / 2];
+	umb_bench_best_median(w, NWIN, best, median);
 }
 
 int main(void)
@@ -110,11 +88,11 @@ int main(void)
 	unsigned long long s = 0x9E3779B97F4A7C15ull;
 	const double axis[3] = { 0, 1, 0 }, pivot[3] = { 0, 0.6, 0 };
 	for (int k = 0; k < NDIR; k++) {
-		double z = 2.0 * uniform(&s) - 1.0, ph = 2.0 * M_PI * uniform(&s), r = sqrt(1.0 - z * z);
+		double z = 2.0 * umb_bench_uniform(&s) - 1.0, ph = 2.0 * M_PI * umb_bench_uniform(&s), r = sqrt(1.0 - z * z);
 		ur[k][0] = r * cos(ph);
 		ur[k][1] = r * sin(ph);
 		ur[k][2] = z;
-		qr[k] = uniform(&s) * M_PI / 2;
+		qr[k] = umb_bench_uniform(&s) * M_PI / 2;
 		umb_table_joint_pose(axis, pivot, qr[k], Rr[k], trr[k]);
 		/* smooth: 1e-3 rad of direction and 2e-5 rad of joint angle per call */
 		double a = 1e-3 * k, e = 0.4 * sin(3e-4 * k);

@@ -9,26 +9,10 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 #include <unistd.h>
 
+#include "bench_util.h"
 #include "umbra/table.h"
-
-static double now_s(void)
-{
-	struct timespec ts;
-	clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-/* xorshift64*: reproducible directions without libc rand */
-static double uniform(unsigned long long *s)
-{
-	*s ^= *s >> 12;
-	*s ^= *s << 25;
-	*s ^= *s >> 27;
-	return (double)((*s * 2685821657736338717ull) >> 11) * (1.0 / 9007199254740992.0);
-}
 
 #define NDIR 65536
 
@@ -42,22 +26,14 @@ static void bench(const struct umb_table *t, const double (*u)[3], enum umb_inte
 	double out[16] = { 0 }; /* out[7] stays 0 with 7 channels */
 	for (int i = 0; i < NWIN; i++) {
 		int base = (i * WIN) % NDIR;
-		double t0 = now_s();
+		double t0 = umb_bench_cpu_s();
 		for (int k = 0; k < WIN; k++) {
 			umb_table_interp(t, u[base + k], m, out);
 			*sink += out[0] + out[7];
 		}
-		w[i] = (now_s() - t0) / WIN * 1e9;
+		w[i] = (umb_bench_cpu_s() - t0) / WIN * 1e9;
 	}
-	/* insertion sort is fine for 1024 values */
-	for (int i = 1; i < NWIN; i++)
-		for (int j = i; j > 0 && w[j] < w[j - 1]; j--) {
-			double x = w[j];
-			w[j] = w[j - 1];
-			w[j - 1] = x;
-		}
-	*best_ns = w[0];
-	*median_ns = w[NWIN / 2];
+	umb_bench_best_median(w, NWIN, best_ns, median_ns);
 }
 
 /* Same for umb_table_interp_x over a speed-ratio axis at x[k] */
@@ -69,21 +45,14 @@ static void bench_x(const struct umb_table *t, const double (*u)[3], const doubl
 	double out[16] = { 0 };
 	for (int i = 0; i < NWIN; i++) {
 		int base = (i * WIN) % NDIR;
-		double t0 = now_s();
+		double t0 = umb_bench_cpu_s();
 		for (int k = 0; k < WIN; k++) {
 			umb_table_interp_x(t, u[base + k], x + base + k, UMB_INTERP_BILINEAR, out);
 			*sink += out[0];
 		}
-		w[i] = (now_s() - t0) / WIN * 1e9;
+		w[i] = (umb_bench_cpu_s() - t0) / WIN * 1e9;
 	}
-	for (int i = 1; i < NWIN; i++)
-		for (int j = i; j > 0 && w[j] < w[j - 1]; j--) {
-			double y = w[j];
-			w[j] = w[j - 1];
-			w[j - 1] = y;
-		}
-	*best_ns = w[0];
-	*median_ns = w[NWIN / 2];
+	umb_bench_best_median(w, NWIN, best_ns, median_ns);
 }
 
 int main(void)
@@ -120,7 +89,7 @@ int main(void)
 	static double u[NDIR][3];
 	unsigned long long s = 0x9E3779B97F4A7C15ull;
 	for (int k = 0; k < NDIR; k++) {
-		double z = 2.0 * uniform(&s) - 1.0, ph = 2.0 * M_PI * uniform(&s);
+		double z = 2.0 * umb_bench_uniform(&s) - 1.0, ph = 2.0 * M_PI * umb_bench_uniform(&s);
 		double r = sqrt(1.0 - z * z);
 		u[k][0] = r * cos(ph);
 		u[k][1] = r * sin(ph);
@@ -154,7 +123,7 @@ int main(void)
 	{
 		static double xs[NDIR], path_u[NDIR][3], path_s[NDIR];
 		for (int k = 0; k < NDIR; k++) {
-			xs[k] = 4.0 + 8.0 * uniform(&s);
+			xs[k] = 4.0 + 8.0 * umb_bench_uniform(&s);
 			double ph = 2.0 * M_PI * k / 4096.0, tilt = 0.3 * sin(2.0 * M_PI * k / 16384.0);
 			path_u[k][0] = cos(ph);
 			path_u[k][1] = sin(ph) * cos(tilt);
@@ -207,10 +176,10 @@ int main(void)
 		double best = INFINITY;
 		for (int i = 0; i < 1024; i++) {
 			int base = (i * 1024) % NDIR;
-			double t0 = now_s();
+			double t0 = umb_bench_cpu_s();
 			for (int k = 0; k < 1024; k++)
 				sink += atan2(u[base + k][1], u[base + k][0]);
-			best = fmin(best, (now_s() - t0) / 1024 * 1e9);
+			best = fmin(best, (umb_bench_cpu_s() - t0) / 1024 * 1e9);
 		}
 		printf("calibration: libm atan2 best %.1f ns per call on this machine now\n", best);
 	}
@@ -229,12 +198,12 @@ int main(void)
 		double best = INFINITY;
 		for (int rep = 0; rep < 5; rep++) {
 			struct umb_table *r;
-			double t0 = now_s();
+			double t0 = umb_bench_cpu_s();
 			if (umb_table_open(path, mode ? UMB_TABLE_OPEN_MMAP : 0, &r, &err)) {
 				fprintf(stderr, "bench-table: %s\n", err.msg);
 				return 1;
 			}
-			best = fmin(best, now_s() - t0);
+			best = fmin(best, umb_bench_cpu_s() - t0);
 			umb_table_free(r);
 		}
 		printf("open %s (%zu directions, CRC and NaN checks): %.3f ms\n",
