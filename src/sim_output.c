@@ -324,8 +324,14 @@ enum umb_status sim_csv_open(struct sim_csv *c, const char *path, const struct s
 	return UMB_OK;
 }
 
+/* One row: the numbers go into a line buffer (umb_fmt_g17_n: the "%.17g"
+ * bytes of printf in the C locale, from exact integer arithmetic) and out
+ * with one fwrite; a umb_fprintf_c per number was ~70 % of a
+ * flexible-telescope run at every = 1 (47 numbers a row). */
 void sim_csv_row(struct sim_csv *c, const struct sim_run *run, size_t isc)
 {
+	char line[4096];
+	size_t len = 0;
 	int first = 1;
 	for (int i = 0; run->channels[i]; i++) {
 		double v[UMB_MB_MAX_POINTS * 6 * UMB_MB_MAX_BODIES + 16]; /* the widest per-body channel: point */
@@ -338,11 +344,18 @@ void sim_csv_row(struct sim_csv *c, const struct sim_run *run, size_t isc)
 		else
 			n = values(&ch, run, isc, v);
 		for (int k = 0; k < n; k++) {
-			umb_fprintf_c(c->f, first ? "%.17g" : ",%.17g", v[k]);
+			if (len + UMB_FMT_G17_LEN + 2 > sizeof line) {
+				fwrite(line, 1, len, c->f);
+				len = 0;
+			}
+			if (!first)
+				line[len++] = ',';
+			len += (size_t)umb_fmt_g17_n(line + len, v[k]);
 			first = 0;
 		}
 	}
-	fputc('\n', c->f);
+	line[len++] = '\n';
+	fwrite(line, 1, len, c->f);
 }
 
 enum umb_status sim_csv_close(struct sim_csv *c, int commit, const char *status, struct umb_err *err)

@@ -174,6 +174,60 @@ static void test_print(void)
 	leave_comma();
 }
 
+/* umb_fmt_g17_n (exact integer arithmetic for 1e-30 <= |v| < 2^53, printf elsewhere)
+ * gives the very bytes of libc's "%.17g" in the C locale (the known answer: glibc's
+ * exact, round-to-nearest-even conversion), tolerance zero, for values of every kind
+ * where an approximate conversion would go wrong: random bit patterns, log-uniform
+ * magnitudes 1e-35..1e20 of both signs, exact binary fractions odd / 2^s (their
+ * 18th significant digit is often an exact 5: the ties), the neighbours of powers of
+ * ten (the exponent decided after rounding, "0.0001" from 9.99...e-5), integers and
+ * cents, and the edges of the exact range. */
+static void test_g17_bytes(void)
+{
+	uint64_t seed = 0x2545f4914f6cdd1dull;
+	size_t n = 0;
+	char want[64], got[UMB_FMT_G17_LEN];
+	for (int i = 0; i < 40000; i++) {
+		double v[8];
+		uint64_t b = next_bits(&seed);
+		memcpy(&v[0], &b, sizeof v[0]);
+		v[1] = pow(10, -35 + 55 * (double)(next_bits(&seed) >> 11) / 9007199254740992.0) *
+		       (next_bits(&seed) & 1 ? -1 : 1);
+		v[2] = ldexp((double)((next_bits(&seed) >> (11 + next_bits(&seed) % 50)) | 1), -(int)(1 + next_bits(&seed) % 120));
+		double p = pow(10, (int)(next_bits(&seed) % 50) - 32);
+		v[3] = nextafter(p, 0);
+		v[4] = p;
+		v[5] = nextafter(p, 1e300);
+		v[6] = (double)(next_bits(&seed) % 100000) / 100.0;
+		v[7] = (double)(int64_t)(next_bits(&seed) >> (next_bits(&seed) % 64));
+		for (int k = 0; k < 8; k++) {
+			if (!isfinite(v[k]))
+				continue;
+			int len = umb_fmt_g17_n(got, v[k]);
+			umb_snprintf_c(want, sizeof want, "%.17g", v[k]);
+			if (strcmp(got, want) || len != (int)strlen(want))
+				g_error("%a: umb_fmt_g17_n gave %s (%d), printf %s", v[k], got, len, want);
+			n++;
+		}
+	}
+	static const double edge[] = { 0.0, -0.0, 1.0, -1.0, 3.1416, 0.01, 1e-30, -1e-30, 9.9999999999999e-31,
+				       9007199254740991.0, 9007199254740992.0, 1e-5, 1e-4, 9.9999999999999991e-5,
+				       0.5, 2.5, 123456789012345.6, 1e15, 1e16, DBL_MIN, 4.9406564584124654e-324 };
+	for (size_t k = 0; k < G_N_ELEMENTS(edge); k++) {
+		umb_fmt_g17_n(got, edge[k]);
+		umb_snprintf_c(want, sizeof want, "%.17g", edge[k]);
+		g_assert_cmpstr(got, ==, want);
+	}
+	g_assert_cmpuint(n, >, 250000);
+	if (enter_comma()) { /* the fallback path in a comma locale */
+		umb_fmt_g17_n(got, 1e300);
+		g_assert_cmpstr(got, ==, "1.0000000000000001e+300");
+		umb_fmt_g17_n(got, 0.5);
+		g_assert_cmpstr(got, ==, "0.5");
+		leave_comma();
+	}
+}
+
 /* Error messages (umb_err_set) print their numbers in the C locale too. */
 static void test_err_message(void)
 {
@@ -195,6 +249,7 @@ int main(int argc, char **argv)
 	g_test_add_func("/cnum/parse/errno-end", test_parse_errno);
 	g_test_add_func("/cnum/print/roundtrip-17-digits", test_roundtrip);
 	g_test_add_func("/cnum/print/bytes", test_print);
+	g_test_add_func("/cnum/print/g17-bytes-as-printf", test_g17_bytes);
 	g_test_add_func("/cnum/print/error-message", test_err_message);
 	return g_test_run();
 }

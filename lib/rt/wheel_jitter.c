@@ -61,6 +61,9 @@ static enum umb_status comp_init(void *state, const void *config, const struct u
 	if (!(c->static_kgm >= 0 && c->dynamic_kgm2 >= 0))
 		return umb_err_set(err, UMB_ERR_INVALID, "static_kgm and dynamic_kgm2 must not be negative");
 	memset(j, 0, sizeof *j);
+	for (size_t k = 0; k < UMB_RB_MAX_WHEELS; k++)
+		for (int i = 0; i < UMB_RWJ_MAX_HARM + 2; i++)
+			j->end_rad[k][i] = NAN;
 	j->cfg = *c;
 	j->n_wheels = n;
 	j->n_harm = nh;
@@ -83,13 +86,37 @@ static void comp_finish(void *state)
 	(void)state;
 }
 
-/* Add amp times the step mean of the vector turning from p0 by dp in (e1, e2). */
-static void add_rotating(double out[3], double amp, double p0, double dp, const double e1[3], const double e2[3])
+/* Add amp times the step mean of the vector turning from angle *p0 by dp in
+ * (e1, e2), then advance *p0 by dp (wrapped to [0, 2 pi)).  The same numbers
+ * as umb_rwj_mean_rotation(*p0, dp) bit for bit, with the sine and cosine of
+ * the step's end kept for the next step's start: fmod leaves an end below
+ * 2 pi unchanged, so the start's sincos is only computed after a wrap (one
+ * step in four at 1,500 rpm and 0.01 s instead of every step). */
+static void add_rotating(double out[3], double amp, double *p0, double dp, const double e1[3], const double e2[3],
+			 double *end_rad, double *end_sin, double *end_cos)
 {
-	double c, s;
-	umb_rwj_mean_rotation(p0, dp, &c, &s);
+	double c, s, p = *p0;
+	if (fabs(dp) < 1e-6) {
+		umb_rwj_mean_rotation(p, dp, &c, &s);
+		*end_rad = NAN;
+	} else {
+		double s0, c0, p1 = p + dp, s1 = sin(p1), c1 = cos(p1);
+		if (p == *end_rad) {
+			s0 = *end_sin;
+			c0 = *end_cos;
+		} else {
+			s0 = sin(p);
+			c0 = cos(p);
+		}
+		c = (s1 - s0) / dp;
+		s = (c0 - c1) / dp;
+		*end_rad = p1;
+		*end_sin = s1;
+		*end_cos = c1;
+	}
 	umb_v3_axpy(out, out, amp * c, e1);
 	umb_v3_axpy(out, out, amp * s, e2);
+	*p0 = fmod(p + dp, 2 * M_PI);
 }
 
 static void comp_step(void *state, struct umb_comp_io *io, struct umb_rng *rng)
@@ -107,18 +134,16 @@ static void comp_step(void *state, struct umb_comp_io *io, struct umb_rng *rng)
 	for (size_t k = 0; k < j->n_wheels; k++) {
 		double w = umb_rb_wheel_speed(io->body, io->y, k), w2 = w * w, dp = w * io->dt_s, f[3] = { 0, 0, 0 }, r[3], m[3];
 		double *a = j->phase[k]; /* the angle of each turning vector: static, dynamic, harmonics */
-		add_rotating(f, c->static_kgm * w2, a[0], dp, j->e1[k], j->e2[k]);
-		add_rotating(j->torque_b, c->dynamic_kgm2 * w2, a[1], dp, j->e1[k], j->e2[k]);
+		double *er = j->end_rad[k], *es = j->end_sin[k], *ec = j->end_cos[k];
+		add_rotating(f, c->static_kgm * w2, &a[0], dp, j->e1[k], j->e2[k], &er[0], &es[0], &ec[0]);
+		add_rotating(j->torque_b, c->dynamic_kgm2 * w2, &a[1], dp, j->e1[k], j->e2[k], &er[1], &es[1], &ec[1]);
 		for (int i = 0; i < j->n_harm; i++)
-			add_rotating(j->torque_b, c->harmonic_Nms2[i] * w2, a[2 + i], c->harmonics[i] * dp, j->e1[k], j->e2[k]);
+			add_rotating(j->torque_b, c->harmonic_Nms2[i] * w2, &a[2 + i], c->harmonics[i] * dp, j->e1[k],
+				     j->e2[k], &er[2 + i], &es[2 + i], &ec[2 + i]);
 		umb_v3_add(j->force_b, j->force_b, f);
 		umb_v3_sub(r, j->r_b[k], io->body->com_b);
 		umb_v3_cross(m, r, f);
 		umb_v3_add(j->torque_b, j->torque_b, m);
-		a[0] = fmod(a[0] + dp, 2 * M_PI);
-		a[1] = fmod(a[1] + dp, 2 * M_PI);
-		for (int i = 0; i < j->n_harm; i++)
-			a[2 + i] = fmod(a[2 + i] + c->harmonics[i] * dp, 2 * M_PI);
 	}
 	umb_v3_add(io->torque_b, io->torque_b, j->torque_b);
 	umb_v3_add(io->force_b, io->force_b, j->force_b);

@@ -70,6 +70,12 @@ void umb_cnum_leave(struct umb_cnum_scope *s);
  * through umb_strtod_c; "inf", "-inf", "nan" otherwise).  Returns buf. */
 char *umb_fmt_g17(char buf[UMB_FMT_G17_LEN], double v);
 
+/* umb_fmt_g17 returning the length written (0 if nothing could be written).  The same
+ * bytes as snprintf "%.17g" in the C locale; for 0 and 1e-30 <= |v| < 2^53 they come from exact
+ * integer arithmetic (round to nearest, ties to even, as glibc), ~10x faster than printf,
+ * other values go through printf. */
+int umb_fmt_g17_n(char buf[UMB_FMT_G17_LEN], double v);
+
 #ifdef __cplusplus
 }
 #endif

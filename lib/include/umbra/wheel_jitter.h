@@ -47,6 +47,10 @@ struct umb_rwj {
 	double r_b[UMB_RB_MAX_WHEELS][3];
 	/* angle of each turning vector (rad): static, dynamic, harmonics; random at the start */
 	double phase[UMB_RB_MAX_WHEELS][UMB_RWJ_MAX_HARM + 2];
+	/* the end angle of the last step (before the wrap to [0, 2 pi)) with its
+	 * sine and cosine: the next step's start when no wrap happened (NaN: none) */
+	double end_rad[UMB_RB_MAX_WHEELS][UMB_RWJ_MAX_HARM + 2];
+	double end_sin[UMB_RB_MAX_WHEELS][UMB_RWJ_MAX_HARM + 2], end_cos[UMB_RB_MAX_WHEELS][UMB_RWJ_MAX_HARM + 2];
 	int phases_drawn;
 };
 
