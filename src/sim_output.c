@@ -291,10 +291,15 @@ enum umb_status sim_csv_open(struct sim_csv *c, const char *path, const struct s
 	/* rewritten in place by sim_csv_close (fixed width) */
 	c->status_at = ftell(c->f);
 	fprintf(c->f, "# status: %-*s\n", SIM_CSV_STATUS_WIDTH, "running");
-	int first = 1;
+	int first = 1, n_ch = 0;
+	while (run->channels[n_ch])
+		n_ch++;
+	struct chref *refs = g_new0(struct chref, (size_t)n_ch + 1);
+	c->refs = refs;
 	for (int i = 0; run->channels[i]; i++) {
 		struct chref ch;
 		find(run->channels[i], &ch);
+		refs[i] = ch;
 		if (ch.mb) {
 			GPtrArray *cols = g_ptr_array_new_with_free_func(g_free);
 			sim_mb_columns(isc < 16 ? run->mbs[isc] : NULL, ch.mb->name, cols);
@@ -337,7 +342,10 @@ void sim_csv_row(struct sim_csv *c, const struct sim_run *run, size_t isc)
 		double v[UMB_MB_MAX_POINTS * 6 * UMB_MB_MAX_BODIES + 16]; /* the widest per-body channel: point */
 		struct chref ch;
 		int n;
-		find(run->channels[i], &ch);
+		if (c->refs) /* resolved by sim_csv_open: no name search per row */
+			ch = ((const struct chref *)c->refs)[i];
+		else
+			find(run->channels[i], &ch);
 		if (ch.mb)
 			n = (int)sim_mb_values(isc < 16 ? run->mbs[isc] : NULL, (struct umb_sim_sc *)&run->sim.sc[isc],
 					       ch.mb->name, v, G_N_ELEMENTS(v));
@@ -382,6 +390,7 @@ enum umb_status sim_csv_close(struct sim_csv *c, int commit, const char *status,
 	else if (umb_atomic_commit(&c->af, err))
 		st = UMB_ERR_IO;
 	g_free(c->path);
+	g_free(c->refs);
 	memset(c, 0, sizeof *c);
 	return st;
 }

@@ -113,6 +113,7 @@ struct sim_csv {
 	char *path;
 	struct umb_atomic_file af; /* written through umb_atomic_* (temporary file, rename) */
 	long status_at;            /* offset of the "# status:" header line */
+	void *refs;                /* each output channel resolved once at open (sim_output.c) */
 };
 /* Width of the status text in the CSV header ("complete", "interrupted ..."). */
 #define SIM_CSV_STATUS_WIDTH 100
