@@ -14,6 +14,7 @@
 #include "umbra/albedo.h"
 #include "umbra/albedo_dspose.h"
 #include "testutil.h"
+#include "test_csv.h"
 
 static char *tmpdir;
 
@@ -110,20 +111,6 @@ static void test_month(void)
 	g_assert_cmpint(umb_dspose_month_of_mjd(51543.9), ==, 12); /* 1999-12-31 */
 }
 
-static double json_num(const char *json, const char *key)
-{
-	char *k = g_strdup_printf("\"%s\":", key);
-	const char *p = strstr(json, k);
-	double v = NAN;
-	g_assert_nonnull(p);
-	p += strlen(k);
-	while (*p == ' ')
-		p++;
-	g_assert_cmpint(umb_test_sscanf_c(p, "%lf", &v), ==, 1);
-	g_free(k);
-	return v;
-}
-
 /* A uniform emissivity e = 0.7 (IR 700): on a nadir plate the Lambertian
  * sphere gives e (phi / 4) (R / r)^2 exactly; the reader's map through the
  * irradiance integral within its stated accuracy (docs/physics.md "Earth
@@ -134,7 +121,7 @@ static void test_env_uniform(void)
 	char *p = write_dspose("uniform.txt", 9.0, 300.0, 0), *out = NULL;
 	g_assert_cmpint(umb_test_run(&out, NULL, "env", "albedo", "--utc", "2024-07-10T06:00:00", "--r-gcrf",
 				     "7000000,1000000,-500000", "--map", p, NULL), ==, 0);
-	double phi = json_num(out, "solar_irradiance_W_m2"), nad = json_num(out, "ir_nadir_irradiance_W_m2");
+	double phi = umb_test_json_num(out, "solar_irradiance_W_m2"), nad = umb_test_json_num(out, "ir_nadir_irradiance_W_m2");
 	double r = sqrt(7e6 * 7e6 + 1e12 + 0.25e12), q = UMB_ALBEDO_R_EARTH_M / r;
 	double exact = 0.7 * phi / 4.0 * q * q;
 	g_test_message("uniform e = 0.7, 9-deg D-SPOSE grid: nadir IR %.6f W/m^2, exact %.6f (%.2e)", nad, exact,
@@ -142,8 +129,8 @@ static void test_env_uniform(void)
 	g_test_message("VALIDATION|earth infrared, D-SPOSE grid|uniform e = 0.7 in the D-SPOSE layout (9 deg), nadir "
 		       "e (phi/4) (R/r)^2 through umbra env albedo|1|%.2g|5e-3|rel", fabs(nad / exact - 1.0));
 	umb_assert_rel(nad, exact, 5e-3, "uniform IR nadir irradiance");
-	umb_assert_abs(json_num(out, "map_month"), 7, 0, "map_month from the epoch");
-	umb_assert_abs(json_num(out, "map_global_mean"), 0.3, 1e-12, "albedo block mean");
+	umb_assert_abs(umb_test_json_num(out, "map_month"), 7, 0, "map_month from the epoch");
+	umb_assert_abs(umb_test_json_num(out, "map_global_mean"), 0.3, 1e-12, "albedo block mean");
 	g_free(out);
 	g_free(p);
 }

@@ -1,21 +1,10 @@
 /* umbra env msis / harris-priester: the calculator against the same known
  * answers as the library tests, and its handling of bad input. */
 #include "testutil.h"
+#include "test_csv.h"
 
 #include <string.h>
 #include <glib/gstdio.h>
-
-/* Number after "key": in the JSON text. */
-static double key(const char *json, const char *k)
-{
-	char *pat = g_strdup_printf("\"%s\":", k);
-	const char *p = strstr(json, pat);
-	if (!p)
-		g_error("key %s missing in %s", k, json);
-	double v = g_ascii_strtod(p + strlen(pat), NULL);
-	g_free(pat);
-	return v;
-}
 
 /* DIST17 cases 1, 4 (100 km), 11 (0 km) and 16 (Ap history) through the
  * command line; reference values of the NRLMSISE-00 distribution (see
@@ -40,7 +29,7 @@ static void test_msis_dist17(void)
 			       "--ap", "4", "--json", NULL);
 		if (rc != 0)
 			g_error("rc %d: %s", rc, err);
-		const double got[4] = { key(out, "rho_kg_m3"), key(out, "n_he_m3"), key(out, "t_exo_K"), key(out, "t_K") };
+		const double got[4] = { umb_test_json_num(out, "rho_kg_m3"), umb_test_json_num(out, "n_he_m3"), umb_test_json_num(out, "t_exo_K"), umb_test_json_num(out, "t_K") };
 		const double ok[4] = { c[i].rho * 1e3, c[i].he * 1e6, c[i].tinf, c[i].t };
 		for (int k = 0; k < 4; k++) {
 			umb_assert_rel(got[k], ok[k], 1e-6, "umbra env msis");
@@ -63,11 +52,11 @@ static void test_msis_utc(void)
 		     "--lat", "60", "--lon", "-70", NULL);
 	if (rc != 0)
 		g_error("rc %d: %s", rc, err);
-	umb_assert_abs(key(out, "f107_sfu"), 124.7, 1e-12, "f107_sfu");
-	umb_assert_abs(key(out, "f107a_sfu"), 115.1, 1e-12, "f107a_sfu");
-	umb_assert_abs(key(out, "ap"), 6, 0, "ap");
-	umb_assert_abs(key(out, "day_of_year"), 233, 0, "day_of_year");
-	umb_assert_abs(key(out, "time_of_day_s"), 16200, 0, "time_of_day_s");
+	umb_assert_abs(umb_test_json_num(out, "f107_sfu"), 124.7, 1e-12, "f107_sfu");
+	umb_assert_abs(umb_test_json_num(out, "f107a_sfu"), 115.1, 1e-12, "f107a_sfu");
+	umb_assert_abs(umb_test_json_num(out, "ap"), 6, 0, "ap");
+	umb_assert_abs(umb_test_json_num(out, "day_of_year"), 233, 0, "day_of_year");
+	umb_assert_abs(umb_test_json_num(out, "time_of_day_s"), 16200, 0, "time_of_day_s");
 	g_assert_null(strstr(out, "\"ap_array\""));
 	g_free(out);
 	g_free(err);
@@ -91,12 +80,12 @@ static void test_hp(void)
 	char *out = NULL, *err = NULL;
 	g_assert_cmpint(umb_test_run(&out, &err, "env", "harris-priester", "--r-sun", sun, "--r-sat", "6778137,0,0",
 			    "--n", "6", NULL), ==, 0);
-	umb_assert_rel(key(out, "rho_kg_m3"), 7.492e-12, 1e-12, "apex");
+	umb_assert_rel(umb_test_json_num(out, "rho_kg_m3"), 7.492e-12, 1e-12, "apex");
 	g_free(out);
 	g_free(err);
 	g_assert_cmpint(umb_test_run(&out, &err, "env", "harris-priester", "--r-sun", sun, "--r-sat", "-6778137,0,0",
 			    NULL), ==, 0);
-	umb_assert_rel(key(out, "rho_kg_m3"), 2.249e-12, 1e-12, "antapex");
+	umb_assert_rel(umb_test_json_num(out, "rho_kg_m3"), 2.249e-12, 1e-12, "antapex");
 	g_free(out);
 	g_free(err);
 	g_free(sun);

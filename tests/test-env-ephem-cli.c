@@ -6,6 +6,7 @@
 #include "umbra/time.h"
 #include "umbra/vecmath.h"
 #include "testutil.h"
+#include "test_csv.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -27,18 +28,6 @@ static void run_free(struct run *r)
 {
 	g_free(r->out);
 	g_free(r->err);
-}
-
-/* Value of "key": number in the one-object JSON output. */
-static double json_num(const char *json, const char *key)
-{
-	char *pat = g_strdup_printf("\"%s\":", key);
-	const char *p = strstr(json, pat);
-	if (!p)
-		g_error("key %s missing in output:\n%s", key, json);
-	p += strlen(pat);
-	g_free(pat);
-	return g_ascii_strtod(p, NULL);
 }
 
 static void json_vec(const char *json, const char *key, double v[3])
@@ -72,15 +61,15 @@ static void test_time(void)
 	const char *a[] = { "env", "time", "--utc", "2020-01-01T12:00:00", "--json", NULL };
 	struct run r = run_umbra(a);
 	g_assert_cmpint(r.status, ==, 0);
-	umb_assert_abs(json_num(r.out, "mjd_utc"), 58849.5, 1e-11, "mjd_utc");
-	umb_assert_abs(json_num(r.out, "mjd_tai"), 58849.5 + 37.0 / 86400, 1e-11, "mjd_tai");
-	umb_assert_abs(json_num(r.out, "mjd_tt"), 58849.5 + 69.184 / 86400, 1e-11, "mjd_tt");
-	umb_assert_abs(json_num(r.out, "day_of_year"), 1, 0, "day_of_year");
-	umb_assert_abs(json_num(r.out, "decimal_year"), 2020.0 + 0.5 / 366.0, 1e-12, "decimal_year");
+	umb_assert_abs(umb_test_json_num(r.out, "mjd_utc"), 58849.5, 1e-11, "mjd_utc");
+	umb_assert_abs(umb_test_json_num(r.out, "mjd_tai"), 58849.5 + 37.0 / 86400, 1e-11, "mjd_tai");
+	umb_assert_abs(umb_test_json_num(r.out, "mjd_tt"), 58849.5 + 69.184 / 86400, 1e-11, "mjd_tt");
+	umb_assert_abs(umb_test_json_num(r.out, "day_of_year"), 1, 0, "day_of_year");
+	umb_assert_abs(umb_test_json_num(r.out, "decimal_year"), 2020.0 + 0.5 / 366.0, 1e-12, "decimal_year");
 	struct umb_utc_cal c = { 2020, 1, 1, 12, 0, 0.0 };
 	struct umb_time t;
 	g_assert_cmpint(umb_time_from_utc(&c, 0.0, &t, NULL), ==, UMB_OK);
-	umb_assert_abs(json_num(r.out, "gmst_rad"), umb_time_gmst06(&t), 1e-15, "gmst_rad");
+	umb_assert_abs(umb_test_json_num(r.out, "gmst_rad"), umb_time_gmst06(&t), 1e-15, "gmst_rad");
 	run_free(&r);
 }
 
@@ -157,15 +146,15 @@ static void test_eclipse(void)
 			    "--json", NULL };
 	struct run r = run_umbra(a);
 	g_assert_cmpint(r.status, ==, 0);
-	umb_assert_abs(json_num(r.out, "lit_fraction"), 0.0, 0.0, "lit_fraction in umbra");
-	umb_assert_abs(json_num(r.out, "srp_pressure_Pa"), 0.0, 0.0, "srp in umbra");
+	umb_assert_abs(umb_test_json_num(r.out, "lit_fraction"), 0.0, 0.0, "lit_fraction in umbra");
+	umb_assert_abs(umb_test_json_num(r.out, "srp_pressure_Pa"), 0.0, 0.0, "srp in umbra");
 	g_assert_true(json_has_string(r.out, "type", "total"));
 	run_free(&r);
 	r = run_umbra(b);
 	g_assert_cmpint(r.status, ==, 0);
-	umb_assert_abs(json_num(r.out, "lit_fraction"), 1.0, 0.0, "lit_fraction sunward");
+	umb_assert_abs(umb_test_json_num(r.out, "lit_fraction"), 1.0, 0.0, "lit_fraction sunward");
 	double d = umb_v3_norm(s) - 7e6;
-	umb_assert_rel(json_num(r.out, "srp_pressure_Pa"),
+	umb_assert_rel(umb_test_json_num(r.out, "srp_pressure_Pa"),
 		       1361.0 / 299792458.0 * pow(UMB_AU_M / d, 2), 1e-9, "srp sunward");
 	g_assert_true(json_has_string(r.out, "type", "none"));
 	run_free(&r);
@@ -192,17 +181,17 @@ static void test_albedo(void)
 				 "1000,0,0", NULL };
 	struct run r = run_umbra(a);
 	g_assert_cmpint(r.status, ==, 0);
-	double e = json_num(r.out, "irradiance_W_m2");
+	double e = umb_test_json_num(r.out, "irradiance_W_m2");
 	g_test_message("albedo at 629 km under the Sun (CERES 5x5): %.1f W/m^2 from %.0f sources", e,
-		       json_num(r.out, "sources"));
-	g_assert_cmpfloat(json_num(r.out, "sources"), >, 10);
+		       umb_test_json_num(r.out, "sources"));
+	g_assert_cmpfloat(umb_test_json_num(r.out, "sources"), >, 10);
 	g_assert_cmpfloat(e, >, 100);
 	g_assert_cmpfloat(e, <, 1361);
-	umb_assert_rel(json_num(r.out, "pressure_Pa"), e / 299792458.0, 1e-12, "albedo pressure");
+	umb_assert_rel(umb_test_json_num(r.out, "pressure_Pa"), e / 299792458.0, 1e-12, "albedo pressure");
 	run_free(&r);
 	r = run_umbra(b);
 	g_assert_cmpint(r.status, ==, 0);
-	g_assert_cmpfloat(json_num(r.out, "sources"), ==, 0);
+	g_assert_cmpfloat(umb_test_json_num(r.out, "sources"), ==, 0);
 	run_free(&r);
 	r = run_umbra(bad);
 	g_assert_cmpint(r.status, ==, 2);

@@ -7,19 +7,7 @@
 #include <glib.h>
 
 #include "testutil.h"
-
-static double key(const char *json, const char *k)
-{
-	char *pat = g_strdup_printf("\"%s\":", k);
-	const char *p = strstr(json, pat);
-	if (!p)
-		g_error("key %s missing in %s", k, json);
-	char *end;
-	double v = g_ascii_strtod(p + strlen(pat), &end);
-	g_assert_true(end != p + strlen(pat));
-	g_free(pat);
-	return v;
-}
+#include "test_csv.h"
 
 static void test_nrl_point(void)
 {
@@ -27,20 +15,20 @@ static void test_nrl_point(void)
 	g_assert_cmpint(umb_test_run(&out, NULL, "env", "hwm", "--model", "14", "--doy", "150", "--sec", "43200",
 				     "--alt-km", "400", "--lat", "-45", "--lon", "-85", "--ap", "80", "--json", NULL),
 			==, 0);
-	umb_assert_abs(key(out, "quiet_meridional_m_s"), 6.702, 1e-3, "quiet meridional (m/s)");
-	umb_assert_abs(key(out, "quiet_zonal_m_s"), -81.981, 1e-3, "quiet zonal (m/s)");
-	umb_assert_abs(key(out, "disturbed_meridional_m_s"), 44.558, 1e-3, "disturbed meridional (m/s)");
-	umb_assert_abs(key(out, "disturbed_zonal_m_s"), -18.965, 1e-3, "disturbed zonal (m/s)");
-	umb_assert_abs(key(out, "meridional_m_s"), 51.259, 1e-3, "meridional (m/s)");
-	umb_assert_abs(key(out, "zonal_m_s"), -100.946, 1e-3, "zonal (m/s)");
-	umb_assert_abs(key(out, "kp"), 6.0, 1e-12, "Kp of ap 80");
-	g_assert_true(key(out, "mlt_h") >= 0 && key(out, "mlt_h") < 24);
+	umb_assert_abs(umb_test_json_num(out, "quiet_meridional_m_s"), 6.702, 1e-3, "quiet meridional (m/s)");
+	umb_assert_abs(umb_test_json_num(out, "quiet_zonal_m_s"), -81.981, 1e-3, "quiet zonal (m/s)");
+	umb_assert_abs(umb_test_json_num(out, "disturbed_meridional_m_s"), 44.558, 1e-3, "disturbed meridional (m/s)");
+	umb_assert_abs(umb_test_json_num(out, "disturbed_zonal_m_s"), -18.965, 1e-3, "disturbed zonal (m/s)");
+	umb_assert_abs(umb_test_json_num(out, "meridional_m_s"), 51.259, 1e-3, "meridional (m/s)");
+	umb_assert_abs(umb_test_json_num(out, "zonal_m_s"), -100.946, 1e-3, "zonal (m/s)");
+	umb_assert_abs(umb_test_json_num(out, "kp"), 6.0, 1e-12, "Kp of ap 80");
+	g_assert_true(umb_test_json_num(out, "mlt_h") >= 0 && umb_test_json_num(out, "mlt_h") < 24);
 	g_free(out);
 	/* no --ap: quiet winds only */
 	g_assert_cmpint(umb_test_run(&out, NULL, "env", "hwm", "--doy", "150", "--sec", "43200", "--alt-km", "400",
 				     "--lat", "-45", "--lon", "-85", NULL), ==, 0);
-	umb_assert_abs(key(out, "meridional_m_s"), 6.702, 1e-3, "quiet-only meridional (m/s)");
-	g_assert_cmpfloat(key(out, "disturbed_zonal_m_s"), ==, 0.0);
+	umb_assert_abs(umb_test_json_num(out, "meridional_m_s"), 6.702, 1e-3, "quiet-only meridional (m/s)");
+	g_assert_cmpfloat(umb_test_json_num(out, "disturbed_zonal_m_s"), ==, 0.0);
 	g_assert_null(strstr(out, "\"kp\""));
 	g_free(out);
 }

@@ -7,6 +7,7 @@
 #include <glib/gstdio.h>
 
 #include "testutil.h"
+#include "test_csv.h"
 
 /* One run of "umbra info ARGS..." (umb_test_run: relative mesh paths are under
  * the source tree, a crash fails the test). */
@@ -19,18 +20,6 @@ static void run_free(struct run *r)
 {
 	g_free(r->out);
 	g_free(r->err);
-}
-
-/* Number after "key": in the JSON text (the tool writes one key per line). */
-static double json_num(const char *json, const char *key)
-{
-	char *pat = g_strdup_printf("\"%s\": ", key);
-	const char *p = strstr(json, pat);
-	if (!p)
-		g_error("key %s missing in %s", key, json);
-	p += strlen(pat);
-	g_free(pat);
-	return g_ascii_strtod(p, NULL);
 }
 
 static void has(const char *text, const char *frag)
@@ -46,12 +35,12 @@ static void test_sat(void)
 	r.rc = umb_test_run(&r.out, &r.err, "info", "meshes/generated/sat.obj", "--json", "--materials",
 			    "meshes/generated/sat.materials.ini", NULL);
 	g_assert_cmpint(r.rc, ==, 0);
-	umb_assert_abs(json_num(r.out, "facets"), 36, 0, "facets");
-	umb_assert_abs(json_num(r.out, "components"), 3, 0, "components");
-	umb_assert_rel(json_num(r.out, "area_m2"), 16.24, 1e-7, "area");
-	umb_assert_rel(json_num(r.out, "volume_m3"), 1.58, 1e-7, "volume");
-	umb_assert_abs(json_num(r.out, "open_edges"), 0, 0, "open edges");
-	umb_assert_abs(json_num(r.out, "unmatched_facets"), 0, 0, "unmatched");
+	umb_assert_abs(umb_test_json_num(r.out, "facets"), 36, 0, "facets");
+	umb_assert_abs(umb_test_json_num(r.out, "components"), 3, 0, "components");
+	umb_assert_rel(umb_test_json_num(r.out, "area_m2"), 16.24, 1e-7, "area");
+	umb_assert_rel(umb_test_json_num(r.out, "volume_m3"), 1.58, 1e-7, "volume");
+	umb_assert_abs(umb_test_json_num(r.out, "open_edges"), 0, 0, "open edges");
+	umb_assert_abs(umb_test_json_num(r.out, "unmatched_facets"), 0, 0, "unmatched");
 	has(r.out, "\"closed\": true");
 	has(r.out, "\"name\": \"solar_cell\"");
 	/* the shared file's [plate_*] group has nothing to match in sat.obj */
@@ -65,7 +54,7 @@ static void test_sat(void)
 	run_free(&r);
 
 	r.rc = umb_test_run(&r.out, &r.err, "info", "meshes/generated/sat.obj", "--json", "--unit", "mm", NULL);
-	umb_assert_rel(json_num(r.out, "area_m2"), 16.24e-6, 1e-7, "area in mm");
+	umb_assert_rel(umb_test_json_num(r.out, "area_m2"), 16.24e-6, 1e-7, "area in mm");
 	run_free(&r);
 
 	r.rc = umb_test_run(&r.out, &r.err, "info", "--help", NULL);
@@ -83,21 +72,21 @@ static void test_problems(void)
 
 	r.rc = umb_test_run(&r.out, &r.err, "info", "meshes/generated/box_open.obj", "--json", NULL);
 	g_assert_cmpint(r.rc, ==, 1);
-	umb_assert_abs(json_num(r.out, "open_edges"), 4, 0, "open edges");
+	umb_assert_abs(umb_test_json_num(r.out, "open_edges"), 4, 0, "open edges");
 	has(r.out, "\"closed\": false");
 	has(r.out, "\"volume_m3\": null");
 	run_free(&r);
 
 	r.rc = umb_test_run(&r.out, &r.err, "info", "meshes/generated/sat_flipped.obj", "--json", NULL);
 	g_assert_cmpint(r.rc, ==, 1);
-	umb_assert_abs(json_num(r.out, "inconsistent_edges"), 4, 0, "inconsistent edges");
+	umb_assert_abs(umb_test_json_num(r.out, "inconsistent_edges"), 4, 0, "inconsistent edges");
 	run_free(&r);
 
 	r.rc = umb_test_run(&r.out, &r.err, "info", "meshes/generated/degenerate.obj", "--json", NULL);
 	g_assert_cmpint(r.rc, ==, 1);
-	umb_assert_abs(json_num(r.out, "degenerate"), 2, 0, "degenerate");
-	umb_assert_abs(json_num(r.out, "duplicate"), 1, 0, "duplicate");
-	umb_assert_abs(json_num(r.out, "first_degenerate"), 12, 0, "first degenerate");
+	umb_assert_abs(umb_test_json_num(r.out, "degenerate"), 2, 0, "degenerate");
+	umb_assert_abs(umb_test_json_num(r.out, "duplicate"), 1, 0, "duplicate");
+	umb_assert_abs(umb_test_json_num(r.out, "first_degenerate"), 12, 0, "first degenerate");
 	has(r.err, "2 degenerate");
 	run_free(&r);
 
@@ -110,7 +99,7 @@ static void test_problems(void)
 	g_assert_true(g_file_set_contents(ini, "[bus_mli]\nspecular = 0.1\n[*_*]\ndiffuse = 0.2\n", -1, NULL));
 	r.rc = umb_test_run(&r.out, &r.err, "info", "meshes/generated/sat.obj", "--json", "--materials", ini, NULL);
 	g_assert_cmpint(r.rc, ==, 1);
-	umb_assert_abs(json_num(r.out, "unmatched_facets"), 2, 0, "unmatched");
+	umb_assert_abs(umb_test_json_num(r.out, "unmatched_facets"), 2, 0, "unmatched");
 	has(r.out, "\"unmatched_materials\": [\n    \"radiator\"\n  ]");
 	run_free(&r);
 	g_unlink(ini);
@@ -211,10 +200,10 @@ static void test_nasa42(void)
 		r.rc = umb_test_run(&r.out, &r.err, "info", models[i].mesh, "--json", "--materials",
 				    models[i].ini, NULL);
 		g_assert_cmpint(r.rc, <=, 1);
-		umb_assert_abs(json_num(r.out, "triangles_read"), models[i].triangles, 0, models[i].mesh);
-		umb_assert_abs(json_num(r.out, "facets") + json_num(r.out, "degenerate") +
-			       json_num(r.out, "duplicate"), models[i].triangles, 0, models[i].mesh);
-		umb_assert_abs(json_num(r.out, "unmatched_facets"), 0, 0, "unmatched");
+		umb_assert_abs(umb_test_json_num(r.out, "triangles_read"), models[i].triangles, 0, models[i].mesh);
+		umb_assert_abs(umb_test_json_num(r.out, "facets") + umb_test_json_num(r.out, "degenerate") +
+			       umb_test_json_num(r.out, "duplicate"), models[i].triangles, 0, models[i].mesh);
+		umb_assert_abs(umb_test_json_num(r.out, "unmatched_facets"), 0, 0, "unmatched");
 		run_free(&r);
 	}
 }
@@ -251,8 +240,8 @@ static void test_non_ascii(void)
 		g_setenv("LC_ALL", locales[i], TRUE);
 		r.rc = umb_test_run(&r.out, &r.err, "info", mesh, "--json", "--materials", mat, NULL);
 		g_assert_cmpint(r.rc, ==, 0);
-		umb_assert_rel(json_num(r.out, "area_m2"), 16.24, 1e-7, "area");
-		umb_assert_abs(json_num(r.out, "unmatched_facets"), 0, 0, "unmatched");
+		umb_assert_rel(umb_test_json_num(r.out, "area_m2"), 16.24, 1e-7, "area");
+		umb_assert_abs(umb_test_json_num(r.out, "unmatched_facets"), 0, 0, "unmatched");
 		has(r.out, "\"area_m2\": 16.2");
 		run_free(&r);
 

@@ -22,6 +22,7 @@
 #include "umbra/igrf.h"
 #include "umbra/table.h"
 #include "testutil.h"
+#include "test_csv.h"
 
 static char *moved; /* the installed prefix after the move */
 static char *work;  /* the folder the installed programs run in */
@@ -52,16 +53,6 @@ static int run_in(char **out, char **errs, const char *const *argv)
 static char *inst(const char *rel)
 {
 	return g_build_filename(moved, rel, NULL);
-}
-
-static double json_key(const char *json, const char *key)
-{
-	char *k = g_strdup_printf("\"%s\":", key);
-	const char *p = strstr(json, k);
-	g_free(k);
-	if (!p)
-		g_error("no key %s in %s", key, json);
-	return g_ascii_strtod(strchr(p, ':') + 1, NULL);
 }
 
 /* The libdir below the prefix: lib/<triplet> as meson chose it. */
@@ -168,7 +159,7 @@ static void test_env(void)
 	char *coef = umb_test_src_path("data/magnetic/igrf14coeffs.txt");
 	g_assert_cmpint(umb_igrf_load(coef, &m, &err), ==, UMB_OK);
 	g_assert_cmpint(umb_igrf_geodetic(m, 2024.5, 45 * M_PI / 180, 7 * M_PI / 180, 500e3, 0, &f, &err), ==, UMB_OK);
-	umb_assert_abs(json_key(o, "total_nT"), f.total_nT, 0, "installed env igrf = library");
+	umb_assert_abs(umb_test_json_num(o, "total_nT"), f.total_nT, 0, "installed env igrf = library");
 	umb_igrf_free(m);
 	g_free(coef);
 	g_free(o);
@@ -186,7 +177,7 @@ static void test_env(void)
 	char *map = g_build_filename("share", "umbra", "data", "albedo", NULL);
 	g_assert_nonnull(strstr(o, map)); /* the installed grid */
 	g_assert_nonnull(strstr(o, "elsewhere"));
-	g_assert_cmpfloat(json_key(o, "map_global_mean"), >, 0.2);
+	g_assert_cmpfloat(umb_test_json_num(o, "map_global_mean"), >, 0.2);
 	g_free(map);
 	g_free(o);
 	g_free(umbra);

@@ -10,6 +10,7 @@
  *  - bad input: exit 2 naming the option/file:line/key, nothing on stdout or
  *    no output file. */
 #include "testutil.h"
+#include "test_csv.h"
 
 #include <string.h>
 #include <glib/gstdio.h>
@@ -20,17 +21,6 @@
 #include "umbra/time.h"
 
 static char *tmpdir;
-
-static double key(const char *json, const char *k)
-{
-	char *pat = g_strdup_printf("\"%s\":", k);
-	const char *p = strstr(json, pat);
-	if (!p)
-		g_error("key %s missing in %s", k, json);
-	double v = g_ascii_strtod(p + strlen(pat), NULL);
-	g_free(pat);
-	return v;
-}
 
 #define IDX100 "--f107", "100", "--f107b", "100", "--s10", "100", "--s10b", "100", "--m10", "100", \
 	"--m10b", "100", "--y10", "100", "--y10b", "100"
@@ -61,15 +51,15 @@ static void test_explicit(void)
 			      IDX100, "--dtc", "85", "--json", NULL);
 	g_assert_cmpint(rc, ==, 0);
 	struct umb_jb2008_indices ix = { 100, 100, 100, 100, 100, 100, 100, 100, 85 };
-	umb_assert_rel(key(out, "rho_kg_m3"), lib_rho("2023-01-01T10:00:00", 0, 0, 500, &ix), 1e-14,
+	umb_assert_rel(umb_test_json_num(out, "rho_kg_m3"), lib_rho("2023-01-01T10:00:00", 0, 0, 500, &ix), 1e-14,
 		       "env jb2008 = library");
 	/* SatelliteToolboxAtmosphericModels.jl's port (it agrees with SET's Fortran to
 	 * 0.5 % in rho and 0.6 K in T, its authors say; its own Sun and frames):
 	 * 3.52089e-13 kg/m^3, T 923.19 K, T_inf 924.79 K.  Measured 6.1e-4, 0.10 K, 0.23 K. */
-	double rho = key(out, "rho_kg_m3");
+	double rho = umb_test_json_num(out, "rho_kg_m3");
 	umb_assert_rel(rho, 3.52089e-13, 5e-3, "JB2008 500 km vs SatelliteToolbox port");
-	umb_assert_abs(key(out, "t_K"), 923.19, 0.6, "JB2008 T vs SatelliteToolbox port");
-	umb_assert_abs(key(out, "t_exo_K"), 924.79, 0.6, "JB2008 T_inf vs SatelliteToolbox port");
+	umb_assert_abs(umb_test_json_num(out, "t_K"), 923.19, 0.6, "JB2008 T vs SatelliteToolbox port");
+	umb_assert_abs(umb_test_json_num(out, "t_exo_K"), 924.79, 0.6, "JB2008 T_inf vs SatelliteToolbox port");
 	g_test_message("VALIDATION|JB2008 (umbra env jb2008), end to end|SatelliteToolbox.jl port, 500 km, indices 100, dTc 85 (port: 0.5 %% of SET's code)|1|%.2e|5e-03|rel",
 		       fabs(rho / 3.52089e-13 - 1));
 	g_free(out);
@@ -120,18 +110,18 @@ static void test_own_files(void)
 	int rc = umb_test_run(&out, &err, "env", "jb2008", "--utc", "2024-03-05T06:30:00", "--geodetic", "10,20,400",
 			      "--solfsmy", sol, "--dtcfile", dtc, NULL);
 	g_assert_cmpint(rc, ==, 0);
-	umb_assert_abs(key(out, "f107_sfu"), 74, 0, "F10 of day - 1");
-	umb_assert_abs(key(out, "f107b_sfu"), 84, 0, "F81c of day - 1");
-	umb_assert_abs(key(out, "s10_sfu"), 94, 0, "S10 of day - 1");
-	umb_assert_abs(key(out, "s10b_sfu"), 104, 0, "S81c of day - 1");
-	umb_assert_abs(key(out, "m10_sfu"), 113, 0, "M10 of day - 2");
-	umb_assert_abs(key(out, "m10b_sfu"), 123, 0, "M81c of day - 2");
-	umb_assert_abs(key(out, "y10_sfu"), 130, 0, "Y10 of day - 5");
-	umb_assert_abs(key(out, "y10b_sfu"), 140, 0, "Y81c of day - 5");
-	umb_assert_abs(key(out, "dtc_K"), 30 * 65 + 6.5 - 1800, 1e-9, "dTc at 06:30");
+	umb_assert_abs(umb_test_json_num(out, "f107_sfu"), 74, 0, "F10 of day - 1");
+	umb_assert_abs(umb_test_json_num(out, "f107b_sfu"), 84, 0, "F81c of day - 1");
+	umb_assert_abs(umb_test_json_num(out, "s10_sfu"), 94, 0, "S10 of day - 1");
+	umb_assert_abs(umb_test_json_num(out, "s10b_sfu"), 104, 0, "S81c of day - 1");
+	umb_assert_abs(umb_test_json_num(out, "m10_sfu"), 113, 0, "M10 of day - 2");
+	umb_assert_abs(umb_test_json_num(out, "m10b_sfu"), 123, 0, "M81c of day - 2");
+	umb_assert_abs(umb_test_json_num(out, "y10_sfu"), 130, 0, "Y10 of day - 5");
+	umb_assert_abs(umb_test_json_num(out, "y10b_sfu"), 140, 0, "Y81c of day - 5");
+	umb_assert_abs(umb_test_json_num(out, "dtc_K"), 30 * 65 + 6.5 - 1800, 1e-9, "dTc at 06:30");
 	struct umb_jb2008_indices ix = { 74, 84, 94, 104, 113, 123, 130, 140, 156.5 };
 	/* 1e-12: the reader's interpolated dTc may differ from 156.5 in the last bits */
-	umb_assert_rel(key(out, "rho_kg_m3"), lib_rho("2024-03-05T06:30:00", 10, 20, 400, &ix), 1e-12,
+	umb_assert_rel(umb_test_json_num(out, "rho_kg_m3"), lib_rho("2024-03-05T06:30:00", 10, 20, 400, &ix), 1e-12,
 		       "env jb2008 with files = library");
 	g_free(out);
 	g_free(err);
@@ -139,8 +129,8 @@ static void test_own_files(void)
 	rc = umb_test_run(&out, &err, "env", "jb2008", "--utc", "2024-03-05T06:30:00", "--geodetic", "10,20,400",
 			  "--solfsmy", sol, "--dtcfile", dtc, "--dtc", "0", "--s10", "100", NULL);
 	g_assert_cmpint(rc, ==, 0);
-	umb_assert_abs(key(out, "dtc_K"), 0, 0, "--dtc overrides");
-	umb_assert_abs(key(out, "s10_sfu"), 100, 0, "--s10 overrides");
+	umb_assert_abs(umb_test_json_num(out, "dtc_K"), 0, 0, "--dtc overrides");
+	umb_assert_abs(umb_test_json_num(out, "s10_sfu"), 100, 0, "--s10 overrides");
 	g_free(out);
 	g_free(err);
 	/* outside the span: day 61 needs day 60 - 5 for Y10 */
@@ -283,7 +273,7 @@ static void test_sim(void)
 			      "--f107", "150", "--f107b", "140", "--s10", "145", "--s10b", "138", "--m10", "150",
 			      "--m10b", "141", "--y10", "160", "--y10b", "139", "--dtc", "40", NULL);
 	g_assert_cmpint(rc, ==, 0);
-	umb_assert_rel(g_array_index(jb, double, 4), key(out, "rho_kg_m3"), 1e-9, "sim density = env jb2008 at t = 0");
+	umb_assert_rel(g_array_index(jb, double, 4), umb_test_json_num(out, "rho_kg_m3"), 1e-9, "sim density = env jb2008 at t = 0");
 	g_free(out);
 	g_free(err);
 	g_free(geo);
