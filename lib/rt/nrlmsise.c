@@ -576,7 +576,6 @@ static double globe_low(const struct msis_ws *w, int set)
 {
 	const double *sw = w->m->sw, *swc = w->m->swc, *p = set_coeffs(set);
 	const double (*ph)[2] = (const double (*)[2])w->m->phase_cs[set];
-	const struct umb_nrlmsise_input *in = w->in;
 	const double (*plg)[9] = (const double (*)[9])w->plg;
 	double t[14] = { 0 };
 	double dfa = w->dfa;
