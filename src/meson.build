@@ -34,6 +34,7 @@ tool_common_sources = files(
   'env_tsyganenko.c',
   'scenario.c',
   'sim_build.c',
+  'sim_build_env.c',
   'sim_multibody.c',
   'sim_output.c',
   'sim_hil.c',

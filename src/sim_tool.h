@@ -100,6 +100,11 @@ struct sim_run {
 	struct sim_mb *mbs[16];    /* per spacecraft: its bodies (src/sim_multibody.c), NULL: rigid */
 };
 
+/* sim_build_env.c: the scenario's environment providers into run (part of
+ * sim_build); sim_default_data_path: data/<rel> of the installed data. */
+enum umb_status sim_build_env(const struct scenario *sc, struct sim_run *run, struct umb_err *err);
+char *sim_default_data_path(const char *rel);
+
 /* Build the simulation from a validated scenario; controller_path (may be
  * NULL) overrides [controller] path.  Warnings (provenance mismatch) go to
  * stderr.  Returns UMB_OK or an error naming the scenario group and key. */
