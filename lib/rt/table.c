@@ -108,17 +108,12 @@ static enum umb_status grid_make(const char *text, enum umb_table_axis_id axis,
 	return UMB_OK;
 }
 
-enum umb_status umb_table_grid_parse(const char *text, enum umb_table_axis_id axis,
-				     double **out_rad, size_t *n_out, struct umb_err *err)
+/* "START:STEP:END" or "VALUE" into v[0..*nv-1] (blanks allowed before each
+ * number); -1 on anything else (two numbers included). */
+static int parse_triplet(const char *text, double v[3], size_t *nv)
 {
-	const char *what = axis == UMB_TABLE_AXIS_AZ ? "azimuth" : "elevation";
-	double v[3];
-	size_t nv = 0;
-	const char *p;
-
-	if (!text || !out_rad || !n_out)
-		return umb_err_set(err, UMB_ERR_INVALID, "%s grid: missing argument", what);
-	p = text;
+	const char *p = text;
+	*nv = 0;
 	for (;;) {
 		const char *colon = strchr(p, ':');
 		size_t len = colon ? (size_t)(colon - p) : strlen(p);
@@ -126,16 +121,26 @@ enum umb_status umb_table_grid_parse(const char *text, enum umb_table_axis_id ax
 			p++;
 			len--;
 		}
-		if (nv == 3 || parse_number(p, len, &v[nv]) != 0)
-			return umb_err_set(err, UMB_ERR_PARSE,
-					   "%s grid '%s': expected START:STEP:END in degrees (or one number)",
-					   what, text);
-		nv++;
+		if (*nv == 3 || parse_number(p, len, &v[*nv]) != 0)
+			return -1;
+		(*nv)++;
 		if (!colon)
 			break;
 		p = colon + 1;
 	}
-	if (nv == 2)
+	return *nv == 2 ? -1 : 0;
+}
+
+enum umb_status umb_table_grid_parse(const char *text, enum umb_table_axis_id axis,
+				     double **out_rad, size_t *n_out, struct umb_err *err)
+{
+	const char *what = axis == UMB_TABLE_AXIS_AZ ? "azimuth" : "elevation";
+	double v[3];
+	size_t nv = 0;
+
+	if (!text || !out_rad || !n_out)
+		return umb_err_set(err, UMB_ERR_INVALID, "%s grid: missing argument", what);
+	if (parse_triplet(text, v, &nv))
 		return umb_err_set(err, UMB_ERR_PARSE,
 				   "%s grid '%s': expected START:STEP:END in degrees (or one number)",
 				   what, text);
@@ -152,28 +157,11 @@ enum umb_status umb_table_range_parse(const char *text, const char *what, double
 {
 	double v[3];
 	size_t nv = 0;
-	const char *p;
 	const char *w = what ? what : "range";
 
 	if (!text || !out || !n_out)
 		return umb_err_set(err, UMB_ERR_INVALID, "%s: missing argument", w);
-	p = text;
-	for (;;) {
-		const char *colon = strchr(p, ':');
-		size_t len = colon ? (size_t)(colon - p) : strlen(p);
-		while (len && (*p == ' ' || *p == '\t')) {
-			p++;
-			len--;
-		}
-		if (nv == 3 || parse_number(p, len, &v[nv]) != 0)
-			return umb_err_set(err, UMB_ERR_PARSE,
-					   "%s '%s': expected START:STEP:END (or one number)", w, text);
-		nv++;
-		if (!colon)
-			break;
-		p = colon + 1;
-	}
-	if (nv == 2)
+	if (parse_triplet(text, v, &nv))
 		return umb_err_set(err, UMB_ERR_PARSE, "%s '%s': expected START:STEP:END (or one number)",
 				   w, text);
 	double start = v[0], step = nv == 3 ? v[1] : 1.0, end = nv == 3 ? v[2] : v[0];
