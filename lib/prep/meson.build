@@ -8,6 +8,7 @@ prep_sources = files(
   'orient.c',
   'tablegen.c',
   'tablegen_adaptive.c',
+  'tablegen_check.c',
   'joint.c',
   'mesh_load.c',
   'mesh_prescan.c',

@@ -50,4 +50,13 @@ uint64_t *umb_adapt_slot(struct umb_adapt *a, size_t d);
 void umb_adapt_prior(const struct umb_adapt *a, size_t d, double guard_rel,
 		     struct umb_illum_prior *pr);
 
+/* Shared by tablegen.c and tablegen_check.c. */
+struct umb_tablegen_options;
+/* UMB_ERR_INVALID naming the option when o cannot make a table. */
+enum umb_status umb_tablegen_check_opts(const struct umb_tablegen_options *o, struct umb_err *err);
+/* Non-zero when the extra axes of t are those of o. */
+int umb_tablegen_axes_match(const struct umb_tablegen_options *o, const struct umb_table *t);
+/* Worker threads for n_items work items: want, or the online CPUs when 0; 1..256. */
+unsigned umb_tablegen_n_threads(unsigned want, size_t n_items);
+
 #endif
