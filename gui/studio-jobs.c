@@ -43,7 +43,8 @@ void studio_tablegen_request_clear(struct studio_tablegen_request *req)
 	g_free(req->out_path);
 	g_free(req->az_spec);
 	g_free(req->el_spec);
-	req->out_path = req->az_spec = req->el_spec = NULL;
+	g_free(req->speed_spec);
+	req->out_path = req->az_spec = req->el_spec = req->speed_spec = NULL;
 }
 
 /* Check a range spec now (so a bad one is reported before the job starts). */
@@ -61,6 +62,37 @@ static gboolean check_range(const char *spec, enum umb_table_axis_id axis, GErro
 	return TRUE;
 }
 
+/* Check a speed-ratio spec now: one ratio or START:STEP:END nodes, > 0. */
+static gboolean check_speed(const char *spec, GError **err)
+{
+	double *v = NULL;
+	size_t n = 0;
+	int range = 0;
+	struct umb_err e = { 0 };
+	if (umb_table_range_parse(spec, "speed ratio", 0.0, 0, &v, &n, &range, &e)) {
+		g_set_error(err, G_OPTION_ERROR, G_OPTION_ERROR_BAD_VALUE, "%s", e.msg);
+		return FALSE;
+	}
+	free(v);
+	return TRUE;
+}
+
+/* The options that apply to one kind or shadow mode only, checked together
+ * (the dialog greys them out; a script gets the error). */
+static gboolean check_combination(const struct studio_tablegen_request *req, GError **err)
+{
+	const char *why = NULL;
+	if (req->band_ir && req->kind != UMB_TABLEGEN_SRP)
+		why = "band=ir applies to kind=srp (the infrared pressure table)";
+	else if (req->speed_spec && req->kind != UMB_TABLEGEN_DRAG)
+		why = "speed_ratio applies to kind=drag";
+	else if (req->adaptive_tol > 0 && req->shadows != UMB_SHADOWS_SAMPLED)
+		why = "adaptive applies to shadows=sampled, not exact";
+	if (why)
+		g_set_error(err, G_OPTION_ERROR, G_OPTION_ERROR_BAD_VALUE, "%s", why);
+	return !why;
+}
+
 /* The dialog's default output: MESH-KIND.utab beside the mesh (.utab as the
  * command line's, docs/table-format.md). */
 static char *default_table_name(const char *stem, const char *kind)
@@ -74,12 +106,22 @@ static void on_kind_changed(GtkComboBox *kind, gpointer user)
 {
 	GtkEntry *out = user;
 	GtkWidget *bounces = g_object_get_data(G_OBJECT(kind), "umbra-bounces");
+	GtkWidget *band = g_object_get_data(G_OBJECT(kind), "umbra-band");
+	GtkWidget *speed = g_object_get_data(G_OBJECT(kind), "umbra-speed");
 	int srp = !g_strcmp0(gtk_combo_box_get_active_id(kind), "srp");
+	int drag = !g_strcmp0(gtk_combo_box_get_active_id(kind), "drag");
 	if (bounces) { /* reflections apply to srp tables only */
 		if (!srp)
 			gtk_spin_button_set_value(GTK_SPIN_BUTTON(bounces), 0);
 		gtk_widget_set_sensitive(bounces, srp);
 	}
+	if (band) { /* the infrared band is an srp table of the infrared properties */
+		if (!srp)
+			gtk_combo_box_set_active_id(GTK_COMBO_BOX(band), "solar");
+		gtk_widget_set_sensitive(band, srp);
+	}
+	if (speed) /* the molecular speed ratio belongs to drag */
+		gtk_widget_set_sensitive(speed, drag);
 	const char *stem = g_object_get_data(G_OBJECT(out), "umbra-stem"), *now = gtk_entry_get_text(out);
 	static const char *const kinds[] = { "srp", "drag", "area" };
 	for (size_t i = 0; i < G_N_ELEMENTS(kinds); i++) {
@@ -95,8 +137,18 @@ static void on_kind_changed(GtkComboBox *kind, gpointer user)
 	}
 }
 
+/* Adaptive sampling applies to sampled shadows only. */
+static void on_shadows_changed(GtkComboBox *shadows, gpointer user)
+{
+	GtkWidget *adaptive = user;
+	int sampled = !g_strcmp0(gtk_combo_box_get_active_id(shadows), "sampled");
+	if (!sampled)
+		gtk_spin_button_set_value(GTK_SPIN_BUTTON(adaptive), 0);
+	gtk_widget_set_sensitive(adaptive, sampled);
+}
+
 /* "kind=srp,step=5,az=-90:10:90,el=0:10:60,spacing=0.01,bounces=0,ref=x;y;z,threads=2,
- *  shadows=sampled|exact,out=PATH"
+ *  shadows=sampled|exact,band=solar|ir,speed_ratio=S|START:STEP:END,adaptive=TOL,out=PATH"
  * (out last: it may hold commas; az/el default to the full sphere at step) */
 gboolean studio_tablegen_request_parse(const char *text, struct studio_tablegen_request *req,
 				       GError **err)
@@ -157,6 +209,22 @@ gboolean studio_tablegen_request_parse(const char *text, struct studio_tablegen_
 		} else if (!strcmp(k, "ref")) {
 			ok = studio_parse_numbers(v, ';', req->ref_m, 3);
 			req->ref_default = 0;
+		} else if (!strcmp(k, "band")) {
+			ok = !strcmp(v, "solar") || !strcmp(v, "ir");
+			req->band_ir = ok && !strcmp(v, "ir");
+			if (!ok)
+				g_set_error(err, G_OPTION_ERROR, G_OPTION_ERROR_BAD_VALUE, "band '%s': solar or ir", v);
+		} else if (!strcmp(k, "speed_ratio")) {
+			/* START:STEP:END holds no comma, so the key list still splits */
+			ok = check_speed(v, err);
+			g_free(req->speed_spec);
+			req->speed_spec = ok ? g_strdup(v) : NULL;
+		} else if (!strcmp(k, "adaptive")) {
+			req->adaptive_tol = g_ascii_strtod(v, &end);
+			ok = end != v && !*end && req->adaptive_tol >= 0 && req->adaptive_tol <= 1;
+			if (!ok)
+				g_set_error(err, G_OPTION_ERROR, G_OPTION_ERROR_BAD_VALUE,
+					    "adaptive '%s': a tolerance in (0, 1] (0: off)", v);
 		} else {
 			g_set_error(err, G_OPTION_ERROR, G_OPTION_ERROR_BAD_VALUE, "unknown key '%s'", k);
 			ok = FALSE;
@@ -166,6 +234,8 @@ gboolean studio_tablegen_request_parse(const char *text, struct studio_tablegen_
 			g_set_error(err, G_OPTION_ERROR, G_OPTION_ERROR_BAD_VALUE, "bad value '%s' for %s", v, k);
 	}
 	g_strfreev(kv);
+	if (ok)
+		ok = check_combination(req, err);
 	if (ok && out)
 		req->out_path = g_strdup(out + 4);
 	if (ok && (!req->out_path || !*req->out_path)) {
@@ -199,8 +269,9 @@ static void worker(GTask *task, gpointer source, gpointer data, GCancellable *ca
 	struct job_data *j = data;
 	struct umb_scene *scene = NULL;
 	struct umb_tablegen_options o;
-	double *az = NULL, *el = NULL;
-	size_t naz = 0, nel = 0, nch;
+	double *az = NULL, *el = NULL, *speeds = NULL;
+	size_t naz = 0, nel = 0, nch, n_speeds = 0;
+	int speed_range = 0;
 	const struct umb_table_channel *ch;
 	struct umb_table *t = NULL;
 	gint64 t0 = g_get_monotonic_time();
@@ -210,19 +281,37 @@ static void worker(GTask *task, gpointer source, gpointer data, GCancellable *ca
 	o.bounces = j->req.bounces;
 	o.threads = j->req.threads;
 	o.shadows = j->req.shadows;
+	o.adaptive_tol = j->req.adaptive_tol;
 	o.progress = on_progress;
 	o.progress_user = j;
 	if (j->req.ref_default)
 		umb_tablegen_default_ref(j->mesh, o.r_ref_m);
 	else
 		memcpy(o.r_ref_m, j->req.ref_m, sizeof o.r_ref_m);
+	if (j->req.band_ir) /* Kirchhoff: the infrared optical properties, as umbra tables --band ir */
+		for (size_t k = 0; k < j->mesh->n_facets; k++)
+			umb_surface_ir(&j->surf[k], &j->surf[k]);
+	if (j->req.speed_spec) {
+		if ((j->st = umb_table_range_parse(j->req.speed_spec, "speed ratio", 0.0, 0, &speeds, &n_speeds,
+						   &speed_range, &j->err)))
+			goto out;
+		if (speed_range) {
+			o.speed_ratios = speeds;
+			o.n_speed_ratios = n_speeds;
+		} else {
+			o.speed_ratio = speeds[0];
+		}
+	}
 	umb_tablegen_channels(o.kind, &ch, &nch);
 	if ((j->st = umb_scene_new(j->mesh, &scene, &j->err)) ||
 	    (j->st = j->req.az_spec ? umb_table_grid_parse(j->req.az_spec, UMB_TABLE_AXIS_AZ, &az, &naz, &j->err)
 				    : umb_table_grid_full(UMB_TABLE_AXIS_AZ, j->req.step_deg, &az, &naz, &j->err)) ||
 	    (j->st = j->req.el_spec ? umb_table_grid_parse(j->req.el_spec, UMB_TABLE_AXIS_EL, &el, &nel, &j->err)
 				    : umb_table_grid_full(UMB_TABLE_AXIS_EL, j->req.step_deg, &el, &nel, &j->err)) ||
-	    (j->st = umb_table_new(umb_tablegen_kind_str(o.kind), az, naz, el, nel, ch, nch, &t, &j->err)))
+	    (j->st = umb_table_new(umb_tablegen_kind_str(o.kind), az, naz, el, nel, ch, nch, &t, &j->err)) ||
+	    (j->st = umb_tablegen_add_axes(&o, t, &j->err)) ||
+	    /* the key umbra sim checks for an infrared table (src/tables_tool.h TABLES_PROV_BAND) */
+	    (j->req.band_ir && (j->st = umb_table_set_prov(t, "tables.band", "ir", &j->err))))
 		goto out;
 	char *sha = hex(j->mesh->sha256, 32);
 	char *base = g_path_get_basename(j->mesh_path);
@@ -252,6 +341,7 @@ out:
 	umb_table_free(t);
 	free(az);
 	free(el);
+	free(speeds);
 	umb_scene_free(scene);
 	g_task_return_boolean(task, j->st == UMB_OK);
 }
@@ -304,8 +394,14 @@ static void on_done(GObject *src, GAsyncResult *res, gpointer user)
 	g_free(w->job_message);
 	if (j->st == UMB_OK) {
 		w->job_status = g_strdup("done");
-		w->job_message = studio_strdup_printf("%s: %zu directions, %zu rays in %.1f s", j->req.out_path,
-						 j->stats.directions, j->stats.rays, j->secs);
+		if (j->table->n_x)
+			w->job_message = studio_strdup_printf("%s: %zu directions x %zu %s nodes, %zu rays in %.1f s; "
+							 "the force map shows the first node (%g)", j->req.out_path,
+							 j->stats.directions, j->table->x[0].n, j->table->x[0].name,
+							 j->stats.rays, j->secs, j->table->x[0].nodes[0]);
+		else
+			w->job_message = studio_strdup_printf("%s: %zu directions, %zu rays in %.1f s", j->req.out_path,
+							 j->stats.directions, j->stats.rays, j->secs);
 		umb_table_free(w->table);
 		w->table = j->table;
 		j->table = NULL;
@@ -355,6 +451,7 @@ void studio_jobs_start(StudioWindow *w, const struct studio_tablegen_request *re
 	j->req.out_path = g_strdup(req->out_path);
 	j->req.az_spec = g_strdup(req->az_spec);
 	j->req.el_spec = g_strdup(req->el_spec);
+	j->req.speed_spec = g_strdup(req->speed_spec);
 	j->mesh_path = g_strdup(w->doc->path);
 	j->materials_path = g_strdup(w->doc->materials_path);
 	j->w = w;
@@ -448,13 +545,42 @@ void studio_jobs_dialog(StudioWindow *w)
 				  "Exact: lit polygons by clipping (no spacing, ~5x slower)");
 	gtk_combo_box_set_active_id(GTK_COMBO_BOX(shadows), umb_illum_shadows_str(w->doc->shadows));
 	gtk_grid_attach(GTK_GRID(grid), shadows, 1, row++, 2, 1);
+	LABEL("Adaptive tolerance");
+	GtkWidget *adaptive = gtk_spin_button_new_with_range(0, 1, 0.05);
+	gtk_spin_button_set_digits(GTK_SPIN_BUTTON(adaptive), 2);
+	gtk_widget_set_tooltip_text(adaptive, "Sampled shadows: sample a coarse direction grid in full and "
+				    "trace only where its corners disagree (umbra tables --adaptive TOL)");
+	gtk_grid_attach(GTK_GRID(grid), adaptive, 1, row, 1, 1);
+	gtk_grid_attach(GTK_GRID(grid), gtk_label_new("0: off; e.g. 0.5, sampled shadows only"), 2, row++, 1, 1);
+	g_signal_connect(shadows, "changed", G_CALLBACK(on_shadows_changed), adaptive);
+	on_shadows_changed(GTK_COMBO_BOX(shadows), adaptive);
 	LABEL("Specular bounces (srp)");
 	GtkWidget *bounces = gtk_spin_button_new_with_range(0, UMB_TABLEGEN_MAX_BOUNCES, 1);
 	gtk_grid_attach(GTK_GRID(grid), bounces, 1, row++, 1, 1);
 	g_object_set_data(G_OBJECT(kind), "umbra-bounces", bounces);
+	LABEL("Band (srp)");
+	GtkWidget *band = gtk_combo_box_text_new();
+	gtk_combo_box_text_append(GTK_COMBO_BOX_TEXT(band), "solar", "Solar: the materials' solar properties");
+	gtk_combo_box_text_append(GTK_COMBO_BOX_TEXT(band), "ir",
+				  "Infrared: absorptivity = emissivity, for Earth-infrared pressure (ir_table)");
+	gtk_combo_box_set_active_id(GTK_COMBO_BOX(band), "solar");
+	gtk_grid_attach(GTK_GRID(grid), band, 1, row++, 2, 1);
+	g_object_set_data(G_OBJECT(kind), "umbra-band", band);
+	LABEL("Speed ratio (drag)");
+	GtkWidget *speed = gtk_entry_new();
+	gtk_entry_set_placeholder_text(GTK_ENTRY(speed), "default 7.5");
+	gtk_widget_set_tooltip_text(speed, "Molecular speed ratio s = V / sqrt(2 k T / m): one value, or "
+				    "START:STEP:END for a speed_ratio axis that umbra sim interpolates");
+	gtk_widget_set_sensitive(speed, FALSE);
+	gtk_grid_attach(GTK_GRID(grid), speed, 1, row, 1, 1);
+	gtk_grid_attach(GTK_GRID(grid), gtk_label_new("S, or START:STEP:END, e.g. 4:2:12"), 2, row++, 1, 1);
+	g_object_set_data(G_OBJECT(kind), "umbra-speed", speed);
 	LABEL("Reference point (m)");
 	double ref[3];
 	int cov = umb_tablegen_default_ref(w->doc->mesh, ref);
+	for (int i = 0; i < 3; i++) /* show the centre of volume's rounding residue (~1e-16 m) as 0 */
+		if (fabs(ref[i]) < 1e-12 * umb_mesh_size(w->doc->mesh))
+			ref[i] = 0;
 	GtkWidget *refe = gtk_entry_new();
 	char buf[128];
 	studio_snprintf(buf, sizeof buf, "%.6g, %.6g, %.6g", ref[0], ref[1], ref[2]);
@@ -488,10 +614,16 @@ void studio_jobs_dialog(StudioWindow *w)
 	while (gtk_dialog_run(GTK_DIALOG(dlg)) == GTK_RESPONSE_OK) {
 		struct studio_tablegen_request req = { 0 };
 		const char *spec[2] = { gtk_entry_get_text(GTK_ENTRY(aze)), gtk_entry_get_text(GTK_ENTRY(ele)) };
+		const char *speed_text = gtk_entry_get_text(GTK_ENTRY(speed));
 		GError *ge = NULL;
 		for (int i = 0; i < 2 && !ge; i++)
 			if (*spec[i] && !check_range(spec[i], i ? UMB_TABLE_AXIS_EL : UMB_TABLE_AXIS_AZ, &ge))
 				break;
+		if (!ge && gtk_widget_get_sensitive(speed) && *speed_text)
+			check_speed(speed_text, &ge);
+		if (!ge && !studio_parse_numbers(gtk_entry_get_text(GTK_ENTRY(refe)), ',', req.ref_m, 3))
+			g_set_error(&ge, G_OPTION_ERROR, G_OPTION_ERROR_BAD_VALUE,
+				    "Reference point '%s': expected X, Y, Z in metres", gtk_entry_get_text(GTK_ENTRY(refe)));
 		if (ge) { /* keep the dialog open with the parser's message */
 			char *m = g_markup_printf_escaped("<span foreground='#c01c28'>%s</span>", ge->message);
 			gtk_label_set_markup(GTK_LABEL(info), m);
@@ -507,16 +639,13 @@ void studio_jobs_dialog(StudioWindow *w)
 		req.bounces = gtk_spin_button_get_value_as_int(GTK_SPIN_BUTTON(bounces));
 		umb_illum_shadows_parse(gtk_combo_box_get_active_id(GTK_COMBO_BOX(shadows)), &req.shadows,
 					NULL);
+		req.adaptive_tol = gtk_spin_button_get_value(GTK_SPIN_BUTTON(adaptive));
+		req.band_ir = !g_strcmp0(gtk_combo_box_get_active_id(GTK_COMBO_BOX(band)), "ir");
+		req.speed_spec = req.kind == UMB_TABLEGEN_DRAG && *speed_text ? g_strdup(speed_text) : NULL;
 		req.ref_default = 0;
-		if (!studio_parse_numbers(gtk_entry_get_text(GTK_ENTRY(refe)), ',', req.ref_m, 3)) {
-			studio_window_error(w, GTK_MESSAGE_ERROR, "Reference point '%s': expected X, Y, Z in metres",
-					    gtk_entry_get_text(GTK_ENTRY(refe)));
-			studio_tablegen_request_clear(&req);
-		} else {
-			req.out_path = g_strdup(gtk_entry_get_text(GTK_ENTRY(out)));
-			studio_jobs_start(w, &req);
-			studio_tablegen_request_clear(&req);
-		}
+		req.out_path = g_strdup(gtk_entry_get_text(GTK_ENTRY(out)));
+		studio_jobs_start(w, &req);
+		studio_tablegen_request_clear(&req);
 		break;
 	}
 	gtk_widget_destroy(dlg);

@@ -219,18 +219,26 @@ void studio_plot_draw(const struct studio_plot *p, cairo_t *cr, double width, do
 	int div;
 	layout(p, width, height, &f);
 	value_range(p, &f.lo, &f.hi, &div);
-	char title[256], unit[40];
+	char title[320], unit[40], kind[96];
 	snprintf(unit, sizeof unit, "%s", ch->unit[0] ? ch->unit : "1");
+	/* a table with extra axes is drawn at their first nodes: say which */
+	if (t->n_x == 1)
+		studio_snprintf(kind, sizeof kind, "%s at %s %g", t->kind, t->x[0].name, t->x[0].nodes[0]);
+	else if (t->n_x == 2)
+		studio_snprintf(kind, sizeof kind, "%s at %s %g, %s %g", t->kind, t->x[0].name, t->x[0].nodes[0],
+				t->x[1].name, t->x[1].nodes[0]);
+	else
+		snprintf(kind, sizeof kind, "%s", t->kind);
 	if (p->kind == STUDIO_PLOT_MAP)
 		snprintf(title, sizeof title, "%s (%s) over the direction towards the source — %s table%s%s",
-			 ch->name, unit, t->kind, p->title ? ", " : "", p->title ? p->title : "");
+			 ch->name, unit, kind, p->title ? ", " : "", p->title ? p->title : "");
 	else if (p->kind == STUDIO_PLOT_ALONG_AZ)
 		studio_snprintf(title, sizeof title, "%s (%s) along azimuth at elevation %.1f deg — %s table%s%s",
-			 ch->name, unit, t->el[nearest(t->el, t->n_el, p->cut_deg / DEG)] * DEG, t->kind,
+			 ch->name, unit, t->el[nearest(t->el, t->n_el, p->cut_deg / DEG)] * DEG, kind,
 			 p->title ? ", " : "", p->title ? p->title : "");
 	else
 		studio_snprintf(title, sizeof title, "%s (%s) along elevation at azimuth %.1f deg — %s table%s%s",
-			 ch->name, unit, t->az[nearest(t->az, t->n_az, p->cut_deg / DEG)] * DEG, t->kind,
+			 ch->name, unit, t->az[nearest(t->az, t->n_az, p->cut_deg / DEG)] * DEG, kind,
 			 p->title ? ", " : "", p->title ? p->title : "");
 	cairo_set_font_size(cr, 14);
 	cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
@@ -385,7 +393,13 @@ int studio_plot_probe(const struct studio_plot *p, double width, double height, 
 		*el_deg = a;
 		*az_deg = t->az[nearest(t->az, t->n_az, p->cut_deg / DEG)] * DEG;
 	}
-	if (umb_table_interp_azel(t, *az_deg / DEG, *el_deg / DEG, UMB_INTERP_BILINEAR, vals))
+	/* a table with extra axes is shown at their first nodes (slice 0, as the map) */
+	double xs[UMB_TABLE_MAX_X] = { 0 }, azr = *az_deg / DEG, elr = *el_deg / DEG;
+	double u[3] = { cos(elr) * cos(azr), cos(elr) * sin(azr), sin(elr) };
+	for (size_t j = 0; j < t->n_x; j++)
+		xs[j] = t->x[j].nodes[0];
+	if (t->n_x ? umb_table_interp_x(t, u, xs, UMB_INTERP_BILINEAR, vals)
+		   : umb_table_interp_azel(t, azr, elr, UMB_INTERP_BILINEAR, vals))
 		return 0;
 	*value = vals[p->channel];
 	return 1;

@@ -46,6 +46,11 @@ struct studio_tablegen_request {
 	enum umb_illum_shadows shadows; /* sampled (default) or exact lit polygons */
 	char *out_path;         /* table file to write */
 	char *az_spec, *el_spec; /* "START:STEP:END" (deg, umb_table_grid_parse); NULL: full sphere at step_deg */
+	int band_ir;            /* srp: the materials' infrared properties (umbra tables --band ir) */
+	char *speed_spec;       /* drag: speed ratio "S" or nodes "START:STEP:END" (a speed_ratio
+				 * axis, umbra tables --speed-ratio); NULL: the library default */
+	double adaptive_tol;    /* sampled shadows: > 0 adaptive across directions (umbra tables
+				 * --adaptive TOL); 0: every direction sampled in full */
 };
 
 /* Job state shared with the worker thread (fields marked atomic). */

@@ -377,6 +377,91 @@ static void test_table_ranges(gconstpointer data)
 		g_free(*p);
 }
 
+/* The dialog's kind- and mode-specific options through generate-table-to:
+ * a drag table over speed_ratio=4:4:12 has that axis, and its slice at 8
+ * equals a one-ratio table at speed_ratio=8 value for value (same rays); an
+ * srp table with band=ir records tables.band = ir (what umbra sim checks for
+ * ir_table) and differs from the solar one; adaptive=0.5 is recorded; an
+ * option of another kind or mode is refused naming it, nothing written. */
+static void test_table_options(gconstpointer data)
+{
+	const struct studio_ctx *c = data;
+	SKIP_IF_NEEDED(c);
+	char *ts = studio_tmp_path(c, "drag-s.utab"), *t8 = studio_tmp_path(c, "drag-8.utab"),
+	     *tir = studio_tmp_path(c, "ir.utab"), *tsol = studio_tmp_path(c, "solar.utab"),
+	     *tad = studio_tmp_path(c, "adaptive.utab"), *tb = studio_tmp_path(c, "bad.utab"),
+	     *j = studio_tmp_path(c, "opt.json");
+	char *g[6] = {
+		g_strdup_printf("generate-table-to=kind=drag,step=30,spacing=0.05,threads=2,speed_ratio=4:4:12,out=%s", ts),
+		g_strdup_printf("generate-table-to=kind=drag,step=30,spacing=0.05,threads=2,speed_ratio=8,out=%s", t8),
+		g_strdup_printf("generate-table-to=kind=srp,step=30,spacing=0.05,threads=2,band=ir,out=%s", tir),
+		g_strdup_printf("generate-table-to=kind=srp,step=30,spacing=0.05,threads=2,band=solar,out=%s", tsol),
+		g_strdup_printf("generate-table-to=kind=srp,step=10,spacing=0.05,threads=2,adaptive=0.5,out=%s", tad),
+		g_strdup_printf("generate-table-to=kind=drag,step=30,band=ir,out=%s", tb),
+	};
+	char *g6 = g_strdup_printf("generate-table-to=kind=area,step=30,shadows=exact,adaptive=0.5,out=%s", tb);
+	char *g7 = g_strdup_printf("generate-table-to=kind=srp,step=30,speed_ratio=0:1:3,out=%s", tb);
+	const char *args[] = { "--open", "meshes/generated/sat.obj", "--action", g[0], "--action", "wait-table",
+			       "--action", g[1], "--action", "wait-table", "--action", g[2], "--action", "wait-table",
+			       "--action", g[3], "--action", "wait-table", "--action", g[4], "--action", "wait-table",
+			       "--action", g[5], "--action", g6, "--action", g7, "--state", j, NULL };
+	char *serr = NULL;
+	g_assert_cmpint(studio_run(c, args, NULL, &serr), ==, 1); /* the refused ones */
+	g_assert_nonnull(strstr(serr, "band=ir applies to kind=srp"));
+	g_assert_nonnull(strstr(serr, "adaptive applies to shadows=sampled"));
+	g_assert_nonnull(strstr(serr, "speed ratio"));
+	g_free(serr);
+	JsonNode *st = studio_state_load(j);
+	g_assert_cmpint(studio_state_int(st, "$.errors"), ==, 3);
+	assert_str_has(st, "$.table.status", "done");
+	json_node_unref(st);
+	g_assert_false(g_file_test(tb, G_FILE_TEST_EXISTS));
+	struct umb_table *a = NULL, *b = NULL;
+	struct umb_err err = { 0 };
+	if (umb_table_open(ts, 0, &a, &err) || umb_table_open(t8, 0, &b, &err))
+		g_error("%s", err.msg);
+	g_assert_cmpuint(a->n_x, ==, 1);
+	g_assert_cmpstr(a->x[0].name, ==, "speed_ratio");
+	g_assert_cmpuint(a->x[0].n, ==, 3);
+	g_assert_cmpfloat(a->x[0].nodes[1], ==, 8.0);
+	g_assert_cmpuint(b->n_x, ==, 0);
+	size_t nd = umb_table_n_dirs(a);
+	double worst = 0, peak = 0;
+	for (size_t d = 0; d < nd; d++)
+		for (size_t i = 0; i < a->n_channels; i++) {
+			double va = umb_table_values_x_const(a, 1, d)[i], vb = umb_table_values_const(b, d)[i];
+			worst = fmax(worst, fabs(va - vb));
+			peak = fmax(peak, fabs(vb));
+		}
+	g_test_message("speed-ratio slice 8 vs one-ratio table: max |diff| %.3g of peak %.3g", worst, peak);
+	g_assert_cmpfloat(peak, >, 0);
+	g_assert_cmpfloat(worst, ==, 0);
+	umb_table_free(a);
+	umb_table_free(b);
+	a = b = NULL;
+	if (umb_table_open(tir, 0, &a, &err) || umb_table_open(tsol, 0, &b, &err))
+		g_error("%s", err.msg);
+	g_assert_cmpstr(umb_table_get_prov(a, "tables.band"), ==, "ir");
+	g_assert_null(umb_table_get_prov(b, "tables.band"));
+	double diff = 0;
+	for (size_t d = 0; d < umb_table_n_dirs(a); d++)
+		for (size_t i = 0; i < a->n_channels; i++)
+			diff = fmax(diff, fabs(umb_table_values_const(a, d)[i] - umb_table_values_const(b, d)[i]));
+	g_test_message("infrared vs solar srp table: max |diff| %.3g", diff);
+	g_assert_cmpfloat(diff, >, 0);
+	umb_table_free(a);
+	umb_table_free(b);
+	a = NULL;
+	if (umb_table_open(tad, 0, &a, &err))
+		g_error("%s", err.msg);
+	g_assert_cmpstr(umb_table_get_prov(a, "tablegen.adaptive_tol"), ==, "0.5");
+	umb_table_free(a);
+	for (int i = 0; i < 6; i++)
+		g_free(g[i]);
+	for (char **p = (char *[]){ ts, t8, tir, tsol, tad, tb, j, g6, g7, NULL }; *p; p++)
+		g_free(*p);
+}
+
 /* Assign a new material to two facets, save mesh + materials, reload the
  * saved mesh: the facets carry it, the materials file has its group; undo
  * restores the old material. */
@@ -739,6 +824,7 @@ int main(int argc, char **argv)
 	g_test_add_data_func("/studio/table-progress-cancel-force-map", &c, test_table);
 	g_test_add_data_func("/studio/open-with-units", &c, test_open_units);
 	g_test_add_data_func("/studio/table-az-el-ranges", &c, test_table_ranges);
+	g_test_add_data_func("/studio/table-band-speed-ratio-adaptive", &c, test_table_options);
 	g_test_add_data_func("/studio/material-assign-save", &c, test_material_save);
 	g_test_add_data_func("/studio/gl-error-in-viewport", &c, test_gl_error);
 	g_test_add_data_func("/studio/box-select", &c, test_box_select);

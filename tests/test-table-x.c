@@ -66,6 +66,28 @@ static struct umb_table *make_x(int two, uint32_t i, uint32_t n)
 	return t;
 }
 
+/* umb_table_values() of a table with extra axes is slice 0 of the
+ * direction (the slices of a direction are adjacent in the payload; it
+ * used to step by n_channels only, which read other directions' slices:
+ * the Studio's force map of a speed-ratio table came out striped). */
+static void test_values_slice0(void)
+{
+	for (int two = 0; two < 2; two++) {
+		struct umb_table *t = make_x(two, 0, 1);
+		for (size_t d = t->d0; d < t->d1; d++) {
+			double u[3];
+			umb_table_dir(t, d, u, NULL, NULL);
+			const double *v = umb_table_values_const(t, d);
+			g_assert_true(v == umb_table_values_x_const(t, 0, d));
+			g_assert_true(umb_table_values(t, d) == v);
+			for (int c = 0; c < NCH; c++)
+				g_assert_cmpfloat(v[c], ==, fval(c, u, s_nodes[0], two ? r_nodes[0] : 0.3));
+		}
+		g_assert_null(umb_table_values_const(t, t->d1));
+		umb_table_free(t);
+	}
+}
+
 /* A 2-axis table still writes version 1.0; one with extra axes 2.0; the
  * round trip keeps the bytes and the axes; mmap reads it in place. */
 static void test_roundtrip(void)
@@ -390,6 +412,7 @@ int main(int argc, char **argv)
 {
 	g_test_init(&argc, &argv, NULL);
 	g_test_add_func("/table-x/roundtrip", test_roundtrip);
+	g_test_add_func("/table-x/values-slice-0", test_values_slice0);
 	g_test_add_func("/table-x/interp", test_interp);
 	g_test_add_func("/table-x/parts", test_parts);
 	g_test_add_func("/table-x/bad-files", test_bad_files);

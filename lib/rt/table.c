@@ -492,18 +492,15 @@ size_t umb_table_n_dirs(const struct umb_table *t)
 	return t->n_az * t->n_el;
 }
 
+/* Slice 0 (the slices of a direction are adjacent: stride n_slices n_channels). */
 double *umb_table_values(struct umb_table *t, size_t d)
 {
-	if (!t || d < t->d0 || d >= t->d1)
-		return NULL;
-	return t->data + (d - t->d0) * t->n_channels;
+	return umb_table_values_x(t, 0, d);
 }
 
 const double *umb_table_values_const(const struct umb_table *t, size_t d)
 {
-	if (!t || d < t->d0 || d >= t->d1)
-		return NULL;
-	return t->data + (d - t->d0) * t->n_channels;
+	return umb_table_values_x_const(t, 0, d);
 }
 
 void umb_table_dir(const struct umb_table *t, size_t d, double u_b[3],
