@@ -9,7 +9,9 @@
 
 #include <glib.h>
 
+#include "umbra/cnum.h"
 #include "umbra/table.h"
+#include "table_tool.h"
 #include "tool.h"
 
 #define CMD "plot"
@@ -79,7 +81,7 @@ static double chan_value(const struct chan *c, const double *v)
 	return sqrt(v[c->f[0]] * v[c->f[0]] + v[c->f[1]] * v[c->f[1]] + v[c->f[2]] * v[c->f[2]]);
 }
 
-static int draw(const struct umb_table *t, const struct chan *c, const char *path,
+static int draw(const struct umb_table *t, const struct chan *c, const double *x_at, const char *path,
 		const char *outp, struct umb_err *err)
 {
 	struct plot_frame fr = { .x0 = 90, .y0 = 56, .w = 680, .h = 400 };
@@ -106,11 +108,24 @@ static int draw(const struct umb_table *t, const struct chan *c, const char *pat
 		double el = fr.ymax - (py + 0.5) / ph * (fr.ymax - fr.ymin);
 		for (int px = 0; px < pw; px++) {
 			double az = fr.xmin + (px + 0.5) / pw * (fr.xmax - fr.xmin);
-			umb_table_interp_azel(t, az / deg, el / deg, UMB_INTERP_BILINEAR | UMB_INTERP_CLAMP, v);
-			double x = chan_value(c, v);
-			val[(size_t)py * pw + px] = x;
-			vmin = fmin(vmin, x);
-			vmax = fmax(vmax, x);
+			enum umb_status st;
+			if (t->n_x) { /* at the --at values of the extra axes */
+				double a = az / deg, e = el / deg;
+				double u[3] = { cos(e) * cos(a), cos(e) * sin(a), sin(e) };
+				st = umb_table_interp_x(t, u, x_at, UMB_INTERP_BILINEAR | UMB_INTERP_CLAMP, v);
+			} else {
+				st = umb_table_interp_azel(t, az / deg, el / deg, UMB_INTERP_BILINEAR | UMB_INTERP_CLAMP, v);
+			}
+			if (st) {
+				g_free(val);
+				g_free(v);
+				return umb_err_set(err, st, "%s: cannot interpolate at azimuth %g, elevation %g deg",
+						   path, az, el);
+			}
+			double y = chan_value(c, v);
+			val[(size_t)py * pw + px] = y;
+			vmin = fmin(vmin, y);
+			vmax = fmax(vmax, y);
 		}
 	}
 	/* signed data: symmetric range, diverging colours, white at zero */
@@ -172,9 +187,11 @@ static int draw(const struct umb_table *t, const struct chan *c, const char *pat
 	plot_colorbar(cr, fr.x0 + fr.w + 30, fr.y0, 22, fr.h, vmin, vmax, diverging, c->label);
 
 	char *base = g_path_get_basename(path);
-	char title[256];
-	snprintf(title, sizeof title, "%s table %s: %s, direction towards the source (body frame)",
-		 t->kind, base, c->label);
+	char title[320], at[96] = "";
+	for (size_t k = 0, o = 0; k < t->n_x && o < sizeof at; k++) /* the --at values */
+		o += (size_t)umb_snprintf_c(at + o, sizeof at - o, "%s %s = %g", k ? "," : " at", t->x[k].name, x_at[k]);
+	snprintf(title, sizeof title, "%s table %s%s: %s, direction towards the source (body frame)",
+		 t->kind, base, at, c->label);
 	g_free(base);
 	cairo_set_source_rgb(cr, 0, 0, 0);
 	plot_text_centered(cr, fr.x0 + fr.w / 2, 32, 15, title);
@@ -189,10 +206,12 @@ static int draw(const struct umb_table *t, const struct chan *c, const char *pat
 
 int plot_table(int argc, char **argv)
 {
-	gchar *outp = NULL, *channel = NULL;
+	gchar *outp = NULL, *channel = NULL, **at = NULL;
+	double x[UMB_TABLE_MAX_X] = { 0 };
 	GOptionEntry entries[] = {
 		{ "output", 'o', 0, G_OPTION_ARG_FILENAME, &outp, "Picture to write; the extension chooses PNG, SVG or PDF", "OUT.png|.svg|.pdf" },
 		{ "channel", 0, 0, G_OPTION_ARG_STRING, &channel, "Fx|Fy|Fz|Tx|Ty|Tz|area|norm or any channel name (default norm, or area for area tables)", "C" },
+		{ "at", 0, 0, G_OPTION_ARG_STRING_ARRAY, &at, "Value on an extra axis of the table (e.g. speed_ratio=8 of a drag table over the speed ratio); once per extra axis, as umbra table get", "NAME=VALUE" },
 		{ NULL },
 	};
 	GOptionContext *ctx = g_option_context_new("TABLE - colour map of a table channel over azimuth/elevation");
@@ -207,7 +226,10 @@ int plot_table(int argc, char **argv)
 		"colour bar is in the channel's unit (m^2, m^3).  960 x 540 px (points for PDF).\n"
 		"Exit status: 0 written, 2 bad input or usage (unknown extension, missing channel):\n"
 		"nothing written.\n"
-		"Example: umbra plot tables/kepler-srp-10deg.utab --channel Fx -o out/kepler-fx.svg");
+		"A table with extra axes (umbra tables --speed-ratio, --joint) is drawn at one value on each:\n"
+		"--at NAME=VALUE, interpolated linearly between its nodes.\n"
+		"Example: umbra plot tables/kepler-srp-10deg.utab --channel Fx -o out/kepler-fx.svg\n"
+		"         umbra plot drag-s.utab --channel Fx --at speed_ratio=8 -o drag-fx.png");
 	if (!g_option_context_parse(ctx, &argc, &argv, &gerr)) {
 		rc = tool_fail(CMD, "%s", gerr->message);
 		goto out;
@@ -235,7 +257,9 @@ int plot_table(int argc, char **argv)
 	struct chan c;
 	if (pick_channel(t, cname, &c, argv[1]))
 		goto out;
-	if (draw(t, &c, argv[1], outp, &err)) {
+	if (table_parse_at(CMD, t, argv[1], at, x))
+		goto out;
+	if (draw(t, &c, x, argv[1], outp, &err)) {
 		rc = tool_fail_err(CMD, &err);
 		goto out;
 	}
@@ -246,6 +270,7 @@ out:
 	umb_table_free(t);
 	g_free(outp);
 	g_free(channel);
+	g_strfreev(at);
 	g_option_context_free(ctx);
 	plot_release_caches();
 	return rc;

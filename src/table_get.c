@@ -217,26 +217,24 @@ static void json_at(struct json *j, const struct umb_table *t, const double *x)
 	json_end_object(j);
 }
 
-/* --at NAME=VALUE for every extra axis of t into x[n_x]; TOOL_EXIT_USAGE
- * with a message naming the axis or the option otherwise. */
-static int parse_at(const struct umb_table *t, const char *path, gchar **at, double *x)
+int table_parse_at(const char *cmd, const struct umb_table *t, const char *path, char **at, double *x)
 {
 	int have[UMB_TABLE_MAX_X] = { 0 };
 	for (size_t i = 0; at && at[i]; i++) {
 		const char *eq = strchr(at[i], '=');
 		char name[UMB_TABLE_NAME_LEN], *end;
 		if (!eq || eq == at[i] || (size_t)(eq - at[i]) >= sizeof name)
-			return tool_fail(CMD, "--at '%s': expected NAME=VALUE (an extra axis of the table)",
+			return tool_fail(cmd, "--at '%s': expected NAME=VALUE (an extra axis of the table)",
 					 at[i]);
 		memcpy(name, at[i], (size_t)(eq - at[i]));
 		name[eq - at[i]] = '\0';
 		int k = umb_table_axis_index(t, name);
 		if (k < 0)
-			return tool_fail(CMD, "--at '%s': %s has no extra axis '%s'%s", at[i], path, name,
+			return tool_fail(cmd, "--at '%s': %s has no extra axis '%s'%s", at[i], path, name,
 					 t->n_x ? "" : " (it has only azimuth and elevation)");
 		double v = umb_strtod_c(eq + 1, &end);
 		if (end == eq + 1 || *end || !isfinite(v))
-			return tool_fail(CMD, "--at '%s': '%s' is not a number", at[i], eq + 1);
+			return tool_fail(cmd, "--at '%s': '%s' is not a number", at[i], eq + 1);
 		x[k] = v;
 		have[k] = 1;
 	}
@@ -245,7 +243,7 @@ static int parse_at(const struct umb_table *t, const char *path, gchar **at, dou
 			char lo[32], hi[32];
 			umb_snprintf_c(lo, sizeof lo, "%g", t->x[k].nodes[0]);
 			umb_snprintf_c(hi, sizeof hi, "%g", t->x[k].nodes[t->x[k].n - 1]);
-			return tool_fail(CMD, "%s has the extra axis '%s' [%s] (nodes %s .. %s): give --at %s=VALUE",
+			return tool_fail(cmd, "%s has the extra axis '%s' [%s] (nodes %s .. %s): give --at %s=VALUE",
 					 path, t->x[k].name, t->x[k].unit, lo, hi, t->x[k].name);
 		}
 	return TOOL_EXIT_OK;
@@ -417,7 +415,7 @@ int table_get(int argc, char **argv)
 		goto out;
 	}
 	double x[UMB_TABLE_MAX_X] = { 0 };
-	if ((rc = parse_at(t, path, at_s, x)))
+	if ((rc = table_parse_at(CMD, t, path, at_s, x)))
 		goto out;
 	rc = TOOL_EXIT_USAGE;
 	if (dirs_s) {

@@ -27,4 +27,9 @@ struct table_sample {
 };
 void table_sample_group(const struct umb_table *t, const double *values, struct table_sample *s);
 
+/* --at NAME=VALUE (NULL-terminated at[], may be NULL) for every extra axis
+ * of t into x[n_x] (umbra table get, umbra plot); TOOL_EXIT_USAGE with a
+ * message of cmd naming the axis, its nodes or the option otherwise. */
+int table_parse_at(const char *cmd, const struct umb_table *t, const char *path, char **at, double *x);
+
 #endif

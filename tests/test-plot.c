@@ -115,6 +115,56 @@ static void test_formats(void)
 	g_free(pdf);
 }
 
+/* The colour map's embedded image of a cairo SVG (the one base64 PNG). */
+static char *svg_image(const char *svg_path)
+{
+	gsize len;
+	gchar *b = slurp(svg_path, &len);
+	char **parts = g_strsplit(b, "data:image/png;base64,", 3);
+	g_free(b);
+	g_assert_cmpuint(g_strv_length(parts), ==, 2); /* exactly one embedded image */
+	size_t n = strspn(parts[1], "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/=");
+	g_assert_cmpuint(n, >, 100);
+	char *img = g_strndup(parts[1], n);
+	g_strfreev(parts);
+	return img;
+}
+
+/* A table with an extra axis is drawn at --at NAME=VALUE: at a node the
+ * colour map is pixel for pixel the one of a table made at that speed ratio
+ * alone (it used to ignore the interpolation's refusal and draw
+ * uninitialised values); without --at, or with an unknown axis, exit 2
+ * naming the axis and nothing written. */
+static void test_extra_axis(void)
+{
+	char *ts = tpath("drag-s.utab"), *t8 = tpath("drag-8.utab"), *a = tpath("s.svg"), *b = tpath("8.svg"),
+	     *c = tpath("none.png"), *e = NULL;
+	const char *mesh = "meshes/generated/sat.obj";
+	g_assert_cmpint(umb_test_run(NULL, NULL, "tables", mesh, "--kind", "drag", "--step-deg", "30", "--speed-ratio",
+				     "4:4:12", "--threads", "2", "-q", "-o", ts, NULL), ==, 0);
+	g_assert_cmpint(umb_test_run(NULL, NULL, "tables", mesh, "--kind", "drag", "--step-deg", "30", "--speed-ratio",
+				     "8", "--threads", "2", "-q", "-o", t8, NULL), ==, 0);
+	g_assert_cmpint(umb_test_run(NULL, NULL, "plot", ts, "--channel", "Fx", "--at", "speed_ratio=8", "-o", a,
+				     NULL), ==, 0);
+	g_assert_cmpint(umb_test_run(NULL, NULL, "plot", t8, "--channel", "Fx", "-o", b, NULL), ==, 0);
+	char *ia = svg_image(a), *ib = svg_image(b);
+	g_assert_cmpstr(ia, ==, ib);
+	g_assert_cmpint(umb_test_run(NULL, &e, "plot", ts, "--channel", "Fx", "-o", c, NULL), ==, 2);
+	g_assert_nonnull(strstr(e, "give --at speed_ratio=VALUE"));
+	g_free(e);
+	e = NULL;
+	g_assert_cmpint(umb_test_run(NULL, &e, "plot", ts, "--at", "temp_ratio=1", "-o", c, NULL), ==, 2);
+	g_assert_nonnull(strstr(e, "no extra axis 'temp_ratio'"));
+	g_free(e);
+	g_assert_false(g_file_test(c, G_FILE_TEST_EXISTS));
+	for (char **p = (char *[]){ ts, t8, a, b, ia, ib, NULL }; *p; p++) {
+		if (*p != ia && *p != ib)
+			g_unlink(*p);
+		g_free(*p);
+	}
+	g_free(c);
+}
+
 static void test_series_panels(void)
 {
 	char *dir = tpath("sim"), *csv = g_build_filename(dir, "kepler.csv", NULL);
@@ -245,6 +295,7 @@ int main(int argc, char **argv)
 	g_test_init(&argc, &argv, NULL);
 	tmpdir = g_dir_make_tmp("umbra-plot-XXXXXX", NULL);
 	g_test_add_func("/plot/formats", test_formats);
+	g_test_add_func("/plot/table-extra-axis", test_extra_axis);
 	g_test_add_func("/plot/series/panels", test_series_panels);
 	g_test_add_func("/plot/star-image", test_star_image);
 	int rc = g_test_run();
