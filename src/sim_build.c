@@ -622,16 +622,20 @@ static enum umb_status check_epoch_ranges(const struct scenario *sc, const struc
 					   m->valid_end, UMB_IGRF_EXTRAPOLATION_YEARS);
 	}
 	if (run->atmos.jb_sol) {
-		/* JB2008's lagged indices and dTc at the first and the last epoch: the
-		 * files hold consecutive days, so every epoch between is covered too */
+		/* JB2008's lagged indices and dTc over the whole run, every hour (the
+		 * files' resolution) and at the last epoch: a day outside the files,
+		 * or a missing value (SET's 0.0) inside the run, is found here, not
+		 * at the step that needs it (~9,000 lookups a simulated year) */
 		struct umb_jb2008_indices ix = run->atmos.jb_fixed;
 		struct umb_err e = { 0 };
-		if (umb_jb2008_indices_at(run->atmos.jb_sol, run->atmos.jb_dtc, mjd0, &ix, &e)
-		    || umb_jb2008_indices_at(run->atmos.jb_sol, run->atmos.jb_dtc, mjd1, &ix, &e))
-			return umb_err_set(err, UMB_ERR_RANGE,
-					   "%s: [simulation] epoch + duration_s (%s .. %s UTC) leaves the JB2008 index "
-					   "files ([environment] jb2008_solfsmy, jb2008_dtcfile): %s", sc->path, a, b,
-					   e.msg);
+		enum umb_status s1 = umb_jb2008_indices_at(run->atmos.jb_sol, run->atmos.jb_dtc, mjd1, &ix, &e);
+		for (double k = 0; !s1 && mjd0 + k / 24.0 < mjd1; k++)
+			s1 = umb_jb2008_indices_at(run->atmos.jb_sol, run->atmos.jb_dtc, mjd0 + k / 24.0, &ix, &e);
+		if (s1)
+			return umb_err_set(err, s1 == UMB_ERR_RANGE ? UMB_ERR_RANGE : UMB_ERR_INVALID,
+					   "%s: [simulation] epoch + duration_s (%s .. %s UTC) needs JB2008 indices "
+					   "the files do not give ([environment] jb2008_solfsmy, jb2008_dtcfile): %s",
+					   sc->path, a, b, e.msg);
 	}
 	if ((run->atmos.model == 2 || run->atmos.model == 4) && run->atmos.sw) {
 		double first, end;

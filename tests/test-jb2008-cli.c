@@ -331,6 +331,33 @@ static void test_sim(void)
 	g_free(text);
 	/* inside the files: runs */
 	g_array_free(run_sim("files.ini", "jb2008", x, "6778137", 0, NULL), TRUE);
+	/* a missing value (SET's 0.0) strictly inside the run (F10 of day 66,
+	 * needed from day 67 on): refused before the first step with its
+	 * file:line:column, nothing written (it used to stop the run there) */
+	{
+		char *sol_text = NULL;
+		g_assert_true(g_file_get_contents(sol, &sol_text, NULL, NULL));
+		char *row = strstr(sol_text, "  2024  66 ");
+		g_assert_nonnull(row);
+		char *f10 = strstr(row, " 76.0 ");
+		g_assert_nonnull(f10);
+		memcpy(f10, "  0.0 ", 6);
+		char *gap = write_file("gap-SOLFSMY.TXT", sol_text);
+		char *xg = g_strdup_printf("jb2008_solfsmy = %s\njb2008_dtcfile = %s\n", gap, dtc);
+		char *tg = g_strdup_printf(scen_text, "jb2008", xg, "6778137");
+		char *p2 = strstr(tg, "duration_s = 120");
+		g_assert_nonnull(p2);
+		memcpy(p2, "duration_s = 3e5", 16); /* to day 68, 17:50: day 66 is needed only inside */
+		char *sg = write_file("gap.ini", tg), *og = g_build_filename(tmpdir, "gap.out", NULL);
+		char *eg = NULL;
+		rc = umb_test_run(NULL, &eg, "sim", sg, "-o", og, "--quiet", NULL);
+		if (rc != 2 || !strstr(eg, "gap-SOLFSMY.TXT:9:") || !strstr(eg, "missing"))
+			g_error("gap run: expected exit 2 naming gap-SOLFSMY.TXT:9:, got %d: %s", rc, eg);
+		char *csv = g_build_filename(og, "out.csv", NULL);
+		g_assert_false(g_file_test(csv, G_FILE_TEST_EXISTS));
+		for (char **q = (char *[]){ sol_text, gap, xg, tg, sg, og, eg, csv, NULL }; *q; q++)
+			g_free(*q);
+	}
 	g_free(x);
 	g_free(sol);
 	g_free(dtc);
