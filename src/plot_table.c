@@ -259,6 +259,16 @@ int plot_table(int argc, char **argv)
 		goto out;
 	if (table_parse_at(CMD, t, argv[1], at, x))
 		goto out;
+	for (size_t k = 0; k < t->n_x; k++) /* a picture is not extrapolated, nor clamped silently */
+		if (!(x[k] >= t->x[k].nodes[0] && x[k] <= t->x[k].nodes[t->x[k].n - 1])) {
+			char v[32], lo[32], hi[32];
+			umb_snprintf_c(v, sizeof v, "%g", x[k]);
+			umb_snprintf_c(lo, sizeof lo, "%g", t->x[k].nodes[0]);
+			umb_snprintf_c(hi, sizeof hi, "%g", t->x[k].nodes[t->x[k].n - 1]);
+			rc = tool_fail(CMD, "--at %s=%s: outside the nodes %s .. %s of %s", t->x[k].name, v, lo, hi,
+				       argv[1]);
+			goto out;
+		}
 	if (draw(t, &c, x, argv[1], outp, &err)) {
 		rc = tool_fail_err(CMD, &err);
 		goto out;

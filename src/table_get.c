@@ -235,6 +235,8 @@ int table_parse_at(const char *cmd, const struct umb_table *t, const char *path,
 		double v = umb_strtod_c(eq + 1, &end);
 		if (end == eq + 1 || *end || !isfinite(v))
 			return tool_fail(cmd, "--at '%s': '%s' is not a number", at[i], eq + 1);
+		if (have[k])
+			return tool_fail(cmd, "--at '%s': the axis '%s' is given twice", at[i], name);
 		x[k] = v;
 		have[k] = 1;
 	}

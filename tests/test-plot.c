@@ -156,6 +156,15 @@ static void test_extra_axis(void)
 	g_assert_cmpint(umb_test_run(NULL, &e, "plot", ts, "--at", "temp_ratio=1", "-o", c, NULL), ==, 2);
 	g_assert_nonnull(strstr(e, "no extra axis 'temp_ratio'"));
 	g_free(e);
+	e = NULL;
+	g_assert_cmpint(umb_test_run(NULL, &e, "plot", ts, "--at", "speed_ratio=13", "-o", c, NULL), ==, 2);
+	g_assert_nonnull(strstr(e, "outside the nodes 4 .. 12"));
+	g_free(e);
+	e = NULL;
+	g_assert_cmpint(umb_test_run(NULL, &e, "plot", ts, "--at", "speed_ratio=5", "--at", "speed_ratio=6", "-o", c,
+				     NULL), ==, 2);
+	g_assert_nonnull(strstr(e, "given twice"));
+	g_free(e);
 	g_assert_false(g_file_test(c, G_FILE_TEST_EXISTS));
 	for (char **p = (char *[]){ ts, t8, a, b, ia, ib, NULL }; *p; p++) {
 		if (*p != ia && *p != ib)
