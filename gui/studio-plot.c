@@ -223,21 +223,21 @@ void studio_plot_draw(const struct studio_plot *p, cairo_t *cr, double width, do
 	snprintf(unit, sizeof unit, "%s", ch->unit[0] ? ch->unit : "1");
 	/* a table with extra axes is drawn at their first nodes: say which */
 	if (t->n_x == 1)
-		studio_snprintf(kind, sizeof kind, "%s at %s %g", t->kind, t->x[0].name, t->x[0].nodes[0]);
+		studio_snprintf(kind, sizeof kind, "%s table at %s %g", t->kind, t->x[0].name, t->x[0].nodes[0]);
 	else if (t->n_x == 2)
-		studio_snprintf(kind, sizeof kind, "%s at %s %g, %s %g", t->kind, t->x[0].name, t->x[0].nodes[0],
-				t->x[1].name, t->x[1].nodes[0]);
+		studio_snprintf(kind, sizeof kind, "%s table at %s %g, %s %g", t->kind, t->x[0].name,
+				t->x[0].nodes[0], t->x[1].name, t->x[1].nodes[0]);
 	else
-		snprintf(kind, sizeof kind, "%s", t->kind);
+		snprintf(kind, sizeof kind, "%s table", t->kind);
 	if (p->kind == STUDIO_PLOT_MAP)
-		snprintf(title, sizeof title, "%s (%s) over the direction towards the source — %s table%s%s",
+		snprintf(title, sizeof title, "%s (%s) over the direction towards the source — %s%s%s",
 			 ch->name, unit, kind, p->title ? ", " : "", p->title ? p->title : "");
 	else if (p->kind == STUDIO_PLOT_ALONG_AZ)
-		studio_snprintf(title, sizeof title, "%s (%s) along azimuth at elevation %.1f deg — %s table%s%s",
+		studio_snprintf(title, sizeof title, "%s (%s) along azimuth at elevation %.1f deg — %s%s%s",
 			 ch->name, unit, t->el[nearest(t->el, t->n_el, p->cut_deg / DEG)] * DEG, kind,
 			 p->title ? ", " : "", p->title ? p->title : "");
 	else
-		studio_snprintf(title, sizeof title, "%s (%s) along elevation at azimuth %.1f deg — %s table%s%s",
+		studio_snprintf(title, sizeof title, "%s (%s) along elevation at azimuth %.1f deg — %s%s%s",
 			 ch->name, unit, t->az[nearest(t->az, t->n_az, p->cut_deg / DEG)] * DEG, kind,
 			 p->title ? ", " : "", p->title ? p->title : "");
 	cairo_set_font_size(cr, 14);
