@@ -1,4 +1,6 @@
-/* Benchmark: ns per call of T89c (external field at a GSM point), of the GSM
+/* Benchmark: ns per call of T89c and T96_01 (external field at a GSM point;
+ * T96 at night-side points inside the magnetopause, where all its current
+ * systems are evaluated), of the GSM
  * frame at an epoch (IGRF dipole + Sun, cached precession-nutation) and of
  * the Kp bin.  Prints "BENCH|<case>|<ns per call>|ns". */
 #include "umbra/tsyganenko.h"
@@ -33,8 +35,9 @@ int main(void)
 		return 1;
 	}
 	umb_frames_c2i(&t, rc2i);
-	const char *names[3] = { "t89c-field", "gsm-frame-at-epoch", "t89-kp-bin" };
-	for (int kind = 0; kind < 3; kind++) {
+	const char *names[4] = { "t89c-field", "gsm-frame-at-epoch", "t89-kp-bin", "t96-field" };
+	const struct umb_t96_input in96 = { 2.0, -20.0, 2.0, -5.0 };
+	for (int kind = 0; kind < 4; kind++) {
 		long n = 0;
 		double t0 = now_s(), t1;
 		do {
@@ -51,9 +54,13 @@ int main(void)
 					umb_gsm_dcm_at(m, 2024.2, &t, rc2i, NULL, d, &ps, NULL);
 					sink += ps;
 					break;
-				default:
+				case 2:
 					umb_t89_iopt_from_kp(0.009 * i, &io, NULL);
 					sink += io;
+					break;
+				default:
+					umb_t96_field(&in96, 0.2, r, b, NULL);
+					sink += b[0];
 				}
 			}
 			n += 1000;

@@ -58,6 +58,7 @@ rt_tests = [
   'gravity',
   'igrf',
   'tsyganenko',
+  'tsyganenko-t96',
   'pointing',
   'montecarlo',
   'hwm14',

@@ -78,6 +78,47 @@ enum umb_status umb_tsy_kp_from_ap(double ap, double *kp, struct umb_err *err);
 enum umb_status umb_t89_field(int iopt, double tilt_rad, const double r_gsm_re[3],
 			      double b_gsm_nT[3], struct umb_err *err);
 
+/* ---- T96_01 (Tsyganenko 1995, JGR 100, 5599; Tsyganenko & Stern 1996, JGR
+ * 101, 27187; Tsyganenko 1996, ESA SP-389): data-based model with a
+ * realistic magnetopause (pressure-scaled), ring current, two tail modes,
+ * Region 1 and 2 Birkeland currents and the penetrated IMF.  Coefficients
+ * embedded from data/magnetic/tsyganenko/t96_01_coefficients.txt (a test
+ * compares every number).  External field only; outside the magnetopause
+ * the returned field is the model's IMF minus the model's 1980 dipole (so
+ * that the total there is the IMF). */
+
+/* Validity ranges stated by the model's author (T96_01 release notes: "the
+ * parameter values should remain within"): the model is linear in these and
+ * unreliable beyond; umb_t96_check_input refuses values outside. */
+#define UMB_T96_PDYN_MIN_NPA 0.5
+#define UMB_T96_PDYN_MAX_NPA 10.0
+#define UMB_T96_DST_MIN_NT (-100.0)
+#define UMB_T96_DST_MAX_NT 20.0
+#define UMB_T96_IMF_MAX_NT 10.0     /* |By|, |Bz| */
+
+struct umb_t96_input {
+	double pdyn_nPa;        /* solar-wind dynamic pressure (nPa) */
+	double dst_nT;          /* Dst index (nT) */
+	double by_imf_nT;       /* IMF By, GSM (nT) */
+	double bz_imf_nT;       /* IMF Bz, GSM (nT) */
+};
+
+/* UMB_ERR_RANGE naming the quantity and the range when an input is outside
+ * the validity ranges above, UMB_ERR_INVALID for NaN/inf. */
+enum umb_status umb_t96_check_input(const struct umb_t96_input *in, struct umb_err *err);
+
+/* T96_01 external field in GSM (nT) at r_gsm_re (Re of UMB_TSY_RE_KM) for the
+ * dipole tilt tilt_rad (|PS| <= pi/2).  Accepts any Pdyn > 0 (the validity
+ * check is umb_t96_check_input's).  Returns UMB_ERR_RANGE (Pdyn <= 0, tilt,
+ * r < UMB_TSY_R_MIN_RE), UMB_ERR_INVALID (NaN/inf, NULL); b_gsm_nT untouched
+ * on failure.  No allocation, thread-safe. */
+enum umb_status umb_t96_field(const struct umb_t96_input *in, double tilt_rad,
+			      const double r_gsm_re[3], double b_gsm_nT[3], struct umb_err *err);
+
+/* The magnetopause coordinate sigma of T96 at r_gsm_re for Pdyn (nPa): 1.08 on
+ * the model boundary, < 1.075 inside (full model), > 1.085 outside (IMF). */
+double umb_t96_sigma(double pdyn_nPa, const double r_gsm_re[3]);
+
 /* GEO (Earth-fixed) -> GSM rotation: v_gsm = dcm_ge v_geo.
  * north_axis_e: unit-free vector along the NORTHERN dipole axis in Earth-fixed
  *   axes (minus the IGRF dipole moment direction, e.g. -axis_e of
