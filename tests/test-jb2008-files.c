@@ -23,6 +23,10 @@
 #include "umbra/frames.h"
 #include "umbra/jb2008.h"
 #include "umbra/time.h"
+#include "test-jb2008-ref.h"
+
+/* half a unit of the reference's 5th digit */
+#define DRIVER_TOL 7.5e-6
 
 struct ref {
 	int year, doy, hh, mm, ss;
@@ -100,11 +104,14 @@ static void test_orekit_inputs(void)
 
 /* Orekit's JB2008Test "testComparisonWithReference" (the JB2008 reference
  * code with these files): 2004-01-02 12:00 UTC, geodetic 45N 45E, 250 km ->
- * 6.6862e-11 kg/m^3 (5 digits).  The point as umbra env jb2008 builds it
- * (Meeus Sun, GCRF right ascension).  Measured 3.2e-5 (it was -0.27 %
- * before the seasonal-latitudinal term); the 5-digit reference rounds to
- * 7.5e-6, and the Sun of another ephemeris moves 250 km densities by up to
- * ~2e-4 (tests/test-jb2008.c altitude profile): tolerance 1e-4. */
+ * 6.6862e-11 kg/m^3 (5 digits).  Twice:
+ *  - the point as umbra env jb2008 builds it (Meeus Sun, GCRF right
+ *    ascension): measured 3.2e-5 (it was -0.27 % before the
+ *    seasonal-latitudinal term); the Sun of another ephemeris and frame
+ *    moves 250 km densities by up to ~2e-4 (tests/test-jb2008.c altitude
+ *    profile): tolerance 1e-4;
+ *  - with the reference driver's Sun and Greenwich angle: measured 1.1e-6,
+ *    tolerance 7.5e-6 (the 5-digit reference's own rounding). */
 static void test_reference_case(void)
 {
 	char *sp = g_build_filename(dir, "SOLFSMY.TXT", NULL), *dp = g_build_filename(dir, "DTCFILE.TXT", NULL);
@@ -133,6 +140,19 @@ static void test_reference_case(void)
 		g_error("JB2008 with SET's files: %.6e vs 6.6862e-11 (%.3g rel > 1e-4)", o.rho_kg_m3, rel);
 	g_test_message("VALIDATION|JB2008 with SET's index files, end to end (Meeus Sun)|Orekit testComparisonWithReference 2004-01-02 250 km (5 digits)|1|%.2e|1e-04|rel",
 		       rel);
+	/* the same indices with the reference driver's Sun and Greenwich angle
+	 * (tests/test-jb2008-ref.h) */
+	double mjd = umb_time_mjd(t.utc), sun_ra, sun_dec;
+	almanac_sun(mjd, &sun_ra, &sun_dec);
+	struct umb_jb2008_point pd = { mjd, sun_ra, sun_dec, driver_theta(mjd - 33281.0) + lat, lat, 250 };
+	g_assert_cmpint(umb_jb2008_eval(&pd, &ix, &o, &err), ==, UMB_OK);
+	double rel_d = fabs(o.rho_kg_m3 / 6.6862e-11 - 1);
+	printf("# the same with the reference driver's Sun and Greenwich angle: %.6e kg/m^3 (%.2e rel)\n",
+	       o.rho_kg_m3, rel_d);
+	if (!(rel_d <= DRIVER_TOL))
+		g_error("JB2008 with SET's files, driver conventions: %.6e vs 6.6862e-11 (%.3g rel)", o.rho_kg_m3, rel_d);
+	g_test_message("VALIDATION|JB2008 with SET's index files, the reference driver's Sun and Greenwich angle|Orekit testComparisonWithReference 2004-01-02 250 km (5 digits)|1|%.2e|%.1e|rel",
+		       rel_d, DRIVER_TOL);
 	umb_jb2008_sol_free(sol);
 	umb_jb2008_dtc_free(dtc);
 	g_free(sp);

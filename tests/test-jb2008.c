@@ -6,8 +6,9 @@
  *    the code's printed temperatures of the same cases (0.1 K, Orekit's
  *    2016 JB2008Test tInfRef / tAltRef);
  *  - the direct call at 91 km (all inputs explicit) and the 13-point
- *    altitude profile 91-2300 km (Orekit "testAltitude"; there the Sun is
- *    Orekit's ephemeris, here Meeus: see the tolerances);
+ *    altitude profile 91-2300 km (Orekit "testAltitude"), both with the
+ *    reference run's own inputs (reconstructed; they round to the published
+ *    ones) and as umbra env jb2008 computes them (Meeus Sun, GCRF);
  *  - density decreasing with height and continuous across the model's
  *    internal seams (105, 120, 200, 240, 300, 500, 600, 800, 1000, 1500 km);
  *  - the inputs' errors (height below 90 km, a negative index, NaN). */
@@ -22,6 +23,7 @@
 #include "umbra/nrlmsise.h"
 #include "umbra/time.h"
 #include "testutil.h"
+#include "test-jb2008-ref.h"
 
 /* case, D1950 day, fraction, Sun RA (rad), Sun Dec (rad), longitude (deg),
  * latitude (deg), height (km), F10 F10B S10 S10B M10 M10B Y10 Y10B, dTc (K),
@@ -49,56 +51,83 @@ static const double legacy_tinf[12] = { 867.4, 833.7, 1002.1, 1159.4, 1115.7, 10
 static const double legacy_talt[12] = { 857.5, 831.1, 995.0, 1148.3, 1105.7, 1008.8,
 					1128.9, 1089.9, 864.7, 868.3, 1050.7, 1191.3 };
 
+/* The reference run's own inputs.  The published inputs are rounded: the
+ * times to 1e-5 day (0.43 s), the Sun's right ascension and declination to
+ * 1e-4 rad.  The run behind them used whole seconds of UTC (the clocks of
+ * the altitude profile below: 00:06:33, 12:05:13, ...) and the Sun of SET's
+ * driver, the Astronomical Almanac's low-precision formula (section C,
+ * "Low precision formulas for the Sun", 0.01 deg 1950-2050), unrounded.
+ * The tests check that both reconstructions round to the published
+ * numbers, so they cannot be chosen to fit. */
+static const int legacy_clock_s[12] = { 393, 43513, 404, 43524, 0, 43680, 76, 43756, 469, 43589, 0, 43680 };
+
+static struct umb_jb2008_out legacy_eval(int k, double d1950, double sun_ra, double sun_dec)
+{
+	const double *c = legacy[k];
+	struct umb_jb2008_point p = { d1950 + 33281.0, sun_ra, sun_dec, driver_theta(d1950) + c[5] * G_PI / 180,
+				      c[6] * G_PI / 180, c[7] };
+	struct umb_jb2008_indices ix = { c[8], c[9], c[10], c[11], c[12], c[13], c[14], c[15], c[16] };
+	struct umb_jb2008_out o;
+	struct umb_err err = { 0 };
+	g_assert_cmpint(umb_jb2008_eval(&p, &ix, &o, &err), ==, UMB_OK);
+	return o;
+}
+
 static void test_legacy(void)
 {
-	double worst = 0, worst_t = 0;
+	double worst = 0, worst_listed = 0, worst_t = 0;
 	for (int k = 0; k < 12; k++) {
 		const double *c = legacy[k];
-		double d1950 = c[1] + c[2];
-		double ts70 = d1950 - 7305.0, ids70 = floor(ts70), tfrac = ts70 - ids70;
-		double theta = 1.73213438565 + 1.720279169407e-2 * ids70 +
-			       (1.720279169407e-2 + 2 * G_PI) * tfrac + 5.0755141943e-15 * ts70 * ts70;
-		theta = fmod(theta, 2 * G_PI);
-		struct umb_jb2008_point p = { d1950 + 33281.0, c[3], c[4], theta + c[5] * G_PI / 180,
-					      c[6] * G_PI / 180, c[7] };
-		struct umb_jb2008_indices ix = { c[8], c[9], c[10], c[11], c[12], c[13], c[14], c[15], c[16] };
-		struct umb_jb2008_out o;
-		struct umb_err err = { 0 };
-		g_assert_cmpint(umb_jb2008_eval(&p, &ix, &o, &err), ==, UMB_OK);
+		/* the reconstruction rounds to the published inputs */
+		double frac = legacy_clock_s[k] / 86400.0, sun_ra, sun_dec;
+		g_assert_true(fabs(frac - c[2]) <= 5e-6);
+		almanac_sun(c[1] + frac + 33281.0, &sun_ra, &sun_dec);
+		g_assert_true(fabs(sun_ra - c[3]) <= 5e-5 && fabs(sun_dec - c[4]) <= 5e-5);
+
+		struct umb_jb2008_out o = legacy_eval(k, c[1] + frac, sun_ra, sun_dec);
 		double rel = o.rho_kg_m3 / c[17] - 1;
-		g_test_message("classic case %2d: rho %.8e, reference %.8e, %+.2e rel", k + 1, o.rho_kg_m3, c[17], rel);
-		if (fabs(rel) > worst)
-			worst = fabs(rel);
-		/* Measured per case (1..12): -1.06e-5, +7.4e-6, +1.1e-6, +1.28e-5, +3.1e-6,
-		 * -3.3e-6, +1.47e-5, -2.8e-6, +3.6e-6, +1.02e-5, +3.0e-6, -8.0e-6.  The
-		 * spread is what a T_inf different by 0.001-0.005 K gives here (d ln rho /
-		 * d T_inf = 2.7e-3 .. 5.5e-3 per K); quadrature (converged to 1e-9), the
-		 * gas constant (8314.462 instead of 8314.32 gives 1.8e-4) and the
-		 * hydrogen (dropping it below 500 km gives 9e-5; n_H(500 km) from T(500)
-		 * instead of T_inf moves these by < 1e-6) are excluded; the
-		 * reference code's single-precision arithmetic alone scatters the
-		 * densities by 1e-6 .. 5e-6 (this model evaluated in float).  1.6e-5:
-		 * the largest measured and a margin of 10 %; Orekit's own tolerance on
-		 * the same cases is 2e-5.  The issue's 1e-6 is not reached (open). */
-		umb_assert_rel(o.rho_kg_m3, c[17], 1.6e-5, "JB2008 classic case density");
-		/* SET prints 0.1 K: within the rounding (0.05 K) and 0.005 K (case 12
-		 * is 1204.648 K against a printed 1204.7) */
+		struct umb_jb2008_out ol = legacy_eval(k, c[1] + c[2], c[3], c[4]);
+		double rel_listed = ol.rho_kg_m3 / c[17] - 1;
+		g_test_message("classic case %2d: rho %.8e, reference %.8e, %+.2e rel (published rounded inputs: %+.2e)",
+			       k + 1, o.rho_kg_m3, c[17], rel, rel_listed);
+		worst = fmax(worst, fabs(rel));
+		worst_listed = fmax(worst_listed, fabs(rel_listed));
+		/* Measured per case (1..12): +4.6e-8, +2.2e-8, -5.1e-8, -5.8e-8, +1.8e-8,
+		 * +3.5e-8, +7.0e-9, -2.1e-9, -6.0e-8, -8.7e-8, -1.5e-10, +3.4e-9: the
+		 * 8-digit references' rounding (up to 2.7e-8), the reference code's pi/2
+		 * rounded to 1.5707963 in its temperature profile (up to ~5e-8; not
+		 * copied here) and the driver's Sun constants held in single precision
+		 * (with them 5.8e-8 at worst).  2e-7: those and a margin; the issue
+		 * asks 1e-6. */
+		umb_assert_rel(o.rho_kg_m3, c[17], 2e-7, "JB2008 classic case density");
+		/* With the published (rounded) inputs the same model is up to 1.47e-5
+		 * off (cases 1, 4, 7, 10, 12): the rounding of the Sun's declination
+		 * (5e-5 rad moves rho by up to 3.4e-5 here) and of the times. */
+		umb_assert_rel(ol.rho_kg_m3, c[17], 1.6e-5, "JB2008 classic case density, rounded inputs");
+		/* SET prints 0.1 K: the exact values round to the printed ones */
 		double t1 = o.t_exo_K - o.dtc_local_K;
 		worst_t = fmax(worst_t, fmax(fabs(t1 - legacy_tinf[k]), fabs(o.t_K - legacy_talt[k])));
-		umb_assert_abs(t1, legacy_tinf[k], 0.055, "JB2008 classic case TEMP(1)");
-		umb_assert_abs(o.t_K, legacy_talt[k], 0.055, "JB2008 classic case TEMP(2)");
+		umb_assert_abs(t1, legacy_tinf[k], 0.05, "JB2008 classic case TEMP(1)");
+		umb_assert_abs(o.t_K, legacy_talt[k], 0.05, "JB2008 classic case TEMP(2)");
 	}
-	g_test_message("VALIDATION|JB2008 density, all inputs explicit|JB2008 reference code's 12 classic cases (Orekit testLegacy, 8 digits)|12|%.2e|1.6e-05|rel",
+	g_test_message("VALIDATION|JB2008 density, all inputs explicit (the reference run's whole-second UTC and Almanac Sun, which round to the published inputs)|JB2008 reference code's 12 classic cases (Orekit testLegacy, 8 digits)|12|%.2e|2e-07|rel",
 		       worst);
-	g_test_message("VALIDATION|JB2008 temperatures T_inf, T(z)|JB2008 reference code's 12 classic cases (printed to 0.1 K)|24|%.3f|0.055|abs K",
+	g_test_message("VALIDATION|JB2008 density from the published rounded inputs (Sun 1e-4 rad, time 1e-5 d)|JB2008 reference code's 12 classic cases (Orekit testLegacy, 8 digits)|12|%.2e|1.6e-05|rel",
+		       worst_listed);
+	g_test_message("VALIDATION|JB2008 temperatures T_inf, T(z)|JB2008 reference code's 12 classic cases (printed to 0.1 K)|24|%.3f|0.05|abs K",
 		       worst_t);
 }
 
 /* Orekit "testDensityWithLocalSolarActivityData": the direct call at 91 km,
  * every input explicit.  Below 105 km only the barometric integration, the
  * semiannual and the seasonal-latitudinal terms act (the latter -3.05 %
- * here: without it the model was 3.2 % high).  Measured 4.8e-6; 6e-6 is
- * that and a margin (the 8-digit reference is exact to 2e-8). */
+ * here: without it the model was 3.2 % high; with Jacchia's argon fraction
+ * 9.343e-3 instead of the reference code's 9.340e-3, 4.8e-6 high).
+ * Measured 4.0e-7: Orekit's epoch for this call is the first profile
+ * point's clock 00:06:33 read as TT, the reference run read it as UTC
+ * (64.184 s later, which moves the seasonal-latitudinal phase); at the
+ * reference run's epoch the same point is within 2.1e-9 (the profile test
+ * below).  5e-7: that and a margin. */
 static void test_direct_91km(void)
 {
 	struct umb_jb2008_point p = { 52951.003805740744, 3.046653643566772, -0.285987757544287, 1.28211886851503,
@@ -109,23 +138,26 @@ static void test_direct_91km(void)
 	double rel = fabs(o.rho_kg_m3 / 0.27945654e-05 - 1);
 	g_test_message("91 km: %.8e vs 2.7945654e-06 (%.2e rel), seasonal-latitudinal %.5f (log10)", o.rho_kg_m3,
 		       rel, o.seasonal_lat_log10);
-	umb_assert_rel(o.rho_kg_m3, 0.27945654e-05, 6e-6, "JB2008 91 km direct call");
+	umb_assert_rel(o.rho_kg_m3, 0.27945654e-05, 5e-7, "JB2008 91 km direct call");
 	g_assert_true(o.seasonal_lat_log10 < -0.013 && o.seasonal_lat_log10 > -0.014);
-	g_test_message("VALIDATION|JB2008 density at 91 km, all inputs explicit|JB2008 reference code (Orekit testDensityWithLocalSolarActivityData)|1|%.2e|6e-06|rel",
+	g_test_message("VALIDATION|JB2008 density at 91 km, all inputs explicit|JB2008 reference code (Orekit testDensityWithLocalSolarActivityData, its epoch 64.184 s before the reference run's)|1|%.2e|5e-07|rel",
 		       rel);
 }
 
-/* Orekit "testAltitude": 13 geodetic points at TT epochs of 2003 days
- * 312-317, indices given.  The reference run's Sun is Orekit's ephemeris in
- * its frames; here the Meeus Sun and GCRF right ascensions (as umbra env
- * jb2008).  The Sun moves T_inf: the reference's printed TEMP(1) and ours
- * differ by up to 0.14 K (270 km), which is 3e-4 in density above ~200 km.
- * Below 200 km the density hardly depends on T_inf: 91-150 km within 4.8e-6
- * measured (tolerance 1e-5), 220-2300 km within 3.0e-4 (tolerance 4e-4,
- * the Sun's share; Orekit's own tolerance with its ephemeris is 3e-4).
- * With the Sun's right ascension moved until the model's TEMP(1) equals
- * the reference run's printed one (0.01 K, so +-0.005 K: up to ~5e-5 in
- * density at 550-700 km) all 13 within 1e-4. */
+/* Orekit "testAltitude": 13 geodetic points at 2003 days 312-317, indices
+ * given, references from the JB2008 reference code's run.  Two checks:
+ *  - the reference run's own inputs: its clock read as UTC (Orekit reads it
+ *    as TT; with TT the densities are up to 2.8e-4 off), the Sun of SET's
+ *    driver (almanac_sun), the point's right ascension = the driver's
+ *    Greenwich angle + longitude, the geodetic latitude as given.  Measured
+ *    per point 91..2300 km: +2.1e-9, -5.2e-9, -2.7e-8, -3.0e-10, -3.7e-9,
+ *    +1.3e-10, +2.4e-8, +4.1e-8, -1.2e-8, -5.4e-8, -8.2e-8, -1.8e-8,
+ *    -1.5e-8 (tolerance 2e-7, the causes as for the classic cases), and the
+ *    printed TEMP(1) (0.01 K) reproduced within its rounding (0.0048 K);
+ *  - as umbra env jb2008 does it: the epoch as TT, the Meeus Sun and GCRF
+ *    right ascensions.  The Sun and the frame move T_inf by up to 0.14 K
+ *    (3e-4 in density above ~200 km; Orekit's own tolerance with its
+ *    ephemeris is 3e-4): 91-150 km within 1e-5, 220-2300 km within 4e-4. */
 struct alt_case {
 	int doy, hh, mm, ss;
 	double lat, lon, alt, in[9], rho;
@@ -151,58 +183,33 @@ static const struct alt_case alt_cases[13] = {
 static const double alt_tinf[13] = { 955.24, 825.33, 941.87, 860.71, 948.95, 1104.19, 1094.84,
 				     913.21, 913.36, 902.48, 961.74, 1130.35, 1079.56 };
 
-/* The point with the Sun's right ascension moved (secant) until the model's
- * TEMP(1) equals the reference run's: the reference's exospheric state at
- * the reference's point, whatever its Sun. */
-static int match_tinf(struct umb_jb2008_point *p, double *knob, const struct umb_jb2008_indices *ix, double tref,
-		      struct umb_jb2008_out *o)
-{
-	const double k0 = *knob;
-	double d0 = 0, d1 = 1e-3, f0, f1;
-	g_assert_cmpint(umb_jb2008_eval(p, ix, o, NULL), ==, UMB_OK);
-	f0 = o->t_exo_K - o->dtc_local_K - tref;
-	for (int it = 0; it < 30 && fabs(f0) > 1e-6; it++) {
-		*knob = k0 + d1;
-		g_assert_cmpint(umb_jb2008_eval(p, ix, o, NULL), ==, UMB_OK);
-		f1 = o->t_exo_K - o->dtc_local_K - tref;
-		if (fabs(f1) <= 1e-6 || f1 == f0)
-			break;
-		double d2 = d1 - f1 * (d1 - d0) / (f1 - f0);
-		d0 = d1;
-		f0 = f1;
-		d1 = d2;
-	}
-	/* matched with a Sun moved by < 0.6 deg */
-	if (fabs(o->t_exo_K - o->dtc_local_K - tref) < 1e-5 && fabs(*knob - k0) < 0.01)
-		return 1;
-	*knob = k0;
-	return 0;
-}
-
-/* The point with the Sun's right ascension (or, where T_inf hardly depends
- * on it, its declination) moved until the model's TEMP(1) equals the
- * reference run's: the reference's exospheric state at the reference's
- * point, whatever its Sun. */
-static struct umb_jb2008_out at_reference_tinf(struct umb_jb2008_point p, const struct umb_jb2008_indices *ix,
-					       double tref)
-{
-	struct umb_jb2008_out o;
-	if (!match_tinf(&p, &p.sun_ra_rad, ix, tref, &o) && !match_tinf(&p, &p.sun_dec_rad, ix, tref, &o))
-		g_error("TEMP(1) %.3f cannot be moved to %.2f by a Sun within 0.6 deg", o.t_exo_K - o.dtc_local_K, tref);
-	return o;
-}
-
 static void test_altitude_profile(void)
 {
-	double worst_lo = 0, worst_hi = 0, worst_ref = 0;
+	double worst_lo = 0, worst_hi = 0, worst_ref = 0, worst_t = 0;
 	for (int c = 0; c < 13; c++) {
 		const struct alt_case *r = &alt_cases[c];
-		/* the TT epoch: 2003-01-01 0h TT + day + clock, UTC = TT - 64.184 s */
+		struct umb_jb2008_indices ix = { r->in[0], r->in[1], r->in[2], r->in[3], r->in[4], r->in[5], r->in[6],
+						 r->in[7], r->in[8] };
+		double clock_s = r->hh * 3600.0 + r->mm * 60.0 + r->ss;
+
+		/* the reference run: 2003-01-01 0h UTC = MJD 52640 */
+		double mjd = 52640.0 + (r->doy - 1) + clock_s / 86400.0, sun_ra, sun_dec;
+		almanac_sun(mjd, &sun_ra, &sun_dec);
+		struct umb_jb2008_point pr = { mjd, sun_ra, sun_dec, driver_theta(mjd - 33281.0) + r->lon * G_PI / 180,
+					       r->lat * G_PI / 180, r->alt };
+		struct umb_jb2008_out oref;
+		g_assert_cmpint(umb_jb2008_eval(&pr, &ix, &oref, NULL), ==, UMB_OK);
+		double rel_ref = oref.rho_kg_m3 / r->rho - 1;
+		worst_ref = fmax(worst_ref, fabs(rel_ref));
+		worst_t = fmax(worst_t, fabs(oref.t_exo_K - oref.dtc_local_K - alt_tinf[c]));
+		umb_assert_rel(oref.rho_kg_m3, r->rho, 2e-7, "JB2008 profile, the reference run's inputs");
+		umb_assert_abs(oref.t_exo_K - oref.dtc_local_K, alt_tinf[c], 0.005, "JB2008 profile TEMP(1)");
+
+		/* as umbra env jb2008: the epoch as TT, UTC = TT - 64.184 s */
 		struct umb_utc_cal cal = { 2003, 1, 1, 0, 0, 0.0 };
 		struct umb_time t;
 		g_assert_cmpint(umb_time_from_utc(&cal, 0, &t, NULL), ==, UMB_OK);
-		double day = (r->doy - 1) + (r->hh * 3600.0 + r->mm * 60.0 + r->ss) / 86400.0;
-		g_assert_cmpint(umb_time_add_seconds(&t, day * 86400.0 - 64.184, NULL), ==, UMB_OK);
+		g_assert_cmpint(umb_time_add_seconds(&t, (r->doy - 1) * 86400.0 + clock_s - 64.184, NULL), ==, UMB_OK);
 		double r_e[3], r_i[3], r_s[3];
 		g_assert_cmpint(umb_geodetic_to_ecef(r->lat * G_PI / 180, r->lon * G_PI / 180, r->alt * 1e3, r_e, NULL),
 				==, UMB_OK);
@@ -211,17 +218,11 @@ static void test_altitude_profile(void)
 		struct umb_jb2008_point p;
 		g_assert_cmpint(umb_jb2008_point_from_vectors(umb_time_mjd(t.utc), r_s, r_i, r->lat * G_PI / 180, r->alt,
 							    &p, NULL), ==, UMB_OK);
-		struct umb_jb2008_indices ix = { r->in[0], r->in[1], r->in[2], r->in[3], r->in[4], r->in[5], r->in[6],
-						 r->in[7], r->in[8] };
 		struct umb_jb2008_out o;
 		g_assert_cmpint(umb_jb2008_eval(&p, &ix, &o, NULL), ==, UMB_OK);
 		double rel = o.rho_kg_m3 / r->rho - 1;
-		struct umb_jb2008_out oref = at_reference_tinf(p, &ix, alt_tinf[c]);
-		double rel_ref = oref.rho_kg_m3 / r->rho - 1;
-		g_test_message("altitude %6.0f km: %.8e vs %.8e (%+.2e rel); at the reference's T_inf %+.2e", r->alt,
-			       o.rho_kg_m3, r->rho, rel, rel_ref);
-		worst_ref = fmax(worst_ref, fabs(rel_ref));
-		umb_assert_rel(oref.rho_kg_m3, r->rho, 1e-4, "JB2008 profile at the reference's T_inf");
+		g_test_message("altitude %6.0f km: reference run's inputs %.8e vs %.8e (%+.2e rel); TT epoch, Meeus Sun %+.2e",
+			       r->alt, oref.rho_kg_m3, r->rho, rel_ref, rel);
 		if (r->alt < 200) {
 			worst_lo = fmax(worst_lo, fabs(rel));
 			umb_assert_rel(o.rho_kg_m3, r->rho, 1e-5, "JB2008 profile 91-150 km");
@@ -230,12 +231,14 @@ static void test_altitude_profile(void)
 			umb_assert_rel(o.rho_kg_m3, r->rho, 4e-4, "JB2008 profile 220-2300 km (Meeus Sun)");
 		}
 	}
-	g_test_message("VALIDATION|JB2008 density profile 91-150 km, Meeus Sun|JB2008 reference code via Orekit testAltitude (4 points)|4|%.2e|1e-05|rel",
-		       worst_lo);
-	g_test_message("VALIDATION|JB2008 density profile 220-2300 km, Meeus Sun (T_inf 0.14 K off the reference's Sun)|JB2008 reference code via Orekit testAltitude (9 points)|9|%.2e|4e-04|rel",
-		       worst_hi);
-	g_test_message("VALIDATION|JB2008 density profile 91-2300 km at the reference run's printed T_inf (0.01 K)|JB2008 reference code via Orekit testAltitude (13 points)|13|%.2e|1e-04|rel",
+	g_test_message("VALIDATION|JB2008 density profile 91-2300 km, the reference run's inputs (UTC clock, Almanac Sun)|JB2008 reference code via Orekit testAltitude (13 points)|13|%.2e|2e-07|rel",
 		       worst_ref);
+	g_test_message("VALIDATION|JB2008 TEMP(1) of the profile, the reference run's inputs|JB2008 reference code via Orekit testAltitude (printed to 0.01 K)|13|%.4f|0.005|abs K",
+		       worst_t);
+	g_test_message("VALIDATION|JB2008 density profile 91-150 km, TT epoch, Meeus Sun|JB2008 reference code via Orekit testAltitude (4 points)|4|%.2e|1e-05|rel",
+		       worst_lo);
+	g_test_message("VALIDATION|JB2008 density profile 220-2300 km, TT epoch, Meeus Sun (T_inf up to 0.14 K off the reference's Sun)|JB2008 reference code via Orekit testAltitude (9 points)|9|%.2e|4e-04|rel",
+		       worst_hi);
 }
 
 static struct umb_jb2008_out at(double z_km, double f10, double dtc, double lst_h, double lat_deg, double doy)

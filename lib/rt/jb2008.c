@@ -36,8 +36,10 @@ enum { N2, O2, O1, AR, HE, H1, NSPEC };
 /* Molecular masses (kg/kmol) and thermal diffusion factors (CIRA-72). */
 static const double mol_mass[NSPEC] = { 28.0134, 31.9988, 15.9994, 39.9480, 4.0026, 1.00797 };
 static const double thermal_diff[NSPEC] = { 0, 0, 0, 0, -0.38, 0 };
-/* Volume fractions at 90 km of N2, O2, Ar, He (CIRA-72). */
-static const double frac90_n2 = 0.78110, frac90_o2 = 0.20955, frac90_ar = 9.3432e-3, frac90_he = 1.289e-5;
+/* Volume fractions at 90 km of N2, O2, Ar, He (CIRA-72, argon as the
+ * JB2008 reference code: 9.340e-3, not Jacchia's 9.343e-3, which made the
+ * density 4.4e-6 high at 91 km, where argon carries 1.3 % of the mass). */
+static const double frac90_n2 = 0.78110, frac90_o2 = 0.20955, frac90_ar = 9.3400e-3, frac90_he = 1.289e-5;
 #define M_SEA_LEVEL 28.960          /* kg/kmol */
 #define R_GAS 8314.32               /* J/(kmol K) */
 #define AVOGADRO 6.02257e26         /* 1/kmol */
