@@ -62,8 +62,12 @@ static const struct key schema[] = {
 	{ "environment", "jb2008_dtc_K", K_NUM, 0, 0, 1000, "0", "K", "fixed dTc when no jb2008_dtcfile" },
 
 	{ "environment", "harris_priester_n", K_INT, 0, 2, 6, "6", "", "cosine exponent of the Harris-Priester bulge" },
-	{ "environment", "magnetic", K_ENUM, 0, 0, 0, "igrf", "", "none|igrf|dipole|igrf+t89|dipole+t89: internal field, + the Tsyganenko T89c external field (GSM from the dipole and the Sun)" },
+	{ "environment", "magnetic", K_ENUM, 0, 0, 0, "igrf", "", "none|igrf|dipole|igrf+t89|dipole+t89|igrf+t96|dipole+t96: internal field, + the Tsyganenko T89c (Kp) or T96_01 (Pdyn, Dst, IMF By, Bz) external field (GSM from the dipole and the Sun)" },
 	{ "environment", "t89_kp", K_NUM, 0, 0, 9, "2", "", "Kp for T89c when no space_weather file (0..9, thirds as decimals; with a file: its 3-hourly ap)" },
+	{ "environment", "t96_pdyn_nPa", K_NUM, 0, 0.5, 10, "2", "nPa", "solar-wind dynamic pressure for T96_01 (its author's validity range 0.5..10 nPa)" },
+	{ "environment", "t96_dst_nT", K_NUM, 0, -100, 20, "0", "nT", "Dst index for T96_01 (validity range -100..20 nT)" },
+	{ "environment", "t96_by_nT", K_NUM, 0, -10, 10, "0", "nT", "IMF By (GSM) for T96_01 (validity range -10..10 nT)" },
+	{ "environment", "t96_bz_nT", K_NUM, 0, -10, 10, "0", "nT", "IMF Bz (GSM) for T96_01 (validity range -10..10 nT)" },
 	{ "environment", "igrf_model", K_PATH, 0, 0, 0, "", "", "IGRF coefficient file (empty: data/magnetic/igrf14coeffs.txt)" },
 	{ "environment", "earth_ir", K_ENUM, 0, 0, 0, "none", "", "none|knocke|dspose: Earth infrared emission, Knocke-Ries-Tapley zonal emissivity at the epoch, or the epoch month's emissivity grid of earth_ir_file (docs/physics.md \"Earth infrared\"); pushes through ir_table (else srp_table)" },
 	{ "environment", "earth_ir_file", K_PATH, 0, 0, 0, "", "", "with earth_ir = dspose: a D-SPOSE monthly albedo/emissivity grid file (docs/albedo-format.md); the IR block of the epoch's UTC month" },

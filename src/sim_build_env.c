@@ -157,18 +157,19 @@ static enum umb_status build_jb2008(const struct scenario *sc, struct sim_atmos 
 	return st;
 }
 
-/* T89c field (nT, Earth-fixed) added to b_e.  The simulator passes the
- * decimal year sim->decimal_year + t / (365.25 d): the inverse gives the
- * elapsed time (to ~1e-5 s).  Kp from the space-weather file's 3-hourly ap
- * of that time, else the scenario's t89_kp. */
+/* T89c or T96_01 field (nT, Earth-fixed) added to b_e.  The simulator passes
+ * the decimal year sim->decimal_year + t / (365.25 d): the inverse gives the
+ * elapsed time (to ~1e-5 s).  T89: Kp from the space-weather file's 3-hourly
+ * ap of that time, else the scenario's t89_kp; T96: the scenario's t96_*
+ * inputs. */
 static int add_external(struct sim_field *f, double year, const double r_e[3], double b_e[3])
 {
 	double t_s = (year - f->year0) * 365.25 * UMB_DAY_S, kp = f->kp, dcm_ge[3][3], tilt;
 	struct umb_time t = f->epoch;
-	int iopt;
+	int iopt = 0;
 	if (umb_time_add_seconds(&t, t_s, NULL))
 		return 1;
-	if (f->sw) {
+	if (f->external == 1 && f->sw) {
 		double mjd = t.utc[0] - UMB_MJD_OFFSET + t.utc[1];
 		struct umb_sw_day d;
 		int day = (int)floor(mjd), slot = (int)floor((mjd - day) * 8.0);
@@ -180,14 +181,15 @@ static int add_external(struct sim_field *f, double year, const double r_e[3], d
 		umb_frames_c2i(&t, f->rc2i);
 		f->rc2i_t_s = t_s;
 	}
-	if (umb_t89_iopt_from_kp(kp, &iopt, NULL) ||
+	if ((f->external == 1 && umb_t89_iopt_from_kp(kp, &iopt, NULL)) ||
 	    umb_gsm_dcm_at(f->igrf, year, &t, f->rc2i, &f->eop, dcm_ge, &tilt, NULL))
 		return 1;
 	double r_gsm[3], b_gsm[3];
 	for (int i = 0; i < 3; i++)
 		r_gsm[i] = (dcm_ge[i][0] * r_e[0] + dcm_ge[i][1] * r_e[1] + dcm_ge[i][2] * r_e[2]) /
 			   (UMB_TSY_RE_KM * 1e3);
-	if (umb_t89_field(iopt, tilt, r_gsm, b_gsm, NULL))
+	if (f->external == 2 ? umb_t96_field(&f->t96, tilt, r_gsm, b_gsm, NULL)
+			     : umb_t89_field(iopt, tilt, r_gsm, b_gsm, NULL))
 		return 1;
 	for (int i = 0; i < 3; i++) /* b_e += dcm_ge^T b_gsm */
 		b_e[i] += dcm_ge[0][i] * b_gsm[0] + dcm_ge[1][i] * b_gsm[1] + dcm_ge[2][i] * b_gsm[2];
@@ -452,7 +454,7 @@ enum umb_status sim_build_env(const struct scenario *sc, struct sim_run *run, st
 
 	s = scenario_string(sc, "environment", "", "magnetic");
 	run->field.model = !strncmp(s, "igrf", 4) ? 1 : !strncmp(s, "dipole", 6) ? 2 : 0;
-	run->field.external = strstr(s, "+t89") ? 1 : 0;
+	run->field.external = strstr(s, "+t89") ? 1 : strstr(s, "+t96") ? 2 : 0;
 	g_free(s);
 	if (run->field.model) {
 		path = data_path(sc, "environment", "igrf_model", "magnetic/igrf14coeffs.txt");
@@ -465,6 +467,10 @@ enum umb_status sim_build_env(const struct scenario *sc, struct sim_run *run, st
 	}
 	if (run->field.external) {
 		run->field.kp = scenario_double(sc, "environment", "", "t89_kp");
+		run->field.t96.pdyn_nPa = scenario_double(sc, "environment", "", "t96_pdyn_nPa");
+		run->field.t96.dst_nT = scenario_double(sc, "environment", "", "t96_dst_nT");
+		run->field.t96.by_imf_nT = scenario_double(sc, "environment", "", "t96_by_nT");
+		run->field.t96.bz_imf_nT = scenario_double(sc, "environment", "", "t96_bz_nT");
 		run->field.c2i_interval_s = scenario_double(sc, "environment", "", "c2i_interval_s");
 		run->field.rc2i_t_s = -INFINITY;
 		scenario_doubles(sc, "environment", "", "eop", eop, 3);
@@ -473,13 +479,14 @@ enum umb_status sim_build_env(const struct scenario *sc, struct sim_run *run, st
 		if ((st = umb_time_decimal_year(&run->field.epoch, &run->field.year0, err)))
 			return st;
 		path = scenario_path(sc, "environment", "", "space_weather");
-		if (path && !run->atmos.sw)
+		if (path && !run->atmos.sw && run->field.external == 1)
 			st = umb_sw_load(path, &run->field.sw_own, err);
 		g_free(path);
 		if (st)
 			return st;
 		run->field.sw = run->atmos.sw ? run->atmos.sw : run->field.sw_own;
-		if (run->field.sw) { /* Kp from the 3-hourly ap: the whole run inside the daily data */
+		if (run->field.external == 1 && run->field.sw) {
+			/* Kp from the 3-hourly ap: the whole run inside the daily data */
 			double first, daily_end, end, mjd0 = run->atmos.mjd_utc0;
 			double mjd1 = mjd0 + scenario_double(sc, "simulation", "", "duration_s") / UMB_DAY_S;
 			umb_sw_coverage(run->field.sw, &first, &daily_end, &end);

@@ -11,6 +11,7 @@
 #include "umbra/nrlmsise.h"
 #include "umbra/sim.h"
 #include "umbra/spaceweather.h"
+#include "umbra/tsyganenko.h"
 #include "scenario.h"
 #include "sim_multibody.h"
 
@@ -47,8 +48,9 @@ struct sim_wind {
 struct sim_field {
 	int model;                 /* 0 none, 1 IGRF, 2 dipole */
 	struct umb_igrf *igrf;
-	int external;              /* 0 none, 1 T89c (GSM from the IGRF dipole and the Sun) */
+	int external;              /* 0 none, 1 T89c, 2 T96_01 (GSM from the IGRF dipole and the Sun) */
 	double kp;                 /* T89 Kp when no space-weather file */
+	struct umb_t96_input t96;  /* T96 inputs (scenario keys t96_*) */
 	const struct umb_sw *sw;   /* 3-hourly ap -> Kp, or NULL */
 	struct umb_sw *sw_own;     /* loaded here when the atmosphere did not */
 	struct umb_time epoch;     /* scenario epoch; year0 its decimal year */

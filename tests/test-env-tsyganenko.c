@@ -62,6 +62,54 @@ static void test_published(void)
 		       "(IOPT 2, PS -0.5336, GSM -5.1,0.3,2.8)|3|%.2g|1e-05|abs nT", worst);
 }
 
+/* --model t96 at the published T96 point (tests/test-tsyganenko-t96.c:
+ * Tsyganenko's Fortran T96_01 REAL*4 output, PS -0.533585131, GSM (-5.1, 0.3,
+ * 2.8) Re, Pdyn 2, Dst -87, By 2, Bz -5; tolerance 2e-5 |B| = 1.5e-3 nT, the
+ * Fortran's float32 rounding), and with --utc/--geocentric: total = IGRF +
+ * T96 and the same field as --gsm-re at the printed GSM position and tilt
+ * (%.17g round trip: 1e-9 nT). */
+static void test_t96(void)
+{
+	const double ref[3] = { 61.1784935, -1.46160448, -40.4486618 };
+	const char *in[] = { "--pdyn", "2", "--dst", "-87", "--by", "2", "--bz", "-5" };
+	char *out = NULL, *err = NULL;
+	int rc = umb_test_run(&out, &err, "env", "tsyganenko", "--model", "t96", in[0], in[1], in[2], in[3],
+			      in[4], in[5], in[6], in[7], "--gsm-re", "-5.1,0.3,2.8", "--tilt-rad", "-0.533585131",
+			      "--json", NULL);
+	g_assert_cmpint(rc, ==, 0);
+	g_assert_nonnull(strstr(out, "\"model\": \"t96_01\""));
+	g_assert_nonnull(strstr(out, "\"region\": \"inside\""));
+	double worst = 0;
+	for (int i = 0; i < 3; i++) {
+		double v = num(out, "b_gsm_nT", i);
+		worst = fmax(worst, fabs(v - ref[i]));
+		umb_assert_abs(v, ref[i], 1.5e-3, "CLI T96 vs Fortran test point");
+	}
+	g_test_message("VALIDATION|Tsyganenko T96_01 (umbra env tsyganenko)|geopack Fortran T96_01 test point "
+		       "(PS -0.5336, GSM -5.1,0.3,2.8, Pdyn 2, Dst -87, By 2, Bz -5)|3|%.2g|0.0015|abs nT", worst);
+	g_free(out);
+	g_free(err);
+	rc = umb_test_run(&out, &err, "env", "tsyganenko", "--model", "t96", in[0], in[1], in[2], in[3], in[4],
+			  in[5], in[6], in[7], "--utc", "2001-01-01T02:03:04", "--geocentric", "40,-40,40000", NULL);
+	g_assert_cmpint(rc, ==, 0);
+	char *pos = umb_test_strdup_printf_c("%.17g,%.17g,%.17g", num(out, "r_gsm_re", 0), num(out, "r_gsm_re", 1),
+				    num(out, "r_gsm_re", 2));
+	char *tilt = umb_test_strdup_printf_c("%.17g", num(out, "tilt_rad", 0)), *o2 = NULL;
+	g_assert_cmpint(umb_test_run(&o2, NULL, "env", "tsyganenko", "--model", "t96", in[0], in[1], in[2], in[3],
+				     in[4], in[5], in[6], in[7], "--gsm-re", pos, "--tilt-rad", tilt, NULL), ==, 0);
+	for (int i = 0; i < 3; i++) {
+		double be = num(out, "b_gsm_nT", i);
+		umb_assert_abs(num(o2, "b_gsm_nT", i), be, 1e-9, "T96 by time = T96 at the GSM point");
+		umb_assert_abs(num(out, "b_total_gsm_nT", i), num(out, "b_igrf_gsm_nT", i) + be, 1e-12 * 300,
+			       "total = IGRF + T96");
+	}
+	g_free(out);
+	g_free(err);
+	g_free(o2);
+	g_free(pos);
+	g_free(tilt);
+}
+
 /* With --utc and --geocentric: the IGRF part in GSM has the magnitude of
  * umbra env igrf at the same point (a rotation; %.17g output: 1e-12), the
  * total is IGRF + external, the tilt is geopack's for 2001-01-01T02:03:04
@@ -126,6 +174,34 @@ static void test_bad_input(void)
 	expect_usage("before IGRF", rc, out, err, "1900");
 	rc = umb_test_run(&out, &err, "env", "tsyganenko", "--model", "t01", "--kp", "1", g[0], g[1], g[2], g[3], NULL);
 	expect_usage("model t01", rc, out, err, "--model");
+	/* T96: each input outside its validity range names its option and the range */
+	const char *t96[][9] = {
+		{ "--pdyn", "0", "--dst", "-10", "--by", "1", "--bz", "1", "--pdyn" },
+		{ "--pdyn", "-2", "--dst", "-10", "--by", "1", "--bz", "1", "--pdyn" },
+		{ "--pdyn", "10.5", "--dst", "-10", "--by", "1", "--bz", "1", "validity range [0.5, 10]" },
+		{ "--pdyn", "2", "--dst", "-150", "--by", "1", "--bz", "1", "--dst" },
+		{ "--pdyn", "2", "--dst", "25", "--by", "1", "--bz", "1", "[-100, 20]" },
+		{ "--pdyn", "2", "--dst", "-10", "--by", "11", "--bz", "1", "--by" },
+		{ "--pdyn", "2", "--dst", "-10", "--by", "1", "--bz", "-12", "--bz" },
+		{ "--pdyn", "2,5", "--dst", "-10", "--by", "1", "--bz", "1", "--pdyn" },
+	};
+	for (size_t i = 0; i < G_N_ELEMENTS(t96); i++) {
+		const char *const *a = t96[i];
+		rc = umb_test_run(&out, &err, "env", "tsyganenko", "--model", "t96", a[0], a[1], a[2], a[3], a[4],
+				  a[5], a[6], a[7], g[0], g[1], g[2], g[3], NULL);
+		expect_usage(a[8], rc, out, err, a[8]);
+	}
+	rc = umb_test_run(&out, &err, "env", "tsyganenko", "--model", "t96", "--pdyn", "2", "--dst", "-10", "--by",
+			  "1", g[0], g[1], g[2], g[3], NULL);
+	expect_usage("t96 without --bz", rc, out, err, "--bz missing");
+	rc = umb_test_run(&out, &err, "env", "tsyganenko", "--model", "t96", "--kp", "2", "--pdyn", "2", "--dst",
+			  "-10", "--by", "1", "--bz", "1", g[0], g[1], g[2], g[3], NULL);
+	expect_usage("t96 with --kp", rc, out, err, "--kp");
+	rc = umb_test_run(&out, &err, "env", "tsyganenko", "--kp", "2", "--pdyn", "2", g[0], g[1], g[2], g[3], NULL);
+	expect_usage("t89 with --pdyn", rc, out, err, "--pdyn");
+	rc = umb_test_run(&out, &err, "env", "tsyganenko", "--model", "t96", "--pdyn", "2", "--dst", "-10", "--by",
+			  "1", "--bz", "1", "--gsm-re", "0.5,0,0", "--tilt-rad", "0", NULL);
+	expect_usage("t96 inside the Earth", rc, out, err, "inside the Earth");
 }
 
 /* CSV columns of one row: the value of column `name`. */
@@ -168,18 +244,21 @@ static void free_csv(char ***rows)
  * (GSM from the IGRF-14 dipole and the Sun, body axes from q_bi).  The CSV
  * prints %.17g and the simulator caches precession-nutation for 60 s
  * (~1e-9 rad): tolerance 1e-15 T on fields of ~5e-8 T. */
-static double sim_check(const char *sw_set, int iopt)
+static double sim_check(const char *sw_set, int iopt, const struct umb_t96_input *t96)
 {
 	char *tmp = g_dir_make_tmp("umbra-tsy-XXXXXX", NULL);
 	char *scen = umb_test_src_path("data/scenarios/kepler-leo-pd.ini");
-	const char *mags[2] = { "environment.magnetic=igrf", "environment.magnetic=igrf+t89" };
+	const char *mags[2] = { "environment.magnetic=igrf",
+				t96 ? "environment.magnetic=igrf+t96" : "environment.magnetic=igrf+t89" };
 	char ***csv[2];
 	int n[2];
 	for (int k = 0; k < 2; k++) {
 		char *o = g_strdup_printf("%s/%d", tmp, k), *e = NULL;
 		const char *args[] = { "sim", scen, "-o", o, "--duration", "2", "--set", mags[k], "--set",
 				       "environment.t89_kp=4", "--set", "output.every=10", "--set",
-				       "output.channels=time,r_i,q_bi,b_b", sw_set ? "--set" : NULL, sw_set, NULL };
+				       "output.channels=time,r_i,q_bi,b_b", "--set", "environment.t96_pdyn_nPa=3",
+				       "--set", "environment.t96_dst_nT=-30", "--set", "environment.t96_by_nT=2",
+				       "--set", "environment.t96_bz_nT=-4", sw_set ? "--set" : NULL, sw_set, NULL };
 		if (umb_test_run_argv(NULL, &e, args))
 			g_error("sim failed: %s", e);
 		char *path = g_strdup_printf("%s/kepler.csv", o);
@@ -220,7 +299,10 @@ static double sim_check(const char *sw_set, int iopt)
 		g_assert_cmpint(umb_gsm_dcm_at(igrf, year, &t, rc2i, NULL, dcm_ge, &tilt, &err), ==, UMB_OK);
 		umb_m3_mul_v3(r_gsm, dcm_ge, r_e);
 		umb_v3_scale(r_gsm, r_gsm, 1.0 / (UMB_TSY_RE_KM * 1e3));
-		g_assert_cmpint(umb_t89_field(iopt, tilt, r_gsm, b_gsm, &err), ==, UMB_OK);
+		if (t96)
+			g_assert_cmpint(umb_t96_field(t96, tilt, r_gsm, b_gsm, &err), ==, UMB_OK);
+		else
+			g_assert_cmpint(umb_t89_field(iopt, tilt, r_gsm, b_gsm, &err), ==, UMB_OK);
 		umb_m3t_mul_v3(b_e, dcm_ge, b_gsm);
 		umb_m3t_mul_v3(b_i, dcm_ei, b_e);
 		umb_q_to_dcm(dcm_bi, q);
@@ -228,10 +310,10 @@ static double sim_check(const char *sw_set, int iopt)
 		for (int i = 0; i < 3; i++) {
 			double d = col(h, row, bn[i]) - col(csv[0][0], row0, bn[i]);
 			worst = fmax(worst, fabs(d - 1e-9 * b_b[i]));
-			umb_assert_abs(d, 1e-9 * b_b[i], 1e-15, "sim b_b(igrf+t89) - b_b(igrf) = T89c");
+			umb_assert_abs(d, 1e-9 * b_b[i], 1e-15, "sim b_b(igrf+ext) - b_b(igrf) = T89c / T96");
 		}
-		g_test_message("t = %g s: T89c |B| = %.3f nT, worst %.3g T", t_s,
-			       sqrt(b_b[0] * b_b[0] + b_b[1] * b_b[1] + b_b[2] * b_b[2]), worst);
+		g_test_message("t = %g s: %s |B| = %.3f nT, worst %.3g T", t_s,
+			       t96 ? "T96" : "T89c", sqrt(b_b[0] * b_b[0] + b_b[1] * b_b[1] + b_b[2] * b_b[2]), worst);
 	}
 	umb_igrf_free(igrf);
 	free_csv(csv[0]);
@@ -248,15 +330,27 @@ static double sim_check(const char *sw_set, int iopt)
  * 0 10 23 ..."): IOPT 1 overrides the key. */
 static void test_sim(void)
 {
-	double w1 = sim_check(NULL, 5);
+	double w1 = sim_check(NULL, 5, NULL);
 	char *sw = umb_test_src_path("data/spaceweather/sw19571001.txt");
 	char *set = g_strdup_printf("environment.space_weather=%s", sw);
-	double w2 = sim_check(set, 1);
+	double w2 = sim_check(set, 1, NULL);
 	g_test_message("VALIDATION|umbra sim magnetic = igrf+t89|library IGRF-14 + T89c at the output rows "
 		       "(kepler-leo-pd; t89_kp 4, and Kp from the space-weather file)|12|%.2g|1e-15|abs T",
 		       fmax(w1, w2));
 	g_free(set);
 	g_free(sw);
+}
+
+/* magnetic = igrf+t96 with the scenario's T96 inputs (t96_pdyn_nPa = 3,
+ * t96_dst_nT = -30, t96_by_nT = 2, t96_bz_nT = -4, set in sim_check): the
+ * same check as for T89, same tolerance. */
+static void test_sim_t96(void)
+{
+	const struct umb_t96_input in = { 3.0, -30.0, 2.0, -4.0 };
+	double w = sim_check(NULL, 0, &in);
+	g_test_message("VALIDATION|umbra sim magnetic = igrf+t96|library IGRF-14 + T96_01 at the output rows "
+		       "(kepler-leo-pd; t96_pdyn_nPa 3, t96_dst_nT -30, t96_by_nT 2, t96_bz_nT -4)|6|%.2g|1e-15|abs T",
+		       w);
 }
 
 /* Scenario errors: t89_kp outside 0..9 names the key, exit 2; an epoch
@@ -273,6 +367,20 @@ static void test_sim_bad(void)
 		g_error("t89_kp 9.5: expected exit 2 naming t89_kp, got %d: %s", rc, e);
 	char *csv = g_build_filename(o, "kepler.csv", NULL);
 	g_assert_false(g_file_test(csv, G_FILE_TEST_EXISTS));
+	const char *t96_bad[][2] = { { "environment.t96_pdyn_nPa=0", "t96_pdyn_nPa" },
+				     { "environment.t96_pdyn_nPa=12", "t96_pdyn_nPa" },
+				     { "environment.t96_dst_nT=-150", "t96_dst_nT" },
+				     { "environment.t96_bz_nT=11", "t96_bz_nT" } };
+	for (size_t i = 0; i < G_N_ELEMENTS(t96_bad); i++) {
+		g_free(e);
+		e = NULL;
+		const char *a96[] = { "sim", scen, "-o", o, "--duration", "1", "--set", "environment.magnetic=igrf+t96",
+				      "--set", t96_bad[i][0], NULL };
+		rc = umb_test_run_argv(NULL, &e, a96);
+		if (rc != 2 || !strstr(e, t96_bad[i][1]))
+			g_error("%s: expected exit 2 naming the key, got %d: %s", t96_bad[i][0], rc, e);
+		g_assert_false(g_file_test(csv, G_FILE_TEST_EXISTS));
+	}
 	g_free(e);
 	e = NULL;
 	char *sw = umb_test_src_path("data/spaceweather/sw19571001.txt");
@@ -298,8 +406,10 @@ int main(int argc, char **argv)
 	g_test_init(&argc, &argv, NULL);
 	g_test_add_func("/env-tsyganenko/published", test_published);
 	g_test_add_func("/env-tsyganenko/with-igrf", test_with_igrf);
+	g_test_add_func("/env-tsyganenko/t96", test_t96);
 	g_test_add_func("/env-tsyganenko/bad-input", test_bad_input);
 	g_test_add_func("/env-tsyganenko/sim", test_sim);
+	g_test_add_func("/env-tsyganenko/sim-t96", test_sim_t96);
 	g_test_add_func("/env-tsyganenko/sim-bad", test_sim_bad);
 	return g_test_run();
 }

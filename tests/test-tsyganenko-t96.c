@@ -495,6 +495,9 @@ static void test_t96_bad_input(void)
 	}
 	in.dst_nT = INFINITY;
 	g_assert_cmpint(umb_t96_check_input(&in, &err), ==, UMB_ERR_INVALID);
+	/* the public boundary constants are the coefficient file's S0, DSIG */
+	g_assert_cmpfloat(UMB_T96_SIGMA_MP, ==, umb__t96_k.t96_01_s0[0]);
+	g_assert_cmpfloat(UMB_T96_SIGMA_LAYER, ==, umb__t96_k.t96_01_dsig[0]);
 }
 
 int main(int argc, char **argv)

@@ -115,8 +115,12 @@ enum umb_status umb_t96_check_input(const struct umb_t96_input *in, struct umb_e
 enum umb_status umb_t96_field(const struct umb_t96_input *in, double tilt_rad,
 			      const double r_gsm_re[3], double b_gsm_nT[3], struct umb_err *err);
 
-/* The magnetopause coordinate sigma of T96 at r_gsm_re for Pdyn (nPa): 1.08 on
- * the model boundary, < 1.075 inside (full model), > 1.085 outside (IMF). */
+/* The magnetopause coordinate sigma of T96 at r_gsm_re for Pdyn (nPa):
+ * UMB_T96_SIGMA_MP on the model boundary; below UMB_T96_SIGMA_MP -
+ * UMB_T96_SIGMA_LAYER the full model, above + LAYER the outside (IMF) field,
+ * blended linearly in between. */
+#define UMB_T96_SIGMA_MP 1.08
+#define UMB_T96_SIGMA_LAYER 0.005
 double umb_t96_sigma(double pdyn_nPa, const double r_gsm_re[3]);
 
 /* GEO (Earth-fixed) -> GSM rotation: v_gsm = dcm_ge v_geo.
