@@ -412,7 +412,7 @@ int main(int argc, char **argv)
 		struct umb_tablegen_options x = o;
 		x.shadows = UMB_SHADOWS_EXACT;
 		int bad = full_table(s, surf, &o, 30) || full_table(s, surf, &x, 30) ||
-			  full_table(s, surf, &o, 5) || full_table(s, surf, &x, 5) ||
+			  (full && (full_table(s, surf, &o, 5) || full_table(s, surf, &x, 5))) ||
 			  (exact_1deg && full_table(s, surf, &x, 1));
 		free(surf);
 		umb_scene_free(s);

@@ -122,25 +122,35 @@ void umb_cull_free(struct cull *c)
 	free(c->sc);
 	free(c);
 }
-static void cell_range(const struct cull *c, const double *bx, double pad, int r[4])
+/* fmin / fmax of an accumulator and x (x NaN: acc), inlined */
+static inline double acc_min(double acc, double x) { return x < acc ? x : acc; }
+static inline double acc_max(double acc, double x) { return x > acc ? x : acc; }
+
+/* Grid cell of coordinate x along axis a, clamped to the grid (NaN: 0).
+ * The clamp comes first, so truncation is floor. */
+static inline int cell_of(const struct cull *c, int a, double x)
 {
-	double lo[2] = { bx[0] - pad, bx[2] - pad }, hi[2] = { bx[1] + pad, bx[3] + pad };
-	for (int a = 0; a < 2; a++) {
-		double l = floor((lo[a] - c->g0[a]) * c->ginv[a]);
-		double h = floor((hi[a] - c->g0[a]) * c->ginv[a]);
-		l = fmin(fmax(l, 0.0), c->gn - 1.0);
-		h = fmin(fmax(h, 0.0), c->gn - 1.0);
-		r[2 * a] = (int)l;
-		r[2 * a + 1] = (int)h;
-	}
+	double l = (x - c->g0[a]) * c->ginv[a], top = c->gn - 1.0;
+	l = l > 0.0 ? l : 0.0;
+	l = l < top ? l : top;
+	return (int)l;
+}
+
+static inline void cell_range(const struct cull *c, const double *bx, double pad, int r[4])
+{
+	r[0] = cell_of(c, 0, bx[0] - pad);
+	r[1] = cell_of(c, 0, bx[1] + pad);
+	r[2] = cell_of(c, 1, bx[2] - pad);
+	r[3] = cell_of(c, 1, bx[3] + pad);
 }
 
 /* The grid cells that projected facet f, grown by pad, may overlap: rows
- * *y0 .. *y0 + n - 1 (n returned), cells c->span[r][0..1] of row *y0 + r.
+ * *y0 .. *y0 + n - 1 (n returned), cells span[r][0..1] of row *y0 + r.
  * Exact per grid row (the x extent of the triangle's part inside the row's
  * band, both grown by pad), so a long diagonal sliver gets the cells along
- * it, not its bounding box. */
-static int tri_spans(const struct cull *c, size_t f, double pad, int *y0)
+ * it, not its bounding box; a triangle within one row or column of cells
+ * gets its box's cells. */
+static int tri_spans(const struct cull *c, size_t f, double pad, int *y0, int (*span)[2])
 {
 	const uint32_t *t = c->m->indices + 3 * f;
 	const double *q[3] = { c->vq + 3 * t[0], c->vq + 3 * t[1], c->vq + 3 * t[2] };
@@ -148,10 +158,10 @@ static int tri_spans(const struct cull *c, size_t f, double pad, int *y0)
 	int r[4], n = 0;
 	cell_range(c, bx, pad, r);
 	*y0 = r[2];
-	if (c->ginv[0] == 0.0 || c->ginv[1] == 0.0) {
+	if (c->ginv[0] == 0.0 || c->ginv[1] == 0.0 || r[2] == r[3] || r[0] == r[1]) {
 		for (int y = r[2]; y <= r[3]; y++, n++) {
-			c->span[n][0] = r[0];
-			c->span[n][1] = r[1];
+			span[n][0] = r[0];
+			span[n][1] = r[1];
 		}
 		return n;
 	}
@@ -160,7 +170,7 @@ static int tri_spans(const struct cull *c, size_t f, double pad, int *y0)
 		double ylo = c->g0[1] + y * h - pad, yhi = c->g0[1] + (y + 1) * h + pad;
 		double lo = INFINITY, hi = -INFINITY;
 		for (int e = 0; e < 3; e++) {
-			const double *a = q[e], *b = q[(e + 1) % 3];
+			const double *a = q[e], *b = q[e == 2 ? 0 : e + 1];
 			double t0 = 0.0, t1 = 1.0, dy = b[1] - a[1];
 			if (dy != 0.0) {
 				double ta = (ylo - a[1]) / dy, tb = (yhi - a[1]) / dy;
@@ -177,18 +187,19 @@ static int tri_spans(const struct cull *c, size_t f, double pad, int *y0)
 				continue;
 			}
 			double xa = a[0] + t0 * (b[0] - a[0]), xb = a[0] + t1 * (b[0] - a[0]);
-			lo = fmin(lo, fmin(xa, xb));
-			hi = fmax(hi, fmax(xa, xb));
+			/* as fmin / fmax: a NaN argument is ignored */
+			lo = xa < lo ? xa : lo;
+			lo = xb < lo ? xb : lo;
+			hi = xa > hi ? xa : hi;
+			hi = xb > hi ? xb : hi;
 		}
 		if (!(lo <= hi)) { /* rounding at a band's edge: keep the box's cells */
 			lo = bx[0];
 			hi = bx[1];
 		}
-		double lo_b[4] = { lo, hi, 0.0, 0.0 };
-		int rr[4];
-		cell_range(c, lo_b, pad, rr);
-		c->span[n][0] = rr[0] > r[0] ? rr[0] : r[0];
-		c->span[n][1] = rr[1] < r[1] ? rr[1] : r[1];
+		int x0 = cell_of(c, 0, lo - pad), x1 = cell_of(c, 0, hi + pad);
+		span[n][0] = x0 > r[0] ? x0 : r[0];
+		span[n][1] = x1 < r[1] ? x1 : r[1];
 	}
 	return n;
 }
@@ -245,16 +256,16 @@ static int cull_build(struct cull *c, const struct umb_scene *scene, const doubl
 		bx[1] = bx[3] = c->dmax[f] = -INFINITY;
 		for (int i = 0; i < 3; i++) {
 			const double *q = c->vq + 3 * t[i];
-			bx[0] = fmin(bx[0], q[0]);
-			bx[1] = fmax(bx[1], q[0]);
-			bx[2] = fmin(bx[2], q[1]);
-			bx[3] = fmax(bx[3], q[1]);
-			c->dmax[f] = fmax(c->dmax[f], q[2]);
+			bx[0] = acc_min(bx[0], q[0]);
+			bx[1] = acc_max(bx[1], q[0]);
+			bx[2] = acc_min(bx[2], q[1]);
+			bx[3] = acc_max(bx[3], q[1]);
+			c->dmax[f] = acc_max(c->dmax[f], q[2]);
 		}
-		glo[0] = fmin(glo[0], bx[0]);
-		ghi[0] = fmax(ghi[0], bx[1]);
-		glo[1] = fmin(glo[1], bx[2]);
-		ghi[1] = fmax(ghi[1], bx[3]);
+		glo[0] = acc_min(glo[0], bx[0]);
+		ghi[0] = acc_max(ghi[0], bx[1]);
+		glo[1] = acc_min(glo[1], bx[2]);
+		ghi[1] = acc_max(ghi[1], bx[3]);
 	}
 	if (!use_grid)
 		return 1; /* candidates by scanning every facet */
@@ -270,34 +281,58 @@ static int cull_build(struct cull *c, const struct umb_scene *scene, const doubl
 	c->span = malloc((size_t)c->gn * sizeof *c->span);
 	if (!c->cell_start || !c->span)
 		return 0;
+	/* the spans of every facet, computed once for both passes: rows
+	 * row0[f] .. row0[f + 1] - 1 of spans, the first of them grid row y0[f] */
+	size_t rows_cap = nf + 64, n_rows = 0;
+	int (*spans)[2] = malloc(rows_cap * sizeof *spans);
+	uint32_t *row0 = malloc((nf + 1) * sizeof *row0);
+	int *fy0 = malloc((nf ? nf : 1) * sizeof *fy0);
+	uint32_t *fill = NULL;
+	int ok = 0;
+	if (!spans || !row0 || !fy0)
+		goto out;
 	for (size_t f = 0; f < nf; f++) {
-		int y0, n = tri_spans(c, f, c->bin_pad, &y0);
-		for (int r = 0; r < n; r++) {
-			size_t row = (size_t)(y0 + r) * c->gn;
-			for (int x = c->span[r][0]; x <= c->span[r][1]; x++)
-				c->cell_start[row + x + 1]++;
-			nitems += (size_t)(c->span[r][1] - c->span[r][0] + 1);
+		if (rows_cap - n_rows < (size_t)c->gn) {
+			size_t cap = 2 * rows_cap + (size_t)c->gn;
+			int (*ns)[2] = realloc(spans, cap * sizeof *ns);
+			if (!ns)
+				goto out;
+			spans = ns;
+			rows_cap = cap;
 		}
+		row0[f] = (uint32_t)n_rows;
+		int n = tri_spans(c, f, c->bin_pad, &fy0[f], spans + n_rows);
+		for (int r = 0; r < n; r++) {
+			const int *sr = spans[n_rows + r];
+			size_t row = (size_t)(fy0[f] + r) * c->gn;
+			for (int x = sr[0]; x <= sr[1]; x++)
+				c->cell_start[row + x + 1]++;
+			nitems += (size_t)(sr[1] - sr[0] + 1);
+		}
+		n_rows += (size_t)n;
 	}
+	row0[nf] = (uint32_t)n_rows;
 	for (size_t i = 0; i < ncell; i++)
 		c->cell_start[i + 1] += c->cell_start[i];
 	c->cell_item = malloc((nitems ? nitems : 1) * sizeof(uint32_t));
-	uint32_t *fill = malloc((ncell ? ncell : 1) * sizeof(uint32_t));
-	if (!c->cell_item || !fill) {
-		free(fill);
-		return 0;
-	}
+	fill = malloc((ncell ? ncell : 1) * sizeof(uint32_t));
+	if (!c->cell_item || !fill)
+		goto out;
 	memcpy(fill, c->cell_start, ncell * sizeof(uint32_t));
-	for (size_t f = 0; f < nf; f++) {
-		int y0, n = tri_spans(c, f, c->bin_pad, &y0);
-		for (int r = 0; r < n; r++) {
-			size_t row = (size_t)(y0 + r) * c->gn;
-			for (int x = c->span[r][0]; x <= c->span[r][1]; x++)
+	for (size_t f = 0; f < nf; f++)
+		for (uint32_t r = row0[f]; r < row0[f + 1]; r++) {
+			const int *sr = spans[r];
+			size_t row = (size_t)(fy0[f] + (int)(r - row0[f])) * c->gn;
+			for (int x = sr[0]; x <= sr[1]; x++)
 				c->cell_item[fill[row + x]++] = (uint32_t)f;
 		}
-	}
+	ok = 1;
+out:
+	free(spans);
+	free(row0);
+	free(fy0);
 	free(fill);
-	return 1;
+	return ok;
 }
 
 struct cull *umb_cull_new(const struct umb_scene *scene, const double u[3], unsigned max_strips,
@@ -345,7 +380,7 @@ static void cull_candidates(struct cull *c, size_t f, const double fb[4], double
 		return;
 	}
 	c->stamp[f] = mark;
-	int y0, n = tri_spans(c, f, c->query_pad, &y0);
+	int y0, n = tri_spans(c, f, c->query_pad, &y0, c->span);
 	for (int y = 0; y < n; y++)
 		for (int x = c->span[y][0]; x <= c->span[y][1]; x++) {
 			size_t cell = (size_t)(y0 + y) * c->gn + x;
@@ -367,7 +402,7 @@ size_t umb_cull_candidates(struct cull *c, size_t f, const uint32_t **cand)
 	for (int i = 0; i < 4; i++)
 		fb[i] = c->box[4 * f + i] + ((i & 1) ? 2.0 : -2.0) * c->delta;
 	for (int i = 0; i < 3; i++)
-		fdmin = fmin(fdmin, c->vq[3 * t[i] + 2]);
+		fdmin = acc_min(fdmin, c->vq[3 * t[i] + 2]);
 	cull_candidates(c, f, fb, fdmin);
 	/* in grid-cell order (or facet order when scanned): fixed by the mesh
 	 * and the direction, whatever the threads or shards */
@@ -619,7 +654,7 @@ int umb_cull_facet(struct cull *c, struct batch *b, size_t f, const struct layou
 	for (int i = 0; i < 4; i++)
 		fb[i] = c->box[4 * f + i] + ((i & 1) ? 2.0 : -2.0) * c->delta;
 	for (int i = 0; i < 3; i++)
-		fdmin = fmin(fdmin, c->vq[3 * t[i] + 2]);
+		fdmin = acc_min(fdmin, c->vq[3 * t[i] + 2]);
 	cull_candidates(c, f, fb, fdmin);
 	if (c->n_cand == 0) {
 		ty->count[f] = n_cells;

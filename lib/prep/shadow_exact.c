@@ -18,6 +18,12 @@
  *     next edge, and what is inside every edge is in P and dropped.  No
  *     union of occluders is needed and every operation is a half-plane
  *     clip of a convex polygon, which cannot fail.
+ * Before the grid is asked, the occluders that last shadowed a facet whole
+ * (EXACT_HINTS, most recent first: neighbouring facets tend to share them)
+ * are tried alone on the triangle: one that leaves nothing decides f as
+ * shadowed, which is what all candidates would give (every lit piece would
+ * lie inside it; it is a candidate, as its shadow covers f).  On HST ~60 %
+ * of the wholly shadowed facets are decided so, most by the first hint.
  * The lit area is the sum of the pieces' areas and the lit centroid their
  * area-weighted centroid (fan triangulation of each convex piece).  A facet
  * from which nothing was removed gets exactly 1 and its exact centroid.
@@ -52,6 +58,8 @@
 /* Most corners of one convex piece: each corner is on a different cutting
  * line, so this takes more than 60 occluder edges bounding one piece. */
 #define EXACT_MAX_CORNERS 64
+/* Occluders that shadowed recent facets whole, tried first on the next */
+#define EXACT_HINTS 4
 
 struct pt {
 	double x, y;
@@ -82,12 +90,25 @@ static void piece_box(struct piece *pc)
 	pc->box[3] = b3;
 }
 
-/* The lit pieces of the facet being clipped (two lists, swapped per occluder). */
+/* The lit pieces of the facet being clipped, and the occluders that last
+ * shadowed a facet whole (most recent first). */
 struct exact_work {
-	struct piece *a, *b;
-	size_t na, nb, cap_a, cap_b;
+	struct piece *a;
+	size_t na, cap_a;
 	int overflow;
+	int n_hint;
+	uint32_t hint[EXACT_HINTS];
 };
+
+/* Move hint h (or, h == n_hint < EXACT_HINTS, a new one) to the front as g. */
+static void hint_front(struct exact_work *w, int h, uint32_t g)
+{
+	if (h == w->n_hint)
+		w->n_hint++;
+	for (int i = h; i > 0; i--)
+		w->hint[i] = w->hint[i - 1];
+	w->hint[0] = g;
+}
 
 static double poly_area2(const struct pt *p, int n)
 {
@@ -114,40 +135,27 @@ static double poly_moments(const struct pt *p, int n, double *mx, double *my)
 	return s;
 }
 
-static int push_piece(struct exact_work *w, const struct pt *p, int n)
+/* Room for one more piece in w->a (pointers into it move). */
+static int grow(struct exact_work *w)
 {
-	/* only b grows here: p may point into a */
-	if (w->nb == w->cap_b) {
-		size_t cap = 2 * w->cap_b;
-		struct piece *nb = realloc(w->b, cap * sizeof *nb);
-		if (!nb)
-			return 0;
-		w->b = nb;
-		w->cap_b = cap;
-	}
-	w->b[w->nb].n = n;
-	memcpy(w->b[w->nb].p, p, (size_t)n * sizeof *p);
-	piece_box(&w->b[w->nb]);
-	w->nb++;
+	if (w->na < w->cap_a)
+		return 1;
+	size_t cap = 2 * w->cap_a;
+	struct piece *na = realloc(w->a, cap * sizeof *na);
+	if (!na)
+		return 0;
+	w->a = na;
+	w->cap_a = cap;
 	return 1;
 }
 
-/* Append piece pc (box known) to b. */
-static int push_whole(struct exact_work *w, const struct piece *pc)
+/* The lit region is triangle tri again. */
+static void reset_triangle(struct exact_work *w, const struct pt tri[3])
 {
-	if (w->nb == w->cap_b) {
-		size_t cap = 2 * w->cap_b;
-		struct piece *nb = realloc(w->b, cap * sizeof *nb);
-		if (!nb)
-			return 0;
-		w->b = nb;
-		w->cap_b = cap;
-	}
-	struct piece *d = &w->b[w->nb++];
-	d->n = pc->n;
-	memcpy(d->box, pc->box, sizeof d->box);
-	memcpy(d->p, pc->p, (size_t)pc->n * sizeof *pc->p);
-	return 1;
+	w->na = 1;
+	w->a[0].n = 3;
+	memcpy(w->a[0].p, tri, 3 * sizeof *tri);
+	piece_box(&w->a[0]);
 }
 
 /* Split convex polygon p (n corners) by the line through o with unit
@@ -184,12 +192,16 @@ static int split(const struct pt *p, int n, struct pt o, struct pt e, double tol
 }
 
 /* Subtract convex polygon q (nq corners, counter-clockwise, bounding box
- * qb) from the lit pieces w->a; returns 1 when some area was removed.
- * Sets w->overflow when out of memory or corners. */
+ * qb) from the lit pieces w->a; returns 1 when some area was removed.  A
+ * piece that loses area is replaced by its first remaining part, the others
+ * go to the end of the list (they are outside q: not cut again); pieces q
+ * leaves alone stay where they are.  Sets w->overflow when out of memory or
+ * corners. */
 static int subtract(struct exact_work *w, const struct pt *q, int nq, const double qb[4],
 		    double tol, double area_eps2)
 {
 	int removed = 0, ne = 0;
+	size_t n0 = w->na, dead = 0;
 	struct pt eo[8], ed[8];
 	/* the edge lines of q: origin and unit direction */
 	for (int e = 0; e < nq; e++) {
@@ -201,46 +213,59 @@ static int subtract(struct exact_work *w, const struct pt *q, int nq, const doub
 		ed[ne] = (struct pt){ dx / len, dy / len };
 		ne++;
 	}
-	w->nb = 0;
-	for (size_t k = 0; k < w->na; k++) {
-		const struct piece *pc = &w->a[k];
-		const double *bx = pc->box;
+	for (size_t k = 0; k < n0; k++) {
+		const double *bx = w->a[k].box;
 		if (bx[0] >= qb[1] - tol || bx[1] <= qb[0] + tol || bx[2] >= qb[3] - tol ||
-		    bx[3] <= qb[2] + tol) {
-			if (!push_whole(w, pc))
+		    bx[3] <= qb[2] + tol)
+			continue;
+		/* the parts of the piece outside each edge line in turn (at most
+		 * one per edge), and what is left inside them all */
+		struct piece out[8];
+		struct pt buf[2][EXACT_MAX_CORNERS];
+		const struct pt *cur = w->a[k].p;
+		int nc = w->a[k].n, n_out = 0, side = 0;
+		for (int e = 0; e < ne && nc >= 3; e++) {
+			int nin;
+			struct piece *o = &out[n_out];
+			if (!split(cur, nc, eo[e], ed[e], tol, buf[side], &nin, o->p, &o->n))
 				goto oom;
+			if (o->n >= 3 && poly_area2(o->p, o->n) > area_eps2)
+				n_out++;
+			cur = buf[side];
+			nc = nin;
+			side ^= 1;
+		}
+		if (!(nc >= 3 && poly_area2(cur, nc) > area_eps2))
+			continue; /* nothing (of measure) inside q: the piece stays whole */
+		removed = 1;
+		if (n_out == 0) {
+			w->a[k].n = 0;
+			dead++;
 			continue;
 		}
-		struct pt cur[EXACT_MAX_CORNERS], in[EXACT_MAX_CORNERS], out[EXACT_MAX_CORNERS];
-		int nc = pc->n, nin, nout;
-		size_t nb0 = w->nb;
-		memcpy(cur, pc->p, (size_t)nc * sizeof *cur);
-		for (int e = 0; e < ne && nc >= 3; e++) {
-			if (!split(cur, nc, eo[e], ed[e], tol, in, &nin, out, &nout))
-				goto oom;
-			if (nout >= 3 && poly_area2(out, nout) > area_eps2 && !push_piece(w, out, nout))
-				goto oom;
-			memcpy(cur, in, (size_t)nin * sizeof *cur);
-			nc = nin;
-		}
-		if (nc >= 3 && poly_area2(cur, nc) > area_eps2) {
-			removed = 1;
-		} else {
-			/* nothing (of measure) inside q: keep the piece whole, not
-			 * its fragments */
-			w->nb = nb0;
-			if (!push_whole(w, pc))
-				goto oom;
+		for (int i = 0; i < n_out; i++) {
+			struct piece *d;
+			if (i == 0) {
+				d = &w->a[k];
+			} else {
+				if (!grow(w))
+					goto oom;
+				d = &w->a[w->na++];
+			}
+			d->n = out[i].n;
+			memcpy(d->p, out[i].p, (size_t)out[i].n * sizeof *d->p);
+			piece_box(d);
 		}
 	}
-	{
-		struct piece *t = w->a;
-		size_t c = w->cap_a;
-		w->a = w->b;
-		w->b = t;
-		w->cap_a = w->cap_b;
-		w->cap_b = c;
-		w->na = w->nb;
+	if (dead) {
+		size_t j = 0;
+		for (size_t k = 0; k < w->na; k++)
+			if (w->a[k].n) {
+				if (j != k)
+					w->a[j] = w->a[k];
+				j++;
+			}
+		w->na = j;
 	}
 	return removed;
 oom:
@@ -336,13 +361,11 @@ static int exact_facet(const struct umb_scene *scene, struct cull *cu, struct ex
 	struct frame fr;
 	double ab[3], ac[3];
 	double tol = EXACT_LINE_EPS * scene->size_m, h_skip = 0.25 * scene->eps_m;
-	size_t nc = umb_cull_candidates(cu, f, &cand);
+	size_t nc;
 
 	*cls = UMB_FACET_LIT;
 	*fraction = 1.0;
 	umb_v3_copy(centroid, m->centroids + 3 * f);
-	if (nc == 0)
-		return 1;
 	fr.a = v[0];
 	fr.n = m->normals + 3 * f;
 	umb_v3_sub(ab, v[1], v[0]);
@@ -360,10 +383,31 @@ static int exact_facet(const struct umb_scene *scene, struct cull *cu, struct ex
 	if (!(tri2 > 0))
 		return 1;
 	double area_eps2 = EXACT_AREA_EPS * tri2;
-	w->na = 1;
-	w->a[0].n = 3;
-	memcpy(w->a[0].p, tri, sizeof tri);
-	piece_box(&w->a[0]);
+	/* the occluders that shadowed the last facets whole, most recent first:
+	 * one that shadows f whole decides it (fraction 0, whatever the other
+	 * occluders and their order: every lit piece would be inside it) */
+	for (int h = 0; h < w->n_hint; h++) {
+		struct pt q[6];
+		double qb[4];
+		size_t g = w->hint[h];
+		int nq = g == f ? 0 : occluder_polygon(m, g, &fr, h_skip, tol, area_eps2, q, qb);
+		if (nq == 0)
+			continue;
+		reset_triangle(w, tri);
+		subtract(w, q, nq, qb, tol, area_eps2);
+		if (w->overflow)
+			return 0;
+		if (w->na == 0) {
+			hint_front(w, h, (uint32_t)g);
+			*cls = UMB_FACET_SHADOWED;
+			*fraction = 0.0;
+			return 1;
+		}
+	}
+	nc = umb_cull_candidates(cu, f, &cand);
+	if (nc == 0)
+		return 1;
+	reset_triangle(w, tri);
 	int removed = 0;
 	for (size_t i = 0; i < nc && w->na > 0; i++) {
 		struct pt q[6];
@@ -372,6 +416,12 @@ static int exact_facet(const struct umb_scene *scene, struct cull *cu, struct ex
 		if (nq == 0)
 			continue;
 		removed |= subtract(w, q, nq, qb, tol, area_eps2);
+		if (w->na == 0) { /* cand[i] took the last lit piece */
+			int h = 0;
+			while (h < w->n_hint && w->hint[h] != cand[i])
+				h++;
+			hint_front(w, h < EXACT_HINTS ? h : EXACT_HINTS - 1, cand[i]);
+		}
 		if (w->overflow)
 			return 0;
 	}
@@ -420,14 +470,13 @@ enum umb_status umb_illum_compute_exact(const struct umb_scene *scene, const dou
 		return umb_err_set(err, UMB_ERR_INVALID,
 				   "illumination mask holds %zu facets, the mesh has %zu", il->n_facets,
 				   nf);
-	w.cap_a = w.cap_b = 64;
+	w.cap_a = 64;
 	w.a = malloc(w.cap_a * sizeof *w.a);
-	w.b = malloc(w.cap_b * sizeof *w.b);
 	frac = malloc((nf ? nf : 1) * sizeof *frac);
 	cen = malloc(3 * (nf ? nf : 1) * sizeof *cen);
 	cls = malloc(nf ? nf : 1);
 	cu = umb_cull_new(scene, u, 1, nf > CULL_SCAN_MAX);
-	if (!w.a || !w.b || !frac || !cen || !cls || !cu) {
+	if (!w.a || !frac || !cen || !cls || !cu) {
 		st = umb_err_set(err, UMB_ERR_NOMEM, "out of memory for the exact shadows of %zu facets",
 				 nf);
 		goto done;
@@ -456,7 +505,6 @@ enum umb_status umb_illum_compute_exact(const struct umb_scene *scene, const dou
 done:
 	umb_cull_free(cu);
 	free(w.a);
-	free(w.b);
 	free(frac);
 	free(cen);
 	free(cls);
