@@ -16,8 +16,8 @@
  *   interconnection A9 Bt,
  * with the IMF clock angle theta = atan2(By, Bz) in (0, 2 pi] and the
  * reconnection parameter eps = 718.5 sqrt(Pdyn) Bt sin(theta/2).
- * The magnetopause is the half-ellipsoid + cylinder of Tsyganenko (1995)
- * eq. 3: ellipsoidal coordinate sigma = S0 (1.08) on the boundary with
+ * The magnetopause is the half-ellipsoid + cylinder of Tsyganenko (1995):
+ * ellipsoidal coordinate sigma = S0 (1.08) on the boundary with
  * semi-axis AM0 = 70 Re / kappa and centre X00 = 5.48 Re / kappa; across
  * S0 +- DSIG the field blends linearly (in the total field, the dipole
  * included) into the outside field, which is the penetrated IMF

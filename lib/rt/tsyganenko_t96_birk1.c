@@ -1,5 +1,5 @@
 /* Tsyganenko T96_01: the Region 1 Birkeland current field (Tsyganenko &
- * Stern 1996, JGR 101, 27187, section 4; second version "BIRK1TOT_02").
+ * Stern 1996, JGR 101, 27187; second version "BIRK1TOT_02").
  *
  * The field-aligned currents flow along a shell whose ionospheric foot is the
  * Region 1 oval (colatitude 90 - 78 deg at noon to 90 - 70 deg at midnight,
@@ -12,9 +12,10 @@
  *     5 x 2 image dipoles in solar-magnetic axes (79 amplitudes C2);
  *   - across the shell: linear interpolation along the line between the two
  *     boundary points at the same distance and longitude.
- * The positions are mapped through a sphero-dipolar coordinate
- * (sin^2 theta0 = sin^2 theta r / (1 + sin^6 theta (r^-3... )), eq. 2 of the
- * paper) and the hinged ("space-warped") tilt of the tail models.  A 4 x 4
+ * The oval side of a point is found from the colatitude theta0 of the foot of
+ * its sphero-dipolar shell, sin theta0 = sin theta / (sin^6 theta (1 - r^3) +
+ * r^3)^(1/6) (theta, r in axes turned by the hinged, "space-warped" tilt of
+ * the tail models; a dipole line for r >> 1, the sphere r = 1 at r = 1).  A 4 x 4
  * box-harmonic field shields it inside the magnetopause.
  */
 #include <math.h>

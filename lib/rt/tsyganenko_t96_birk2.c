@@ -1,5 +1,5 @@
 /* Tsyganenko T96_01: the Region 2 Birkeland current and partial ring current
- * field (Tsyganenko & Stern 1996, JGR 101, 27187, section 5; the T96_01
+ * field (Tsyganenko & Stern 1996, JGR 101, 27187; the T96_01
  * version with a smooth field inside the current layer).
  *
  * In solar-magnetic axes the Region 2 current sheet is the surface

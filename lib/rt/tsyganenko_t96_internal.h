@@ -12,11 +12,10 @@
 
 /* --- shielding (tsyganenko_t96_shield.c) --------------------------------- */
 /* Chapman-Ferraro field of the Earth's dipole inside the T96 magnetopause:
- * 2 x 6 cylindrical harmonics (Tsyganenko 1995, sec. 3), tilt ps (rad). */
+ * 2 x 6 cylindrical harmonics (Tsyganenko 1995), tilt ps (rad). */
 void umb__t96_dipole_shield(double ps, const double r[3], double b[3]);
 /* Shielding of an inner source by 2 n^2 pairs of "box" (Cartesian) harmonics
- * exp(x sqrt(1/p^2 + 1/r^2)) x sin/cos(y/p) x sin/cos(z/r) (Tsyganenko 1995,
- * eqs. 14-16): a[0 .. 4n^2 - 1] amplitudes (perpendicular pair, then parallel
+ * exp(x sqrt(1/p^2 + 1/r^2)) x sin/cos(y/p) x sin/cos(z/r) (Tsyganenko 1995): a[0 .. 4n^2 - 1] amplitudes (perpendicular pair, then parallel
  * pair), then the scales P[n], R[n], Q[n], S[n]; n <= 4.  sps, cps: sin, cos
  * of the tilt. */
 void umb__t96_box_shield(const double *a, int n, double sps, double cps, const double r[3],
@@ -64,7 +63,11 @@ void umb__t96_four_loops(const double r[3], double xc, double yc, double zc, dou
 /* Fields of three dipoles of moment UMB__T96_DIPOLE_NT_RE3 along X, Y, Z at
  * displacement d: bd[j][i] = component i of the dipole along axis j. */
 void umb__t96_dipole_triplet(double dx, double dy, double dz, double bd[3][3]);
-/* Conical harmonics m = 1..nmax (Tsyganenko & Stern 1996, eq. 6). */
+/* Conical harmonics m = 1..nmax (Tsyganenko & Stern 1996): the gradients (sign
+ * as fitted)
+ * of the r-independent harmonic potentials (tan^m(theta/2) + cot^m(theta/2))
+ * sin(m phi) (no radial component, |B| ~ 1/r, singular on the z axis);
+ * cb[m-1] in the axes of r. */
 void umb__t96_conical(const double r[3], int nmax, double cb[][3]);
 /* Sine of the effective tilt of the hinged ("space-warped") geometry at
  * distance r: sps * c(r) / (r c(1)), c(r) = sqrt((r+rh)^2+dr^2) - sqrt((r-rh)^2+dr^2). */

@@ -1,5 +1,5 @@
 /* Tsyganenko T96_01: elementary sources of the Birkeland current models
- * (Tsyganenko & Stern 1996, JGR 101, 27187, sections 2-4): circular current
+ * (Tsyganenko & Stern 1996, JGR 101, 27187): circular current
  * loops (alone, crossed pairs, four-loop systems), point dipoles and conical
  * harmonics.  All are exact vacuum fields (divergence-free) of their sources.
  */

@@ -3,7 +3,7 @@
  * Inside the model magnetopause every internal source (the Earth's dipole, the
  * ring current, the tail modes, the Birkeland currents) is accompanied by a
  * potential field from currents on the boundary that cancels its normal
- * component there (Tsyganenko 1995, JGR 100, 5599, sections 3-4):
+ * component there (Tsyganenko 1995, JGR 100, 5599):
  *   - for the dipole: 6 cylindrical harmonics J_n(rho/a) exp(x/a) for each of
  *     the perpendicular (cos ps) and parallel (sin ps) dipole components;
  *   - for the other sources: "box" harmonics, products

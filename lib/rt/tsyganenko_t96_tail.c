@@ -6,7 +6,7 @@
  *   s1,2 = sqrt((zeta + beta)^2 + (rho +- beta)^2),  zeta = sqrt(z^2 + D^2),
  *   A = sqrt((s1 + s2)^2 - 4 beta^2) / (s1 s2 (s1 + s2)^2),
  * and B = curl(A phi_hat) in closed form (hence divergence-free).  The dipole
- * tilt bends the sheets by "space warping" (Tsyganenko & Stern 1996, sec. 3):
+ * tilt bends the sheets by "space warping" (Tsyganenko & Stern 1996):
  * the coordinates are rotated by an angle that grows from 0 near the Earth to
  * the tilt beyond the hinging distance RH (transition width DR), and the tail
  * sheet is further bent in Y (amplitude G sin ps y^4 / (y^4 + 10^4)) and
