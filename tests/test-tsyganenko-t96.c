@@ -309,6 +309,24 @@ static void test_t96_magnetopause_scaling(void)
 	}
 }
 
+/* Compression: on the day side the external Bz (Chapman-Ferraro field of the
+ * shrinking magnetopause) grows with Pdyn: at (7, 0, 0) Re, tilt 0, Dst 0, no
+ * IMF, strictly increasing for Pdyn 0.5..10 nPa (measured 0.50 -> 50.0 nT;
+ * 11.8 nT at 2 nPa). */
+static void test_t96_compression(void)
+{
+	const double pd[] = { 0.5, 1.0, 2.0, 3.0, 5.0, 7.0, 10.0 }, r[3] = { 7.0, 0.0, 0.0 };
+	double prev = -INFINITY;
+	for (size_t i = 0; i < G_N_ELEMENTS(pd); i++) {
+		const struct umb_t96_input in = { pd[i], 0.0, 0.0, 0.0 };
+		double b[3];
+		g_assert_cmpint(umb_t96_field(&in, 0.0, r, b, NULL), ==, UMB_OK);
+		g_assert_cmpfloat(b[2], >, prev);
+		g_assert_cmpfloat(b[2], >, 0.0);
+		prev = b[2];
+	}
+}
+
 /* Point on the boundary sigma = s along the direction of spherical angles
  * (a from +X, b about X), and the unit normal there. */
 static void boundary_point(double pdyn, double s, double a, double b, double p[3], double n[3])
@@ -509,6 +527,7 @@ int main(int argc, char **argv)
 	g_test_add_func("/tsyganenko/t96/parts", test_t96_parts);
 	g_test_add_func("/tsyganenko/t96/divergence", test_t96_divergence);
 	g_test_add_func("/tsyganenko/t96/magnetopause-scaling", test_t96_magnetopause_scaling);
+	g_test_add_func("/tsyganenko/t96/compression", test_t96_compression);
 	g_test_add_func("/tsyganenko/t96/shielding", test_t96_shielding);
 	g_test_add_func("/tsyganenko/t96/outside", test_t96_outside);
 	g_test_add_func("/tsyganenko/t96/symmetry", test_t96_symmetry);
