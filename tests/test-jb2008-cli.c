@@ -55,7 +55,8 @@ static void test_explicit(void)
 		       "env jb2008 = library");
 	/* SatelliteToolboxAtmosphericModels.jl's port (it agrees with SET's Fortran to
 	 * 0.5 % in rho and 0.6 K in T, its authors say; its own Sun and frames):
-	 * 3.52089e-13 kg/m^3, T 923.19 K, T_inf 924.79 K.  Measured 6.1e-4, 0.10 K, 0.23 K. */
+	 * 3.52089e-13 kg/m^3, T 923.19 K, T_inf 924.79 K.  Measured 1.4e-4, 0.02 K, 0.11 K
+	 * (6.1e-4, 0.10 K, 0.23 K with GCRF's angles instead of those of date). */
 	double rho = umb_test_json_num(out, "rho_kg_m3");
 	umb_assert_rel(rho, 3.52089e-13, 5e-3, "JB2008 500 km vs SatelliteToolbox port");
 	umb_assert_abs(umb_test_json_num(out, "t_K"), 923.19, 0.6, "JB2008 T vs SatelliteToolbox port");

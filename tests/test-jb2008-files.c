@@ -105,11 +105,10 @@ static void test_orekit_inputs(void)
 /* Orekit's JB2008Test "testComparisonWithReference" (the JB2008 reference
  * code with these files): 2004-01-02 12:00 UTC, geodetic 45N 45E, 250 km ->
  * 6.6862e-11 kg/m^3 (5 digits).  Twice:
- *  - the point as umbra env jb2008 builds it (Meeus Sun, GCRF right
- *    ascension): measured 3.2e-5 (it was -0.27 % before the
- *    seasonal-latitudinal term); the Sun of another ephemeris and frame
- *    moves 250 km densities by up to ~2e-4 (tests/test-jb2008.c altitude
- *    profile): tolerance 1e-4;
+ *  - the point as umbra env jb2008 builds it (Meeus Sun, GCRF vectors
+ *    turned to the mean equator of date): measured 1.1e-5 (3.2e-5 with
+ *    GCRF's angles, -0.27 % before the seasonal-latitudinal term); the Meeus
+ *    Sun differs from the driver's by ~1e-4 rad: tolerance 3e-5;
  *  - with the reference driver's Sun and Greenwich angle: measured 1.1e-6,
  *    tolerance 7.5e-6 (the 5-digit reference's own rounding). */
 static void test_reference_case(void)
@@ -136,9 +135,9 @@ static void test_reference_case(void)
 	double rel = fabs(o.rho_kg_m3 / 6.6862e-11 - 1);
 	printf("# JB2008 2004-01-02 12:00 UTC 45N 45E 250 km: %.6e kg/m^3 (reference 6.6862e-11, %.2e rel)\n",
 	       o.rho_kg_m3, rel);
-	if (!(rel <= 1e-4))
-		g_error("JB2008 with SET's files: %.6e vs 6.6862e-11 (%.3g rel > 1e-4)", o.rho_kg_m3, rel);
-	g_test_message("VALIDATION|JB2008 with SET's index files, end to end (Meeus Sun)|Orekit testComparisonWithReference 2004-01-02 250 km (5 digits)|1|%.2e|1e-04|rel",
+	if (!(rel <= 3e-5))
+		g_error("JB2008 with SET's files: %.6e vs 6.6862e-11 (%.3g rel > 3e-5)", o.rho_kg_m3, rel);
+	g_test_message("VALIDATION|JB2008 with SET's index files, end to end (Meeus Sun)|Orekit testComparisonWithReference 2004-01-02 250 km (5 digits)|1|%.2e|3e-05|rel",
 		       rel);
 	/* the same indices with the reference driver's Sun and Greenwich angle
 	 * (tests/test-jb2008-ref.h) */

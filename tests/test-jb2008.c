@@ -154,10 +154,13 @@ static void test_direct_91km(void)
  *    +1.3e-10, +2.4e-8, +4.1e-8, -1.2e-8, -5.4e-8, -8.2e-8, -1.8e-8,
  *    -1.5e-8 (tolerance 2e-7, the causes as for the classic cases), and the
  *    printed TEMP(1) (0.01 K) reproduced within its rounding (0.0048 K);
- *  - as umbra env jb2008 does it: the epoch as TT, the Meeus Sun and GCRF
- *    right ascensions.  The Sun and the frame move T_inf by up to 0.14 K
- *    (3e-4 in density above ~200 km; Orekit's own tolerance with its
- *    ephemeris is 3e-4): 91-150 km within 1e-5, 220-2300 km within 4e-4. */
+ *  - as umbra env jb2008 does it, given the reference run's UTC: the Meeus
+ *    Sun and the GCRF vectors (umb_jb2008_point_from_vectors turns them to
+ *    the mean equator and equinox of date).  The Sun model differs from the
+ *    driver's by ~1e-4 rad: measured 91-150 km within 6.1e-7 (tolerance
+ *    2e-6), 220-2300 km within 3.2e-5 (tolerance 6e-5; 3.1e-4 before the
+ *    rotation to the equator of date, when the Sun's declination was
+ *    GCRF's). */
 struct alt_case {
 	int doy, hh, mm, ss;
 	double lat, lon, alt, in[9], rho;
@@ -205,11 +208,11 @@ static void test_altitude_profile(void)
 		umb_assert_rel(oref.rho_kg_m3, r->rho, 2e-7, "JB2008 profile, the reference run's inputs");
 		umb_assert_abs(oref.t_exo_K - oref.dtc_local_K, alt_tinf[c], 0.005, "JB2008 profile TEMP(1)");
 
-		/* as umbra env jb2008: the epoch as TT, UTC = TT - 64.184 s */
+		/* as umbra env jb2008 (given the reference run's UTC) */
 		struct umb_utc_cal cal = { 2003, 1, 1, 0, 0, 0.0 };
 		struct umb_time t;
 		g_assert_cmpint(umb_time_from_utc(&cal, 0, &t, NULL), ==, UMB_OK);
-		g_assert_cmpint(umb_time_add_seconds(&t, (r->doy - 1) * 86400.0 + clock_s - 64.184, NULL), ==, UMB_OK);
+		g_assert_cmpint(umb_time_add_seconds(&t, (r->doy - 1) * 86400.0 + clock_s, NULL), ==, UMB_OK);
 		double r_e[3], r_i[3], r_s[3];
 		g_assert_cmpint(umb_geodetic_to_ecef(r->lat * G_PI / 180, r->lon * G_PI / 180, r->alt * 1e3, r_e, NULL),
 				==, UMB_OK);
@@ -221,23 +224,23 @@ static void test_altitude_profile(void)
 		struct umb_jb2008_out o;
 		g_assert_cmpint(umb_jb2008_eval(&p, &ix, &o, NULL), ==, UMB_OK);
 		double rel = o.rho_kg_m3 / r->rho - 1;
-		g_test_message("altitude %6.0f km: reference run's inputs %.8e vs %.8e (%+.2e rel); TT epoch, Meeus Sun %+.2e",
+		g_test_message("altitude %6.0f km: reference run's inputs %.8e vs %.8e (%+.2e rel); Meeus Sun %+.2e",
 			       r->alt, oref.rho_kg_m3, r->rho, rel_ref, rel);
 		if (r->alt < 200) {
 			worst_lo = fmax(worst_lo, fabs(rel));
-			umb_assert_rel(o.rho_kg_m3, r->rho, 1e-5, "JB2008 profile 91-150 km");
+			umb_assert_rel(o.rho_kg_m3, r->rho, 2e-6, "JB2008 profile 91-150 km (Meeus Sun)");
 		} else {
 			worst_hi = fmax(worst_hi, fabs(rel));
-			umb_assert_rel(o.rho_kg_m3, r->rho, 4e-4, "JB2008 profile 220-2300 km (Meeus Sun)");
+			umb_assert_rel(o.rho_kg_m3, r->rho, 6e-5, "JB2008 profile 220-2300 km (Meeus Sun)");
 		}
 	}
 	g_test_message("VALIDATION|JB2008 density profile 91-2300 km, the reference run's inputs (UTC clock, Almanac Sun)|JB2008 reference code via Orekit testAltitude (13 points)|13|%.2e|2e-07|rel",
 		       worst_ref);
 	g_test_message("VALIDATION|JB2008 TEMP(1) of the profile, the reference run's inputs|JB2008 reference code via Orekit testAltitude (printed to 0.01 K)|13|%.4f|0.005|abs K",
 		       worst_t);
-	g_test_message("VALIDATION|JB2008 density profile 91-150 km, TT epoch, Meeus Sun|JB2008 reference code via Orekit testAltitude (4 points)|4|%.2e|1e-05|rel",
+	g_test_message("VALIDATION|JB2008 density profile 91-150 km as umbra env jb2008 (Meeus Sun, GCRF to mean of date)|JB2008 reference code via Orekit testAltitude (4 points)|4|%.2e|2e-06|rel",
 		       worst_lo);
-	g_test_message("VALIDATION|JB2008 density profile 220-2300 km, TT epoch, Meeus Sun (T_inf up to 0.14 K off the reference's Sun)|JB2008 reference code via Orekit testAltitude (9 points)|9|%.2e|4e-04|rel",
+	g_test_message("VALIDATION|JB2008 density profile 220-2300 km as umbra env jb2008 (Meeus Sun, GCRF to mean of date)|JB2008 reference code via Orekit testAltitude (9 points)|9|%.2e|6e-05|rel",
 		       worst_hi);
 }
 

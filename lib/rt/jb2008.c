@@ -27,6 +27,8 @@
 #include <math.h>
 #include <stddef.h>
 
+#include <erfa.h>
+
 #include "umbra/jb2008.h"
 
 #define PI 3.14159265358979323846
@@ -417,10 +419,21 @@ enum umb_status umb_jb2008_point_from_vectors(double mjd_utc, const double r_sun
 	double nr = sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
 	if (!(ns > 0.0 && isfinite(ns) && nr > 0.0 && isfinite(nr)))
 		return umb_err_set(err, UMB_ERR_INVALID, "jb2008: zero or non-finite Sun or point vector");
+	if (!isfinite(mjd_utc))
+		return umb_err_set(err, UMB_ERR_INVALID, "jb2008: epoch is not finite");
+	/* GCRF -> mean equator and equinox of date (IAU 2006 bias-precession).
+	 * The UTC MJD stands for TT: the 69 s between them move the precession
+	 * by 1e-9 rad. */
+	double pm[3][3], s[3], q[3];
+	eraPmat06(2400000.5, mjd_utc, pm);
+	for (int i = 0; i < 3; i++) {
+		s[i] = pm[i][0] * r_sun[0] + pm[i][1] * r_sun[1] + pm[i][2] * r_sun[2];
+		q[i] = pm[i][0] * r[0] + pm[i][1] * r[1] + pm[i][2] * r[2];
+	}
 	p->mjd_utc = mjd_utc;
-	p->sun_ra_rad = atan2(r_sun[1], r_sun[0]);
-	p->sun_dec_rad = asin(r_sun[2] / ns);
-	p->ra_rad = atan2(r[1], r[0]);
+	p->sun_ra_rad = atan2(s[1], s[0]);
+	p->sun_dec_rad = asin(fmax(-1.0, fmin(1.0, s[2] / ns)));
+	p->ra_rad = atan2(q[1], q[0]);
 	p->lat_rad = lat_rad;
 	p->alt_km = alt_km;
 	return UMB_OK;

@@ -155,11 +155,14 @@ struct umb_jb2008_out {
 enum umb_status umb_jb2008_eval(const struct umb_jb2008_point *p, const struct umb_jb2008_indices *ix,
 				struct umb_jb2008_out *out, struct umb_err *err);
 
-/* The point from geocentric vectors in one equatorial frame (GCRF in Umbra):
- * the Sun's right ascension and declination from r_sun (any length unit),
- * the point's right ascension from r (its latitude and height given, as the
- * model takes the geodetic ones).  UMB_ERR_INVALID for a zero or non-finite
- * vector. */
+/* The point from geocentric GCRF vectors: both are rotated to the mean
+ * equator and equinox of date (IAU 2006 precession; the model's angles are
+ * of date, as in SET's driver: without the rotation, in 2003, T_inf moved
+ * by up to 0.03 K and the reference profile's densities by up to 1.7e-4,
+ * growing with the years since J2000), then the Sun's right ascension and
+ * declination from r_sun (any length unit) and the point's right ascension
+ * from r (its latitude and height given, as the model takes the geodetic
+ * ones).  UMB_ERR_INVALID for a zero or non-finite vector or epoch. */
 enum umb_status umb_jb2008_point_from_vectors(double mjd_utc, const double r_sun[3], const double r[3],
 					      double lat_rad, double alt_km, struct umb_jb2008_point *p,
 					      struct umb_err *err);
