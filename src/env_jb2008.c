@@ -65,8 +65,9 @@ int env_jb2008(int argc, char **argv)
 		"factors), semiannual_log10, seasonal_lat_log10, high_alt_factor, dtc_local_K (the local-time\n"
 		"correction inside t_exo_K) and the indices used.  Indices: from --solfsmy\n"
 		"(and --dtcfile for dTc) with the model's lags (F10, S10 1 day; M10 2 days; Y10 5 days), or\n"
-		"all nine given; a given index overrides the file's.  The Sun from Meeus (umbra env sun), the\n"
-		"point's right ascension in GCRF (IAU 2006/2000A, dUT1 = 0).\n"
+		"all nine given; a given index overrides the file's.  The Sun from Meeus (umbra env sun) and the\n"
+		"point in GCRF (IAU 2006/2000A, dUT1 = 0), both turned to the mean equator and equinox of date\n"
+		"(IAU 2006 precession) for sun_ra_rad, sun_dec_rad and ra_rad, as the model's angles are of date.\n"
 		"The model and its checks against the reference code are in docs/physics.md.");
 	g_option_context_add_main_entries(ctx, entries, NULL);
 	int rc = TOOL_EXIT_USAGE;
