@@ -4,8 +4,9 @@
  * Sun 30 deg off the orbit plane, body turning with the orbit): the full
  * cell sum (one source per map cell, one table lookup each) against the
  * clustered scheme (quadtree blocks, sources in direction clusters, error
- * bound 1e-3 of the mean |F|).  Issue 12's targets: clustered under 20 us
- * per evaluation and at least 10x faster than the full sum.  Times are
+ * bound 1e-3 of the mean |F|, the cells the horizon or the terminator
+ * crosses single sources, the bound at the table's local curvature).
+ * Issue 12's targets: clustered under 20 us per evaluation and at least 10x faster than the full sum.  Times are
  * thread CPU time, best of 5 passes over the orbit. */
 #include <math.h>
 #include <stdio.h>
@@ -122,6 +123,8 @@ int main(void)
 	printf("  mean |F| %.4g N; worst |F_clustered - F_full| %.3g N (%.2g of mean |F|), "
 	       "worst cluster bound %.3g N (tolerance %.3g N)\n", fmean, worst, worst / fmean, worst_b,
 	       1e-3 * fmean);
+	printf("  issue 12 targets (clustered < 20 us, >= 10x the full sum): %s\n",
+	       best_cl < 20e-6 && best_full >= 10.0 * best_cl ? "met" : "not met");
 	umb_albedo_force_free(full);
 	umb_albedo_force_free(cl);
 	umb_albedo_free(m);

@@ -10,6 +10,7 @@
 #include <glib/gstdio.h>
 #include <math.h>
 #include <stdio.h>
+#include <string.h>
 
 #include "testutil.h"
 #include "umbra/albedo.h"
@@ -200,19 +201,23 @@ static void test_far_field(void)
 	umb_albedo_free(m);
 }
 
-/* The clustered albedo force over one orbit of a real mesh (Kepler, its
- * shipped SRP table) on the 1 x 1.25 degree grid against the full cell sum
- * (one source per map cell, one table lookup each): the reported bound
- * (clusters, directions hidden in merged blocks, merged edge pieces) holds
- * at every point, |F - F_full| <= bound_N, and |F - F_full| <= tol + 2e-3
- * |F_full|.  The bound is conservative (about 20x the error here) and above
- * this tolerance: the scheme then refines its clusters to the finest level
- * and says so in the report rather than meeting the tolerance. */
-static void test_clustered_force(void)
+/* The clustered albedo force over one 700 km orbit (51.6 deg, Sun 30 deg
+ * off the orbit plane, body z to nadir and x along the track) of a real
+ * mesh's shipped SRP table on the 1 x 1.25 degree grid (a smooth synthetic
+ * field 0.05..0.75) against the full cell sum (one source per map cell,
+ * one table lookup each): the reported bound (clusters and the directions
+ * hidden in merged blocks, at the table's local curvature) holds at every
+ * lit point, |F - F_full| <= bound_N; the night side gives nothing. */
+struct orbit_stats {
+	size_t n, n_cert, lk_full, lk_cl;
+	double fmax_n, worst, worst_b, worst_ratio;
+};
+
+static void clustered_orbit(const char *table, double tol, int npt, struct orbit_stats *o)
 {
 	struct umb_err err = { 0 };
 	struct umb_table *t = NULL;
-	char *path = umb_test_src_path("tables/kepler-srp-10deg.utab");
+	char *path = umb_test_src_path(table);
 	g_assert_cmpint(umb_table_open(path, 0, &t, &err), ==, UMB_OK);
 	double *v = g_new(double, 180 * 288);
 	for (int i = 0; i < 180; i++)
@@ -221,17 +226,15 @@ static void test_clustered_force(void)
 	struct umb_albedo_map *m = NULL;
 	g_assert_cmpint(umb_albedo_from_values(180, 288, v, &m, &err), ==, UMB_OK);
 	const double R = UMB_ALBEDO_R_EARTH_M, r = R + 700e3, inc = 51.6 * M_PI / 180;
-	double sun[3] = { cos(0.5), sin(0.5) * 0.5, 0.8 }, fmax_n = 0.0, worst = 0.0, worst_b = 0.0;
+	double sun[3] = { cos(0.5), sin(0.5) * 0.5, 0.8 };
 	umb_v3_normalize(sun, sun);
 	struct umb_albedo_force *full = NULL, *cl = NULL;
 	struct umb_albedo_opts per_cell = { .per_cell = 1 };
-	size_t n_cert = 0;
-	const double tol = 2e-8; /* N: ~1e-3 of the peak albedo force on Kepler here */
+	memset(o, 0, sizeof *o);
 	g_assert_cmpint(umb_albedo_force_new(t, 0.0, &full, &err), ==, UMB_OK);
 	g_assert_cmpint(umb_albedo_force_new(t, tol, &cl, &err), ==, UMB_OK);
-	size_t lk_full = 0, lk_cl = 0, n = 0;
-	for (int k = 0; k < 72; k++) {
-		double u = 2 * M_PI * k / 72, r_e[3], dcm[3][3], ff[3], fc[3], tf[3], tc[3], d[3];
+	for (int k = 0; k < npt; k++) {
+		double u = 2 * M_PI * k / npt, r_e[3], dcm[3][3], ff[3], fc[3], tf[3], tc[3], d[3];
 		double p[3] = { cos(u), sin(u) * cos(inc), sin(u) * sin(inc) };
 		double x[3] = { -sin(u), cos(u) * cos(inc), cos(u) * sin(inc) }, z[3], y[3];
 		umb_v3_scale(r_e, p, r);
@@ -253,33 +256,63 @@ static void test_clustered_force(void)
 			g_assert_cmpfloat(umb_v3_norm(fc), ==, 0.0); /* night: nothing either way */
 			continue;
 		}
-		/* the reported bound holds at every point (it counts the clusters,
-		 * the directions hidden in merged blocks and the merged edge pieces) */
+		/* the reported bound holds at every point */
 		g_assert_cmpfloat(e, <=, rc.bound_N);
-		worst_b = fmax(worst_b, rc.bound_N);
-		n_cert += rc.bound_N <= tol;
-		g_assert_cmpfloat(e, <=, tol + 2e-3 * fn);
-		worst = fmax(worst, e);
-		fmax_n = fmax(fmax_n, fn);
-		lk_full += rf.n_lookups;
-		lk_cl += rc.n_lookups;
-		n++;
+		o->worst_b = fmax(o->worst_b, rc.bound_N);
+		o->worst_ratio = fmax(o->worst_ratio, e / rc.bound_N);
+		o->n_cert += rc.bound_N <= tol;
+		o->worst = fmax(o->worst, e);
+		o->fmax_n = fmax(o->fmax_n, fn);
+		o->lk_full += rf.n_lookups;
+		o->lk_cl += rc.n_lookups;
+		o->n++;
 	}
-	g_test_message("Kepler, 700 km orbit, %zu lit points: peak |F| %.3g N, worst |F - F_full| %.3g N "
-		       "(%.2g of the peak), tolerance %.3g N; worst bound %.3g N, bound within the tolerance at %zu "
-		       "points; lookups %.0f (full) vs %.0f (clustered) per point",
-		       n, fmax_n, worst, worst / fmax_n, tol, worst_b, n_cert, (double)lk_full / n,
-		       (double)lk_cl / n);
-	g_test_message("VALIDATION|albedo force|clustered vs full cell sum, Kepler SRP table, 1x1.25 deg grid, 700 km orbit|%zu|%.2g|2e-8 N + 2e-3 F|N",
-		       n, worst);
-	g_assert_cmpuint(n, >, 20);
-	g_assert_cmpuint(lk_cl, <, lk_full);
+	g_assert_cmpuint(o->n, >, (size_t)npt / 4);
+	g_assert_cmpuint(o->lk_cl, <, o->lk_full);
 	umb_albedo_force_free(full);
 	umb_albedo_force_free(cl);
 	umb_albedo_free(m);
 	umb_table_free(t);
 	g_free(v);
 	g_free(path);
+}
+
+/* Kepler: the tolerance 2e-8 N (~1e-3 of the peak force) is met, the bound
+ * within it at every lit point (with the whole table's curvature and the
+ * merged edge pieces it was above it at 42 of 47 points). */
+static void test_clustered_force(void)
+{
+	struct orbit_stats o;
+	const double tol = 2e-8;
+	clustered_orbit("tables/kepler-srp-10deg.utab", tol, 72, &o);
+	g_test_message("Kepler, 700 km orbit, %zu lit points: peak |F| %.3g N, worst |F - F_full| %.3g N "
+		       "(%.2g of the peak), tolerance %.3g N; worst bound %.3g N (largest error/bound %.2f), "
+		       "bound within the tolerance at %zu points; lookups %.0f (full) vs %.0f (clustered) "
+		       "per point", o.n, o.fmax_n, o.worst, o.worst / o.fmax_n, tol, o.worst_b,
+		       o.worst_ratio, o.n_cert,
+		       (double)o.lk_full / o.n, (double)o.lk_cl / o.n);
+	g_test_message("VALIDATION|albedo force|clustered vs full cell sum, Kepler SRP table, 1x1.25 deg grid, 700 km orbit|%zu|%.2g|2e-8 N (bound_N, met at every point)|N",
+		       o.n, o.worst);
+	g_assert_cmpuint(o.n_cert, ==, o.n);
+	g_assert_cmpfloat(o.worst, <=, tol);
+}
+
+/* HST (the benchmark's table and orbit, tests/bench-albedo.c): the bound
+ * holds at every lit point; the tolerance 4.5e-8 N (1e-3 of the mean
+ * |F|) is not certified here (the merged blocks' directions alone bound
+ * above it), and the bound says so. */
+static void test_clustered_force_hst(void)
+{
+	struct orbit_stats o;
+	const double tol = 4.5e-8;
+	clustered_orbit("tables/hst-srp-10deg.utab", tol, 96, &o);
+	g_test_message("HST, 700 km orbit, %zu lit points: peak |F| %.3g N, worst |F - F_full| %.3g N; "
+		       "worst bound %.3g N (largest error/bound %.2f), within the tolerance %.3g N at %zu "
+		       "points; lookups %.0f (full) vs %.0f (clustered) per point",
+		       o.n, o.fmax_n, o.worst, o.worst_b, o.worst_ratio, tol, o.n_cert,
+		       (double)o.lk_full / o.n, (double)o.lk_cl / o.n);
+	g_test_message("VALIDATION|albedo force|clustered vs full cell sum, HST SRP table, 1x1.25 deg grid, 700 km orbit|%zu|%.2g|bound_N at every point|N",
+		       o.n, o.worst);
 }
 
 /* Earth infrared from a uniform Lambertian emitter of exitance M: closed
@@ -417,6 +450,7 @@ int main(int argc, char **argv)
 	g_test_add_func("/albedo/lambert-phase-law", test_far_field);
 	g_test_add_func("/albedo/night-and-callback", test_night_and_callback);
 	g_test_add_func("/albedo/clustered-force", test_clustered_force);
+	g_test_add_func("/albedo/clustered-force/hst", test_clustered_force_hst);
 	g_test_add_func("/albedo/earth-ir", test_earth_ir);
 	g_test_add_func("/albedo/ceres", test_ceres);
 	g_test_add_func("/albedo/bad-input", test_bad);

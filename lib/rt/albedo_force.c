@@ -14,10 +14,8 @@
 struct umb_albedo_force {
 	const struct umb_table *t;
 	int ch[6];
-	double h_m2, fmax_m2, tol_N;
-	/* the walk's spread_W_m2 and edge_W_m2 (umb_albedo_force_eval) */
-	double walk_spread, walk_edge;
-	double (*src)[6]; /* u_e, E, nadir angle, azimuth + pi */
+	double tol_N;
+	double (*src)[8]; /* u_e, E, nadir angle, azimuth + pi, spread, edge (W/m^2) */
 	size_t n, n_total;
 	double zen[3], ex[3], ey[3];
 	/* direct lookups of sources beyond the buffer (full sum only) */
@@ -34,41 +32,126 @@ struct umb_albedo_force {
 	int32_t *used;
 	size_t n_used;
 	double e_total;
+	/* the bound at the table's local curvature (and largest |F_n|) about
+	 * the body-frame direction of a source or cluster: cube maps of
+	 * CUBE_N x CUBE_N texels a face, for the walk's sources and for each
+	 * cluster level (umb_albedo_force_new) */
+	double (*node_u)[3], *node_h, *node_f;
+	float *cube_walk_h, *cube_walk_f, *cube_cl_h[UMB_ALBEDO_FORCE_REFINE + 1];
 };
+
+#define CUBE_N 8
+#define CUBE_TEXELS (6 * CUBE_N * CUBE_N)
+
+/* Largest second derivative over a unit angle of the force channels at
+ * node (i el, j az) of t, from its 3-point stencils (m^2/rad^2). */
+static double node_curvature(const struct umb_table *t, const int f_ch[3], size_t i, size_t j)
+{
+	double h = 0.0;
+	const size_t na = t->n_az, ne = t->n_el, nc = t->n_channels;
+	double cl = fmax(cos(t->el[i]), cos(80.0 * M_PI / 180.0));
+	const double *v = t->data + (i * na + j) * nc;
+	for (int q = 0; q < 3; q++) {
+		double x = v[f_ch[q]];
+		if (na >= 3 && (t->az_wrap || (j > 0 && j + 1 < na))) {
+			size_t jm = (j + na - 1) % na, jp = (j + 1) % na;
+			double dm = fmod(t->az[j] - t->az[jm] + 4.0 * M_PI, 2.0 * M_PI);
+			double dp = fmod(t->az[jp] - t->az[j] + 4.0 * M_PI, 2.0 * M_PI);
+			double a = t->data[(i * na + jm) * nc + f_ch[q]];
+			double b = t->data[(i * na + jp) * nc + f_ch[q]];
+			/* second derivative on a non-uniform 3-point stencil, on the sphere */
+			double d2 = 2.0 * (dm * b - (dm + dp) * x + dp * a) / (dm * dp * (dm + dp));
+			h = fmax(h, fabs(d2) / (cl * cl));
+		}
+		if (i > 0 && i + 1 < ne) {
+			double dm = t->el[i] - t->el[i - 1], dp = t->el[i + 1] - t->el[i];
+			double a = t->data[((i - 1) * na + j) * nc + f_ch[q]];
+			double b = t->data[((i + 1) * na + j) * nc + f_ch[q]];
+			double d2 = 2.0 * (dm * b - (dm + dp) * x + dp * a) / (dm * dp * (dm + dp));
+			h = fmax(h, fabs(d2));
+		}
+	}
+	return h;
+}
 
 double umb_albedo_table_curvature(const struct umb_table *t, const int f_ch[3])
 {
 	double h = 0.0;
-	const size_t na = t->n_az, ne = t->n_el, nc = t->n_channels;
-	if (t->d0 != 0 || t->d1 != na * ne)
+	if (t->d0 != 0 || t->d1 != t->n_az * t->n_el)
 		return 0.0;
-	for (size_t i = 0; i < ne; i++) {
-		double cl = fmax(cos(t->el[i]), cos(80.0 * M_PI / 180.0));
-		for (size_t j = 0; j < na; j++) {
-			const double *v = t->data + (i * na + j) * nc;
-			for (int q = 0; q < 3; q++) {
-				double x = v[f_ch[q]];
-				if (na >= 3 && (t->az_wrap || (j > 0 && j + 1 < na))) {
-					size_t jm = (j + na - 1) % na, jp = (j + 1) % na;
-					double dm = fmod(t->az[j] - t->az[jm] + 4.0 * M_PI, 2.0 * M_PI);
-					double dp = fmod(t->az[jp] - t->az[j] + 4.0 * M_PI, 2.0 * M_PI);
-					double a = t->data[(i * na + jm) * nc + f_ch[q]];
-					double b = t->data[(i * na + jp) * nc + f_ch[q]];
-					/* second derivative on a non-uniform 3-point stencil, on the sphere */
-					double d2 = 2.0 * (dm * b - (dm + dp) * x + dp * a) / (dm * dp * (dm + dp));
-					h = fmax(h, fabs(d2) / (cl * cl));
-				}
-				if (i > 0 && i + 1 < ne) {
-					double dm = t->el[i] - t->el[i - 1], dp = t->el[i + 1] - t->el[i];
-					double a = t->data[((i - 1) * na + j) * nc + f_ch[q]];
-					double b = t->data[((i + 1) * na + j) * nc + f_ch[q]];
-					double d2 = 2.0 * (dm * b - (dm + dp) * x + dp * a) / (dm * dp * (dm + dp));
-					h = fmax(h, fabs(d2));
-				}
-			}
-		}
-	}
+	for (size_t i = 0; i < t->n_el; i++)
+		for (size_t j = 0; j < t->n_az; j++)
+			h = fmax(h, node_curvature(t, f_ch, i, j));
 	return h;
+}
+
+/* texel of the unit (or any nonzero) vector u: face by its largest
+ * component, then the other two over it */
+static size_t cube_texel(const double u[3])
+{
+	double ax = fabs(u[0]), ay = fabs(u[1]), az = fabs(u[2]), m, p, q;
+	size_t face;
+	if (ax >= ay && ax >= az) {
+		face = u[0] > 0.0 ? 0 : 1;
+		m = ax, p = u[1], q = u[2];
+	} else if (ay >= az) {
+		face = u[1] > 0.0 ? 2 : 3;
+		m = ay, p = u[0], q = u[2];
+	} else {
+		face = u[2] > 0.0 ? 4 : 5;
+		m = az, p = u[0], q = u[1];
+	}
+	if (!(m > 0.0))
+		return 0;
+	int a = (int)((p / m + 1.0) * 0.5 * CUBE_N), b = (int)((q / m + 1.0) * 0.5 * CUBE_N);
+	a = a < 0 ? 0 : a >= CUBE_N ? CUBE_N - 1 : a;
+	b = b < 0 ? 0 : b >= CUBE_N ? CUBE_N - 1 : b;
+	return (face * CUBE_N + (size_t)a) * CUBE_N + (size_t)b;
+}
+
+/* A cube map: per texel the largest node curvature (and |F_n|) of the
+ * table nodes within the texel's radius plus margin_rad of its centre:
+ * the nodes whose bilinear cells and stencils the directions within
+ * margin_rad - (cell diagonal) of any direction of the texel use. */
+static void cube_build(const struct umb_albedo_force *w, double margin_rad, float *cube_h,
+		       float *cube_f)
+{
+	const struct umb_table *t = w->t;
+	const size_t na = t->n_az, ne = t->n_el;
+	for (size_t face = 0; face < 6; face++)
+		for (int a = 0; a < CUBE_N; a++)
+			for (int b = 0; b < CUBE_N; b++) {
+				double c[3], corner[4][3], rad = 0.0, h = 0.0, f = 0.0;
+				double pa[2] = { -1.0 + 2.0 * a / CUBE_N, -1.0 + 2.0 * (a + 1) / CUBE_N };
+				double pb[2] = { -1.0 + 2.0 * b / CUBE_N, -1.0 + 2.0 * (b + 1) / CUBE_N };
+				double sg = face % 2 ? -1.0 : 1.0;
+				for (int k = 0; k < 5; k++) {
+					double p = k < 4 ? pa[k / 2] : 0.5 * (pa[0] + pa[1]);
+					double q = k < 4 ? pb[k % 2] : 0.5 * (pb[0] + pb[1]);
+					double *v = k < 4 ? corner[k] : c;
+					if (face < 2)
+						umb_v3_set(v, sg, p, q);
+					else if (face < 4)
+						umb_v3_set(v, p, sg, q);
+					else
+						umb_v3_set(v, p, q, sg);
+					umb_v3_normalize(v, v);
+				}
+				for (int k = 0; k < 4; k++)
+					rad = fmax(rad, acos(fmin(1.0, umb_v3_dot(c, corner[k]))));
+				double cos_lim = cos(fmin(M_PI, rad + margin_rad));
+				for (size_t n = 0; n < ne * na; n++) {
+					if (umb_v3_dot(w->node_u[n], c) < cos_lim)
+						continue;
+					h = fmax(h, w->node_h[n]);
+					f = fmax(f, w->node_f[n]);
+				}
+				size_t k = (face * CUBE_N + (size_t)a) * CUBE_N + (size_t)b;
+				/* rounded up to float */
+				cube_h[k] = nextafterf((float)h, INFINITY);
+				if (cube_f)
+					cube_f[k] = nextafterf((float)f, INFINITY);
+			}
 }
 
 void umb_albedo_force_free(struct umb_albedo_force *w)
@@ -79,11 +162,63 @@ void umb_albedo_force_free(struct umb_albedo_force *w)
 	free(w->ce);
 	free(w->cs);
 	free(w->used);
+	free(w->node_u);
+	free(w->node_h);
+	free(w->node_f);
+	free(w->cube_walk_h);
+	free(w->cube_walk_f);
 	for (int l = 0; l <= UMB_ALBEDO_FORCE_REFINE; l++) {
+		free(w->cube_cl_h[l]);
 		free(w->ring0[l]);
 		free(w->ring_n[l]);
 	}
 	free(w);
+}
+
+/* The table nodes (directions, curvature, |F_n|) and the cube maps: for
+ * the walk's sources (directions within UMB_ALBEDO_BLOCK_RAD of the
+ * source's, the blocks' size seen from the spacecraft) and for each
+ * cluster level (its cells' diagonal); plus one table cell's diagonal.
+ * Nonzero: out of memory. */
+static int local_bounds(struct umb_albedo_force *w)
+{
+	const struct umb_table *t = w->t;
+	const size_t na = t->n_az, ne = t->n_el, nn = na * ne;
+	double d_az = 0.0, d_el = 0.0;
+	w->node_u = malloc(nn * sizeof *w->node_u);
+	w->node_h = malloc(nn * sizeof *w->node_h);
+	w->node_f = malloc(nn * sizeof *w->node_f);
+	w->cube_walk_h = malloc(CUBE_TEXELS * sizeof *w->cube_walk_h);
+	w->cube_walk_f = malloc(CUBE_TEXELS * sizeof *w->cube_walk_f);
+	for (int l = 0; l <= UMB_ALBEDO_FORCE_REFINE; l++)
+		if (!(w->cube_cl_h[l] = malloc(CUBE_TEXELS * sizeof *w->cube_cl_h[l])))
+			return 1;
+	if (!w->node_u || !w->node_h || !w->node_f || !w->cube_walk_h || !w->cube_walk_f)
+		return 1;
+	if (t->d0 != 0 || t->d1 != nn)
+		return 2;
+	for (size_t i = 0; i < ne; i++)
+		for (size_t j = 0; j < na; j++) {
+			size_t n = i * na + j;
+			const double *v = t->data + n * t->n_channels;
+			umb_v3_set(w->node_u[n], cos(t->el[i]) * cos(t->az[j]), cos(t->el[i]) * sin(t->az[j]),
+				   sin(t->el[i]));
+			w->node_h[n] = node_curvature(t, w->ch, i, j);
+			w->node_f[n] = sqrt(v[w->ch[0]] * v[w->ch[0]] + v[w->ch[1]] * v[w->ch[1]] +
+					    v[w->ch[2]] * v[w->ch[2]]);
+		}
+	for (size_t j = 0; j + 1 < na; j++)
+		d_az = fmax(d_az, t->az[j + 1] - t->az[j]);
+	if (t->az_wrap && na > 0)
+		d_az = fmax(d_az, 2.0 * M_PI - (t->az[na - 1] - t->az[0]));
+	for (size_t i = 0; i + 1 < ne; i++)
+		d_el = fmax(d_el, t->el[i + 1] - t->el[i]);
+	double diag = hypot(d_az, d_el);
+	cube_build(w, diag + UMB_ALBEDO_BLOCK_RAD, w->cube_walk_h, w->cube_walk_f);
+	for (int l = 0; l <= UMB_ALBEDO_FORCE_REFINE; l++)
+		cube_build(w, diag + M_SQRT2 * UMB_ALBEDO_FORCE_CLUSTER_RAD / (double)(1 << l),
+			   w->cube_cl_h[l], NULL);
+	return 0;
 }
 
 static size_t clusters_for(double rad)
@@ -110,11 +245,12 @@ enum umb_status umb_albedo_force_new(const struct umb_table *srp, double tol_N,
 			return umb_err_set(err, UMB_ERR_INVALID, "albedo force: the table has no %s channel",
 					   names[q]);
 		}
-	w->h_m2 = umb_albedo_table_curvature(srp, w->ch);
-	for (size_t k = 0; srp->d0 == 0 && k < srp->n_az * srp->n_el; k++) {
-		const double *v = srp->data + k * srp->n_channels;
-		w->fmax_m2 = fmax(w->fmax_m2, sqrt(v[w->ch[0]] * v[w->ch[0]] + v[w->ch[1]] * v[w->ch[1]] +
-						   v[w->ch[2]] * v[w->ch[2]]));
+	int lb = local_bounds(w);
+	if (lb) {
+		umb_albedo_force_free(w);
+		return lb == 2 ? umb_err_set(err, UMB_ERR_INVALID, "albedo force: the SRP table is a part "
+					     "(directions %zu..%zu), the bound needs all of it", srp->d0, srp->d1) :
+				 umb_err_set(err, UMB_ERR_NOMEM, "albedo force: out of memory");
 	}
 	double rmin = UMB_ALBEDO_FORCE_CLUSTER_RAD / (double)(1 << UMB_ALBEDO_FORCE_REFINE);
 	w->n_cl_cap = clusters_for(rmin);
@@ -172,7 +308,7 @@ void umb_albedo_force_begin(struct umb_albedo_force *w, const double r_e[3])
 {
 	double r = umb_v3_norm(r_e);
 	w->n = w->n_total = w->n_over = 0;
-	w->e_total = w->walk_spread = w->walk_edge = 0.0;
+	w->e_total = 0.0;
 	w->over_st = UMB_OK;
 	umb_v3_set(w->over_f, 0, 0, 0);
 	umb_v3_set(w->over_t, 0, 0, 0);
@@ -186,7 +322,9 @@ void umb_albedo_force_begin(struct umb_albedo_force *w, const double r_e[3])
 	umb_v3_cross(w->ey, w->zen, w->ex);
 }
 
-void umb_albedo_force_source(void *ctx, const double u_e[3], double e_W_m2)
+/* a source of the walk with its part of the spread and of the edges */
+static void source_ex(void *ctx, const double u_e[3], double e_W_m2, double spread_W_m2,
+		      double edge_W_m2)
 {
 	struct umb_albedo_force *w = ctx;
 	w->n_total++;
@@ -197,9 +335,39 @@ void umb_albedo_force_source(void *ctx, const double u_e[3], double e_W_m2)
 		s[1] = u_e[1];
 		s[2] = u_e[2];
 		s[3] = e_W_m2;
+		s[6] = spread_W_m2;
+		s[7] = edge_W_m2;
 		return;
 	}
 	w->n_over++; /* looked up at the end, when the frame is known */
+}
+
+void umb_albedo_force_source(void *ctx, const double u_e[3], double e_W_m2)
+{
+	source_ex(ctx, u_e, e_W_m2, 0.0, 0.0);
+}
+
+/* the texel of the ECEF direction u_e in the body frame */
+static size_t texel_of(const struct umb_albedo_force *w, const double u_e[3])
+{
+	double u_b[3];
+	umb_m3_mul_v3(u_b, w->dcm_be, u_e);
+	return cube_texel(u_b);
+}
+
+/* the walk's part of the bound (N): what the merged blocks hide, at the
+ * local curvature, and the merged edge pieces, at the local |F_n| */
+static double walk_part(const struct umb_albedo_force *w)
+{
+	double b = 0.0;
+	for (size_t k = 0; k < w->n; k++) {
+		const double *s = w->src[k];
+		if (s[6] > 0.0 || s[7] > 0.0) {
+			size_t x = texel_of(w, s);
+			b += (double)w->cube_walk_h[x] * s[6] + 2.0 * (double)w->cube_walk_f[x] * s[7];
+		}
+	}
+	return b / C_LIGHT;
 }
 
 /* nadir angle and azimuth (+ pi) of each stored source, once per call */
@@ -223,7 +391,9 @@ static size_t cluster_of(const struct umb_albedo_force *w, const double s[6], in
 	return w->ring0[level][ring] + (k < m ? k : m - 1);
 }
 
-/* bin the stored sources; returns the bound factor sum (E_c - |S_c|) */
+/* bin the stored sources; returns the clusters' part of the bound,
+ * sum H_c (E_c - |S_c|) / c (N), H_c the level's local curvature about the
+ * cluster's direction */
 static double bin(struct umb_albedo_force *w, int level, double rad)
 {
 	for (size_t i = 0; i < w->n_used; i++) {
@@ -239,12 +409,14 @@ static double bin(struct umb_albedo_force *w, int level, double rad)
 		w->ce[c] += s[3];
 		umb_v3_axpy(w->cs[c], w->cs[c], s[3], s);
 	}
-	double spread = 0.0;
+	double part = 0.0;
 	for (size_t i = 0; i < w->n_used; i++) {
 		size_t c = (size_t)w->used[i];
-		spread += fmax(0.0, w->ce[c] - umb_v3_norm(w->cs[c]));
+		double sp = w->ce[c] - umb_v3_norm(w->cs[c]);
+		if (sp > 0.0)
+			part += (double)w->cube_cl_h[level][texel_of(w, w->cs[c])] * sp;
 	}
-	return spread;
+	return part / C_LIGHT;
 }
 
 enum umb_status umb_albedo_force_end(struct umb_albedo_force *w, const double dcm_be[3][3],
@@ -267,10 +439,10 @@ enum umb_status umb_albedo_force_end(struct umb_albedo_force *w, const double dc
 		 * alone is above the tolerance (which no clusters can then meet),
 		 * only until their part is a tenth of the walk's: the bound stays
 		 * within 10 % of the least any clusters could give */
-		double walk = (w->h_m2 * w->walk_spread + 2.0 * w->fmax_m2 * w->walk_edge) / C_LIGHT;
+		double walk = walk_part(w);
 		double target = fmax(fmax(w->tol_N - walk, 0.5 * w->tol_N), walk > w->tol_N ? 0.1 * walk : 0.0);
 		for (int it = 0;; it++) {
-			double part = w->h_m2 / C_LIGHT * bin(w, it, rad);
+			double part = bin(w, it, rad);
 			bound = walk + part;
 			if (part <= target || it == UMB_ALBEDO_FORCE_REFINE)
 				break;
@@ -313,8 +485,14 @@ enum umb_status umb_albedo_force_eval(struct umb_albedo_force *w, const struct u
 {
 	struct umb_albedo_result res;
 	umb_albedo_force_begin(w, r_e);
-	umb_albedo_irradiance(map, r_e, sun_e, phi_W_m2, opts, umb_albedo_force_source, w, &res);
-	w->walk_spread = res.spread_W_m2;
-	w->walk_edge = res.edge_W_m2;
+	/* clustered: the cells that the horizon or the terminator crosses stay
+	 * single sources (the walk's edge pieces, bounded only by 2 F_max times
+	 * their upper bound, were 7/8 of the bound on the HST benchmark) */
+	struct umb_albedo_opts o = { 0 };
+	if (opts)
+		o = *opts;
+	if (w->tol_N > 0.0)
+		o.edge_cells = 1;
+	umb_albedo_irradiance_ex(map, r_e, sun_e, phi_W_m2, &o, source_ex, w, &res);
 	return umb_albedo_force_end(w, dcm_be, interp, f_b, t_ref_b, report);
 }

@@ -40,8 +40,9 @@ struct walk {
 	const struct umb_albedo_map *m;
 	double r_e[3], zen[3], sun[3], r, cos_h, gamma_h, k; /* k = phi / pi */
 	double block_rad, edge_sin;
-	int per_cell, emit;
+	int per_cell, emit, edge_cells;
 	umb_albedo_source_fn src;
+	umb_albedo_source_ex_fn src_ex;
 	void *ctx;
 	struct umb_albedo_result *res;
 };
@@ -169,7 +170,7 @@ static void piece2(const struct walk *w, double W, const double m1[3], const dou
 		*spread += 0.5 * E * R * R * fmax(0.0, trC - umb_v3_dot(p, Cp) / P2) / (W * P2);
 }
 
-static void emit(const struct walk *w, double e, const double s[3])
+static void emit(const struct walk *w, double e, const double s[3], double spread, double edge)
 {
 	struct umb_albedo_result *res = w->res;
 	double sn = umb_v3_norm(s), u[3];
@@ -180,7 +181,11 @@ static void emit(const struct walk *w, double e, const double s[3])
 	umb_v3_add(res->s_e, res->s_e, s);
 	res->e_nadir_W_m2 += -umb_v3_dot(s, w->zen);
 	res->n_sources++;
-	if (w->src)
+	res->spread_W_m2 += spread;
+	res->edge_W_m2 += edge;
+	if (w->src_ex)
+		w->src_ex(w->ctx, u, e, spread, edge);
+	else if (w->src)
 		w->src(w->ctx, u, e);
 }
 
@@ -203,7 +208,7 @@ struct rect {
 };
 
 /* What to do with a piece of centre c, angular radius (cr, sr): 0 drop,
- * 1 integrate as one piece, 2 cut; *dl gets the nearest distance (m). */
+ * 1 integrate as one piece, 2 cut, 3 one soft piece (crossed by an edge). */
 static int classify(const struct walk *w, const double c[3], double cr, double sr, int block)
 {
 	const double R = UMB_ALBEDO_R_EARTH_M;
@@ -281,14 +286,13 @@ static void cell(const struct walk *w, const struct umb_albedo_node *nd, double 
 	}
 }
 
-void umb_albedo_irradiance(const struct umb_albedo_map *m, const double r_e[3],
-			   const double sun_e[3], double phi_W_m2,
-			   const struct umb_albedo_opts *opts, umb_albedo_source_fn src, void *ctx,
-			   struct umb_albedo_result *res)
+static void irradiance(const struct umb_albedo_map *m, const double r_e[3], const double sun_e[3],
+		       double phi_W_m2, const struct umb_albedo_opts *opts, umb_albedo_source_fn src,
+		       umb_albedo_source_ex_fn src_ex, void *ctx, struct umb_albedo_result *res)
 {
 	const double R = UMB_ALBEDO_R_EARTH_M;
 	memset(res, 0, sizeof *res);
-	struct walk w = { .m = m, .src = src, .ctx = ctx, .res = res };
+	struct walk w = { .m = m, .src = src, .src_ex = src_ex, .ctx = ctx, .res = res };
 	w.r = umb_v3_norm(r_e);
 	if (!(w.r > R) || !(phi_W_m2 > 0.0))
 		return;
@@ -305,6 +309,7 @@ void umb_albedo_irradiance(const struct umb_albedo_map *m, const double r_e[3],
 	double ef = opts && opts->edge_fraction > 0.0 ? opts->edge_fraction : UMB_ALBEDO_EDGE_FRACTION;
 	w.edge_sin = sin(0.5 * ef * w.gamma_h);
 	w.per_cell = opts && opts->per_cell;
+	w.edge_cells = opts && opts->edge_cells;
 	w.emit = opts && opts->emit;
 	if (w.emit)
 		umb_v3_set(w.sun, 0.0, 0.0, 0.0); /* a = 1, grad a = 0 in piece2 */
@@ -321,18 +326,15 @@ void umb_albedo_irradiance(const struct umb_albedo_map *m, const double r_e[3],
 		if (k == 1 && (leaf || !w.per_cell)) {
 			double e = 0.0, s[3] = { 0, 0, 0 }, sp = 0.0;
 			piece2(&w, nd->w_m2, nd->m_e, nd->m2_e, &e, s, leaf ? NULL : &sp);
-			res->spread_W_m2 += sp;
-			emit(&w, e, s);
+			emit(&w, e, s, sp, 0.0);
 			continue;
 		}
-		if (k == 3 && (leaf || !w.per_cell)) {
+		if (k == 3 && (leaf || !(w.per_cell || w.edge_cells))) {
 			double e = 0.0, s[3] = { 0, 0, 0 };
 			double a = 0.5 * (nd->lat1 - nd->lat0);
 			double b = 0.5 * (nd->lon1 - nd->lon0) * hypot(nd->c_e[0], nd->c_e[1]);
 			piece(&w, nd->m_e, a, b, &e, s);
-			if (!leaf && e > 0.0)
-				res->edge_W_m2 += fmax(e, node_bound(&w, nd));
-			emit(&w, e, s);
+			emit(&w, e, s, 0.0, !leaf && e > 0.0 ? fmax(e, node_bound(&w, nd)) : 0.0);
 			continue;
 		}
 		if (!leaf) {
@@ -346,11 +348,27 @@ void umb_albedo_irradiance(const struct umb_albedo_map *m, const double r_e[3],
 		if (!(rho > 0.0))
 			continue;
 		cell(&w, nd, rho, &e, s);
-		emit(&w, e, s);
+		emit(&w, e, s, 0.0, 0.0);
 	}
 	double sn = umb_v3_norm(res->s_e);
 	if (sn > 0.0)
 		umb_v3_scale(res->u_mean_e, res->s_e, 1.0 / sn);
+}
+
+void umb_albedo_irradiance(const struct umb_albedo_map *m, const double r_e[3],
+			   const double sun_e[3], double phi_W_m2,
+			   const struct umb_albedo_opts *opts, umb_albedo_source_fn src, void *ctx,
+			   struct umb_albedo_result *res)
+{
+	irradiance(m, r_e, sun_e, phi_W_m2, opts, src, NULL, ctx, res);
+}
+
+void umb_albedo_irradiance_ex(const struct umb_albedo_map *m, const double r_e[3],
+			      const double sun_e[3], double phi_W_m2,
+			      const struct umb_albedo_opts *opts, umb_albedo_source_ex_fn src,
+			      void *ctx, struct umb_albedo_result *res)
+{
+	irradiance(m, r_e, sun_e, phi_W_m2, opts, NULL, src, ctx, res);
 }
 
 size_t umb_albedo_sources(const struct umb_albedo_map *m, const double r_e[3],

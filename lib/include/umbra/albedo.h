@@ -102,6 +102,10 @@ struct umb_albedo_opts {
 	/* 1: one source per map cell (never merge cells into blocks), the
 	 * reference "full sum"; 0: blocks as above */
 	int per_cell;
+	/* 1: blocks that the horizon or the terminator crosses are never merged
+	 * into one source (down to single cells, as per_cell), so edge_W_m2 is
+	 * 0 (the albedo force's bound, umbra/albedo_force.h) */
+	int edge_cells;
 	/* 1: thermal emission (Earth infrared, umbra/earth_ir.h): no Sun factor,
 	 * the map holds emissivities and phi_W_m2 is the exitance scale M, the
 	 * element emitting e M (W/m^2) as a Lambertian surface */
@@ -140,6 +144,19 @@ void umb_albedo_irradiance(const struct umb_albedo_map *m, const double r_e[3],
 			   const double sun_e[3], double phi_W_m2,
 			   const struct umb_albedo_opts *opts, umb_albedo_source_fn src, void *ctx,
 			   struct umb_albedo_result *res);
+
+/* A source with what it hides (umb_albedo_irradiance_ex): besides u_e and
+ * E, its part of spread_W_m2 and of edge_W_m2 (umb_albedo_result; 0 for a
+ * source that is a single cell). */
+typedef void (*umb_albedo_source_ex_fn)(void *ctx, const double u_e[3], double e_W_m2,
+					double spread_W_m2, double edge_W_m2);
+
+/* umb_albedo_irradiance with the source's spread and edge parts given to
+ * src (for a bound per source, umbra/albedo_force.h). */
+void umb_albedo_irradiance_ex(const struct umb_albedo_map *m, const double r_e[3],
+			      const double sun_e[3], double phi_W_m2,
+			      const struct umb_albedo_opts *opts, umb_albedo_source_ex_fn src,
+			      void *ctx, struct umb_albedo_result *res);
 
 /* umb_albedo_irradiance with the default options; returns the number of
  * sources; *e_total_W_m2 and *e_nadir_W_m2 may be NULL. */

@@ -9,12 +9,17 @@
  * irradiance E_c = sum E_k and S_c = sum E_k u_k is looked up once at u_c =
  * S_c / |S_c|.  About u_c the first-order term vanishes, and the error is
  * at most (H / 2c) sum_k E_k |u_k - u_c|^2 = (H / c) sum_c (E_c - |S_c|)
- * with H the largest second derivative of the table's force channels over
- * a unit angle (m^2/rad^2, umb_albedo_table_curvature).  The sources of the
- * walk are themselves merged cells: the directions they hide add (H / c)
- * spread_W_m2 (umbra/albedo.h), and the merged pieces the horizon or the
- * terminator crosses, which may be anywhere between 0 and their upper
- * bound, add 2 F_max edge_W_m2 / c (F_max the largest |F_n| of the table).
+ * with H the second derivative of the table's force channels over a unit
+ * angle (m^2/rad^2) about u_c: the largest of the table nodes within the
+ * cluster's diagonal plus one table cell of u_c (second differences of the
+ * nodes, an estimate for a bilinear table), from a cube map of the body
+ * directions built by umb_albedo_force_new (the whole table's largest,
+ * umb_albedo_table_curvature, made the bound some 25x the error).  The
+ * sources of the walk are themselves merged cells: the directions each
+ * hides add H spread / c (umbra/albedo.h umb_albedo_irradiance_ex), H
+ * about it within UMB_ALBEDO_BLOCK_RAD; the cells the horizon or the
+ * terminator crosses are single sources here (opts edge_cells), so no
+ * merged edge piece adds its 2 F_max bound.
  * That bound (bound_N) is computed every call against the full cell sum;
  * the clusters are halved (at most UMB_ALBEDO_FORCE_REFINE times) until
  * their own part is within what the walk's part leaves of the tolerance
@@ -49,10 +54,11 @@ struct umb_albedo_force_report {
 	double bound_N;       /* bound on |F - F_full| (N), 0 for the full sum */
 };
 
-/* Workspace for the SRP table srp (kept, not copied), with the force
- * channels Fx Fy Fz and torque channels Tx Ty Tz; tol_N: the largest
- * acceptable |F - F_full| (N); 0 or less: the full sum, one lookup per
- * source.  UMB_ERR_INVALID (channels missing), UMB_ERR_NOMEM. */
+/* Workspace for the SRP table srp (kept, not copied; a whole table, not a
+ * part), with the force channels Fx Fy Fz and torque channels Tx Ty Tz;
+ * tol_N: the largest acceptable |F - F_full| (N); 0 or less: the full sum,
+ * one lookup per source.  UMB_ERR_INVALID (channels missing, a part of a
+ * table), UMB_ERR_NOMEM. */
 enum umb_status umb_albedo_force_new(const struct umb_table *srp, double tol_N,
 				     struct umb_albedo_force **out, struct umb_err *err);
 void umb_albedo_force_free(struct umb_albedo_force *w);
