@@ -16,7 +16,9 @@
  *      (umb_tablegen_options.adaptive_tol) against the uniform default, both
  *      against exact shadows at 200 nodes; 5-degree table (both modes timed)
  *      then the 1-degree one (adaptive timed; --uniform-1deg times the uniform
- *      one too, ~200 s; --only-1deg: only the 1-degree table at TOL 0.5).
+ *      one too, ~200 s; --only-1deg: only the 1-degree table at TOL 0.5;
+ *      --tol X and --coarse DEG set TOL and the coarse step of that table,
+ *      default 0.5 and 4).  The host's load average is printed with it.
  * Arguments: [--no-full] skips (c), [--no-1deg] the 1-degree table.  Figures
  * (wall and process CPU time) are printed; nothing is asserted except that
  * the generator ran. */
@@ -336,13 +338,16 @@ static int adaptive_case(const struct umb_scene *s, const struct umb_surface *su
 			fprintf(stderr, "bench-tables: %s\n", err.msg);
 			return 1;
 		}
-		double wall = now_s() - t0, cpu = cpu_s() - ca;
+		double wall = now_s() - t0, cpu = cpu_s() - ca, load[3] = { 0, 0, 0 };
+		if (getloadavg(load, 3) < 1)
+			load[0] = NAN;
 		for (size_t i = 0; i < n_ref; i++)
 			memcpy(ada + i * nch, umb_table_values_const(t, nodes[i]), nch * sizeof *ada);
 		struct ferr ea = force_err(ada, ref, n_ref, nch), eau = force_err(ada, uni, n_ref, nch);
-		printf("    adaptive TOL %g (coarse %g deg), %d threads: %.1f s wall, %.1f s CPU, %zu coarse "
-		       "directions, %.0f cells/direction decided from them, %zu rays traced (%.0f per direction)\n",
-		       tols[q], coarse_deg, NT, wall, cpu, st.coarse,
+		printf("    adaptive TOL %g (coarse %g deg), %d threads: %.1f s wall, %.1f s CPU (load average "
+		       "%.1f at the end), %zu coarse directions, %.0f cells/direction decided from them, %zu rays "
+		       "traced (%.0f per direction)\n",
+		       tols[q], coarse_deg, NT, wall, cpu, load[0], st.coarse,
 		       (double)st.facets_decided / (double)nd, st.rays_traced,
 		       (double)st.rays_traced / (double)nd);
 		printf("      vs exact: force max %.3g, RMS %.3g; vs uniform: max %.3g, RMS %.3g (of max|F|)\n",
@@ -367,7 +372,12 @@ int main(int argc, char **argv)
 	struct umb_err err = { 0 };
 	int full = 1, one_deg = 1, exact_only = 0, exact_1deg = 0, adaptive_only = 0, uniform_1deg = 0;
 	int only_1deg = 0;
+	double tol_1deg = 0.5, coarse_1deg = 4;
 	for (int i = 1; i < argc; i++) {
+		if (i + 1 < argc && strcmp(argv[i], "--tol") == 0)
+			tol_1deg = atof(argv[i + 1]);
+		if (i + 1 < argc && strcmp(argv[i], "--coarse") == 0)
+			coarse_1deg = atof(argv[i + 1]);
 		adaptive_only |= strcmp(argv[i], "--adaptive-only") == 0;
 		only_1deg |= strcmp(argv[i], "--only-1deg") == 0;
 		uniform_1deg |= strcmp(argv[i], "--uniform-1deg") == 0;
@@ -398,9 +408,10 @@ int main(int argc, char **argv)
 	if (adaptive_only) {
 		/* (e): adaptive against uniform and exact, 5- then 1-degree table */
 		static const double tols[] = { 0.5, 0.25 };
+		const double tols_1deg[] = { tol_1deg, 0.25 };
 		int bad = (!only_1deg && adaptive_case(s, surf, &o, 5, 20, tols, 2, 200, 1)) ||
-			  (one_deg && adaptive_case(s, surf, &o, 1, 4, tols, only_1deg ? 1 : 2, 200,
-						    uniform_1deg));
+			  (one_deg && adaptive_case(s, surf, &o, 1, coarse_1deg, tols_1deg,
+						    only_1deg ? 1 : 2, 200, uniform_1deg));
 		free(surf);
 		umb_scene_free(s);
 		umb_materials_free(mats);

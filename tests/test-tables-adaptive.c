@@ -116,11 +116,15 @@ static void test_against_uniform(void)
 		       "(%zu coarse), force max %.3g RMS %.3g of max|F|", n_same, nd, n_coarse, emax, rms);
 	/* the decisions are exact where no shadow crosses a facet between the
 	 * coarse directions unseen: most nodes identical; the error of the
-	 * others below the sampled mode's own error at this spacing (~1e-3) */
+	 * others below the sampled mode's own error at this spacing (~1e-3).
+	 * The guard lattice of facets with shadow edges at most 3 cells apart
+	 * (illum.c) brings it to 4.7e-4 max, 2.4e-5 RMS; with guards TOL x the
+	 * longest edge apart it was 2.7e-3 max, 2.8e-4 RMS, which fails here */
 	g_assert_cmpuint(n_same, >, nd / 2);
-	g_assert_cmpfloat(emax, <, 1e-2);
+	g_assert_cmpfloat(emax, <, 1e-3);
+	g_assert_cmpfloat(rms, <, 1e-4);
 	g_test_message("VALIDATION|adaptive sampled table (sat.obj, TOL 0.5, coarse 20 deg)|uniform sampled "
-		       "table: coarse nodes bit for bit, force error of max|F||%zu|%.3g|1e-2|rel", nd * 3, emax);
+		       "table: coarse nodes bit for bit, force error of max|F||%zu|%.3g|1e-3|rel", nd * 3, emax);
 	umb_table_free(u);
 	umb_table_free(a);
 	g_free(un);

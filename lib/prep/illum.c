@@ -44,6 +44,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "umbra/checked.h"
 #include "umbra/vecmath.h"
 
 #if UMBRA_HAVE_OPENMP
@@ -332,156 +333,230 @@ static void facet_result(const struct tally *ty, size_t f, const struct layout *
 			      (st / w_sum) * (lay->c[q] - lay->a[q]);
 }
 
-void umb_illum_cell_offsets(const struct umb_mesh *m, double spacing_m, size_t *cell0)
+/* Bits of word w inside the cell range [k0, k1) (k1 > k0). */
+static inline uint64_t word_mask(size_t w, size_t k0, size_t k1)
 {
-	size_t n = 0;
-	for (size_t f = 0; f < m->n_facets; f++) {
-		struct layout lay;
-		cell0[f] = n;
-		layout_of(m, f, spacing_m, &lay);
-		n += facet_cells(&lay);
+	uint64_t mask = ~(uint64_t)0;
+	if (w == k0 >> 6)
+		mask &= ~(uint64_t)0 << (k0 & 63);
+	if (w == (k1 - 1) >> 6 && (k1 & 63))
+		mask &= ~(uint64_t)0 >> (64 - (k1 & 63));
+	return mask;
+}
+
+/* Guard lattices of umb_illum_compute_prior (see umb_illum_plan): on a
+ * facet whose cells the corners do not all agree on, every G-th strip and
+ * cell with G = min(guard_rel x longest edge / spacing, EDGE_MAX); on a
+ * facet they agree on wholly, G = guard_rel x longest edge / spacing, and
+ * only on facets of at least WHOLE_MIN cells. */
+#define ILLUM_GUARD_EDGE_MAX 3u
+#define ILLUM_GUARD_WHOLE_MIN 64u
+
+/* Most bytes of ray origins one plan may hold. */
+#define MAX_PLAN_BYTES ((size_t)1 << 31)
+
+void umb_illum_plan_free(struct umb_illum_plan *p)
+{
+	if (!p)
+		return;
+	free(p->cell0);
+	free(p->strip0);
+	free(p->strip_k0);
+	free(p->lay);
+	free(p->org_l);
+	free(p->guard);
+	free(p->n_guard);
+	free(p->guard_w);
+	free(p->n_guard_w);
+	free(p);
+}
+
+enum umb_status umb_illum_plan_new(const struct umb_scene *scene, double spacing_m, double guard_rel,
+				   struct umb_illum_plan **out, struct umb_err *err)
+{
+	const struct umb_mesh *m = scene->mesh;
+	const size_t nf = m->n_facets;
+	size_t nc = 0, ns = 0, bytes;
+	if (!(spacing_m > 0.0) || !isfinite(spacing_m) || !(guard_rel > 0.0) || !isfinite(guard_rel))
+		return umb_err_set(err, UMB_ERR_INVALID, "illumination: bad spacing or guard step");
+	struct umb_illum_plan *p = calloc(1, sizeof *p);
+	if (!p)
+		goto nomem;
+	p->nf = nf;
+	p->spacing_m = spacing_m;
+	p->cell0 = malloc((nf + 1) * sizeof *p->cell0);
+	p->strip0 = malloc((nf + 1) * sizeof *p->strip0);
+	p->lay = malloc((nf ? nf : 1) * sizeof *p->lay);
+	p->n_guard = calloc(nf ? nf : 1, sizeof *p->n_guard);
+	p->n_guard_w = calloc(nf ? nf : 1, sizeof *p->n_guard_w);
+	if (!p->cell0 || !p->strip0 || !p->lay || !p->n_guard || !p->n_guard_w)
+		goto nomem;
+	for (size_t f = 0; f < nf; f++) {
+		layout_of(m, f, spacing_m, &p->lay[f]);
+		p->cell0[f] = nc;
+		p->strip0[f] = ns;
+		nc += facet_cells(&p->lay[f]); /* < 2^24 per facet: no overflow below 2^40 facets */
+		ns += p->lay[f].m;
 	}
-	cell0[m->n_facets] = n;
-}
-
-static inline int bit_at(const uint64_t *b, size_t k)
-{
-	return (int)((b[k >> 6] >> (k & 63)) & 1u);
-}
-
-/* 1 when every corner has every cell of [k0, k1) lit (want 1) or none lit
- * (want 0). */
-static int range_uniform(const struct umb_illum_prior *pr, size_t k0, size_t k1, int want)
-{
-	for (size_t w = k0 >> 6; w <= (k1 - 1) >> 6; w++) {
-		uint64_t mask = ~(uint64_t)0;
-		if (w == k0 >> 6)
-			mask &= ~(uint64_t)0 << (k0 & 63);
-		if (w == (k1 - 1) >> 6 && (k1 & 63))
-			mask &= ~(uint64_t)0 >> (64 - (k1 & 63));
-		for (unsigned c = 0; c < pr->n; c++) {
-			uint64_t v = pr->lit[c][w] & mask;
-			if (want ? v != mask : v != 0)
-				return 0;
+	p->cell0[nf] = nc;
+	p->strip0[nf] = ns;
+	p->n_cells = nc;
+	p->n_strips = ns;
+	if (!umb_mul3_size(nc, 3, sizeof *p->org_l, &bytes) || bytes > MAX_PLAN_BYTES) {
+		umb_illum_plan_free(p);
+		return umb_err_set(err, UMB_ERR_RANGE,
+				   "illumination: %zu sample cells need more than 2 GiB of ray origins "
+				   "(use a larger spacing)", nc);
+	}
+	p->org_l = malloc(bytes ? bytes : 1);
+	p->strip_k0 = malloc((ns + 1) * sizeof *p->strip_k0);
+	p->guard = calloc((nc + 63) / 64 + 1, sizeof *p->guard);
+	p->guard_w = calloc((nc + 63) / 64 + 1, sizeof *p->guard_w);
+	if (!p->org_l || !p->strip_k0 || !p->guard || !p->guard_w)
+		goto nomem;
+	for (size_t f = 0; f < nf; f++) {
+		const struct layout *lay = &p->lay[f];
+		double e1[3], e2[3], off[3];
+		size_t k = p->cell0[f];
+		double gd = floor(guard_rel * lay->cells_per_u);
+		unsigned gw = gd < 1 ? 1 : gd > 65536 ? 65536 : (unsigned)gd;
+		unsigned ge = gw < ILLUM_GUARD_EDGE_MAX ? gw : ILLUM_GUARD_EDGE_MAX;
+		int whole = p->cell0[f + 1] - p->cell0[f] >= ILLUM_GUARD_WHOLE_MIN;
+		umb_v3_sub(e1, lay->b, lay->a);
+		umb_v3_sub(e2, lay->c, lay->a);
+		umb_v3_scale(off, m->normals + 3 * f, scene->eps_m);
+		for (unsigned i = 0; i < lay->m; i++) {
+			unsigned n = strip_cells(lay, i);
+			double U = strip_u(i, lay->m);
+			p->strip_k0[p->strip0[f] + i] = k;
+			for (unsigned j = 0; j < n; j++, k++) {
+				double si, ti;
+				cell_st(U, n, j, &si, &ti);
+				cell_origin(scene, lay->a, e1, e2, si, ti, off, p->org_l + 3 * k);
+				/* lattices centred on the middle strip and cell */
+				if (i % ge == ((lay->m - 1) / 2) % ge && j % ge == ((n - 1) / 2) % ge) {
+					p->guard[k >> 6] |= (uint64_t)1 << (k & 63);
+					p->n_guard[f]++;
+				}
+				if (whole && i % gw == ((lay->m - 1) / 2) % gw && j % gw == ((n - 1) / 2) % gw) {
+					p->guard_w[k >> 6] |= (uint64_t)1 << (k & 63);
+					p->n_guard_w[f]++;
+				}
+			}
 		}
 	}
-	return 1;
+	p->strip_k0[ns] = nc;
+	*out = p;
+	return UMB_OK;
+nomem:
+	umb_illum_plan_free(p);
+	return umb_err_set(err, UMB_ERR_NOMEM, "illumination: out of memory for the cells of %zu facets",
+			   nf);
+}
+
+/* Queue the ray of cell j of strip s (global index) of facet f from the
+ * plan's origin o_l. */
+static inline void batch_add_o(struct batch *b, size_t f, size_t s, unsigned j, const float o_l[3],
+			       uint8_t guard)
+{
+	int lane = umb_occ_packet_add(&b->pk, o_l, INFINITY);
+	b->guard[lane] = guard;
+	b->facet[lane] = (uint32_t)f;
+	b->strip[lane] = s;
+	b->cell[lane] = j;
+	if (b->pk.n == UMB_PACKET)
+		batch_flush(b);
+}
+
+/* Queue every cell of front-facing facet f from the plan's origins (the
+ * rays of sample_facet). */
+static void sample_facet_plan(struct batch *b, size_t f)
+{
+	const struct umb_illum_plan *pl = b->plan;
+	for (size_t s = pl->strip0[f]; s < pl->strip0[f + 1]; s++)
+		for (size_t k = pl->strip_k0[s]; k < pl->strip_k0[s + 1]; k++)
+			batch_add_o(b, f, s, (unsigned)(k - pl->strip_k0[s]), pl->org_l + 3 * k, 0);
 }
 
 /* Facet f from the prior (see umb_illum_compute_prior): cells every corner
  * agrees on are tallied (lit) or skipped (shadowed) without a ray, except
- * the guard lattice, which is traced and checked; the rest is traced.
- * Returns the cells decided without a ray. */
-static size_t prior_facet(struct batch *b, const struct umb_illum_prior *pr, size_t f,
-			  const struct layout *lay)
+ * the guard cells, which are traced and checked; the rest is traced.  A
+ * facet every corner sees wholly lit (or wholly shadowed) takes its count
+ * at once: unless a guard disagrees (then it is sampled whole) it ends
+ * lit (shadowed) as a whole, so its strips need no tallies.  Returns the
+ * cells decided without a ray. */
+static size_t prior_facet(struct batch *b, const struct umb_illum_prior *pr, size_t f)
 {
-	const struct umb_mesh *m = b->scene->mesh;
+	const struct umb_illum_plan *pl = b->plan;
 	struct tally *ty = b->ty;
-	double e1[3], e2[3], off[3];
-	size_t decided = 0, k = pr->cell0[f];
-	double gd = floor(pr->guard_rel * lay->cells_per_u);
-	unsigned g = gd < 1 ? 1 : gd > 65536 ? 65536 : (unsigned)gd;
-	unsigned gi = ((lay->m - 1) / 2) % g;
-	umb_v3_sub(e1, lay->b, lay->a);
-	umb_v3_sub(e2, lay->c, lay->a);
-	umb_v3_scale(off, m->normals + 3 * f, b->scene->eps_m);
-	size_t k1 = pr->cell0[f + 1];
-	int all_lit = range_uniform(pr, k, k1, 1), none_lit = !all_lit && range_uniform(pr, k, k1, 0);
-	if (all_lit || none_lit) {
-		/* the whole facet agreed on: tally it, trace only its guards */
-		for (unsigned i = 0; i < lay->m; i++) {
-			unsigned n = strip_cells(lay, i), gj = ((n - 1) / 2) % g;
-			size_t s = ty->strip0[f] + i, ng = 0;
-			double U = strip_u(i, lay->m);
-			uint64_t lit = n, odd = (uint64_t)n * n; /* sum of 2j+1 over j < n */
-			if (i % g == gi)
-				for (unsigned j = gj; j < n; j += g) {
-					double si, ti;
-					cell_st(U, n, j, &si, &ti);
-					batch_add_g(b, f, s, j, lay->a, e1, e2, si, ti, off,
-						    (uint8_t)(all_lit ? 2 : 1));
-					lit -= 1;
-					odd -= 2 * (uint64_t)j + 1;
-					ng++;
-				}
-			decided += n - ng;
-			if (all_lit) {
-				ty->count[f] += (double)lit;
-				ty->lit[s] += lit;
-				ty->odd[s] += odd;
-			}
+	const size_t k0 = pl->cell0[f], k1 = pl->cell0[f + 1];
+	int all_lit = 1, none_lit = 1;
+	for (size_t w = k0 >> 6; w <= (k1 - 1) >> 6 && (all_lit || none_lit); w++) {
+		uint64_t mask = word_mask(w, k0, k1), a = ~(uint64_t)0, o = 0;
+		for (unsigned c = 0; c < pr->n; c++) {
+			a &= pr->lit[c][w];
+			o |= pr->lit[c][w];
 		}
-		return decided;
+		all_lit &= (a & mask) == mask;
+		none_lit &= (o & mask) == 0;
 	}
+	if (all_lit || none_lit) {
+		const uint8_t flag = all_lit ? 2 : 1;
+		if (all_lit)
+			ty->count[f] += (double)(k1 - k0 - pl->n_guard_w[f]);
+		for (size_t s = pl->strip0[f]; pl->n_guard_w[f] && s < pl->strip0[f + 1]; s++) {
+			size_t ks = pl->strip_k0[s], ke = pl->strip_k0[s + 1];
+			for (size_t w = ks >> 6; w <= (ke - 1) >> 6; w++) {
+				uint64_t G = pl->guard_w[w] & word_mask(w, ks, ke);
+				while (G) {
+					size_t k = w * 64 + (unsigned)__builtin_ctzll(G);
+					G &= G - 1;
+					batch_add_o(b, f, s, (unsigned)(k - ks), pl->org_l + 3 * k, flag);
+				}
+			}
+		}
+		return k1 - k0 - pl->n_guard_w[f];
+	}
+	static const uint64_t bitm[6] = { 0xAAAAAAAAAAAAAAAAull, 0xCCCCCCCCCCCCCCCCull,
+					  0xF0F0F0F0F0F0F0F0ull, 0xFF00FF00FF00FF00ull,
+					  0xFFFF0000FFFF0000ull, 0xFFFFFFFF00000000ull };
 	uint64_t lit_f = 0;
-	for (unsigned i = 0; i < lay->m; i++) {
-		unsigned n = strip_cells(lay, i), gj = ((n - 1) / 2) % g;
-		double U = strip_u(i, lay->m);
-		size_t s = ty->strip0[f] + i;
-		if (i % g != gi) {
-			/* no guard in this strip: a word of cells at a time */
-			size_t k0 = k, k1s = k + n;
-			uint64_t lit = 0, odd = 0;
-			for (size_t w = k0 >> 6; w <= (k1s - 1) >> 6; w++) {
-				uint64_t mask = ~(uint64_t)0, a = ~(uint64_t)0, o = 0;
-				if (w == k0 >> 6)
-					mask &= ~(uint64_t)0 << (k0 & 63);
-				if (w == (k1s - 1) >> 6 && (k1s & 63))
-					mask &= ~(uint64_t)0 >> (64 - (k1s & 63));
-				for (unsigned c = 0; c < pr->n; c++) {
-					a &= pr->lit[c][w];
-					o |= pr->lit[c][w];
-				}
-				uint64_t L = a & mask, Und = o & ~a & mask;
-				/* j of bit q of word w: w * 64 + q - k0 */
-				int64_t base = (int64_t)(w * 64) - (int64_t)k0;
-				uint64_t cnt = (uint64_t)__builtin_popcountll(L), pos = 0;
-				static const uint64_t bitm[6] = { 0xAAAAAAAAAAAAAAAAull, 0xCCCCCCCCCCCCCCCCull,
-								  0xF0F0F0F0F0F0F0F0ull, 0xFF00FF00FF00FF00ull,
-								  0xFFFF0000FFFF0000ull, 0xFFFFFFFF00000000ull };
-				for (int q = 0; q < 6; q++)
-					pos += (uint64_t)__builtin_popcountll(L & bitm[q]) << q;
-				lit += cnt;
-				/* sum of 2j + 1 over the lit bits */
-				odd += 2 * (pos + (uint64_t)((int64_t)cnt * base)) + cnt;
-				decided += (size_t)__builtin_popcountll(mask & ~Und);
-				while (Und) {
-					unsigned q = (unsigned)__builtin_ctzll(Und);
-					Und &= Und - 1;
-					unsigned j = (unsigned)(base + (int64_t)q);
-					double si, ti;
-					cell_st(U, n, j, &si, &ti);
-					batch_add_g(b, f, s, j, lay->a, e1, e2, si, ti, off, 0);
-				}
-			}
-			lit_f += lit;
-			ty->lit[s] += lit;
-			ty->odd[s] += odd;
-			k += n;
-			continue;
-		}
-		for (unsigned j = 0; j < n; j++, k++) {
-			int all = 1, any = 0;
+	size_t decided = 0;
+	for (size_t s = pl->strip0[f]; s < pl->strip0[f + 1]; s++) {
+		size_t ks = pl->strip_k0[s], ke = pl->strip_k0[s + 1];
+		uint64_t lit = 0, odd = 0;
+		for (size_t w = ks >> 6; w <= (ke - 1) >> 6; w++) {
+			uint64_t mask = word_mask(w, ks, ke), a = ~(uint64_t)0, o = 0;
 			for (unsigned c = 0; c < pr->n; c++) {
-				int v = bit_at(pr->lit[c], k);
-				all &= v;
-				any |= v;
+				a &= pr->lit[c][w];
+				o |= pr->lit[c][w];
 			}
-			int guard = i % g == gi && j % g == gj;
-			if ((all || !any) && !guard) {
-				decided++;
-				if (all) {
-					lit_f++;
-					ty->lit[s] += 1;
-					ty->odd[s] += 2 * (uint64_t)j + 1;
-				}
-				continue;
+			uint64_t G = pl->guard[w] & mask;
+			/* decided lit: every corner lit, not a guard; traced: the
+			 * corners disagree, or a guard */
+			uint64_t L = a & mask & ~G, T = ((o & ~a) | G) & mask;
+			/* j of bit q of word w: w * 64 + q - ks */
+			int64_t base = (int64_t)(w * 64) - (int64_t)ks;
+			uint64_t cnt = (uint64_t)__builtin_popcountll(L), pos = 0;
+			for (int q = 0; q < 6; q++)
+				pos += (uint64_t)__builtin_popcountll(L & bitm[q]) << q;
+			lit += cnt;
+			/* sum of 2j + 1 over the lit bits */
+			odd += 2 * (pos + (uint64_t)((int64_t)cnt * base)) + cnt;
+			decided += (size_t)__builtin_popcountll(mask & ~T);
+			while (T) {
+				unsigned q = (unsigned)__builtin_ctzll(T);
+				uint64_t bit = (uint64_t)1 << q;
+				T &= T - 1;
+				/* a guard predicts what the corners agree on */
+				uint8_t flag = !(G & bit) ? 0 : (a & bit) ? 2 : (o & bit) ? 0 : 1;
+				batch_add_o(b, f, s, (unsigned)(base + (int64_t)q), pl->org_l + 3 * (w * 64 + q),
+					    flag);
 			}
-			double si, ti;
-			cell_st(U, n, j, &si, &ti);
-			batch_add_g(b, f, s, j, lay->a, e1, e2, si, ti, off,
-				    (uint8_t)(all ? 2 : !any ? 1 : 0));
 		}
+		lit_f += lit;
+		ty->lit[s] += lit;
+		ty->odd[s] += odd;
 	}
 	ty->count[f] += (double)lit_f; /* whole numbers: exact in any order */
 	return decided;
@@ -489,8 +564,9 @@ static size_t prior_facet(struct batch *b, const struct umb_illum_prior *pr, siz
 
 static enum umb_status compute_core(const struct umb_scene *scene, const double dir[3],
 				    double spacing_m, enum umb_illum_method method,
+				    const struct umb_illum_plan *plan,
 				    const struct umb_illum_prior *prior, uint64_t *bits_lit,
-				    uint64_t *bits_front, struct umb_illum *il, struct umb_err *err);
+				    struct umb_illum *il, struct umb_err *err);
 
 enum umb_status umb_illum_compute_method(const struct umb_scene *scene, const double dir[3],
 					 double spacing_m, enum umb_illum_method method,
@@ -500,21 +576,24 @@ enum umb_status umb_illum_compute_method(const struct umb_scene *scene, const do
 }
 
 enum umb_status umb_illum_compute_prior(const struct umb_scene *scene, const double dir[3],
-					double spacing_m, const struct umb_illum_prior *prior,
-					uint64_t *bits_lit, uint64_t *bits_front,
+					const struct umb_illum_plan *plan,
+					const struct umb_illum_prior *prior, uint64_t *bits_lit,
 					struct umb_illum *il, struct umb_err *err)
 {
-	if (!(spacing_m > 0.0) || (prior && !(prior->n >= 1 && prior->n <= 4 && prior->guard_rel > 0)) ||
-	    (!bits_lit != !bits_front))
-		return umb_err_set(err, UMB_ERR_INVALID, "illumination: bad prior or bit outputs");
-	return compute_core(scene, dir, spacing_m, bits_lit ? UMB_ILLUM_REGULAR : UMB_ILLUM_CULLED, prior,
-			    bits_lit, bits_front, il, err);
+	if (!scene || !plan || plan->nf != scene->mesh->n_facets ||
+	    (prior && !(prior->n >= 1 && prior->n <= 4)) || (prior && bits_lit))
+		return umb_err_set(err, UMB_ERR_INVALID, "illumination: bad plan, prior or bit outputs");
+	return compute_core(scene, dir, plan->spacing_m, bits_lit ? UMB_ILLUM_REGULAR : UMB_ILLUM_CULLED,
+			    plan, prior, bits_lit, il, err);
 }
 
+/* plan: NULL, or the cells of an adaptive table (umb_illum_compute_prior),
+ * whose layouts, strip numbering and ray origins are then used. */
 static enum umb_status compute_core(const struct umb_scene *scene, const double dir[3],
 				    double spacing_m, enum umb_illum_method method,
+				    const struct umb_illum_plan *plan,
 				    const struct umb_illum_prior *prior, uint64_t *bits_lit,
-				    uint64_t *bits_front, struct umb_illum *il, struct umb_err *err)
+				    struct umb_illum *il, struct umb_err *err)
 {
 	const struct umb_mesh *m;
 	double u[3];
@@ -549,31 +628,48 @@ static enum umb_status compute_core(const struct umb_scene *scene, const double 
 				   nf);
 	if (!(spacing_m > 0.0) || !isfinite(spacing_m))
 		spacing_m = umb_illum_default_spacing(scene);
-	ty.strip0 = malloc((nf + 1) * sizeof(size_t));
+	/* with a plan, its strip numbering (every facet's strips) and layouts */
+	ty.strip0 = plan ? NULL : malloc((nf + 1) * sizeof(size_t));
 	ty.cells = malloc((nf ? nf : 1) * sizeof(size_t));
-	ty.lay = malloc((nf ? nf : 1) * sizeof *ty.lay);
-	if (!ty.strip0 || !ty.cells || !ty.lay) {
+	ty.lay = plan ? NULL : malloc((nf ? nf : 1) * sizeof *ty.lay);
+	if ((!plan && (!ty.strip0 || !ty.lay)) || !ty.cells) {
 		tally_free(&ty);
 		return umb_err_set(err, UMB_ERR_NOMEM, "out of memory for the mask of %zu facets", nf);
 	}
 	/* refuse a spacing that would take hours rather than start the work */
 	double total = 0.0;
 	for (size_t f = 0; f < nf; f++) {
-		ty.strip0[f] = n_strips;
 		ty.cells[f] = 0;
+		if (plan) {
+			if (umb_v3_dot(m->normals + 3 * f, u) > 0.0) {
+				ty.cells[f] = plan->cell0[f + 1] - plan->cell0[f];
+				total += (double)ty.cells[f];
+				n_cull += ty.cells[f] >= min_cells;
+				mmax = plan->lay[f].m > mmax ? plan->lay[f].m : mmax;
+			}
+			continue;
+		}
+		ty.strip0[f] = n_strips;
 		if (umb_v3_dot(m->normals + 3 * f, u) > 0.0) {
 			const struct layout *lay = &ty.lay[f];
 			layout_of(m, f, spacing_m, &ty.lay[f]);
-			/* the prior's offsets hold every facet's cell count */
-			ty.cells[f] = prior ? prior->cell0[f + 1] - prior->cell0[f] : facet_cells(lay);
+			ty.cells[f] = facet_cells(lay);
 			total += (double)ty.cells[f];
 			n_cull += ty.cells[f] >= min_cells;
 			n_strips += lay->m;
 			mmax = lay->m > mmax ? lay->m : mmax;
 		}
 	}
-	ty.strip0[nf] = n_strips;
+	if (plan) {
+		ty.strip0 = plan->strip0;
+		ty.lay = plan->lay;
+		n_strips = plan->n_strips;
+	} else {
+		ty.strip0[nf] = n_strips;
+	}
 	if (total > MAX_RAYS) {
+		if (plan)
+			ty.strip0 = NULL, ty.lay = NULL;
 		tally_free(&ty);
 		return umb_err_set(err, UMB_ERR_RANGE,
 				   "illumination spacing %g m would cast %.3g rays for one direction "
@@ -583,57 +679,32 @@ static enum umb_status compute_core(const struct umb_scene *scene, const double 
 	ty.odd = calloc(n_strips ? n_strips : 1, sizeof(uint64_t));
 	/* batch holds a 64-byte aligned packet */
 	b = aligned_alloc(64, (sizeof *b + 63) / 64 * 64);
-	if (!b || !ty.lit || !ty.odd) {
+	uint8_t *bad = plan ? calloc(nf ? nf : 1, 1) : NULL;
+	if (!b || !ty.lit || !ty.odd || (plan && !bad)) {
 		free(b);
+		free(bad);
+		if (plan)
+			ty.strip0 = NULL, ty.lay = NULL;
 		tally_free(&ty);
 		return umb_err_set(err, UMB_ERR_NOMEM, "out of memory for the mask of %zu facets", nf);
 	}
 	memset(b, 0, sizeof *b);
-	size_t *cellbase = NULL, n_decided = 0;
-	uint8_t *bad = NULL;
-	if (prior || bits_lit) {
-		const size_t *cell0 = prior ? prior->cell0 : NULL;
-		size_t *own0 = NULL;
-		if (!cell0 && (own0 = malloc((nf + 1) * sizeof *own0)))
-			umb_illum_cell_offsets(m, spacing_m, own0);
-		cellbase = malloc((n_strips ? n_strips : 1) * sizeof *cellbase);
-		bad = calloc(nf ? nf : 1, 1);
-		if (!cellbase || !bad || (!cell0 && !own0)) {
-			free(own0);
-			free(cellbase);
-			free(bad);
-			free(b);
-			tally_free(&ty);
-			return umb_err_set(err, UMB_ERR_NOMEM, "out of memory for the mask of %zu facets", nf);
-		}
-		for (size_t f = 0; bits_lit && f < nf; f++) { /* only the bits need them */
-			size_t k = (cell0 ? cell0 : own0)[f];
-			for (unsigned i = 0; ty.cells[f] && i < ty.lay[f].m; i++) {
-				cellbase[ty.strip0[f] + i] = k;
-				k += strip_cells(&ty.lay[f], i);
-			}
-		}
-		free(own0);
-		b->cellbase = cellbase;
+	size_t n_decided = 0;
+	if (plan) {
+		b->plan = plan;
+		b->cellbase = plan->strip_k0;
 		b->bad = bad;
 		b->bits = bits_lit;
 		if (bits_lit) {
-			size_t total_cells = 0;
-			for (size_t f = 0; f < nf; f++) {
-				struct layout lay;
-				layout_of(m, f, spacing_m, &lay);
-				total_cells += facet_cells(&lay);
-			}
-			memset(bits_lit, 0, (total_cells + 63) / 64 * sizeof *bits_lit);
-			memset(bits_front, 0, (nf + 63) / 64 * sizeof *bits_front);
-			for (size_t f = 0; f < nf; f++)
-				if (ty.cells[f])
-					bits_front[f >> 6] |= (uint64_t)1 << (f & 63);
+			memset(bits_lit, 0, (plan->n_cells + 63) / 64 * sizeof *bits_lit);
 		}
 	}
 	int culling = method != UMB_ILLUM_REGULAR && n_cull > 0;
 	if (culling && !(cu = umb_cull_new(scene, u, mmax, n_cull > CULL_SCAN_MAX))) {
 		free(b);
+		free(bad);
+		if (plan)
+			ty.strip0 = NULL, ty.lay = NULL;
 		tally_free(&ty);
 		return umb_err_set(err, UMB_ERR_NOMEM, "out of memory for the projection of %zu facets",
 				   nf);
@@ -657,16 +728,19 @@ static enum umb_status compute_core(const struct umb_scene *scene, const double 
 		}
 		il->cls[f] = UMB_FACET_LIT; /* provisional, settled below */
 		if (prior) {
-			int front_all = 1;
-			for (unsigned c = 0; c < prior->n; c++)
-				front_all &= bit_at(prior->front[c], f);
-			if (front_all) {
-				n_decided += prior_facet(b, prior, f, &ty.lay[f]);
-				continue;
-			}
+			/* at a corner it faces away from, its cells are not lit (bits 0):
+			 * the facet is taken like any other (a face turning away is
+			 * lit at no corner, then the corners disagree wherever it is
+			 * lit at one) */
+			n_decided += prior_facet(b, prior, f);
+			continue;
 		}
-		if (!culling || ty.cells[f] < min_cells || umb_cull_facet(cu, b, f, &ty.lay[f]))
-			sample_facet(b, f, &ty.lay[f]);
+		if (!culling || ty.cells[f] < min_cells || umb_cull_facet(cu, b, f, &ty.lay[f])) {
+			if (plan)
+				sample_facet_plan(b, f);
+			else
+				sample_facet(b, f, &ty.lay[f]);
+		}
 	}
 	batch_flush(b);
 	if (prior) {
@@ -686,7 +760,7 @@ static enum umb_status compute_core(const struct umb_scene *scene, const double 
 			b->bad = NULL; /* no guards queued now */
 			for (size_t f = 0; f < nf; f++)
 				if (bad[f])
-					sample_facet(b, f, &ty.lay[f]);
+					sample_facet_plan(b, f);
 			batch_flush(b);
 			/* the decided cells of those facets were traced after all */
 		}
@@ -718,8 +792,9 @@ static enum umb_status compute_core(const struct umb_scene *scene, const double 
 	il->rays_traced = b->rays;
 	il->decided = n_decided;
 	free(b);
-	free(cellbase);
 	free(bad);
+	if (plan)
+		ty.strip0 = NULL, ty.lay = NULL;
 	tally_free(&ty);
 	return UMB_OK;
 }

@@ -108,6 +108,7 @@ struct batch {
 	const size_t *cellbase;
 	uint8_t *bad;
 	uint8_t guard[UMB_PACKET];
+	const struct umb_illum_plan *plan; /* umb_illum_compute_prior: the cells' origins */
 };
 
 /* Queue cells j0..j1 of strip i of facet f (offset off off the facet,
@@ -116,35 +117,53 @@ void umb_illum_queue_cells(struct batch *b, size_t f, const struct layout *lay, 
 			   const double e2[3], const double off[3], unsigned i, unsigned j0,
 			   unsigned j1);
 
-/* Cell outcomes of nearby directions for umb_illum_compute_prior
- * (adaptive tables, tablegen_adaptive.c).  Cells are numbered over the
- * whole mesh at one spacing: facet f's cells are cell0[f] .. cell0[f+1]-1,
- * strip by strip (umb_illum_cell_offsets); their layout does not depend on
- * the direction. */
-struct umb_illum_prior {
-	const size_t *cell0;       /* [n_facets + 1] */
-	const uint64_t *lit[4];    /* lit bit of every cell at each corner direction */
-	const uint64_t *front[4];  /* front-facing bit of every facet at each corner */
-	unsigned n;                /* corners (1..4) */
-	double guard_rel;          /* guard cells about guard_rel x the facet's longest edge apart */
+/* The direction-independent part of the masks of one mesh at one spacing,
+ * built once per adaptive table (umb_illum_plan_new): cells are numbered
+ * over the whole mesh, facet f's cells cell0[f] .. cell0[f+1]-1 strip by
+ * strip, strips likewise (strip0, strip_k0); the
+ * ray origin of every cell (its centroid moved eps along the normal, in
+ * Embree's frame: the floats umb_illum_compute traces from); and the guard
+ * cells of umb_illum_compute_prior (every G-th strip and cell of a facet,
+ * G = guard_rel x its longest edge / spacing, at least 1). */
+struct umb_illum_plan {
+	size_t nf, n_cells, n_strips;
+	double spacing_m;
+	size_t *cell0;            /* [nf + 1] */
+	size_t *strip0;           /* [nf + 1] first strip of each facet */
+	size_t *strip_k0;         /* [n_strips + 1] first cell of each strip */
+	struct layout *lay;       /* [nf] */
+	float *org_l;             /* [3 n_cells] */
+	uint64_t *guard;          /* [(n_cells + 63) / 64] guard bit of every cell (shadow edges) */
+	size_t *n_guard;          /* [nf] guard cells of each facet */
+	uint64_t *guard_w;        /* the same for facets taken whole */
+	size_t *n_guard_w;
 };
 
-/* cell0[f] for every facet at spacing_m (front or not); cell0[n_facets] is
- * the total.  cell0: [n_facets + 1]. */
-void umb_illum_cell_offsets(const struct umb_mesh *m, double spacing_m, size_t *cell0);
+/* The plan of scene's mesh at spacing_m (> 0) with guards guard_rel
+ * (> 0) apart.  UMB_ERR_NOMEM, UMB_ERR_INVALID. */
+enum umb_status umb_illum_plan_new(const struct umb_scene *scene, double spacing_m, double guard_rel,
+				   struct umb_illum_plan **out, struct umb_err *err);
+void umb_illum_plan_free(struct umb_illum_plan *p);
 
-/* umb_illum_compute at spacing_m (> 0) that (a) with bits_lit/bits_front
- * not NULL also records, for every cell, whether its ray is unoccluded
- * (cells of back-facing facets 0) and, for every facet, whether it faces
- * u (the whole mask then traced regularly, the same mask); (b) with prior
- * not NULL decides a cell without a ray where every corner agrees on it
- * and its facet faces all of them, tracing the others and the guard cells
- * (every G-th strip and cell, G = guard_rel x longest edge / spacing); a
- * facet whose guard disagrees with its prediction is sampled whole.
- * il->decided counts the cells decided without a ray. */
+/* Cell outcomes of nearby directions for umb_illum_compute_prior
+ * (adaptive tables, tablegen_adaptive.c), in the plan's cell numbering. */
+struct umb_illum_prior {
+	const uint64_t *lit[4];    /* lit bit of every cell at each corner direction (0 on a
+				    * facet facing away there) */
+	unsigned n;                /* corners (1..4) */
+};
+
+/* umb_illum_compute at the plan's spacing that (a) with bits_lit not NULL
+ * also records, for every cell, whether its ray is unoccluded (cells of
+ * back-facing facets 0; the whole mask then traced regularly, the same
+ * mask); (b) with prior not NULL decides a front-facing facet's cell
+ * without a ray where every corner agrees on it, tracing the others and
+ * the plan's guard cells; a facet whose guard disagrees with its
+ * prediction is sampled whole.  il->decided counts the cells decided
+ * without a ray.  Not both. */
 enum umb_status umb_illum_compute_prior(const struct umb_scene *scene, const double dir[3],
-					double spacing_m, const struct umb_illum_prior *prior,
-					uint64_t *bits_lit, uint64_t *bits_front,
+					const struct umb_illum_plan *plan,
+					const struct umb_illum_prior *prior, uint64_t *bits_lit,
 					struct umb_illum *il, struct umb_err *err);
 
 /* Which facets are culled: those of at least max(CULL_MIN_CELLS, facets /

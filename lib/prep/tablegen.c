@@ -463,8 +463,9 @@ static void sum_facets(const struct umb_scene *scene, const struct umb_surface *
 /* The mask call of an adaptive table's direction (umb_illum_compute_prior):
  * a coarse node records its cell bits, another direction uses its prior. */
 struct adapt_call {
+	const struct umb_illum_plan *plan;
 	const struct umb_illum_prior *prior;
-	uint64_t *bits_lit, *bits_front;
+	uint64_t *bits_lit;
 };
 
 /* ac: NULL, or the adaptive mask call. */
@@ -488,9 +489,7 @@ static enum umb_status direction_flows(const struct umb_scene *scene,
 	if (!(umb_v3_normalize(u, u_b) > 0) || !isfinite(u[0] + u[1] + u[2]))
 		return umb_err_set(err, UMB_ERR_INVALID, "tablegen: zero or non-finite direction");
 	if (ac)
-		st = umb_illum_compute_prior(scene, u,
-					     o->spacing_m > 0 ? o->spacing_m : umb_illum_default_spacing(scene),
-					     ac->prior, ac->bits_lit, ac->bits_front, il, err);
+		st = umb_illum_compute_prior(scene, u, ac->plan, ac->prior, ac->bits_lit, il, err);
 	else
 		st = umb_illum_compute_shadows(scene, u, o->spacing_m, o->shadows, il, err);
 	if (st)
@@ -608,8 +607,7 @@ static enum umb_status coarse_mask(const struct fill_job *j, size_t d, struct um
 	double u[3];
 	umb_table_dir(j->t, d, u, NULL, NULL);
 	uint64_t *b = umb_adapt_slot(j->ad, d);
-	double sp = j->o->spacing_m > 0 ? j->o->spacing_m : umb_illum_default_spacing(j->scene);
-	enum umb_status st = umb_illum_compute_prior(j->scene, u, sp, NULL, b, b + j->ad->w_lit, &w->il, e);
+	enum umb_status st = umb_illum_compute_prior(j->scene, u, j->ad->plan, NULL, b, &w->il, e);
 	if (!st)
 		w->rays_traced += w->il.rays_traced;
 	return st;
@@ -642,13 +640,12 @@ static void *fill_worker(void *arg)
 		umb_table_dir(j->t, d, u, NULL, NULL);
 		size_t r = d - j->t->d0;
 		struct umb_illum_prior pr;
-		struct adapt_call ac = { NULL, NULL, NULL }, *acp = NULL;
+		struct adapt_call ac = { j->ad ? j->ad->plan : NULL, NULL, NULL }, *acp = NULL;
 		if (j->ad && j->coarse_phase) {
 			ac.bits_lit = umb_adapt_slot(j->ad, d);
-			ac.bits_front = ac.bits_lit + j->ad->w_lit;
 			acp = &ac;
 		} else if (j->ad) {
-			umb_adapt_prior(j->ad, d, j->o->adaptive_tol, &pr);
+			umb_adapt_prior(j->ad, d, &pr);
 			ac.prior = &pr;
 			acp = &ac;
 		}
@@ -835,7 +832,7 @@ enum umb_status umb_tablegen_fill(const struct umb_scene *scene, const struct um
 		/* the coarse nodes first (every one the range needs), then the rest */
 		double cdeg = o->adaptive_coarse_deg > 0 ? o->adaptive_coarse_deg
 							 : UMB_TABLEGEN_ADAPTIVE_COARSE_DEG;
-		if ((st = umb_adapt_new(t, umb_scene_mesh(scene), spacing, cdeg, &j.ad, err)) ||
+		if ((st = umb_adapt_new(t, scene, spacing, cdeg, o->adaptive_tol, &j.ad, err)) ||
 		    !(fine = malloc((nd ? nd : 1) * sizeof *fine))) {
 			if (!st)
 				st = umb_err_set(err, UMB_ERR_NOMEM, "tablegen: out of memory");

@@ -5,16 +5,19 @@
  * adaptive_coarse_deg (every K-th node in elevation and azimuth, the last
  * node of a partial axis added).  The coarse nodes are sampled in full (the
  * mask of umb_illum_compute, bit for bit), and the outcome of every sample
- * cell is kept as one bit (its ray unoccluded), with one bit per facet for
- * facing the direction; the cells of a facet at one spacing do not depend
- * on the direction.  A direction inside a coarse cell then decides, on
- * every facet that faces all corners of its cell, each cell on which all
- * corners agree (lit, or shadowed) without a ray, and traces the others
- * (the cells the shadow edges cross between the corners) and a lattice of
- * guard cells about adaptive_tol x the facet's longest edge apart, whose
- * rays must agree with the corners (umb_illum_compute_prior, illum.c):
- * a facet whose guard disagrees is sampled whole.  Facets that do not face
- * every corner are sampled as usual.
+ * cell is kept as one bit (its ray unoccluded; 0 on a facet facing away);
+ * the cells of a facet at one spacing do not depend on the direction.  A
+ * direction inside a coarse cell then decides, on every facet facing it,
+ * each cell on which all corners agree (lit, or not lit) without a ray,
+ * and traces the others (the cells the shadow edges cross between the
+ * corners, and those of a facet turning away, which no corner where it
+ * faces away sees lit) and a lattice of guard cells about adaptive_tol x
+ * the facet's longest edge apart (at most 3 cells apart on a facet with
+ * shadow edges; none on a facet of fewer than 64 cells the corners agree
+ * on wholly), whose rays must agree with the corners
+ * (umb_illum_compute_prior, illum.c): a facet whose guard disagrees is
+ * sampled whole.  The cells' layouts, ray origins and guard lattices
+ * are computed once per table (umb_illum_plan).
  *
  * What can go wrong: a cell whose outcome is the same at the four corners
  * but another in between, i.e. a shadow (or a gap between shadows) that
@@ -90,7 +93,7 @@ void umb_adapt_free(struct umb_adapt *a)
 	free(a->az_hi);
 	free(a->slot);
 	free(a->bits);
-	free(a->cell0);
+	umb_illum_plan_free(a->plan);
 	free(a->items);
 	free(a);
 }
@@ -103,21 +106,24 @@ static int32_t *slot_at(const struct umb_adapt *a, size_t ie_c, size_t ia_c)
 	return &a->slot[ie_c * a->n_az_c + ia_c];
 }
 
-enum umb_status umb_adapt_new(const struct umb_table *t, const struct umb_mesh *m, double spacing_m,
-			      double coarse_deg, struct umb_adapt **out, struct umb_err *err)
+enum umb_status umb_adapt_new(const struct umb_table *t, const struct umb_scene *scene, double spacing_m,
+			      double coarse_deg, double guard_rel, struct umb_adapt **out,
+			      struct umb_err *err)
 {
 	struct umb_adapt *a = calloc(1, sizeof *a);
-	const size_t n_facets = m->n_facets;
+	const size_t n_facets = umb_scene_mesh(scene)->n_facets;
+	enum umb_status st;
 	if (!a)
 		return umb_err_set(err, UMB_ERR_NOMEM, "adaptive: out of memory");
 	a->t = t;
 	a->nf = n_facets;
-	if (!(a->cell0 = malloc((n_facets + 1) * sizeof *a->cell0)))
-		goto nomem;
-	umb_illum_cell_offsets(m, spacing_m, a->cell0);
-	a->w_lit = (a->cell0[n_facets] + 63) / 64;
-	a->w_front = (n_facets + 63) / 64;
-	a->stride = a->w_lit + a->w_front;
+	if ((st = umb_illum_plan_new(scene, spacing_m, guard_rel, &a->plan, err))) {
+		umb_adapt_free(a);
+		umb_err_prefix(err, "adaptive: ");
+		return st;
+	}
+	a->w_lit = (a->plan->n_cells + 63) / 64;
+	a->stride = a->w_lit;
 	/* the azimuth axis closes the circle as umb_table_prepare decides it */
 	int wrap = 0;
 	if (t->n_az >= 2) {
@@ -161,7 +167,7 @@ enum umb_status umb_adapt_new(const struct umb_table *t, const struct umb_mesh *
 		return umb_err_set(err, UMB_ERR_RANGE,
 				   "adaptive: %zu coarse directions x %zu sample cells is more than 2 GiB of "
 				   "bits (use a larger adaptive coarse step or spacing)", n_needed,
-				   a->cell0[n_facets]);
+				   a->plan->n_cells);
 	}
 	a->bits = malloc(bytes ? bytes : 1);
 	a->items = malloc((n_needed ? n_needed : 1) * sizeof *a->items);
@@ -197,22 +203,17 @@ uint64_t *umb_adapt_slot(struct umb_adapt *a, size_t d)
 	return s < 0 ? NULL : a->bits + (size_t)s * a->stride;
 }
 
-void umb_adapt_prior(const struct umb_adapt *a, size_t d, double guard_rel,
-		     struct umb_illum_prior *pr)
+void umb_adapt_prior(const struct umb_adapt *a, size_t d, struct umb_illum_prior *pr)
 {
 	size_t ie = d / a->t->n_az, ia = d % a->t->n_az;
 	uint32_t e2[2] = { a->el_lo[ie], a->el_hi[ie] }, z2[2] = { a->az_lo[ia], a->az_hi[ia] };
 	memset(pr, 0, sizeof *pr);
-	pr->cell0 = a->cell0;
-	pr->guard_rel = guard_rel;
 	/* the distinct corners (1, 2 or 4) */
 	for (int p = 0; p < 2; p++)
 		for (int q = 0; q < 2; q++) {
 			if ((p && e2[1] == e2[0]) || (q && z2[1] == z2[0]))
 				continue;
 			const uint64_t *b = a->bits + (size_t)*slot_at(a, e2[p], z2[q]) * a->stride;
-			pr->lit[pr->n] = b;
-			pr->front[pr->n] = b + a->w_lit;
-			pr->n++;
+			pr->lit[pr->n++] = b;
 		}
 }

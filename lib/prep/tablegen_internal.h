@@ -20,35 +20,35 @@ struct umb_adapt {
 	uint32_t *el_lo, *el_hi;   /* [n_el] coarse positions below/above each node (equal on one) */
 	uint32_t *az_lo, *az_hi;   /* [n_az]; az_hi == n_az_c: the cell that wraps to 0 */
 	int32_t *slot;             /* [n_el_c n_az_c] slot of a needed coarse node, or -1 */
-	size_t *cell0;             /* [nf + 1] first sample cell of each facet */
-	size_t w_lit, w_front;     /* words of the cell bits and of the facing bits */
-	size_t stride;             /* w_lit + w_front */
-	uint64_t *bits;            /* [n_slots][stride]: lit bits of the cells, then facing bits */
+	struct umb_illum_plan *plan; /* cells, ray origins and guards of the mesh */
+	size_t w_lit;              /* words of the cell bits */
+	size_t stride;             /* words per coarse node: w_lit */
+	uint64_t *bits;            /* [n_slots][stride]: lit bits of the cells */
 	size_t n_slots;
 	size_t *items;             /* [n_items] directions of the needed coarse nodes, increasing */
 	size_t n_items;
 };
 
 /* The coarse grid of table t (whole or part: the coarse nodes its
- * directions [d0, d1) need) at about coarse_deg, for mesh m sampled at
- * spacing_m (> 0).  UMB_ERR_NOMEM, or UMB_ERR_RANGE when the bits would
- * take more than 2 GiB. */
-enum umb_status umb_adapt_new(const struct umb_table *t, const struct umb_mesh *m, double spacing_m,
-			      double coarse_deg, struct umb_adapt **out, struct umb_err *err);
+ * directions [d0, d1) need) at about coarse_deg, for the mesh of scene
+ * sampled at spacing_m (> 0) with guard cells guard_rel (the tolerance)
+ * of a facet's longest edge apart.  UMB_ERR_NOMEM, or UMB_ERR_RANGE when
+ * the bits would take more than 2 GiB. */
+enum umb_status umb_adapt_new(const struct umb_table *t, const struct umb_scene *scene, double spacing_m,
+			      double coarse_deg, double guard_rel, struct umb_adapt **out,
+			      struct umb_err *err);
 void umb_adapt_free(struct umb_adapt *a);
 
 /* Non-zero when direction d is a coarse node (sampled in full). */
 int umb_adapt_is_coarse(const struct umb_adapt *a, size_t d);
 
-/* The bits of coarse node d, for umb_illum_compute_prior's bits_lit (the
- * start) and bits_front (w_lit words on), or NULL when d is not a needed
- * coarse node.  Distinct d are distinct memory (threads may fill them at
+/* The bits of coarse node d (w_lit words), for umb_illum_compute_prior's
+ * bits_lit, or NULL when d is not a needed coarse node.  Distinct d are distinct memory (threads may fill them at
  * once). */
 uint64_t *umb_adapt_slot(struct umb_adapt *a, size_t d);
 
 /* The prior of direction d (every coarse node around it filled). */
-void umb_adapt_prior(const struct umb_adapt *a, size_t d, double guard_rel,
-		     struct umb_illum_prior *pr);
+void umb_adapt_prior(const struct umb_adapt *a, size_t d, struct umb_illum_prior *pr);
 
 /* Shared by tablegen.c and tablegen_check.c. */
 struct umb_tablegen_options;

@@ -84,8 +84,10 @@ struct umb_tablegen_options {
 	 * grid of about adaptive_coarse_deg are sampled in full, and a direction
 	 * between them decides each sample cell on which every corner of its
 	 * coarse cell agrees without a ray, tracing the rest and a lattice of guard
-	 * cells adaptive_tol x the facet's longest edge apart (a facet whose guard
-	 * disagrees is sampled whole).
+	 * cells adaptive_tol x the facet's longest edge apart, at most 3 cells
+	 * apart on a facet the corners do not wholly agree on, none on a facet of
+	 * fewer than 64 cells they do (a facet whose guard disagrees is sampled
+	 * whole).
 	 * adaptive_tol in (0, 1]; 0 (default): every direction sampled in full. */
 	double adaptive_tol;
 	double adaptive_coarse_deg; /* > 0; 0: UMB_TABLEGEN_ADAPTIVE_COARSE_DEG */
