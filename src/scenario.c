@@ -158,6 +158,7 @@ static const struct key schema[] = {
  * digits, '_' and '-'; [body:NAME sat2] belongs to spacecraft sat2. */
 static const struct key mb_schema[] = {
 	{ "multibody", "los_b", K_VEC, 3, -1, 1, "0,0,1", "", "telescope line of sight, unit vector in hub axes (channel los_i)" },
+	{ "multibody", "propellant_body", K_STR, 0, 0, 0, "hub", "", "hub, or the NAME of the rigid [body:NAME] carrying [thrusters] propellant_kg (a point mass at [thrusters] tank_position_m in that body's frame): its mass, centre of mass and inertia follow the propellant burnt" },
 	{ "multibody", "joint_table_body", K_STR, 0, 0, 0, "", "", "the [body:NAME] whose joint angle the joint_angle axis of [spacecraft] srp_table / drag_table follows (tables of the rest of the mesh: umbra tables --part NAME --joint ... --joint-loads rest)" },
 
 	{ "body", "parent", K_STR, 0, 0, 0, "hub", "", "hub, or the NAME of another [body:NAME]" },

@@ -545,27 +545,19 @@ static enum umb_status build_spacecraft(const struct scenario *sc, const char *n
 			return st;
 		}
 	}
-	/* burnt propellant changes the hub's mass properties after every step; the
-	 * multi-body system has no way to take them yet, so refuse rather than fly a
-	 * tank that never empties (thr_mass would lie) */
-	if (cfg.mb && scenario_has_group(sc, "thrusters", name) &&
-	    scenario_double(sc, "thrusters", name, "propellant_kg") > 0) {
-		char *g = *name ? g_strdup_printf("thrusters %s", name) : g_strdup("thrusters");
-		st = umb_err_set(err, UMB_ERR_INVALID, "%s: [%s] propellant_kg: a multi-body spacecraft ([body:NAME] or "
-				 "[tank:NAME]) keeps its mass properties fixed, so burnt propellant cannot be taken out: "
-				 "set propellant_kg = 0 (the propellant used is still counted) or fly it rigid",
-				 sc->path, g);
-		g_free(g);
-		umb_mb_free(cfg.mb);
-		return st;
-	}
 	st = umb_sim_add_spacecraft(&run->sim, &cfg, r, v, q, w, h0, NULL, err);
 	if (st) {
 		umb_mb_free(cfg.mb); /* the simulation owns it only once added */
 		umb_err_prefix(err, "%s: [%s] ", sc->path, grp);
 		return st;
 	}
-	return build_components(sc, name, i, run, err);
+	if ((st = build_components(sc, name, i, run, err)))
+		return st;
+	/* multi-body: the body carrying the propellant ([multibody] propellant_body) */
+	if (run->sim.sc[i].mb)
+		st = sim_mb_propellant(sc, name, run->mbs[i], run->sim.sc[i].mb, &cfg.body,
+				       umb_sim_component(&run->sim, i, &umb_thrusters_type, 0), err);
+	return st;
 }
 
 /* ---- epoch ranges ------------------------------------------------------------ */

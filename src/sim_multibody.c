@@ -655,6 +655,61 @@ enum umb_status sim_mb_tables(const struct scenario *sc, const char *scname, str
 #undef GRP_ARGS
 #define GRP_ARGS sc->path, grp, *name ? " " : "", name
 
+enum umb_status sim_mb_propellant(const struct scenario *sc, const char *name, const struct sim_mb *m,
+				  struct umb_mb *mb, const struct umb_rb_body *hub, struct umb_thr *t,
+				  struct umb_err *err)
+{
+	const char *grp = "multibody";
+	char *pb = scenario_string(sc, "multibody", name, "propellant_body"), who[160];
+	double prop = t ? t->cfg.propellant_kg : 0, mass;
+	const double *com, (*inertia)[3];
+	enum umb_status st;
+	int k;
+	k = parent_index(m, m->nb, pb && *pb ? pb : "hub");
+	if (k < 0) {
+		int tank = 0;
+		for (size_t i = m->nb; i < m->n; i++)
+			tank |= !strcmp(m->names[i], pb);
+		st = GERR(UMB_ERR_INVALID, GRP_FMT "propellant_body: '%s' is %s (hub or a [body:NAME] of this spacecraft)",
+			  GRP_ARGS, pb, tank ? "a tank's slosh body: the tank's liquid is not drained (its slosh mass "
+			  "stays; docs/physics.md), name the body the tank is on" : "no [body:NAME]");
+		g_free(pb);
+		return st;
+	}
+	if (!t) {
+		st = scenario_given(sc, "multibody", name, "propellant_body") ?
+			     GERR(UMB_ERR_INVALID, GRP_FMT "propellant_body: no [thrusters] to burn it", GRP_ARGS) : UMB_OK;
+		g_free(pb);
+		return st;
+	}
+	g_free(pb);
+	if (k == 0)
+		g_snprintf(who, sizeof who, "the hub, [spacecraft] mass_kg");
+	else
+		g_snprintf(who, sizeof who, "[body:%s]", m->names[k - 1]);
+	if (k == 0) {
+		mass = hub->mass_kg;
+		com = hub->com_b;
+		inertia = (const double(*)[3])hub->inertia_total_b;
+	} else {
+		const struct umb_mb_body_def *d = &m->defs[k - 1];
+		if (prop > 0 && d->type == UMB_MB_MODAL)
+			return GERR(UMB_ERR_INVALID, GRP_FMT "propellant_body: [body:%s] is flexible (its modes are for "
+				    "one mass): carry the propellant in a rigid body", GRP_ARGS, m->names[k - 1]);
+		mass = d->mass_kg;
+		com = d->com_c;
+		inertia = (const double(*)[3])d->inertia_c;
+	}
+	grp = "thrusters";
+	if (prop > 0 && !(prop < mass))
+		return GERR(UMB_ERR_INVALID, GRP_FMT "propellant_kg = %g: must be less than the mass %g kg of the body "
+			    "carrying it (%s; [multibody] propellant_body)", GRP_ARGS, prop, mass, who);
+	st = umb_thr_set_carrier(t, (size_t)k, mass, inertia, com, umb_mb_mass(mb) - mass, err);
+	if (st)
+		umb_err_prefix(err, GRP_FMT "(carried by %s) ", GRP_ARGS, who);
+	return st;
+}
+
 /* Profile value and slope at t (held after the last node). */
 static void profile_at(const struct sim_mb *m, size_t i, double t, double *x, double *xd)
 {
@@ -712,6 +767,9 @@ static const struct sim_mb_channel mb_channels[] = {
 	{ "joint_force", "", "interface load of the parent on each body through its joint at the last integrator stage: torque about the joint point (N m), force (N), body axes" },
 	{ "h_total_i", "Nms", "total angular momentum about the centre of mass, GCRF (bodies, wheels, modes)" },
 	{ "energy", "J", "total energy in the centre-of-mass frame (kinetic, springs, modal strain)" },
+	{ "p_total_i", "kg_m_s", "total linear momentum, GCRF (all bodies: the mass times the centre of mass's velocity)" },
+	{ "mass_sys", "kg", "mass of the whole spacecraft as the dynamics fly it (all bodies; falls with burnt propellant)" },
+	{ "com_sys_b", "m", "centre of mass of the whole spacecraft, hub frame (multi-body; rigid: [spacecraft] com_m)" },
 	{ "los_i", "", "telescope line of sight ([multibody] los_b on the hub), unit vector, GCRF" },
 };
 
@@ -753,6 +811,15 @@ void sim_mb_columns(const struct sim_mb *m, const char *ch, GPtrArray *cols)
 	}
 	if (!strcmp(ch, "energy")) {
 		add_col(cols, "energy_J");
+		return;
+	}
+	if (!strcmp(ch, "mass_sys")) {
+		add_col(cols, "mass_sys_kg");
+		return;
+	}
+	if (!strcmp(ch, "p_total_i") || !strcmp(ch, "com_sys_b")) {
+		for (int k = 0; k < 3; k++)
+			add_col(cols, "%s_%s_%s", ch, xyz[k], ch[0] == 'p' ? "kg_m_s" : "m");
 		return;
 	}
 	if (!strcmp(ch, "los_i")) {
@@ -808,6 +875,25 @@ size_t sim_mb_values(const struct sim_mb *m, struct umb_sim_sc *s, const char *c
 	const double *y = s->y;
 	size_t n = 0;
 	double f[UMB_MB_MAX_BODIES][6];
+	if (!strcmp(ch, "mass_sys")) {
+		v[0] = mb ? umb_mb_mass(mb) : s->body.mass_kg;
+		return 1;
+	}
+	if (!strcmp(ch, "p_total_i")) {
+		if (mb)
+			umb_mb_momentum(mb, y, NULL, v);
+		else
+			umb_v3_scale(v, y + UMB_RB_V, s->body.mass_kg);
+		return 3;
+	}
+	if (!strcmp(ch, "com_sys_b")) {
+		double J[3][3];
+		if (mb)
+			umb_mb_inertia_b(mb, y, J, v);
+		else
+			umb_v3_copy(v, s->body.com_b);
+		return 3;
+	}
 	if (!strcmp(ch, "h_total_i") || !strcmp(ch, "energy") || !strcmp(ch, "los_i")) {
 		double C[3][3], h_b[3], l_b[3] = { 0, 0, 1 };
 		umb_q_to_dcm(C, y + UMB_RB_Q);

@@ -7,6 +7,7 @@
 
 #include "umbra/multibody.h"
 #include "umbra/sim.h"
+#include "umbra/thrusters.h"
 #include "scenario.h"
 
 struct sim_mb;
@@ -30,6 +31,17 @@ int sim_mb_body_gives(const struct scenario *sc, const char *name, const char *k
  * the scenario group and key. */
 enum umb_status sim_mb_tables(const struct scenario *sc, const char *name, struct sim_mb *m,
 			      struct umb_sim_sc *cfg, struct umb_err *err);
+
+/* The propellant of [thrusters] (state t, NULL: no thrusters) on the
+ * multi-body spacecraft mb: carried by the body [multibody] propellant_body
+ * names (hub, the default, or a [body:NAME]), a point mass at [thrusters]
+ * tank_position_m in that body's frame (umb_thr_set_carrier).  Errors name
+ * the group and key: an unknown body, a tank's or a flexible body, a load
+ * not less than the body's mass or one whose burning leaves the body
+ * without a positive definite inertia. */
+enum umb_status sim_mb_propellant(const struct scenario *sc, const char *name, const struct sim_mb *m,
+				  struct umb_mb *mb, const struct umb_rb_body *hub, struct umb_thr *t,
+				  struct umb_err *err);
 
 /* umb_sim_sc.mb_command: the drive profiles at t_s (ctx: the struct sim_mb). */
 void sim_mb_command(void *ctx, double t_s, struct umb_mb_loads *loads);

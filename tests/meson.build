@@ -123,6 +123,7 @@ tool_tests = [
   'mission-telescope',
   'sim-multibody',
   'sim-multibody-tables',
+  'sim-multibody-prop',
   'sim-telescope-flex',
   'sim-spin-slosh',
   'cli-tour',

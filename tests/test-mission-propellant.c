@@ -15,7 +15,8 @@
  *  - the body rate of a spin about a principal axis stays while the
  *    inertia falls (the expelled mass carries its angular momentum; no jet
  *    damping), which a momentum-keeping mass change would not do;
- *  - bad loads are refused naming [thrusters] propellant_kg. */
+ *  - bad loads are refused naming [thrusters] propellant_kg;
+ *  - a multi-body spacecraft burns its propellant out of the hub. */
 #include <glib.h>
 #include <glib/gstdio.h>
 #include <math.h>
@@ -285,35 +286,30 @@ static void test_bad(void)
 	g_free(dir);
 }
 
-/* A multi-body spacecraft cannot take burnt propellant out of its mass properties
- * (yet): [thrusters] propellant_kg > 0 with a [body:NAME] is refused, exit 2 naming the
- * group and key, nothing written; with propellant_kg = 0 it runs. */
-static void test_multibody_refused(void)
+/* A multi-body spacecraft takes the burnt propellant out of the body that
+ * carries it ([multibody] propellant_body, default the hub;
+ * tests/test-sim-multibody-prop.c checks it against known answers): with a
+ * welded [body:NAME] the run goes, and the mass falls as the rigid one's. */
+static void test_multibody(void)
 {
 	char *dir = g_dir_make_tmp("umbra-propellant-XXXXXX", NULL);
 	char *ini = write_scenario(dir, "mb.ini", 10, 0.5, 5, "0,0,0", "20,0,0", "0,0,0", "10,12,8");
-	char *text = NULL, *out = g_build_filename(dir, "mb", NULL), *csv = g_build_filename(out, "out.csv", NULL);
-	char *err = NULL;
+	char *text = NULL;
+	struct csv_last c;
 	g_assert_true(g_file_get_contents(ini, &text, NULL, NULL));
 	char *with = g_strconcat(text, "[body:boom]\njoint = fixed\nposition_m = 0, 0, 0.5\nmass_kg = 1\n"
 				 "com_m = 0, 0, 1\ninertia_kgm2 = 0.1, 0.1, 0.01\n", NULL);
 	g_assert_true(g_file_set_contents(ini, with, -1, NULL));
-	const char *sim[] = { "sim", ini, "-o", out, "--quiet", NULL };
-	g_assert_cmpint(umb_test_run_argv(NULL, &err, sim), ==, 2);
-	g_test_message("%s", err);
-	g_assert_nonnull(strstr(err, "[thrusters] propellant_kg"));
-	g_assert_nonnull(strstr(err, "multi-body"));
-	g_assert_false(g_file_test(csv, G_FILE_TEST_EXISTS));
-	g_free(err);
-	const char *sim0[] = { "sim", ini, "-o", out, "--quiet", "--set", "thrusters.propellant_kg=0", NULL };
-	g_assert_cmpint(umb_test_run_argv(NULL, &err, sim0), ==, 0);
-	g_free(err);
+	run(dir, ini, "mb", &c);
+	/* 101 kg wet; the x pair about the moving CoM: at least 20 N for 10 s */
+	g_assert_cmpfloat(col(&c, "thr_mass_kg"), <, 101 - 20 * 10 / (200 * G0) * 0.999);
+	umb_assert_rel(col(&c, "thr_mass_kg"), 101 - col(&c, "thr_impulse_Ns") / (200 * G0), 1e-13,
+		       "multi-body: mass = m0 - impulse / (Isp g0)");
+	csv_free(&c);
 	g_free(text);
 	g_free(with);
 	g_free(ini);
-	g_free(csv);
 	umb_test_rm_rf(dir);
-	g_free(out);
 	g_free(dir);
 }
 
@@ -324,6 +320,6 @@ int main(int argc, char **argv)
 	g_test_add_func("/mission/propellant/rocket-equation", test_rocket_equation);
 	g_test_add_func("/mission/propellant/spin-rate", test_spin_rate_kept);
 	g_test_add_func("/mission/propellant/bad", test_bad);
-	g_test_add_func("/mission/propellant/multibody-refused", test_multibody_refused);
+	g_test_add_func("/mission/propellant/multibody", test_multibody);
 	return g_test_run();
 }

@@ -15,6 +15,7 @@ rt_sources = files(
   'rigidbody.c',
   'multibody.c',
   'multibody_build.c',
+  'multibody_mass.c',
   'multibody_modal.c',
   'multibody_modal_io.c',
   'multibody_slosh.c',

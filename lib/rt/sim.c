@@ -328,6 +328,7 @@ enum umb_status umb_sim_add_component(struct umb_sim *sim, size_t index, const s
 	setup.epoch_tt[0] = sim->epoch.tt[0];
 	setup.epoch_tt[1] = sim->epoch.tt[1];
 	setup.dt_s = sim->dt_s;
+	setup.multibody = sc->mb != NULL;
 	st = t->init(c.state, config, &setup, err);
 	if (st) {
 		t->finish(c.state);
@@ -888,9 +889,11 @@ static enum umb_status evaluate_sc(struct umb_sim *sim, struct umb_sim_sc *sc, c
 	 * system's inertia about its centre of mass (multi-body: of this
 	 * instant's joint angles) */
 	if (sc->mb)
-		umb_mb_inertia_b(sc->mb, sc->y, sc->inertia_sys_b, NULL);
+		umb_mb_inertia_b(sc->mb, sc->y, sc->inertia_sys_b, sc->com_sys_b);
 	else
 		memcpy(sc->inertia_sys_b, sc->body.inertia_total_b, sizeof sc->inertia_sys_b);
+	if (!sc->mb)
+		umb_v3_copy(sc->com_sys_b, sc->body.com_b);
 	if (sc->dist_mask & UMB_DIST_GG) {
 		double r_b[3];
 		umb_m3_mul_v3(r_b, dcm_bi, r_i);
@@ -961,7 +964,8 @@ static enum umb_status evaluate_sc(struct umb_sim *sim, struct umb_sim_sc *sc, c
 			io.torque_b = o->t_ctrl_b;
 			io.force_b = f_act_b;
 			io.wheel_torque_Nm = sc->loads.wheel_torque_Nm;
-			io.mass = sc->mb ? NULL : &sc->mass_req;
+			io.mass = &sc->mass_req;
+			io.com_sys_b = sc->com_sys_b;
 			run_components(sc, UMB_COMP_SENSOR, &io);
 		}
 		if (sc->ctrl) {
@@ -1108,10 +1112,18 @@ enum umb_status umb_sim_evaluate(struct umb_sim *sim, struct umb_err *err)
 static void multibody_loads(struct umb_sim_sc *sc)
 {
 	struct umb_mb_loads *l = &sc->mb_loads;
+	double C[3][3], f_b[3], arm[3], t[3];
 	umb_v3_copy(l->force_i, sc->loads.force_i);
 	umb_v3_copy(l->accel_i, sc->loads.accel_i);
-	umb_v3_copy(l->torque_b, sc->loads.torque_b);
-	umb_v3_copy(l->force_point_b, sc->body.com_b);
+	/* the force through the system's centre of mass (as the rigid body's
+	 * through its own: held in GCRF over the step, it then makes no torque
+	 * as the body turns), its torque moved there from the hub's */
+	umb_q_to_dcm(C, sc->y + UMB_RB_Q);
+	umb_m3_mul_v3(f_b, C, l->force_i);
+	umb_v3_sub(arm, sc->body.com_b, sc->com_sys_b);
+	umb_v3_cross(t, arm, f_b);
+	umb_v3_add(l->torque_b, sc->loads.torque_b, t);
+	umb_v3_copy(l->force_point_b, sc->com_sys_b);
 	memcpy(l->wheel_torque_Nm, sc->loads.wheel_torque_Nm, sizeof l->wheel_torque_Nm);
 }
 
@@ -1154,14 +1166,19 @@ enum umb_status umb_sim_integrate(struct umb_sim *sim, struct umb_err *err)
 			/* a component's fuel use: the rate and wheel momenta stay */
 			struct umb_rb_body nb;
 			sc->mass_req.set = 0;
-			st = umb_rb_body_init(&nb, sc->mass_req.mass_kg, sc->mass_req.inertia_total_b,
-					      sc->mass_req.com_b, sc->body.wheels, sc->body.n_wheels, err);
+			int hub = !sc->mb || sc->mass_req.body == 0; /* multi-body: sc->body is the hub */
+			st = sc->mb ? umb_mb_set_mass(sc->mb, sc->mass_req.body, sc->mass_req.mass_kg,
+						      sc->mass_req.com_b, sc->mass_req.inertia_total_b, err) : UMB_OK;
+			if (!st && hub)
+				st = umb_rb_body_init(&nb, sc->mass_req.mass_kg, sc->mass_req.inertia_total_b,
+						      sc->mass_req.com_b, sc->body.wheels, sc->body.n_wheels, err);
 			if (st) {
 				umb_err_prefix(err, "spacecraft %zu after step %llu: mass properties asked by a "
 					       "component: ", i, (unsigned long long)sim->steps);
 				return st;
 			}
-			sc->body = nb;
+			if (hub)
+				sc->body = nb;
 		}
 		bad = diverged_part(sc->y, sc->n, why, sizeof why);
 		if (bad)

@@ -23,8 +23,8 @@ static const struct umb_param params[] = {
 	{ "isp_s", UMB_PARAM_NUM, 0, 1, 1e5, "220", "s", "specific impulse (mass flow F / (isp g0))", OFF(isp_s), NULL },
 	{ "control_force", UMB_PARAM_BOOL, 0, 0, 1, "false", "", "also meet force_cmd_b_N (else the force is what the torque selection gives)", OFF(control_force), NULL },
 	{ "force_cmd_b_N", UMB_PARAM_VEC, 3, -1e6, 1e6, "0,0,0", "N", "commanded force, body (with control_force)", OFF(force_cmd_b_N), NULL },
-	{ "propellant_kg", UMB_PARAM_NUM, 0, 0, 1e6, "0", "kg", "propellant in the tank at the start, part of [spacecraft] mass_kg and inertia (0: mass properties fixed)", OFF(propellant_kg), NULL },
-	{ "tank_position_m", UMB_PARAM_VEC, 3, -100, 100, "0,0,0", "m", "centre of the propellant (a point mass), body", OFF(tank_position_m), NULL },
+	{ "propellant_kg", UMB_PARAM_NUM, 0, 0, 1e6, "0", "kg", "propellant in the tank at the start, part of [spacecraft] mass_kg and inertia (multi-body: of the [multibody] propellant_body's) (0: mass properties fixed)", OFF(propellant_kg), NULL },
+	{ "tank_position_m", UMB_PARAM_VEC, 3, -100, 100, "0,0,0", "m", "centre of the propellant (a point mass), body (multi-body: the frame of the [multibody] propellant_body)", OFF(tank_position_m), NULL },
 };
 #undef OFF
 
@@ -299,7 +299,7 @@ enum umb_status umb_thr_set_wet(struct umb_thr *t, double mass_kg, const double 
 	if (!(I[0][0] > 0 && I[0][0] * I[1][1] - I[0][1] * I[1][0] > 0 && det > 0))
 		return umb_err_set(err, UMB_ERR_INVALID, "propellant_kg, tank_position_m: %g kg at (%g, %g, %g) m "
 				   "leave a dry inertia that is not positive definite (diagonal %g, %g, %g kg m^2): "
-				   "the [spacecraft] inertia_kgm2 must hold the propellant's share",
+				   "the wet inertia ([spacecraft] inertia_kgm2, or the carrying body's) must hold the propellant's share",
 				   t->cfg.propellant_kg, t->cfg.tank_position_m[0], t->cfg.tank_position_m[1],
 				   t->cfg.tank_position_m[2], I[0][0], I[1][1], I[2][2]);
 	return UMB_OK;
@@ -349,7 +349,21 @@ static enum umb_status comp_init(void *state, const void *config, const struct u
 	struct umb_thr *t = state;
 	const struct umb_rb_body *b = setup->body;
 	enum umb_status st = umb_thr_init(t, config, b->com_b, err);
-	return st ? st : umb_thr_set_wet(t, b->mass_kg, b->inertia_total_b, b->com_b, err);
+	/* multi-body: the builder names the carrying body (umb_thr_set_carrier) */
+	if (st || setup->multibody)
+		return st;
+	return umb_thr_set_wet(t, b->mass_kg, b->inertia_total_b, b->com_b, err);
+}
+
+enum umb_status umb_thr_set_carrier(struct umb_thr *t, size_t body, double mass_kg, const double inertia_b[3][3],
+				    const double com_b[3], double rest_kg, struct umb_err *err)
+{
+	enum umb_status st = umb_thr_set_wet(t, mass_kg, inertia_b, com_b, err);
+	t->carrier = body;
+	t->multibody = 1;
+	t->mass_rest_kg = rest_kg;
+	t->mass_kg = rest_kg + mass_kg;
+	return st;
 }
 
 static void comp_finish(void *state)
@@ -360,8 +374,9 @@ static void comp_finish(void *state)
 static void comp_step(void *state, struct umb_comp_io *io, struct umb_rng *rng)
 {
 	struct umb_thr *t = state;
-	double tau[3], u[UMB_THR_MAX], a[ROWS][UMB_THR_MAX];
-	const double *com = io->body->com_b;
+	double tau[3], u[UMB_THR_MAX], a[ROWS][UMB_THR_MAX], arm[3], shift[3];
+	const double *com = io->com_sys_b ? io->com_sys_b : io->body->com_b;
+	int carried = t->cfg.propellant_kg > 0 && t->mass0_kg > 0; /* the propellant model is set up */
 	for (int i = 0; i < 3; i++)
 		tau[i] = isfinite(io->cmd->torque_b_Nm[i]) ? io->cmd->torque_b_Nm[i] : 0;
 	umb_thr_select(t, tau, t->cfg.control_force ? t->cfg.force_cmd_b_N : NULL, com, u);
@@ -370,26 +385,31 @@ static void comp_step(void *state, struct umb_comp_io *io, struct umb_rng *rng)
 	/* the rows show what has been integrated up to their time */
 	t->impulse_row_Ns = t->impulse_Ns;
 	t->propellant_row_kg = t->propellant_kg;
-	t->mass_row_kg = io->body->mass_kg;
+	t->mass_row_kg = carried ? t->mass_rest_kg + t->mass0_kg - fmin(t->propellant_kg, t->cfg.propellant_kg)
+			   : t->multibody ? t->mass_rest_kg + t->mass0_kg : io->body->mass_kg;
 	for (int i = 0; i < 3; i++) {
 		t->residual_b[i] = tau[i];
 		for (int k = 0; k < t->n; k++)
 			t->residual_b[i] -= a[i][k] * u[k];
 	}
 	umb_thr_fire(t, rng, u, io->dt_s, com);
-	/* the thrusters replace the ideal body torque of the command */
+	/* the thrusters replace the ideal body torque of the command; into the
+	 * dynamics about the body's com_b (where the force acts): + (c - c_b) x F */
+	umb_v3_sub(arm, com, io->body->com_b);
+	umb_v3_cross(shift, arm, t->force_b);
 	for (int i = 0; i < 3; i++)
-		io->torque_b[i] += t->torque_b[i] - tau[i];
+		io->torque_b[i] += t->torque_b[i] + shift[i] - tau[i];
 	umb_v3_add(io->force_b, io->force_b, t->force_b);
-	if (t->cfg.propellant_kg > 0 && io->mass) {
+	if (carried && io->mass) {
 		double used = fmin(t->propellant_kg, t->cfg.propellant_kg);
 		if (used > 0) {
 			umb_thr_mass_properties(t, used, &io->mass->mass_kg, io->mass->inertia_total_b, io->mass->com_b);
+			io->mass->body = t->carrier;
 			io->mass->set = 1;
-			t->mass_kg = io->mass->mass_kg;
+			t->mass_kg = t->mass_rest_kg + io->mass->mass_kg;
 		}
 	} else {
-		t->mass_kg = io->body->mass_kg;
+		t->mass_kg = t->mass_row_kg;
 	}
 }
 

@@ -79,6 +79,7 @@ struct umb_comp_setup {
 	const struct umb_rb_body *body;
 	double epoch_tt[2];    /* TT Julian date of the simulation start (two parts) */
 	double dt_s;           /* external step (s) */
+	int multibody;         /* 1: a multi-body spacecraft (body is its hub; umbra/multibody.h) */
 };
 
 /* A change of the spacecraft's mass properties asked by a component (fuel
@@ -90,6 +91,8 @@ struct umb_comp_mass {
 	double mass_kg;
 	double inertia_total_b[3][3];  /* whole spacecraft about the new CoM, wheels included (kg m^2) */
 	double com_b[3];               /* new centre of mass (body, m) */
+	size_t body;                   /* multi-body: the body these are of (0: the hub, k: body k; its
+	                                * frame and axes), applied by umb_mb_set_mass; rigid: 0 */
 };
 
 /* What a component sees and changes in one external step. */
@@ -116,7 +119,9 @@ struct umb_comp_io {
 	double *force_b;               /* actuators add force (N, body) */
 	double *wheel_torque_Nm;       /* torque on each wheel (N m, spin axis), may be changed */
 	struct umb_comp_mass *mass;    /* actuators: new mass properties after the step (NULL: none
-	                                * may be asked, e.g. a multi-body spacecraft) */
+	                                * may be asked) */
+	const double *com_sys_b;       /* centre of mass of the whole spacecraft at the step start (m,
+	                                * body; multi-body: hub frame, of all bodies); NULL: body->com_b */
 };
 
 enum umb_comp_phase { UMB_COMP_SENSOR, UMB_COMP_ACTUATOR };

@@ -168,6 +168,19 @@ void umb_mb_com_i(struct umb_mb *mb, const double *y, double com_i[3]);
  * fixed and modal joints only it is computed once and kept. */
 void umb_mb_inertia_b(struct umb_mb *mb, const double *y, double J_b[3][3], double com_b[3]);
 
+/* Replace the mass properties of body k (0: the hub, 1..n: body_defs[k - 1])
+ * with mass (kg, > 0), centre of mass (m, the body's frame; the hub's:
+ * hub frame) and inertia about that centre of mass (kg m^2, its axes; the
+ * hub's: with the wheels, as umb_rb_body_init's inertia_total_b), e.g. the
+ * propellant burnt out of the body that carries it.  The state stays (the
+ * remaining mass keeps its velocity; no jet damping); the next umb_mb_deriv
+ * and every query use the new values.  No allocation.  Returns
+ * UMB_ERR_INVALID for an unknown body, a mass <= 0 or an inertia that is
+ * not symmetric positive definite, UMB_ERR_UNSUPPORTED for a flexible
+ * (modal) body; the system is untouched then. */
+enum umb_status umb_mb_set_mass(struct umb_mb *mb, size_t k, double mass_kg, const double com_m[3],
+				const double inertia_kgm2[3][3], struct umb_err *err);
+
 /* Body k (1..n): attitude q_ki (body from GCRF) and rate w_k (rad/s, its axes). */
 void umb_mb_body_attitude(struct umb_mb *mb, const double *y, size_t k, double q_ki[4], double w_k[3]);
 

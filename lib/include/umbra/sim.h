@@ -254,6 +254,7 @@ struct umb_sim_sc {
 	size_t n_comps;
 	double inertia_sys_b[3][3];      /* system inertia about its CoM at the last evaluate (kg m^2, hub axes):
 					  * the gravity-gradient torque's and the controller's */
+	double com_sys_b[3];             /* system centre of mass at the last evaluate (m, hub frame) */
 	double mtq_dipole_b_Am2[3];      /* torquers' dipole at the end of the last step (body; sensors see its field) */
 	struct umb_comp_mass mass_req;   /* mass properties a component asked for (applied after the step) */
 };

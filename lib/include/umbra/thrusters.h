@@ -41,6 +41,10 @@
  * thr_impulse (N s, of the firings integrated up to the row's time: the
  * last row's firing is never integrated and not counted), thr_propellant
  * (kg used up to it), thr_mass (kg, the spacecraft's mass at the row's time).
+ * The selection and thr_torque_b are about the centre of mass of the whole
+ * spacecraft (umb_comp_io.com_sys_b: of all bodies of a multi-body one);
+ * the torque handed to the dynamics is about the body's com_b, so that it
+ * and the force through com_b make the thrusters' exact wrench.
  * Levels above thrust_N scale the whole selection down (umb_thr_limit). */
 #ifndef UMBRA_THRUSTERS_H
 #define UMBRA_THRUSTERS_H
@@ -82,7 +86,11 @@ struct umb_thr {
 	struct umb_thr_config cfg;
 	int n;
 	double r_b[UMB_THR_MAX][3], d_b[UMB_THR_MAX][3];
-	double mass0_kg, inertia0_b[3][3], com0_b[3]; /* wet mass properties at the start */
+	double mass0_kg, inertia0_b[3][3], com0_b[3]; /* wet mass properties at the start (of the
+						       * carrying body on a multi-body spacecraft) */
+	int multibody;                   /* umb_thr_set_carrier was called */
+	size_t carrier;                  /* multi-body: the body carrying the propellant (0: the hub) */
+	double mass_rest_kg;             /* multi-body: the mass of every other body (thr_mass) */
 };
 
 extern const struct umb_comp_type umb_thrusters_type;
@@ -101,6 +109,17 @@ enum umb_status umb_thr_init(struct umb_thr *t, const struct umb_thr_config *cfg
  * burnt) is not positive definite. */
 enum umb_status umb_thr_set_wet(struct umb_thr *t, double mass_kg, const double inertia_b[3][3],
 				const double com_b[3], struct umb_err *err);
+
+/* Multi-body spacecraft (umb_comp_setup.multibody): the propellant is a
+ * point mass at tank_position_m in body number body (0: the hub; its
+ * frame), whose wet mass properties are mass (kg), inertia about its centre
+ * of mass (kg m^2, its axes; the hub's with the wheels) and centre of mass
+ * (m, its frame); rest_kg is the mass of all the other bodies.  The
+ * formulas above then apply to that body alone, and its new mass
+ * properties go to umb_comp_mass (body = body) after every step.  Errors as
+ * umb_thr_set_wet. */
+enum umb_status umb_thr_set_carrier(struct umb_thr *t, size_t body, double mass_kg, const double inertia_b[3][3],
+				    const double com_b[3], double rest_kg, struct umb_err *err);
 
 /* Selection: the thrust levels u_N[count] (N, >= 0, not limited) for torque
  * tau_b (N m, body) and force f_b (N, body; NULL: free) about com_b.
