@@ -333,6 +333,20 @@ static void facet_result(const struct tally *ty, size_t f, const struct layout *
 			      (st / w_sum) * (lay->c[q] - lay->a[q]);
 }
 
+/* Set bits of x: inline (without -mpopcnt, __builtin_popcountll is a
+ * libgcc call, ~1.4 % of an adaptive table's CPU time on HST). */
+static inline unsigned popcount64(uint64_t x)
+{
+#if defined(__POPCNT__)
+	return (unsigned)__builtin_popcountll(x);
+#else
+	x = x - ((x >> 1) & 0x5555555555555555ull);
+	x = (x & 0x3333333333333333ull) + ((x >> 2) & 0x3333333333333333ull);
+	x = (x + (x >> 4)) & 0x0F0F0F0F0F0F0F0Full;
+	return (unsigned)((x * 0x0101010101010101ull) >> 56);
+#endif
+}
+
 /* Bits of word w inside the cell range [k0, k1) (k1 > k0). */
 static inline uint64_t word_mask(size_t w, size_t k0, size_t k1)
 {
@@ -537,13 +551,13 @@ static size_t prior_facet(struct batch *b, const struct umb_illum_prior *pr, siz
 			uint64_t L = a & mask & ~G, T = ((o & ~a) | G) & mask;
 			/* j of bit q of word w: w * 64 + q - ks */
 			int64_t base = (int64_t)(w * 64) - (int64_t)ks;
-			uint64_t cnt = (uint64_t)__builtin_popcountll(L), pos = 0;
+			uint64_t cnt = (uint64_t)popcount64(L), pos = 0;
 			for (int q = 0; q < 6; q++)
-				pos += (uint64_t)__builtin_popcountll(L & bitm[q]) << q;
+				pos += (uint64_t)popcount64(L & bitm[q]) << q;
 			lit += cnt;
 			/* sum of 2j + 1 over the lit bits */
 			odd += 2 * (pos + (uint64_t)((int64_t)cnt * base)) + cnt;
-			decided += (size_t)__builtin_popcountll(mask & ~T);
+			decided += (size_t)popcount64(mask & ~T);
 			while (T) {
 				unsigned q = (unsigned)__builtin_ctzll(T);
 				uint64_t bit = (uint64_t)1 << q;
