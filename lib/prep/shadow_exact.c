@@ -98,7 +98,25 @@ struct exact_work {
 	int overflow;
 	int n_hint;
 	uint32_t hint[EXACT_HINTS];
+	double box[4]; /* of all the lit pieces */
 };
+
+/* w->box from the pieces' boxes. */
+static void work_box(struct exact_work *w)
+{
+	double b0 = INFINITY, b1 = -INFINITY, b2 = INFINITY, b3 = -INFINITY;
+	for (size_t k = 0; k < w->na; k++) {
+		const double *bx = w->a[k].box;
+		b0 = dmin(b0, bx[0]);
+		b1 = dmax(b1, bx[1]);
+		b2 = dmin(b2, bx[2]);
+		b3 = dmax(b3, bx[3]);
+	}
+	w->box[0] = b0;
+	w->box[1] = b1;
+	w->box[2] = b2;
+	w->box[3] = b3;
+}
 
 /* Move hint h (or, h == n_hint < EXACT_HINTS, a new one) to the front as g. */
 static void hint_front(struct exact_work *w, int h, uint32_t g)
@@ -156,6 +174,7 @@ static void reset_triangle(struct exact_work *w, const struct pt tri[3])
 	w->a[0].n = 3;
 	memcpy(w->a[0].p, tri, 3 * sizeof *tri);
 	piece_box(&w->a[0]);
+	memcpy(w->box, w->a[0].box, sizeof w->box);
 }
 
 /* Split convex polygon p (n corners) by the line through o with unit
@@ -200,24 +219,26 @@ static int split(const struct pt *p, int n, struct pt o, struct pt e, double tol
 static int subtract(struct exact_work *w, const struct pt *q, int nq, const double qb[4],
 		    double tol, double area_eps2)
 {
-	int removed = 0, ne = 0;
+	int removed = 0, ne = -1;
 	size_t n0 = w->na, dead = 0;
 	struct pt eo[8], ed[8];
-	/* the edge lines of q: origin and unit direction */
-	for (int e = 0; e < nq; e++) {
-		struct pt a = q[e], b = q[e + 1 == nq ? 0 : e + 1];
-		double dx = b.x - a.x, dy = b.y - a.y, len = sqrt(dx * dx + dy * dy);
-		if (!(len > tol))
-			continue;
-		eo[ne] = a;
-		ed[ne] = (struct pt){ dx / len, dy / len };
-		ne++;
-	}
 	for (size_t k = 0; k < n0; k++) {
 		const double *bx = w->a[k].box;
 		if (bx[0] >= qb[1] - tol || bx[1] <= qb[0] + tol || bx[2] >= qb[3] - tol ||
 		    bx[3] <= qb[2] + tol)
 			continue;
+		if (ne < 0) { /* the edge lines of q: origin and unit direction */
+			ne = 0;
+			for (int e = 0; e < nq; e++) {
+				struct pt a = q[e], b = q[e + 1 == nq ? 0 : e + 1];
+				double dx = b.x - a.x, dy = b.y - a.y, len = sqrt(dx * dx + dy * dy);
+				if (!(len > tol))
+					continue;
+				eo[ne] = a;
+				ed[ne] = (struct pt){ dx / len, dy / len };
+				ne++;
+			}
+		}
 		/* the parts of the piece outside each edge line in turn (at most
 		 * one per edge), and what is left inside them all */
 		struct piece out[8];
@@ -280,41 +301,51 @@ struct frame {
 };
 
 /* Shadow of facet g on f's plane into q (corners, counter-clockwise);
- * returns their number (0: casts nothing of measure). */
+ * returns their number (0: casts nothing of measure, or nothing within tol
+ * of the box lb of the lit pieces). */
 static int occluder_polygon(const struct umb_mesh *m, size_t g, const struct frame *fr,
-			    double h_skip, double tol, double area_eps2, struct pt q[6], double qb[4])
+			    double h_skip, double tol, double area_eps2, const double lb[4],
+			    struct pt q[6], double qb[4])
 {
 	const uint32_t *t = m->indices + 3 * g;
-	double h[3], hmax = -INFINITY;
+	double h[3], hmax = -INFINITY, d[3][3];
 	const double *v[3];
 	for (int i = 0; i < 3; i++) {
-		double d[3];
 		v[i] = m->vertices + 3 * t[i];
-		umb_v3_sub(d, v[i], fr->a);
-		h[i] = umb_v3_dot(d, fr->n);
+		umb_v3_sub(d[i], v[i], fr->a);
+		h[i] = umb_v3_dot(d[i], fr->n);
 		hmax = dmax(hmax, h[i]);
 	}
 	if (!(hmax > h_skip))
 		return 0;
-	/* clip to h >= 0, then project along u: x = (q - a).ex - h u.ex / u.n */
+	/* project the corners along u: x = (q - a).ex - h u.ex / u.n; the
+	 * part above the plane projects inside their box (the map is affine) */
+	struct pt pj[3];
+	double b0 = INFINITY, b1 = -INFINITY, b2 = INFINITY, b3 = -INFINITY;
+	for (int i = 0; i < 3; i++) {
+		double s = h[i] / fr->un;
+		pj[i].x = umb_v3_dot(d[i], fr->ex) - s * fr->ux;
+		pj[i].y = umb_v3_dot(d[i], fr->ey) - s * fr->uy;
+		b0 = dmin(b0, pj[i].x);
+		b1 = dmax(b1, pj[i].x);
+		b2 = dmin(b2, pj[i].y);
+		b3 = dmax(b3, pj[i].y);
+	}
+	if (!(b1 > lb[0] + tol && b0 < lb[1] - tol && b3 > lb[2] + tol && b2 < lb[3] - tol))
+		return 0;
+	/* clip to h >= 0 */
 	int n = 0;
 	for (int i = 0; i < 3; i++) {
 		int j = (i + 1) % 3;
-		double d[3];
-		if (h[i] >= 0) {
-			umb_v3_sub(d, v[i], fr->a);
-			double s = h[i] / fr->un;
-			q[n].x = umb_v3_dot(d, fr->ex) - s * fr->ux;
-			q[n].y = umb_v3_dot(d, fr->ey) - s * fr->uy;
-			n++;
-		}
+		if (h[i] >= 0)
+			q[n++] = pj[i];
 		if ((h[i] > 0 && h[j] < 0) || (h[i] < 0 && h[j] > 0)) {
-			double tt = h[i] / (h[i] - h[j]), p[3];
+			double tt = h[i] / (h[i] - h[j]), p[3], e[3];
 			for (int c = 0; c < 3; c++)
 				p[c] = v[i][c] + tt * (v[j][c] - v[i][c]);
-			umb_v3_sub(d, p, fr->a);
-			q[n].x = umb_v3_dot(d, fr->ex);
-			q[n].y = umb_v3_dot(d, fr->ey);
+			umb_v3_sub(e, p, fr->a);
+			q[n].x = umb_v3_dot(e, fr->ex);
+			q[n].y = umb_v3_dot(e, fr->ey);
 			n++;
 		}
 	}
@@ -386,15 +417,16 @@ static int exact_facet(const struct umb_scene *scene, struct cull *cu, struct ex
 	/* the occluders that shadowed the last facets whole, most recent first:
 	 * one that shadows f whole decides it (fraction 0, whatever the other
 	 * occluders and their order: every lit piece would be inside it) */
+	reset_triangle(w, tri);
 	for (int h = 0; h < w->n_hint; h++) {
 		struct pt q[6];
 		double qb[4];
 		size_t g = w->hint[h];
-		int nq = g == f ? 0 : occluder_polygon(m, g, &fr, h_skip, tol, area_eps2, q, qb);
+		int nq = g == f ? 0 : occluder_polygon(m, g, &fr, h_skip, tol, area_eps2, w->box, q, qb);
 		if (nq == 0)
 			continue;
-		reset_triangle(w, tri);
-		subtract(w, q, nq, qb, tol, area_eps2);
+		if (subtract(w, q, nq, qb, tol, area_eps2) && w->na > 0)
+			reset_triangle(w, tri);
 		if (w->overflow)
 			return 0;
 		if (w->na == 0) {
@@ -412,10 +444,14 @@ static int exact_facet(const struct umb_scene *scene, struct cull *cu, struct ex
 	for (size_t i = 0; i < nc && w->na > 0; i++) {
 		struct pt q[6];
 		double qb[4];
-		int nq = occluder_polygon(m, cand[i], &fr, h_skip, tol, area_eps2, q, qb);
+		int nq = occluder_polygon(m, cand[i], &fr, h_skip, tol, area_eps2, w->box,
+					  q, qb);
 		if (nq == 0)
 			continue;
-		removed |= subtract(w, q, nq, qb, tol, area_eps2);
+		if (subtract(w, q, nq, qb, tol, area_eps2)) {
+			removed = 1;
+			work_box(w);
+		}
 		if (w->na == 0) { /* cand[i] took the last lit piece */
 			int h = 0;
 			while (h < w->n_hint && w->hint[h] != cand[i])
