@@ -11,7 +11,8 @@
  *  (d) with --exact-only (benchmark 'tables-exact'): instead of (a)-(c), the
  *      exact shadows (--shadows exact) against the sampled default on the same
  *      directions: a 30-degree grid, then the 5-degree table in both modes;
- *      the 1-degree exact table with --exact-1deg (~20 min here).
+ *      the 1-degree exact table with --exact-1deg (~20 min here); --no-full:
+ *      the 30-degree grid only (for profiling).
  *  (e) with --adaptive-only (benchmark 'tables-adaptive'): the adaptive mode
  *      (umb_tablegen_options.adaptive_tol) against the uniform default, both
  *      against exact shadows at 200 nodes; 5-degree table (both modes timed)
