@@ -120,11 +120,13 @@ void umb_illum_queue_cells(struct batch *b, size_t f, const struct layout *lay, 
 /* The direction-independent part of the masks of one mesh at one spacing,
  * built once per adaptive table (umb_illum_plan_new): cells are numbered
  * over the whole mesh, facet f's cells cell0[f] .. cell0[f+1]-1 strip by
- * strip, strips likewise (strip0, strip_k0); the
- * ray origin of every cell (its centroid moved eps along the normal, in
- * Embree's frame: the floats umb_illum_compute traces from); and the guard
- * cells of umb_illum_compute_prior (every G-th strip and cell of a facet,
- * G = guard_rel x its longest edge / spacing, at least 1). */
+ * strip, strips likewise (strip0, strip_k0); the ray origin of every cell
+ * (its centroid moved eps along the normal, in Embree's frame: the floats
+ * umb_illum_compute traces from); and the two guard lattices of
+ * umb_illum_compute_prior (every G-th strip and cell of a facet: on a
+ * facet shadow edges cross G = min(guard_rel x its longest edge /
+ * spacing, 3), on one taken whole G = guard_rel x its longest edge /
+ * spacing and only from 64 cells on; ILLUM_GUARD_* in illum.c). */
 struct umb_illum_plan {
 	size_t nf, n_cells, n_strips;
 	double spacing_m;
@@ -136,11 +138,12 @@ struct umb_illum_plan {
 	uint64_t *guard;          /* [(n_cells + 63) / 64] guard bit of every cell (shadow edges) */
 	size_t *n_guard;          /* [nf] guard cells of each facet */
 	uint64_t *guard_w;        /* the same for facets taken whole */
-	size_t *n_guard_w;
+	size_t *n_guard_w;        /* [nf] */
 };
 
 /* The plan of scene's mesh at spacing_m (> 0) with guards guard_rel
- * (> 0) apart.  UMB_ERR_NOMEM, UMB_ERR_INVALID. */
+ * (> 0) of a facet's longest edge apart.  UMB_ERR_NOMEM, UMB_ERR_INVALID,
+ * or UMB_ERR_RANGE when the ray origins would take more than 2 GiB. */
 enum umb_status umb_illum_plan_new(const struct umb_scene *scene, double spacing_m, double guard_rel,
 				   struct umb_illum_plan **out, struct umb_err *err);
 void umb_illum_plan_free(struct umb_illum_plan *p);
