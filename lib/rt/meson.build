@@ -37,6 +37,7 @@ rt_sources = files(
   'thrusters.c',
   'hil.c',
   'sim.c',
+  'sim_loads.c',
   'sha256.c',
   'srp.c',
   'albedo.c',
