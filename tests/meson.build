@@ -40,6 +40,7 @@ rt_tests = [
   'star-tracker',
   'imu',
   'imu-coning',
+  'imu-sim',
   'actuators',
   'sensors',
   'thrusters',

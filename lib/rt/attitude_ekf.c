@@ -59,16 +59,24 @@ static void comp_step(void *state, struct umb_comp_io *io, struct umb_rng *rng)
 {
 	struct umb_ekf *e = state;
 	struct umb_ctrl_input *m = io->meas;
-	double w_meas[3];
+	double w_meas[3], w_end[3];
+	const int mean = io->w_meas_step_mean;
 	(void)rng;
 	umb_v3_copy(w_meas, m->w_b_meas_rad_s);
 	if (e->started) {
+		/* a point sample (the [sensors] gyro): the mean of the readings
+		 * that bound the step; the IMU's reading is already the step's mean */
 		double w_mid[3];
 		for (int i = 0; i < 3; i++)
-			w_mid[i] = 0.5 * (e->w_prev_b[i] + w_meas[i]);
+			w_mid[i] = mean ? w_meas[i] : 0.5 * (e->w_prev_b[i] + w_meas[i]);
 		umb_mekf_propagate(&e->f, w_mid, io->dt_s);
 	}
+	/* the rate now: a step mean lags by half a step, so extrapolate the
+	 * last two (the first one as it is) */
+	for (int i = 0; i < 3; i++)
+		w_end[i] = mean && e->prev_step_mean ? 1.5 * w_meas[i] - 0.5 * e->w_prev_b[i] : w_meas[i];
 	umb_v3_copy(e->w_prev_b, w_meas);
+	e->prev_step_mean = mean;
 	if (m->q_valid && io->t_s >= e->next_t_s - 1e-9) {
 		if (!e->started || e->rejected_in_row >= 3) {
 			double bias[3] = { 0, 0, 0 };
@@ -99,7 +107,7 @@ static void comp_step(void *state, struct umb_comp_io *io, struct umb_rng *rng)
 		memcpy(m->q_bi_meas, e->f.q_bi, sizeof e->f.q_bi);
 		m->q_valid = 1;
 		for (int i = 0; i < 3; i++)
-			m->w_b_meas_rad_s[i] = w_meas[i] - e->f.bias_b[i];
+			m->w_b_meas_rad_s[i] = w_end[i] - e->f.bias_b[i];
 	}
 }
 

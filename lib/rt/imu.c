@@ -315,6 +315,9 @@ static enum umb_status comp_init(void *state, const void *config, const struct u
 		return umb_err_set(err, UMB_ERR_INVALID,
 				   "coning_sculling = two-sample needs sample_s = 2 external steps (%g s), not %g s",
 				   2 * setup->dt_s, c->sample_s);
+	/* the simulator integrates the true increments of every step for us */
+	if (setup->step_increments)
+		*setup->step_increments = 1;
 	return umb_imu_init(state, config, err);
 }
 
@@ -326,10 +329,21 @@ static void comp_finish(void *state)
 static void comp_step(void *state, struct umb_comp_io *io, struct umb_rng *rng)
 {
 	struct umb_imu *imu = state;
-	double f_b[3];
-	/* specific force: the non-gravitational force of the step over the mass */
-	umb_v3_scale(f_b, io->f_surface_b, 1.0 / io->body->mass_kg);
-	umb_imu_step(imu, rng, io->w_b, f_b, io->dt_s);
+	if (io->dtheta_step_b) {
+		/* the truth integrated with the state over the step that ends now
+		 * (none yet at the first step): the outputs are back-differences */
+		if (io->dt_step_s > 0) {
+			umb_imu_step_increments(imu, rng, io->dtheta_step_b, io->dv_step_b, io->dt_step_s);
+			/* sampling every step: the reading is this step's mean rate */
+			io->w_meas_step_mean = !(imu->cfg.sample_s > io->dt_s * (1 + 1e-9));
+		}
+	} else {
+		/* a caller without increments: rate and specific force (the
+		 * surface forces of the step over the mass) held over the step */
+		double f_b[3];
+		umb_v3_scale(f_b, io->f_surface_b, 1.0 / io->body->mass_kg);
+		umb_imu_step(imu, rng, io->w_b, f_b, io->dt_s);
+	}
 	umb_v3_copy(io->meas->w_b_meas_rad_s, imu->w_b);
 }
 

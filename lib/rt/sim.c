@@ -250,6 +250,9 @@ enum umb_status umb_sim_add_spacecraft(struct umb_sim *sim, const struct umb_sim
 		return umb_err_set(err, UMB_ERR_INVALID, "area tables: cd %g / cr %g must be finite and >= 0, "
 				   "the centre-of-pressure offset finite", sc->cd, sc->cr);
 	sc->n = sc->mb ? umb_mb_state_size(sc->mb) : umb_rb_state_size(&sc->body);
+	sc->n_dyn = sc->n;
+	sc->increments = 0;
+	sc->inc_dt_s = 0;
 	sc->y = calloc(sc->n, sizeof(double));
 	if (!sc->y)
 		return umb_err_set(err, UMB_ERR_NOMEM, "out of memory");
@@ -284,6 +287,27 @@ enum umb_status umb_sim_add_spacecraft(struct umb_sim *sim, const struct umb_sim
 	return UMB_OK;
 }
 
+/* Six more integrated states after the dynamics' n_dyn: the true angle
+ * and velocity increments of each step (umb_sim_sc.increments). */
+static enum umb_status add_increments(struct umb_sim *sim, struct umb_sim_sc *sc, struct umb_err *err)
+{
+	struct umb_ode ode;
+	double *y = realloc(sc->y, (sc->n_dyn + 6) * sizeof *y);
+	enum umb_status st;
+	if (!y)
+		return umb_err_set(err, UMB_ERR_NOMEM, "out of memory");
+	sc->y = y;
+	st = umb_ode_init(&ode, sim->method, sc->n_dyn + 6, sim->h_s, sim->rtol, sim->atol, err);
+	if (st)
+		return st;
+	umb_ode_finish(&sc->ode);
+	sc->ode = ode;
+	memset(y + sc->n_dyn, 0, 6 * sizeof *y);
+	sc->n = sc->n_dyn + 6;
+	sc->increments = 1;
+	return UMB_OK;
+}
+
 /* Position of a new component in registry order: after every
  * component of a type registered before or equal to t. */
 static size_t comp_slot(const struct umb_sim_sc *sc, const struct umb_comp_type *t)
@@ -311,6 +335,7 @@ enum umb_status umb_sim_add_component(struct umb_sim *sim, size_t index, const s
 	struct umb_comp_setup setup;
 	enum umb_status st;
 	size_t pos;
+	int want_increments = 0;
 	if (index >= sim->n_sc)
 		return umb_err_set(err, UMB_ERR_INVALID, "no spacecraft %zu", index);
 	if (!umb_comp_type_find(t->name))
@@ -328,7 +353,10 @@ enum umb_status umb_sim_add_component(struct umb_sim *sim, size_t index, const s
 	setup.epoch_tt[1] = sim->epoch.tt[1];
 	setup.dt_s = sim->dt_s;
 	setup.multibody = sc->mb != NULL;
+	setup.step_increments = &want_increments;
 	st = t->init(c.state, config, &setup, err);
+	if (!st && want_increments && !sc->increments)
+		st = add_increments(sim, sc, err);
 	if (st) {
 		t->finish(c.state);
 		free(c.state);
@@ -485,9 +513,22 @@ struct rhs_ctx {
 static int rhs(double t_s, const double *y, double *dydt, void *p)
 {
 	struct rhs_ctx *c = p;
-	if (c->sc->mb)
-		return umb_mb_deriv(c->sc->mb, &c->sc->mb_loads, gravity_stage, &c->g, t_s, y, dydt);
-	return umb_rb_deriv(&c->sc->body, &c->sc->loads, gravity_stage, &c->g, t_s, y, dydt);
+	const struct umb_sim_sc *sc = c->sc;
+	int bad = sc->mb ? umb_mb_deriv(sc->mb, &sc->mb_loads, gravity_stage, &c->g, t_s, y, dydt)
+			 : umb_rb_deriv(&sc->body, &sc->loads, gravity_stage, &c->g, t_s, y, dydt);
+	if (!bad && sc->increments) {
+		/* alpha' = w_b, upsilon' = f_b = C_bi(q) force_i / m at this stage
+		 * (the surface and actuator force is held in GCRF over the step,
+		 * as the dynamics take it; gravity and third bodies are not sensed) */
+		double q[4], dcm_bi[3][3], f_i[3];
+		memcpy(q, y + UMB_RB_Q, sizeof q);
+		umb_q_normalize(q);
+		umb_q_to_dcm(dcm_bi, q);
+		umb_v3_scale(f_i, sc->loads.force_i, 1.0 / sc->body.mass_kg);
+		umb_v3_copy(dydt + sc->n_dyn, y + UMB_RB_W);
+		umb_m3_mul_v3(dydt + sc->n_dyn + 3, dcm_bi, f_i);
+	}
+	return bad;
 }
 
 /* Third-body acceleration of a point mass gm at r_b on a spacecraft at r
@@ -806,6 +847,10 @@ static enum umb_status evaluate_sc(struct umb_sim *sim, struct umb_sim_sc *sc, c
 			io.wheel_torque_Nm = sc->loads.wheel_torque_Nm;
 			io.mass = &sc->mass_req;
 			io.com_sys_b = sc->com_sys_b;
+			io.dtheta_step_b = sc->increments ? sc->inc_dtheta_b : NULL;
+			io.dv_step_b = sc->increments ? sc->inc_dv_b : NULL;
+			io.dt_step_s = sc->inc_dt_s;
+			io.w_meas_step_mean = 0;
 			run_components(sc, UMB_COMP_SENSOR, &io);
 		}
 		if (sc->ctrl) {
@@ -930,7 +975,7 @@ enum umb_status umb_sim_evaluate(struct umb_sim *sim, struct umb_err *err)
 		return st;
 	for (size_t i = 0; i < sim->n_sc; i++) {
 		char why[128];
-		const char *bad = diverged_part(sim->sc[i].y, sim->sc[i].n, why, sizeof why);
+		const char *bad = diverged_part(sim->sc[i].y, sim->sc[i].n_dyn, why, sizeof why);
 		sim->failed_sc = i;
 		if (bad)
 			return umb_err_set(err, UMB_ERR_RANGE, "spacecraft %zu diverged: %s at step %llu, t = %.9g s",
@@ -990,6 +1035,8 @@ enum umb_status umb_sim_integrate(struct umb_sim *sim, struct umb_err *err)
 			if (sc->mb_command)
 				sc->mb_command(sc->mb_command_ctx, sim->t_s, &sc->mb_loads);
 		}
+		if (sc->increments)
+			memset(sc->y + sc->n_dyn, 0, 6 * sizeof *sc->y);
 		st = umb_ode_advance(&sc->ode, rhs, &c, sim->t_s, t1_s, sc->y, err);
 		if (st) {
 			/* a failing right-hand side is almost always a state gone non-finite */
@@ -1002,6 +1049,11 @@ enum umb_status umb_sim_integrate(struct umb_sim *sim, struct umb_err *err)
 			umb_mb_normalize(sc->mb, sc->y);
 		else
 			umb_rb_normalize(sc->y);
+		if (sc->increments) {
+			umb_v3_copy(sc->inc_dtheta_b, sc->y + sc->n_dyn);
+			umb_v3_copy(sc->inc_dv_b, sc->y + sc->n_dyn + 3);
+			sc->inc_dt_s = t1_s - sim->t_s;
+		}
 		if (sc->mass_req.set) {
 			/* a component's fuel use: the rate and wheel momenta stay */
 			struct umb_rb_body nb;
@@ -1020,7 +1072,7 @@ enum umb_status umb_sim_integrate(struct umb_sim *sim, struct umb_err *err)
 			if (hub)
 				sc->body = nb;
 		}
-		bad = diverged_part(sc->y, sc->n, why, sizeof why);
+		bad = diverged_part(sc->y, sc->n_dyn, why, sizeof why);
 		if (bad)
 			return umb_err_set(err, UMB_ERR_RANGE,
 					   "spacecraft %zu diverged in step %llu (t = %.9g s to %.9g s): %s "

@@ -2,8 +2,11 @@
  * umbra/mekf.h on the measured rate (IMU or [sensors] gyro) and the star tracker's
  * attitude, run after the sensor components; with feed_controller (default) the
  * controller gets the estimated attitude and the bias-corrected rate instead of the
- * raw measurements.  The IMU here samples the rate at the end of each step, so the
- * filter propagates over a step with the mean of the readings that bound it.  Three
+ * raw measurements.  A rate that is a point sample (the [sensors] gyro) propagates a
+ * step with the mean of the readings that bound it; the IMU sampling every step gives
+ * the step's mean rate (umb_comp_io.w_meas_step_mean), which propagates the step
+ * alone, and the controller then gets the rate at the step's end extrapolated from
+ * the last two means, 3/2 w_k - 1/2 w_k-1 (exact for a rate linear in time).  Three
  * refused updates in a row (residual above 5 sigma: the estimate lost) restart the
  * filter from the star tracker's attitude, keeping the bias estimate. */
 #ifndef UMBRA_ATTITUDE_EKF_H
@@ -41,6 +44,7 @@ struct umb_ekf {
 	int started;
 	int rejected_in_row;     /* consecutive refused updates: 3 restart the filter */
 	double w_prev_b[3];      /* the rate reading of the previous step */
+	int prev_step_mean;      /* it was a step mean (umb_comp_io.w_meas_step_mean) */
 	double next_t_s;
 };
 

@@ -80,6 +80,10 @@ struct umb_comp_setup {
 	double epoch_tt[2];    /* TT Julian date of the simulation start (two parts) */
 	double dt_s;           /* external step (s) */
 	int multibody;         /* 1: a multi-body spacecraft (body is its hub; umbra/multibody.h) */
+	/* A component that measures the motion within a step sets *step_increments
+	 * = 1 (when not NULL): the simulator then integrates the true angle and
+	 * velocity increments with the state and gives them in umb_comp_io. */
+	int *step_increments;
 };
 
 /* A change of the spacecraft's mass properties asked by a component (fuel
@@ -122,6 +126,18 @@ struct umb_comp_io {
 	                                * may be asked) */
 	const double *com_sys_b;       /* centre of mass of the whole spacecraft at the step start (m,
 	                                * body; multi-body: hub frame, of all bodies); NULL: body->com_b */
+	/* The truth integrated over the last external step [t - dt_step_s, t]
+	 * with the state, for a component that asked (umb_comp_setup), else NULL:
+	 * angle increment int w_b dt (rad) and velocity increment int f_b dt of
+	 * the specific force f = a - g (m/s), both body axes; dt_step_s = 0 at
+	 * the first step (no interval yet). */
+	const double *dtheta_step_b, *dv_step_b;
+	double dt_step_s;
+	/* 0 at the start of the step; a sensor that puts the mean rate of the
+	 * external step that ends now in meas->w_b_meas_rad_s (the IMU sampling
+	 * every step) sets 1, and an estimator then propagates that step with it
+	 * alone (umbra/attitude_ekf.h) */
+	int w_meas_step_mean;
 };
 
 enum umb_comp_phase { UMB_COMP_SENSOR, UMB_COMP_ACTUATOR };

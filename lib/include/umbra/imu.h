@@ -18,8 +18,8 @@
  *  walk N (Allan deviation N / sqrt(tau), slope -1/2).  The corrupted value
  * (white noise excepted, so its integral stays exact) passes a first-order
  * low-pass of the given bandwidth, is integrated over
- * each external step (the truth is held over the step, as the simulator's
- * loads are; the white noise enters as N sqrt(dt) per step, the exact
+ * each external step (the error model acts on the step's mean of the true
+ * rate and force; the white noise enters as N sqrt(dt) per step, the exact
  * integral of white noise) and the increments accumulated over the sample
  * interval are quantised to the resolution, the remainder carried to the
  * next sample (no drift from the quantisation).  Outputs the angle and
@@ -48,9 +48,15 @@
  *   none: phi = alpha, dv = ups.
  * Under classic coning at frequency W with half-angle b the coning error of
  * the two-sample algorithm is -sin^2 b (W T)^5 / 960 per sample of T
- * against the uncompensated -1/2 sin^2 b (W T - sin W T).  In the simulator
- * the true rate is held over the external step, so the motion a
- * compensation sees is the one resolved by the external steps.
+ * against the uncompensated -1/2 sin^2 b (W T - sin W T).
+ *
+ * In the simulator (umbra sim) the truth is integrated continuously: the
+ * true angle increment int w_b dt and velocity increment int f_b dt of
+ * each external step are integrated with the state (every RK4 stage) and
+ * given to umb_imu_step_increments at the step's end, so the outputs at a
+ * sample time are the back-differences of [t - sample_s, t] with the
+ * coning and sculling inside each step; umb_imu_step (rate and force held
+ * over the step) is for callers that do not integrate the truth.
  *
  * Scenario group [imu]; outputs imu_dtheta, imu_dv, imu_w_b, imu_a_b,
  * imu_dphi, imu_dv_comp. */

@@ -257,6 +257,14 @@ struct umb_sim_sc {
 	double com_sys_b[3];             /* system centre of mass at the last evaluate (m, hub frame) */
 	double mtq_dipole_b_Am2[3];      /* torquers' dipole at the end of the last step (body; sensors see its field) */
 	struct umb_comp_mass mass_req;   /* mass properties a component asked for (applied after the step) */
+	/* True increments over each step (a component asked, umb_comp_setup):
+	 * y[n_dyn .. n_dyn + 5] integrate alpha = int w_b dt and upsilon = int f_b
+	 * dt (f_b = C_bi force_i / mass, the specific force) with the dynamics'
+	 * n_dyn states, from 0 at every step start; inc_*: those of the last
+	 * step, inc_dt_s the interval (0 before the first). */
+	size_t n_dyn;
+	int increments;
+	double inc_dtheta_b[3], inc_dv_b[3], inc_dt_s;
 };
 
 struct umb_sim {
