@@ -181,6 +181,20 @@ static inline void cell_origin(const struct umb_scene *scene, const double A[3],
 	umb_scene_to_local(scene, o, o_l);
 }
 
+/* Queue the ray of cell j of strip s (global index) of facet f from the
+ * plan's origin o_l. */
+static inline void batch_add_o(struct batch *b, size_t f, size_t s, unsigned j, const float o_l[3],
+			       uint8_t guard)
+{
+	int lane = umb_occ_packet_add(&b->pk, o_l, INFINITY);
+	b->guard[lane] = guard;
+	b->facet[lane] = (uint32_t)f;
+	b->strip[lane] = s;
+	b->cell[lane] = j;
+	if (b->pk.n == UMB_PACKET)
+		batch_flush(b);
+}
+
 /* Queue the ray of cell j of strip s (global index) of facet f, from the
  * cell centroid A + si e1 + ti e2 moved by off_b. */
 static inline void batch_add_g(struct batch *b, size_t f, size_t s, unsigned j, const double A[3],
@@ -188,16 +202,8 @@ static inline void batch_add_g(struct batch *b, size_t f, size_t s, unsigned j, 
 			       const double off_b[3], uint8_t guard)
 {
 	float o_l[3];
-	int lane;
-
 	cell_origin(b->scene, A, e1, e2, si, ti, off_b, o_l);
-	lane = umb_occ_packet_add(&b->pk, o_l, INFINITY);
-	b->guard[lane] = guard;
-	b->facet[lane] = (uint32_t)f;
-	b->strip[lane] = s;
-	b->cell[lane] = j;
-	if (b->pk.n == UMB_PACKET)
-		batch_flush(b);
+	batch_add_o(b, f, s, j, o_l, guard);
 }
 
 static inline void batch_add(struct batch *b, size_t f, size_t s, unsigned j, const double A[3],
@@ -468,19 +474,6 @@ nomem:
 			   nf);
 }
 
-/* Queue the ray of cell j of strip s (global index) of facet f from the
- * plan's origin o_l. */
-static inline void batch_add_o(struct batch *b, size_t f, size_t s, unsigned j, const float o_l[3],
-			       uint8_t guard)
-{
-	int lane = umb_occ_packet_add(&b->pk, o_l, INFINITY);
-	b->guard[lane] = guard;
-	b->facet[lane] = (uint32_t)f;
-	b->strip[lane] = s;
-	b->cell[lane] = j;
-	if (b->pk.n == UMB_PACKET)
-		batch_flush(b);
-}
 
 /* Queue every cell of front-facing facet f from the plan's origins (the
  * rays of sample_facet). */
