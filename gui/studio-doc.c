@@ -7,6 +7,7 @@
 
 #include "umbra/atomic_file.h"
 #include "umbra/mesh_export.h"
+#include "umbra/sha256.h"
 
 static void masks_finish(struct studio_doc *d)
 {
@@ -40,6 +41,7 @@ void studio_doc_free(struct studio_doc *d)
 	umb_mesh_free(d->mesh);
 	umb_materials_free(d->mats);
 	g_free(d->materials_path);
+	g_free(d->mats_text);
 	g_free(d->path);
 	g_free(d->suspect);
 	g_free(d->matched);
@@ -48,6 +50,17 @@ void studio_doc_free(struct studio_doc *d)
 	g_ptr_array_free(d->undo, TRUE);
 	g_ptr_array_free(d->redo, TRUE);
 	g_free(d);
+}
+
+/* The bytes of path (NUL-terminated), for the tables' provenance. */
+static enum umb_status read_text(const char *path, char **text, gsize *len, struct umb_err *err)
+{
+	GError *ge = NULL;
+	if (g_file_get_contents(path, text, len, &ge))
+		return UMB_OK;
+	enum umb_status st = umb_err_set(err, UMB_ERR_IO, "%s: %s", path, ge->message);
+	g_error_free(ge);
+	return st;
 }
 
 /* <dir>/<stem>.materials.ini, else <dir>/<stem up to the first '_'>.materials.ini. */
@@ -174,8 +187,12 @@ enum umb_status studio_doc_open(const char *path, const char *materials_path,
 	d->path = g_strdup(path);
 	if ((st = umb_mesh_load(path, opts, &d->mesh, &d->stats, err)))
 		goto fail;
+	d->mesh_factor = umb_mesh_unit_factor(opts ? opts->unit : UMB_UNIT_M) *
+			 (opts && opts->scale > 0 ? opts->scale : 1.0);
 	d->materials_path = materials_path ? g_strdup(materials_path) : find_materials(path);
 	if (d->materials_path && (st = umb_materials_load(d->materials_path, &d->mats, err)))
+		goto fail;
+	if (d->materials_path && (st = read_text(d->materials_path, &d->mats_text, &d->mats_len, err)))
 		goto fail;
 	if ((st = umb_scene_new(d->mesh, &d->scene, err))) {
 		umb_err_prefix(err, "%s: ", path);
@@ -375,9 +392,10 @@ static enum umb_status save_materials(const struct studio_doc *d, const char *pa
 		struct umb_surface def, p;
 		umb_surface_default(&def);
 		p = g >= 0 ? d->mats->props[g] : d->mats ? d->mats->fallback : def;
-		char buf[7][G_ASCII_DTOSTR_BUF_SIZE];
+		char buf[9][G_ASCII_DTOSTR_BUF_SIZE];
 		g_string_append_printf(s, "\n[%s]\nspecular = %s\ndiffuse = %s\naccommodation = %s\n"
 				       "normal_accommodation = %s\ntangential_accommodation = %s\n"
+				       "drag_specular = %s\ndrag_diffuse = %s\n"
 				       "wall_temperature_K = %s\ndrag_model = %s\nemissivity = %s\n",
 				       d->mesh->material_names[i],
 				       g_ascii_dtostr(buf[0], sizeof buf[0], p.specular),
@@ -385,6 +403,8 @@ static enum umb_status save_materials(const struct studio_doc *d, const char *pa
 				       g_ascii_dtostr(buf[2], sizeof buf[2], p.accommodation),
 				       g_ascii_dtostr(buf[3], sizeof buf[3], p.normal_accommodation),
 				       g_ascii_dtostr(buf[4], sizeof buf[4], p.tangential_accommodation),
+				       g_ascii_dtostr(buf[7], sizeof buf[7], p.drag_specular),
+				       g_ascii_dtostr(buf[8], sizeof buf[8], p.drag_diffuse),
 				       g_ascii_dtostr(buf[5], sizeof buf[5], p.wall_temperature_K),
 				       drag_model_str(p.drag_model),
 				       g_ascii_dtostr(buf[6], sizeof buf[6], p.emissivity));
@@ -399,10 +419,34 @@ enum umb_status studio_doc_save(struct studio_doc *d, const char *mesh_out,
 				const char *materials_out, struct umb_err *err)
 {
 	enum umb_status st = umb_mesh_export(d->mesh, mesh_out, NULL, err);
+	uint8_t sha[32];
+	struct umb_materials *mats = NULL;
+	char *text = NULL;
+	gsize len = 0;
 	if (st)
 		return st;
 	if (materials_out && (st = save_materials(d, materials_out, err)))
 		return st;
+	/* what a table made next is checked against: the files just written */
+	if ((st = umb_sha256_file(mesh_out, sha, err)) ||
+	    (materials_out && ((st = umb_materials_load(materials_out, &mats, err)) ||
+			       (st = read_text(materials_out, &text, &len, err))))) {
+		umb_materials_free(mats);
+		return st;
+	}
+	memcpy(d->mesh->sha256, sha, sizeof sha);
+	g_free(d->path);
+	d->path = g_strdup(mesh_out);
+	d->mesh_factor = 1.0;
+	if (materials_out) {
+		umb_materials_free(d->mats);
+		d->mats = mats;
+		g_free(d->materials_path);
+		d->materials_path = g_strdup(materials_out);
+		g_free(d->mats_text);
+		d->mats_text = text;
+		d->mats_len = len;
+	}
 	d->dirty = 0;
 	return UMB_OK;
 }

@@ -58,6 +58,10 @@ struct studio_doc {
 
 	char *materials_path;             /* or NULL */
 	struct umb_materials *mats;       /* or NULL */
+	char *mats_text;                  /* bytes of materials_path as read (the tables' provenance) */
+	gsize mats_len;
+	double mesh_factor;               /* metres per file unit of path (the load's unit x scale;
+					   * 1 after a save, which writes metres) */
 	uint8_t *matched;                 /* [n_facets] from umb_materials_assign */
 	size_t unmatched;
 
@@ -115,7 +119,10 @@ size_t *studio_doc_selection(const struct studio_doc *d, size_t *n);
 
 /* Save the mesh (format by extension, umb_mesh_export) and, when
  * materials_out is not NULL, a materials file with one group per material
- * of the mesh (its resolved properties). */
+ * of the mesh (its resolved properties, every key of the file format).
+ * The document then is the saved files: path, the mesh's SHA-256, the
+ * materials path and text follow them, so that a table generated next
+ * records the files it can be checked against (umbra table check). */
 enum umb_status studio_doc_save(struct studio_doc *d, const char *mesh_out,
 				const char *materials_out, struct umb_err *err);
 

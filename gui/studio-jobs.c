@@ -8,6 +8,8 @@
 #include <string.h>
 
 #include "umbra-config.h"
+#include "umbra/cnum.h"
+#include "umbra/sha256.h"
 
 /* What the worker owns: a copy of the mesh (the user may keep editing), the
  * facets' surfaces, the options and the output path. */
@@ -17,6 +19,10 @@ struct job_data {
 	struct studio_tablegen_request req;
 	char *mesh_path;
 	char *materials_path;
+	char *mats_text;          /* the materials file's bytes as read, or NULL */
+	gsize mats_len;
+	double mesh_factor;       /* metres per unit of mesh_path */
+	int edited;               /* the mesh has edits not saved to mesh_path */
 	StudioWindow *w;          /* only for the atomic counters (the window outlives the job) */
 	GCancellable *cancel;
 	struct umb_table *table;  /* result */
@@ -33,6 +39,7 @@ static void job_data_free(struct job_data *j)
 	studio_tablegen_request_clear(&j->req);
 	g_free(j->mesh_path);
 	g_free(j->materials_path);
+	g_free(j->mats_text);
 	umb_table_free(j->table);
 	g_clear_object(&j->cancel);
 	g_free(j);
@@ -264,6 +271,47 @@ static char *hex(const uint8_t *b, size_t n)
 	return s;
 }
 
+static enum umb_status set_input_prov(struct job_data *j, struct umb_table *t)
+{
+	struct umb_err *err = &j->err;
+	char *base = g_path_get_basename(j->mesh_path), *file;
+	enum umb_status st;
+	/* a mesh with unsaved edits is no file's: say so, record no hash */
+	file = j->edited ? g_strconcat(base, " (with edits not saved, umbra-studio)", NULL) : g_strdup(base);
+	g_free(base);
+	st = umb_table_set_prov(t, "mesh.file", file, err);
+	g_free(file);
+	if (!st && !j->edited) {
+		char *sha = hex(j->mesh->sha256, 32);
+		st = umb_table_set_prov(t, "mesh.sha256", sha, err);
+		g_free(sha);
+	}
+	if (!st && j->materials_path && j->mats_text) {
+		uint8_t dig[32];
+		char hx[65];
+		base = g_path_get_basename(j->materials_path);
+		umb_sha256(j->mats_text, j->mats_len, dig);
+		umb_sha256_hex(dig, hx);
+		st = umb_table_set_prov(t, "materials.file", base, err);
+		if (!st)
+			st = umb_table_set_prov(t, "materials.sha256", hx, err);
+		if (!st)
+			st = umb_table_set_prov(t, "materials.text", j->mats_text, err);
+		g_free(base);
+	} else if (!st) {
+		st = umb_table_set_prov(t, "materials.file", "(none: built-in default surface)", err);
+	}
+	if (!st && j->mesh_factor != 1.0) {
+		char g[UMB_FMT_G17_LEN];
+		st = umb_table_set_prov(t, "mesh.factor", umb_fmt_g17(g, j->mesh_factor), err);
+	}
+	if (!st)
+		st = umb_table_set_prov(t, "umbra.version", UMBRA_VERSION, err);
+	if (!st)
+		st = umb_table_set_prov(t, "generator", "umbra-studio", err);
+	return st;
+}
+
 static void worker(GTask *task, gpointer source, gpointer data, GCancellable *cancel)
 {
 	struct job_data *j = data;
@@ -313,20 +361,10 @@ static void worker(GTask *task, gpointer source, gpointer data, GCancellable *ca
 	    /* the key umbra sim checks for an infrared table (src/tables_tool.h TABLES_PROV_BAND) */
 	    (j->req.band_ir && (j->st = umb_table_set_prov(t, "tables.band", "ir", &j->err))))
 		goto out;
-	char *sha = hex(j->mesh->sha256, 32);
-	char *base = g_path_get_basename(j->mesh_path);
-	if ((j->st = umb_table_set_prov(t, "mesh.file", base, &j->err)) ||
-	    (j->st = umb_table_set_prov(t, "mesh.sha256", sha, &j->err)) ||
-	    (j->st = umb_table_set_prov(t, "materials.file", j->materials_path ? j->materials_path
-								   : "(none: built-in default surface)", &j->err)) ||
-	    (j->st = umb_table_set_prov(t, "umbra.version", UMBRA_VERSION, &j->err)) ||
-	    (j->st = umb_table_set_prov(t, "generator", "umbra-studio", &j->err))) {
-		g_free(sha);
-		g_free(base);
+	/* the inputs, under the keys umbra tables writes (src/tables_tool.h),
+	 * so that umbra table check finds the mesh, materials and unit */
+	if ((j->st = set_input_prov(j, t)))
 		goto out;
-	}
-	g_free(sha);
-	g_free(base);
 	g_atomic_int_set(&j->w->job.total, (gint)umb_table_n_dirs(t));
 	if ((j->st = umb_tablegen_fill(scene, j->surf, &o, t, &j->stats, &j->err)))
 		goto out;
@@ -454,6 +492,10 @@ void studio_jobs_start(StudioWindow *w, const struct studio_tablegen_request *re
 	j->req.speed_spec = g_strdup(req->speed_spec);
 	j->mesh_path = g_strdup(w->doc->path);
 	j->materials_path = g_strdup(w->doc->materials_path);
+	j->mats_text = w->doc->mats_text ? g_strndup(w->doc->mats_text, w->doc->mats_len) : NULL;
+	j->mats_len = w->doc->mats_len;
+	j->mesh_factor = w->doc->mesh_factor;
+	j->edited = w->doc->dirty;
 	j->w = w;
 	j->cancel = g_cancellable_new();
 	w->job.cancel = g_object_ref(j->cancel);

@@ -25,8 +25,10 @@
 #include "studio-harness.h"
 #include "testutil.h"
 #include "umbra/illum.h"
+#include "umbra/material.h"
 #include "umbra/mesh.h"
 #include "umbra/scene.h"
+#include "umbra/sha256.h"
 #include "umbra/table.h"
 
 static const uint8_t rgb_lit[3] = { 255, 212, 0 }, rgb_back[3] = { 31, 94, 196 };
@@ -462,6 +464,91 @@ static void test_table_options(gconstpointer data)
 		g_free(*p);
 }
 
+static char *file_sha_hex(const char *path)
+{
+	uint8_t d[32];
+	struct umb_err err = { 0 };
+	char *hx = g_malloc(65);
+	if (umb_sha256_file(path, d, &err))
+		g_error("%s", err.msg);
+	umb_sha256_hex(d, hx);
+	return hx;
+}
+
+/* A table the Studio makes records the files it can be checked against, as
+ * umbra tables does: after a save the saved mesh's and materials file's
+ * names, SHA-256 and text (before, it kept the opened file's hash, so
+ * umbra table check refused the saved mesh it was made from, and it left
+ * out the materials hash: the check refused the materials file); an
+ * edited, unsaved mesh is named as such and has no hash; a mesh opened in
+ * mm records mesh.factor.  The saved materials file keeps every key
+ * (drag_specular and drag_diffuse of the HPS drag form were dropped). */
+static void test_table_provenance(gconstpointer data)
+{
+	const struct studio_ctx *c = data;
+	SKIP_IF_NEEDED(c);
+	char *mi = studio_tmp_path(c, "pv-in.materials.ini"), *out = studio_tmp_path(c, "pv-out.obj"),
+	     *mo = studio_tmp_path(c, "pv-out.materials.ini"), *t1 = studio_tmp_path(c, "pv-1.utab"),
+	     *t2 = studio_tmp_path(c, "pv-2.utab"), *t3 = studio_tmp_path(c, "pv-3.utab");
+	const char *ini = "[default]\naccommodation = 0.9\n\n[bus_mli]\nspecular = 0.2\ndiffuse = 0.3\n"
+			  "drag_model = hps\ndrag_specular = 0.3\ndrag_diffuse = 0.5\n";
+	g_assert_true(g_file_set_contents(mi, ini, -1, NULL));
+	char *sv = g_strconcat("save-to=", out, NULL);
+	char *g1 = g_strdup_printf("generate-table-to=kind=drag,step=30,out=%s", t1);
+	char *g2 = g_strdup_printf("generate-table-to=kind=drag,step=30,out=%s", t2);
+	char *ou = g_strdup_printf("open-with-units=%s|mm|2", out);
+	char *g3 = g_strdup_printf("generate-table-to=kind=area,step=30,out=%s", t3);
+	const char *args[] = { "--open", "meshes/generated/sat.obj", "--materials", mi, "--action", "flip=0,1",
+			       "--action", sv, "--action", g1, "--action", "wait-table", "--action", "flip=2",
+			       "--action", g2, "--action", "wait-table", "--action", ou, "--action", g3,
+			       "--action", "wait-table", NULL };
+	g_assert_cmpint(studio_run(c, args, NULL, NULL), ==, 0);
+	struct umb_table *a = NULL;
+	struct umb_err err = { 0 };
+	char *sha_mesh = file_sha_hex(out), *sha_mats = file_sha_hex(mo), *text = studio_read_text(mo);
+	if (umb_table_open(t1, 0, &a, &err))
+		g_error("%s", err.msg);
+	g_assert_cmpstr(umb_table_get_prov(a, "mesh.file"), ==, "pv-out.obj");
+	g_assert_cmpstr(umb_table_get_prov(a, "mesh.sha256"), ==, sha_mesh);
+	g_assert_cmpstr(umb_table_get_prov(a, "materials.file"), ==, "pv-out.materials.ini");
+	g_assert_cmpstr(umb_table_get_prov(a, "materials.sha256"), ==, sha_mats);
+	g_assert_cmpstr(umb_table_get_prov(a, "materials.text"), ==, text);
+	g_assert_null(umb_table_get_prov(a, "mesh.factor"));
+	umb_table_free(a);
+	a = NULL;
+	if (umb_table_open(t2, 0, &a, &err))
+		g_error("%s", err.msg);
+	g_assert_nonnull(strstr(umb_table_get_prov(a, "mesh.file"), "not saved"));
+	g_assert_null(umb_table_get_prov(a, "mesh.sha256"));
+	umb_table_free(a);
+	a = NULL;
+	if (umb_table_open(t3, 0, &a, &err))
+		g_error("%s", err.msg);
+	double f = 0;
+	g_assert_cmpint(umb_test_sscanf_c(umb_table_get_prov(a, "mesh.factor"), "%lf", &f), ==, 1);
+	g_assert_cmpfloat(f, ==, 0.002); /* 1 mm x 2 */
+	g_assert_cmpstr(umb_table_get_prov(a, "mesh.sha256"), ==, sha_mesh);
+	umb_table_free(a);
+	/* the saved materials file resolves bus_mli to what the input did */
+	struct umb_materials *m0 = NULL, *m1 = NULL;
+	if (umb_materials_load(mi, &m0, &err) || umb_materials_load(mo, &m1, &err))
+		g_error("%s", err.msg);
+	long i0 = umb_materials_find(m0, "bus_mli"), i1 = umb_materials_find(m1, "bus_mli");
+	g_assert_cmpint(i0, >=, 0);
+	g_assert_cmpint(i1, >=, 0);
+	const struct umb_surface *p0 = &m0->props[i0], *p1 = &m1->props[i1];
+	g_assert_cmpint(p1->drag_model, ==, UMB_DRAG_HPS);
+	g_assert_cmpfloat(p1->drag_specular, ==, p0->drag_specular);
+	g_assert_cmpfloat(p1->drag_diffuse, ==, p0->drag_diffuse);
+	g_assert_cmpfloat(p1->drag_diffuse, ==, 0.5);
+	g_assert_cmpfloat(p1->accommodation, ==, p0->accommodation);
+	g_assert_cmpfloat(p1->specular, ==, p0->specular);
+	umb_materials_free(m0);
+	umb_materials_free(m1);
+	for (char **p = (char *[]){ mi, out, mo, t1, t2, t3, sv, g1, g2, ou, g3, sha_mesh, sha_mats, text, NULL }; *p; p++)
+		g_free(*p);
+}
+
 /* Assign a new material to two facets, save mesh + materials, reload the
  * saved mesh: the facets carry it, the materials file has its group; undo
  * restores the old material. */
@@ -826,6 +913,7 @@ int main(int argc, char **argv)
 	g_test_add_data_func("/studio/table-az-el-ranges", &c, test_table_ranges);
 	g_test_add_data_func("/studio/table-band-speed-ratio-adaptive", &c, test_table_options);
 	g_test_add_data_func("/studio/material-assign-save", &c, test_material_save);
+	g_test_add_data_func("/studio/table-provenance", &c, test_table_provenance);
 	g_test_add_data_func("/studio/gl-error-in-viewport", &c, test_gl_error);
 	g_test_add_data_func("/studio/box-select", &c, test_box_select);
 	g_test_add_data_func("/studio/albedo-view", &c, test_albedo);
