@@ -1,5 +1,6 @@
 /* Umbra Studio: the document (model state), see studio-doc.h. */
 #include "studio-doc.h"
+#include "studio-num.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -398,16 +399,16 @@ static enum umb_status save_materials(const struct studio_doc *d, const char *pa
 				       "drag_specular = %s\ndrag_diffuse = %s\n"
 				       "wall_temperature_K = %s\ndrag_model = %s\nemissivity = %s\n",
 				       d->mesh->material_names[i],
-				       g_ascii_dtostr(buf[0], sizeof buf[0], p.specular),
-				       g_ascii_dtostr(buf[1], sizeof buf[1], p.diffuse),
-				       g_ascii_dtostr(buf[2], sizeof buf[2], p.accommodation),
-				       g_ascii_dtostr(buf[3], sizeof buf[3], p.normal_accommodation),
-				       g_ascii_dtostr(buf[4], sizeof buf[4], p.tangential_accommodation),
-				       g_ascii_dtostr(buf[7], sizeof buf[7], p.drag_specular),
-				       g_ascii_dtostr(buf[8], sizeof buf[8], p.drag_diffuse),
-				       g_ascii_dtostr(buf[5], sizeof buf[5], p.wall_temperature_K),
+				       studio_dtostr_short(buf[0], p.specular),
+				       studio_dtostr_short(buf[1], p.diffuse),
+				       studio_dtostr_short(buf[2], p.accommodation),
+				       studio_dtostr_short(buf[3], p.normal_accommodation),
+				       studio_dtostr_short(buf[4], p.tangential_accommodation),
+				       studio_dtostr_short(buf[7], p.drag_specular),
+				       studio_dtostr_short(buf[8], p.drag_diffuse),
+				       studio_dtostr_short(buf[5], p.wall_temperature_K),
 				       drag_model_str(p.drag_model),
-				       g_ascii_dtostr(buf[6], sizeof buf[6], p.emissivity));
+				       studio_dtostr_short(buf[6], p.emissivity));
 	}
 	/* written whole or not at all (umb_atomic_write: temporary file, fsync, rename) */
 	enum umb_status st = umb_atomic_write(path, s->str, s->len, err);

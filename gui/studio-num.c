@@ -2,7 +2,9 @@
 #include "studio-num.h"
 
 #include <locale.h>
+#include <math.h>
 #include <stdio.h>
+#include <string.h>
 
 gboolean studio_parse_numbers(const char *s, char sep, double *out, int n)
 {
@@ -84,4 +86,20 @@ int studio_snprintf(char *buf, size_t n, const char *fmt, ...)
 	c_locale_leave(old);
 	va_end(ap);
 	return r;
+}
+
+char *studio_dtostr_short(char *buf, double v)
+{
+	for (int prec = 1; prec <= 17; prec++) {
+		char fmt[8];
+		g_snprintf(fmt, sizeof fmt, "%%.%dg", prec);
+		g_ascii_formatd(buf, G_ASCII_DTOSTR_BUF_SIZE, fmt, v);
+		/* plain digits where %g would use them at full precision (300, not 3e+02) */
+		double a = fabs(v);
+		if (strchr(buf, 'e') && a >= 1e-4 && a < 1e15)
+			continue;
+		if (g_ascii_strtod(buf, NULL) == v)
+			return buf;
+	}
+	return g_ascii_dtostr(buf, G_ASCII_DTOSTR_BUF_SIZE, v);
 }

@@ -22,4 +22,9 @@ char *studio_strdup_vprintf(const char *fmt, va_list ap) G_GNUC_PRINTF(1, 0);
 void studio_string_append_printf(GString *s, const char *fmt, ...) G_GNUC_PRINTF(2, 3);
 int studio_snprintf(char *buf, size_t n, const char *fmt, ...) G_GNUC_PRINTF(3, 4);
 
+/* The shortest "%.Ng" (N = 1..17, C locale, no exponent for 1e-4 <= |v| < 1e15) that reads back as v exactly
+ * through g_ascii_strtod: 0.2, not 0.20000000000000001, in files a person
+ * edits.  buf of G_ASCII_DTOSTR_BUF_SIZE; returns buf. */
+char *studio_dtostr_short(char *buf, double v);
+
 #endif

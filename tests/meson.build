@@ -196,7 +196,7 @@ if mpi_dep.found()
 endif
 
 # Umbra Studio's document model (gui/studio-doc.c, no GTK): every configuration
-exe = executable('test-studio-doc', 'test-studio-doc.c', '../gui/studio-doc.c',
+exe = executable('test-studio-doc', 'test-studio-doc.c', '../gui/studio-doc.c', '../gui/studio-num.c',
   dependencies: [umbra_prep_dep, glib_dep])
 test('studio-doc', exe, protocol: 'tap', args: ['--tap'], env: test_env, suite: 'prep', timeout: 300)
 # Umbra Studio under its own Xvfb (suite 'gui'): only with the gui feature

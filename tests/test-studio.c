@@ -543,6 +543,10 @@ static void test_table_provenance(gconstpointer data)
 	g_assert_cmpfloat(p1->drag_diffuse, ==, 0.5);
 	g_assert_cmpfloat(p1->accommodation, ==, p0->accommodation);
 	g_assert_cmpfloat(p1->specular, ==, p0->specular);
+	g_assert_cmpfloat(p1->wall_temperature_K, ==, p0->wall_temperature_K);
+	/* written as a person would (0.2, 300), not 0.20000000000000001, 3e+02 */
+	g_assert_nonnull(strstr(text, "\nspecular = 0.2\n"));
+	g_assert_nonnull(strstr(text, "\nwall_temperature_K = 300\n"));
 	umb_materials_free(m0);
 	umb_materials_free(m1);
 	for (char **p = (char *[]){ mi, out, mo, t1, t2, t3, sv, g1, g2, ou, g3, sha_mesh, sha_mats, text, NULL }; *p; p++)
