@@ -32,9 +32,10 @@ struct run {
 };
 
 /* One spacecraft (mass m, principal inertia I, rate w0, identity attitude)
- * on a circular orbit, no disturbance, RK4 with internal step h. */
-static void run_start(struct run *r, double m, const double I[3], const double w0[3], double dt, double h,
-		      umb_ctrl_step_fn ctrl, void *ctrl_state)
+ * on a circular orbit, no disturbance, integrator method with (initial)
+ * internal step h, DOPRI54 tolerances rtol 1e-10, atol 1e-9. */
+static void run_start_method(struct run *r, double m, const double I[3], const double w0[3], double dt,
+			     enum umb_ode_method method, double h, umb_ctrl_step_fn ctrl, void *ctrl_state)
 {
 	struct umb_sim_sc sc;
 	struct umb_time ep;
@@ -48,8 +49,15 @@ static void run_start(struct run *r, double m, const double I[3], const double w
 	sc.ctrl_state = ctrl_state;
 	sc.seed = 5;
 	r->env.gm_m3_s2 = UMB_GM_EARTH;
-	g_assert_cmpint(umb_sim_init(&r->sim, &r->env, &ep, dt, UMB_ODE_RK4, h, 1e-10, 1e-9, 1, NULL), ==, UMB_OK);
+	g_assert_cmpint(umb_sim_init(&r->sim, &r->env, &ep, dt, method, h, 1e-10, 1e-9, 1, NULL), ==, UMB_OK);
 	g_assert_cmpint(umb_sim_add_spacecraft(&r->sim, &sc, r0, v0, q0, w0, NULL, NULL, NULL), ==, UMB_OK);
+}
+
+/* The same with RK4. */
+static void run_start(struct run *r, double m, const double I[3], const double w0[3], double dt, double h,
+		      umb_ctrl_step_fn ctrl, void *ctrl_state)
+{
+	run_start_method(r, m, I, w0, dt, UMB_ODE_RK4, h, ctrl, ctrl_state);
 }
 
 static void imu_config(struct umb_imu_config *c, int comp, double sample_s)
@@ -469,6 +477,121 @@ static void test_ekf_step_mean(void)
 	umb_sim_finish(&r.sim);
 }
 
+/* ---- DOPRI54: the increments are outputs, not dynamics ----------------- */
+
+/* The coning body of above with a force of 2 N along body x at every step
+ * start (held in GCRF over the step) under DOPRI54, with or without an
+ * ideal IMU: the truth (the n_dyn dynamics states) after every step into
+ * truth[k], the IMU's angle and velocity increments into inc[k] (with),
+ * the integrator's accepted and rejected steps into steps[2]. */
+#define DP_STEPS 100
+#define DP_DT 1.0 /* s: several adaptive steps per external step */
+static void dopri_run(int with_imu, double truth[][13], double inc[][6], size_t steps[2])
+{
+	struct run r;
+	struct umb_imu *imu = NULL;
+	const double dt = DP_DT, F = 2;
+	run_start_method(&r, 100, CONE_I, CONE_W0, dt, UMB_ODE_DOPRI54, dt, NULL, NULL);
+	if (with_imu)
+		imu = add_imu(&r, UMB_IMU_COMP_NONE, 0);
+	g_assert_cmpint(r.sim.sc[0].n_dyn, ==, 13);
+	for (int k = 0; k <= DP_STEPS; k++) {
+		double dcm_bi[3][3], fb[3] = { F, 0, 0 };
+		evaluate(&r);
+		if (imu) {
+			memcpy(inc[k], imu->dtheta, 3 * sizeof(double));
+			memcpy(inc[k] + 3, imu->dv, 3 * sizeof(double));
+		}
+		memcpy(truth[k], r.sim.sc[0].y, 13 * sizeof(double));
+		umb_q_to_dcm(dcm_bi, r.sim.sc[0].y + UMB_RB_Q);
+		umb_m3t_mul_v3(r.sim.sc[0].loads.force_i, dcm_bi, fb);
+		if (k < DP_STEPS)
+			integrate(&r);
+	}
+	steps[0] = r.sim.sc[0].ode.steps;
+	steps[1] = r.sim.sc[0].ode.rejected;
+	umb_sim_finish(&r.sim);
+}
+
+/* The increments of a step of DP_DT from the state y0 with the force held
+ * in GCRF (int w_b and int_0^dt C_bi(t0 + s) C_bi(t0)^T f_b ds), by RK4 at
+ * DP_DT / 1000 on the same body: a reference integration from the same
+ * start (its error, ~1e-16, is far below the tolerances). */
+static void dopri_reference(const double *y0, double inc[6])
+{
+	struct run r;
+	struct umb_imu *imu;
+	const double dt = DP_DT, F = 2;
+	double dcm_bi[3][3], fb[3] = { F, 0, 0 };
+	run_start(&r, 100, CONE_I, y0 + UMB_RB_W, dt, dt / 1000, NULL, NULL);
+	imu = add_imu(&r, UMB_IMU_COMP_NONE, 0);
+	memcpy(r.sim.sc[0].y, y0, 13 * sizeof(double));
+	evaluate(&r);
+	umb_q_to_dcm(dcm_bi, r.sim.sc[0].y + UMB_RB_Q);
+	umb_m3t_mul_v3(r.sim.sc[0].loads.force_i, dcm_bi, fb);
+	integrate(&r);
+	evaluate(&r);
+	umb_v3_copy(inc, imu->dtheta);
+	umb_v3_copy(inc + 3, imu->dv);
+	umb_sim_finish(&r.sim);
+}
+
+/* With DOPRI54 a spacecraft with an [imu] takes the same steps, so it
+ * flies the same truth to the bit, as one without: the increments do not
+ * enter the error norm (they did before: the truth was apart by 2.0e-8
+ * here, measured); the increments stay right. */
+static void test_dopri_truth(void)
+{
+	static double t0[DP_STEPS + 1][13], t1[DP_STEPS + 1][13], inc[DP_STEPS + 1][6], dummy[DP_STEPS + 1][6];
+	size_t s0[2], s1[2];
+	double worst_cf = 0, worst_th = 0, worst_dv = 0, diff = 0, werr;
+	dopri_run(0, t0, dummy, s0);
+	dopri_run(1, t1, inc, s1);
+	for (int k = 0; k <= DP_STEPS; k++)
+		for (int i = 0; i < 13; i++)
+			diff = fmax(diff, fabs(t1[k][i] - t0[k][i]));
+	g_test_message("DOPRI54 with / without an IMU: %zu / %zu accepted steps, %zu / %zu rejected; truth apart "
+		       "by %.3e at most", s1[0], s0[0], s1[1], s0[1], diff);
+	g_assert_cmpuint(s1[0], ==, s0[0]);
+	g_assert_cmpuint(s1[1], ==, s0[1]);
+	g_assert_true(memcmp(t0, t1, sizeof t0) == 0);
+	for (int k = 1; k <= DP_STEPS; k++) {
+		double ex[3], ref[6];
+		cone_dtheta((k - 1) * DP_DT, k * DP_DT, ex); /* torque-free: the force is through the CoM */
+		for (int i = 0; i < 3; i++)
+			worst_cf = fmax(worst_cf, fabs(inc[k][i] - ex[i]));
+		if (k % 10 == 1) {
+			dopri_reference(t1[k - 1], ref);
+			for (int i = 0; i < 3; i++) {
+				worst_th = fmax(worst_th, fabs(inc[k][i] - ref[i]));
+				worst_dv = fmax(worst_dv, fabs(inc[k][3 + i] - ref[3 + i]));
+			}
+		}
+	}
+	{
+		/* the truth's own error: its rate against the closed form at the end */
+		const double t = DP_STEPS * DP_DT, k = CONE_K;
+		const double w_ex[3] = { CONE_W0[0] * cos(k * t), CONE_W0[0] * sin(k * t), CONE_W0[2] };
+		double d[3];
+		umb_v3_sub(d, t1[DP_STEPS] + UMB_RB_W, w_ex);
+		werr = umb_v3_norm(d);
+	}
+	g_test_message("DOPRI54 increments: against the reference from the same state: angle %.3e rad, velocity "
+		       "%.3e m/s; angle against the closed form %.3e rad (the truth's rate is off it by %.3e rad/s "
+		       "at %g s)", worst_th, worst_dv, worst_cf, werr, DP_STEPS * DP_DT);
+	/* the steps are the dynamics' (rtol 1e-10, atol 1e-9): the increments
+	 * ride on them with the dynamics' local error (the truth's rate drifts
+	 * by ~7e-10 rad/s per step; measured 6.7e-10 rad of 1 rad, 1.3e-11 m/s
+	 * of F/m dt = 2e-2 m/s), tolerances 3x that */
+	g_assert_cmpfloat(worst_th, <, 2e-9);
+	g_assert_cmpfloat(worst_dv, <, 4e-11);
+	/* against the closed form: the truth's own drift (werr) dominates */
+	g_assert_cmpfloat(worst_cf, <, 2 * werr + 1e-9);
+	g_test_message("VALIDATION|IMU in the simulator, DOPRI54 truth independent of the IMU|same steps and "
+		       "bytes with and without [imu]; increments vs RK4 reference from the same state|%d|%.2e|"
+		       "2e-9|rad", DP_STEPS, worst_th);
+}
+
 /* A spacecraft without an IMU integrates no extra state. */
 static void test_no_imu_no_state(void)
 {
@@ -492,5 +615,6 @@ int main(int argc, char **argv)
 	g_test_add_func("/imu-sim/spin-force", test_spin_force);
 	g_test_add_func("/imu-sim/ekf-step-mean", test_ekf_step_mean);
 	g_test_add_func("/imu-sim/no-imu-no-state", test_no_imu_no_state);
+	g_test_add_func("/imu-sim/dopri-truth", test_dopri_truth);
 	return g_test_run();
 }

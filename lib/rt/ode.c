@@ -91,7 +91,7 @@ static const double e1 = 71.0 / 57600, e3 = -71.0 / 16695, e4 = 71.0 / 1920, e5 
 static enum umb_status dopri(struct umb_ode *o, umb_ode_rhs f, void *ctx, double t0, double t1,
 			     double *y, struct umb_err *err)
 {
-	size_t n = o->n;
+	size_t n = o->n, n_err = o->n_err > 0 && o->n_err < n ? o->n_err : n;
 	double *k1 = o->work, *k2 = k1 + n, *k3 = k2 + n, *k4 = k3 + n, *k5 = k4 + n, *k6 = k5 + n,
 	       *k7 = k6 + n, *yt = k7 + n, *ys = yt + n;
 	double t = t0, h = o->h_s;
@@ -127,12 +127,12 @@ static enum umb_status dopri(struct umb_ode *o, umb_ode_rhs f, void *ctx, double
 			yt[i] = ys[i] + h * (b1 * k1[i] + b3 * k3[i] + b4 * k4[i] + b5 * k5[i] + b6 * k6[i]);
 		if (f(t + h, yt, k7, ctx)) goto abort;
 		o->rhs_calls += 6;
-		for (size_t i = 0; i < n; i++) {
+		for (size_t i = 0; i < n_err; i++) {
 			double e = h * (e1 * k1[i] + e3 * k3[i] + e4 * k4[i] + e5 * k5[i] + e6 * k6[i] + e7 * k7[i]);
 			double sc = o->atol + o->rtol * fmax(fabs(ys[i]), fabs(yt[i]));
 			errn += (e / sc) * (e / sc);
 		}
-		errn = sqrt(errn / (double)n);
+		errn = sqrt(errn / (double)n_err);
 		if (!isfinite(errn))
 			errn = 1e10;
 		/* new step: safety 0.9, growth limited to [0.2, 5] */

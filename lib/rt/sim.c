@@ -300,6 +300,9 @@ static enum umb_status add_increments(struct umb_sim *sim, struct umb_sim_sc *sc
 	st = umb_ode_init(&ode, sim->method, sc->n_dyn + 6, sim->h_s, sim->rtol, sim->atol, err);
 	if (st)
 		return st;
+	/* the increments are outputs: DOPRI54 controls the dynamics' error
+	 * only, so fitting an IMU does not change the steps (the truth) */
+	ode.n_err = sc->n_dyn;
 	umb_ode_finish(&sc->ode);
 	sc->ode = ode;
 	memset(y + sc->n_dyn, 0, 6 * sizeof *y);

@@ -23,6 +23,10 @@ enum umb_ode_method {
 struct umb_ode {
 	enum umb_ode_method method;
 	size_t n;           /* state dimension */
+	size_t n_err;       /* DOPRI54: only the first n_err states enter the error norm
+			     * (0, as umb_ode_init sets it: all n); the others are
+			     * outputs integrated along (they follow the steps the
+			     * first n_err choose and never change them) */
 	double rtol, atol;  /* DOPRI54 tolerances (per component: atol + rtol |y|) */
 	double h_s;         /* RK4: internal step; DOPRI54: step size carried between calls */
 	double h_min_s;     /* DOPRI54: smallest step before giving up */
