@@ -440,6 +440,12 @@ static void on_done(GObject *src, GAsyncResult *res, gpointer user)
 		else
 			w->job_message = studio_strdup_printf("%s: %zu directions, %zu rays in %.1f s", j->req.out_path,
 							 j->stats.directions, j->stats.rays, j->secs);
+		if (j->edited) { /* set_input_prov recorded no mesh hash */
+			char *m = w->job_message;
+			w->job_message = g_strconcat(m, "; made from edits not saved: the table records no mesh "
+						     "hash (save, then generate, to check it with umbra table check)", NULL);
+			g_free(m);
+		}
 		umb_table_free(w->table);
 		w->table = j->table;
 		j->table = NULL;

@@ -498,11 +498,15 @@ static void test_table_provenance(gconstpointer data)
 	char *g2 = g_strdup_printf("generate-table-to=kind=drag,step=30,out=%s", t2);
 	char *ou = g_strdup_printf("open-with-units=%s|mm|2", out);
 	char *g3 = g_strdup_printf("generate-table-to=kind=area,step=30,out=%s", t3);
+	char *j2 = studio_tmp_path(c, "pv-2.json"), *b2 = g_strconcat("state=", j2, NULL);
 	const char *args[] = { "--open", "meshes/generated/sat.obj", "--materials", mi, "--action", "flip=0,1",
 			       "--action", sv, "--action", g1, "--action", "wait-table", "--action", "flip=2",
-			       "--action", g2, "--action", "wait-table", "--action", ou, "--action", g3,
-			       "--action", "wait-table", NULL };
+			       "--action", g2, "--action", "wait-table", "--action", b2, "--action", ou,
+			       "--action", g3, "--action", "wait-table", NULL };
 	g_assert_cmpint(studio_run(c, args, NULL, NULL), ==, 0);
+	JsonNode *st = studio_state_load(j2);
+	assert_str_has(st, "$.table.message", "edits not saved");
+	json_node_unref(st);
 	struct umb_table *a = NULL;
 	struct umb_err err = { 0 };
 	char *sha_mesh = file_sha_hex(out), *sha_mats = file_sha_hex(mo), *text = studio_read_text(mo);
@@ -549,7 +553,7 @@ static void test_table_provenance(gconstpointer data)
 	g_assert_nonnull(strstr(text, "\nwall_temperature_K = 300\n"));
 	umb_materials_free(m0);
 	umb_materials_free(m1);
-	for (char **p = (char *[]){ mi, out, mo, t1, t2, t3, sv, g1, g2, ou, g3, sha_mesh, sha_mats, text, NULL }; *p; p++)
+	for (char **p = (char *[]){ mi, out, mo, t1, t2, t3, sv, g1, g2, ou, g3, j2, b2, sha_mesh, sha_mats, text, NULL }; *p; p++)
 		g_free(*p);
 }
 
