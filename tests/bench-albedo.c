@@ -1,13 +1,14 @@
 /* Benchmark: the albedo force on the 1 x 1.25 degree grid (180 x 288
  * cells, a smooth synthetic reflectivity field 0.05..0.75) through the HST
  * SRP table (tables/hst-srp-10deg.utab), over one 700 km orbit (96 points,
- * Sun 30 deg off the orbit plane, body turning with the orbit): the full
- * cell sum (one source per map cell, one table lookup each) against the
- * clustered scheme (quadtree blocks, sources in direction clusters, error
- * bound 1e-3 of the mean |F|, the cells the horizon or the terminator
- * crosses single sources, the bound at the table's local curvature).
- * Issue 12's targets: clustered under 20 us per evaluation and at least 10x faster than the full sum.  Times are
- * thread CPU time, best of 5 passes over the orbit. */
+ * Sun 30 deg off the orbit plane, body turning with the orbit), tolerance
+ * 1e-3 of the mean |F|: bilinear lookups, the full cell sum (one source per
+ * map cell, one table lookup each) against the exact bins (the same
+ * sources by the flat pass, summed per table cell, lib/rt/albedo_bins.c);
+ * bicubic, the full sum against the direction clusters; the irradiance
+ * alone.  Issue 12's targets: under 20 us per evaluation and at least 10x
+ * faster than the full sum.  Times are thread CPU time, best of 5 passes
+ * over the orbit (instruction counts: valgrind --tool=callgrind). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -65,68 +66,80 @@ int main(void)
 			dcm[k][2][q] = z[q];
 		}
 	}
-	/* the full sums first: they set the tolerance (1e-3 of the mean |F|) */
-	struct umb_albedo_force *full = NULL, *cl = NULL;
-	umb_albedo_force_new(t, 0.0, &full, &err);
+		/* the full sums first: they set the tolerance (1e-3 of the mean |F|) */
 	struct umb_albedo_opts per_cell = { .per_cell = 1 };
-	double F[NPT][3], fmean = 0.0, best_full = 1e30, best_cl = 1e30, worst = 0.0, worst_b = 0.0;
-	size_t lk_full = 0, lk_cl = 0;
-	for (int pass = 0; pass < 5; pass++) {
-		double t0 = now_s();
-		for (int k = 0; k < NPT; k++) {
-			struct umb_albedo_force_report rep;
-			umb_albedo_force_eval(full, m, r_e[k], sun, 1361.0, dcm[k], &per_cell,
-					      UMB_INTERP_BILINEAR, F[k], NULL, &rep);
-			lk_full += rep.n_lookups;
+	static const enum umb_interp how[2] = { UMB_INTERP_BILINEAR, UMB_INTERP_BICUBIC };
+	static const char *const how_name[2] = { "bilinear", "bicubic" };
+	double best_full[2] = { 1e30, 1e30 }, best_fast[2] = { 1e30, 1e30 }, fmean = 0.0;
+	for (int h = 0; h < 2; h++) {
+		struct umb_albedo_force *full = NULL, *fast = NULL;
+		double F[NPT][3], worst = 0.0, worst_b = 0.0, fm = 0.0;
+		size_t lk_full = 0, lk_fast = 0;
+		umb_albedo_force_new(t, 0.0, &full, &err);
+		for (int pass = 0; pass < 5; pass++) {
+			double t0 = now_s();
+			for (int k = 0; k < NPT; k++) {
+				struct umb_albedo_force_report rep;
+				umb_albedo_force_eval(full, m, r_e[k], sun, 1361.0, dcm[k], &per_cell, how[h],
+						      F[k], NULL, &rep);
+				lk_full += rep.n_lookups;
+			}
+			best_full[h] = fmin(best_full[h], (now_s() - t0) / NPT);
 		}
-		best_full = fmin(best_full, (now_s() - t0) / NPT);
-	}
-	for (int k = 0; k < NPT; k++)
-		fmean += umb_v3_norm(F[k]) / NPT;
-	umb_albedo_force_new(t, 1e-3 * fmean, &cl, &err);
-	for (int pass = 0; pass < 5; pass++) {
-		double t0 = now_s();
-		for (int k = 0; k < NPT; k++) {
-			double f[3], d[3];
-			struct umb_albedo_force_report rep;
-			umb_albedo_force_eval(cl, m, r_e[k], sun, 1361.0, dcm[k], NULL, UMB_INTERP_BILINEAR,
-					      f, NULL, &rep);
-			lk_cl += rep.n_lookups;
-			umb_v3_sub(d, f, F[k]);
-			worst = fmax(worst, umb_v3_norm(d));
-			worst_b = fmax(worst_b, rep.bound_N);
+		for (int k = 0; k < NPT; k++)
+			fm += umb_v3_norm(F[k]) / NPT;
+		if (h == 0)
+			fmean = fm;
+		umb_albedo_force_new(t, 1e-3 * fmean, &fast, &err);
+		for (int pass = 0; pass < 5; pass++) {
+			double t0 = now_s();
+			for (int k = 0; k < NPT; k++) {
+				double f[3], d[3];
+				struct umb_albedo_force_report rep;
+				umb_albedo_force_eval(fast, m, r_e[k], sun, 1361.0, dcm[k], NULL, how[h], f, NULL,
+						      &rep);
+				lk_fast += rep.n_lookups;
+				umb_v3_sub(d, f, F[k]);
+				worst = fmax(worst, umb_v3_norm(d));
+				worst_b = fmax(worst_b, rep.bound_N);
+			}
+			best_fast[h] = fmin(best_fast[h], (now_s() - t0) / NPT);
 		}
-		best_cl = fmin(best_cl, (now_s() - t0) / NPT);
+		printf("albedo force, 1 x 1.25 deg grid, HST SRP table, %s, 700 km orbit (%d points):\n",
+		       how_name[h], NPT);
+		printf("  full cell sum: %.1f us per evaluation, %.0f table lookups\n", best_full[h] * 1e6,
+		       (double)lk_full / (5 * NPT));
+		printf("  %s %.1f us per evaluation, %.0f %s (%.1fx faster)\n",
+		       h ? "clusters:     " : "exact bins:   ", best_fast[h] * 1e6,
+		       (double)lk_fast / (5 * NPT), h ? "table lookups" : "occupied table cells",
+		       best_full[h] / best_fast[h]);
+		printf("  mean |F| %.4g N; worst |F - F_full| %.3g N (%.2g of mean |F|), worst bound %.3g N "
+		       "(tolerance %.3g N)\n", fm, worst, worst / fm, worst_b, 1e-3 * fmean);
+		umb_albedo_force_free(full);
+		umb_albedo_force_free(fast);
 	}
-	/* the irradiance walk alone */
-	double best_w[2] = { 1e30, 1e30 };
-	size_t nsrc[2] = { 0, 0 };
-	for (int mode = 0; mode < 2; mode++)
+	/* the irradiance alone: the per-cell walk, its flat pass, the blocks */
+	double best_w[3] = { 1e30, 1e30, 1e30 };
+	size_t nsrc[3] = { 0, 0, 0 };
+	for (int mode = 0; mode < 3; mode++)
 		for (int pass = 0; pass < 5; pass++) {
 			double t0 = now_s();
 			for (int k = 0; k < NPT; k++) {
 				struct umb_albedo_result res;
-				umb_albedo_irradiance(m, r_e[k], sun, 1361.0, mode ? NULL : &per_cell, NULL,
-						      NULL, &res);
+				if (mode == 1)
+					umb_albedo_irradiance_flat(m, r_e[k], sun, 1361.0, NULL, NULL, NULL, &res);
+				else
+					umb_albedo_irradiance(m, r_e[k], sun, 1361.0, mode ? NULL : &per_cell, NULL,
+							      NULL, &res);
 				nsrc[mode] += res.n_sources;
 			}
 			best_w[mode] = fmin(best_w[mode], (now_s() - t0) / NPT);
 		}
-	printf("irradiance walk alone: one source per cell %.1f us (%.0f sources), blocks %.1f us "
-	       "(%.0f sources)\n", best_w[0] * 1e6, nsrc[0] / (5.0 * NPT), best_w[1] * 1e6,
-	       nsrc[1] / (5.0 * NPT));
-	printf("albedo force, 1 x 1.25 deg grid, HST SRP table, 700 km orbit (%d points):\n", NPT);
-	printf("  full cell sum: %.1f us per evaluation, %.0f table lookups\n", best_full * 1e6,
-	       (double)lk_full / (5 * NPT));
-	printf("  clustered:     %.1f us per evaluation, %.0f table lookups (%.1fx faster)\n",
-	       best_cl * 1e6, (double)lk_cl / (5 * NPT), best_full / best_cl);
-	printf("  mean |F| %.4g N; worst |F_clustered - F_full| %.3g N (%.2g of mean |F|), "
-	       "worst cluster bound %.3g N (tolerance %.3g N)\n", fmean, worst, worst / fmean, worst_b,
-	       1e-3 * fmean);
-	printf("  issue 12 targets (clustered < 20 us, >= 10x the full sum): %s\n",
-	       best_cl < 20e-6 && best_full >= 10.0 * best_cl ? "met" : "not met");
-	umb_albedo_force_free(full);
-	umb_albedo_force_free(cl);
+	printf("irradiance alone: per-cell walk %.1f us (%.0f sources), its flat pass %.1f us, "
+	       "blocks %.1f us (%.0f sources)\n", best_w[0] * 1e6, nsrc[0] / (5.0 * NPT),
+	       best_w[1] * 1e6, best_w[2] * 1e6, nsrc[2] / (5.0 * NPT));
+	printf("issue 12 targets (bilinear, under 20 us and >= 10x the full sum): %s\n",
+	       best_fast[0] < 20e-6 && best_full[0] >= 10.0 * best_fast[0] ? "met" : "not met");
 	umb_albedo_free(m);
 	umb_table_free(t);
 	free(v);

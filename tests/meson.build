@@ -50,6 +50,7 @@ rt_tests = [
   'sha256',
   'srp',
   'albedo',
+  'albedo-flat',
   'drag',
   'time',
   'frames',

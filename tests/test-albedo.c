@@ -201,19 +201,24 @@ static void test_far_field(void)
 	umb_albedo_free(m);
 }
 
-/* The clustered albedo force over one 700 km orbit (51.6 deg, Sun 30 deg
- * off the orbit plane, body z to nadir and x along the track) of a real
+/* The albedo force with a tolerance over one 700 km orbit (51.6 deg, Sun
+ * 30 deg off the orbit plane, body z to nadir and x along the track, or
+ * tumbling: a new attitude at every point, so that the sources fall in
+ * every part of the table, its poles and the azimuth seam) of a real
  * mesh's shipped SRP table on the 1 x 1.25 degree grid (a smooth synthetic
  * field 0.05..0.75) against the full cell sum (one source per map cell,
- * one table lookup each): the reported bound (clusters and the directions
- * hidden in merged blocks, at the table's local curvature) holds at every
- * lit point, |F - F_full| <= bound_N; the night side gives nothing. */
+ * one table lookup each): bilinear lookups take the exact bins (the same
+ * sources by the flat pass, summed per table cell), bicubic the direction
+ * clusters; either way the reported bound holds at every lit point, |F -
+ * F_full| <= bound_N, and the torque follows the force; the night side
+ * gives nothing. */
 struct orbit_stats {
 	size_t n, n_cert, lk_full, lk_cl;
-	double fmax_n, worst, worst_b, worst_ratio;
+	double fmax_n, worst, worst_b, worst_ratio, worst_t;
 };
 
-static void clustered_orbit(const char *table, double tol, int npt, struct orbit_stats *o)
+static void force_orbit(const char *table, double tol, int npt, enum umb_interp interp, int tumble,
+			int emit, struct orbit_stats *o)
 {
 	struct umb_err err = { 0 };
 	struct umb_table *t = NULL;
@@ -229,7 +234,7 @@ static void clustered_orbit(const char *table, double tol, int npt, struct orbit
 	double sun[3] = { cos(0.5), sin(0.5) * 0.5, 0.8 };
 	umb_v3_normalize(sun, sun);
 	struct umb_albedo_force *full = NULL, *cl = NULL;
-	struct umb_albedo_opts per_cell = { .per_cell = 1 };
+	struct umb_albedo_opts per_cell = { .per_cell = 1, .emit = emit }, fast = { .emit = emit };
 	memset(o, 0, sizeof *o);
 	g_assert_cmpint(umb_albedo_force_new(t, 0.0, &full, &err), ==, UMB_OK);
 	g_assert_cmpint(umb_albedo_force_new(t, tol, &cl, &err), ==, UMB_OK);
@@ -245,13 +250,25 @@ static void clustered_orbit(const char *table, double tol, int npt, struct orbit
 			dcm[1][q] = y[q];
 			dcm[2][q] = z[q];
 		}
+		if (tumble) {
+			/* a rotation by 2.4 k rad about an axis turning with k */
+			double ax[3] = { cos(0.7 * k), sin(0.7 * k) * cos(1.3 * k), sin(0.7 * k) * sin(1.3 * k) };
+			double an = 2.4 * k, c = cos(an), sn = sin(an);
+			for (int i = 0; i < 3; i++)
+				for (int j = 0; j < 3; j++)
+					dcm[i][j] = (i == j ? c : 0.0) + (1.0 - c) * ax[i] * ax[j] +
+						    sn * (i == j ? 0.0 : ((j - i + 3) % 3 == 1 ? -1.0 : 1.0) *
+							  ax[3 - i - j]);
+		}
 		struct umb_albedo_force_report rf, rc;
 		g_assert_cmpint(umb_albedo_force_eval(full, m, r_e, sun, PHI, (const double (*)[3])dcm,
-						      &per_cell, UMB_INTERP_BILINEAR, ff, tf, &rf), ==, UMB_OK);
-		g_assert_cmpint(umb_albedo_force_eval(cl, m, r_e, sun, PHI, (const double (*)[3])dcm, NULL,
-						      UMB_INTERP_BILINEAR, fc, tc, &rc), ==, UMB_OK);
+						      &per_cell, interp, ff, tf, &rf), ==, UMB_OK);
+		g_assert_cmpint(umb_albedo_force_eval(cl, m, r_e, sun, PHI, (const double (*)[3])dcm,
+						      &fast, interp, fc, tc, &rc), ==, UMB_OK);
 		umb_v3_sub(d, fc, ff);
 		double fn = umb_v3_norm(ff), e = umb_v3_norm(d);
+		umb_v3_sub(d, tc, tf);
+		o->worst_t = fmax(o->worst_t, umb_v3_norm(d) / fmax(umb_v3_norm(tf), 1e-300));
 		if (fn == 0.0) {
 			g_assert_cmpfloat(umb_v3_norm(fc), ==, 0.0); /* night: nothing either way */
 			continue;
@@ -277,42 +294,74 @@ static void clustered_orbit(const char *table, double tol, int npt, struct orbit
 	g_free(path);
 }
 
-/* Kepler: the tolerance 2e-8 N (~1e-3 of the peak force) is met, the bound
- * within it at every lit point (with the whole table's curvature and the
- * merged edge pieces it was above it at 42 of 47 points). */
+/* Kepler, bilinear: the tolerance 2e-8 N (~1e-3 of the peak force) is met,
+ * the bound within it at every lit point. */
 static void test_clustered_force(void)
 {
 	struct orbit_stats o;
 	const double tol = 2e-8;
-	clustered_orbit("tables/kepler-srp-10deg.utab", tol, 72, &o);
+	force_orbit("tables/kepler-srp-10deg.utab", tol, 72, UMB_INTERP_BILINEAR, 0, 0, &o);
 	g_test_message("Kepler, 700 km orbit, %zu lit points: peak |F| %.3g N, worst |F - F_full| %.3g N "
 		       "(%.2g of the peak), tolerance %.3g N; worst bound %.3g N (largest error/bound %.2f), "
 		       "bound within the tolerance at %zu points; lookups %.0f (full) vs %.0f (clustered) "
 		       "per point", o.n, o.fmax_n, o.worst, o.worst / o.fmax_n, tol, o.worst_b,
 		       o.worst_ratio, o.n_cert,
 		       (double)o.lk_full / o.n, (double)o.lk_cl / o.n);
-	g_test_message("VALIDATION|albedo force|clustered vs full cell sum, Kepler SRP table, 1x1.25 deg grid, 700 km orbit|%zu|%.2g|2e-8 N (bound_N, met at every point)|N",
+	g_test_message("VALIDATION|albedo force|exact table-cell bins vs full cell sum, Kepler SRP table, bilinear, 1x1.25 deg grid, 700 km orbit|%zu|%.2g|2e-8 N (bound_N, met at every point)|N",
 		       o.n, o.worst);
 	g_assert_cmpuint(o.n_cert, ==, o.n);
 	g_assert_cmpfloat(o.worst, <=, tol);
+	/* the bins are exact but for their angles: far below the tolerance */
+	g_assert_cmpfloat(o.worst_b, <=, 1e-2 * tol);
+	g_assert_cmpfloat(o.worst_t, <=, 1e-5);
 }
 
-/* HST (the benchmark's table and orbit, tests/bench-albedo.c): the bound
- * holds at every lit point; the tolerance 4.5e-8 N (1e-3 of the mean
- * |F|) is not certified here (the merged blocks' directions alone bound
- * above it), and the bound says so. */
+/* Kepler, bilinear, tumbling (sources over the whole table, its pole rows
+ * and the azimuth seam), reflected light and emission: the bound holds
+ * and is met. */
+static void test_bins_tumbling(void)
+{
+	struct orbit_stats o;
+	const double tol = 2e-8;
+	for (int emit = 0; emit < 2; emit++) {
+		force_orbit("tables/kepler-srp-10deg.utab", tol, 40, UMB_INTERP_BILINEAR, 1, emit, &o);
+		g_test_message("Kepler, tumbling, %s: %zu points, worst |F - F_full| %.3g N, worst bound "
+			       "%.3g N, largest error/bound %.2f, worst torque deviation %.2g (relative)",
+			       emit ? "emission" : "albedo", o.n, o.worst, o.worst_b, o.worst_ratio,
+			       o.worst_t);
+		g_assert_cmpuint(o.n_cert, ==, o.n);
+		g_assert_cmpfloat(o.worst_t, <=, 1e-5);
+	}
+}
+
+/* HST (the benchmark's table and orbit, tests/bench-albedo.c), bilinear:
+ * the tolerance 4.5e-8 N (1e-3 of the mean |F|) is met and certified at
+ * every lit point.  Bicubic (the direction clusters): the bound holds at
+ * every lit point but is not within the tolerance everywhere (the merged
+ * blocks' directions alone bound above it), and says so. */
 static void test_clustered_force_hst(void)
 {
 	struct orbit_stats o;
 	const double tol = 4.5e-8;
-	clustered_orbit("tables/hst-srp-10deg.utab", tol, 96, &o);
-	g_test_message("HST, 700 km orbit, %zu lit points: peak |F| %.3g N, worst |F - F_full| %.3g N; "
+	force_orbit("tables/hst-srp-10deg.utab", tol, 96, UMB_INTERP_BICUBIC, 0, 0, &o);
+	g_test_message("HST, bicubic (clusters), 700 km orbit, %zu lit points: worst |F - F_full| %.3g N; "
+		       "worst bound %.3g N (largest error/bound %.2f), within the tolerance %.3g N at %zu "
+		       "points; lookups %.0f (full) vs %.0f (clustered) per point",
+		       o.n, o.worst, o.worst_b, o.worst_ratio, tol, o.n_cert,
+		       (double)o.lk_full / o.n, (double)o.lk_cl / o.n);
+	g_test_message("VALIDATION|albedo force|direction clusters vs full cell sum, HST SRP table, bicubic, 1x1.25 deg grid, 700 km orbit|%zu|%.2g|bound_N at every point|N",
+		       o.n, o.worst);
+	force_orbit("tables/hst-srp-10deg.utab", tol, 96, UMB_INTERP_BILINEAR, 0, 0, &o);
+	g_test_message("HST, bilinear (exact bins), 700 km orbit, %zu lit points: peak |F| %.3g N, worst |F - F_full| %.3g N; "
 		       "worst bound %.3g N (largest error/bound %.2f), within the tolerance %.3g N at %zu "
 		       "points; lookups %.0f (full) vs %.0f (clustered) per point",
 		       o.n, o.fmax_n, o.worst, o.worst_b, o.worst_ratio, tol, o.n_cert,
 		       (double)o.lk_full / o.n, (double)o.lk_cl / o.n);
-	g_test_message("VALIDATION|albedo force|clustered vs full cell sum, HST SRP table, 1x1.25 deg grid, 700 km orbit|%zu|%.2g|bound_N at every point|N",
+	g_test_message("VALIDATION|albedo force|exact table-cell bins vs full cell sum, HST SRP table, bilinear, 1x1.25 deg grid, 700 km orbit|%zu|%.2g|4.5e-8 N (bound_N, met at every point)|N",
 		       o.n, o.worst);
+	g_assert_cmpuint(o.n_cert, ==, o.n);
+	g_assert_cmpfloat(o.worst, <=, tol);
+	g_assert_cmpfloat(o.worst_t, <=, 1e-5);
 }
 
 /* Earth infrared from a uniform Lambertian emitter of exitance M: closed
@@ -451,6 +500,7 @@ int main(int argc, char **argv)
 	g_test_add_func("/albedo/night-and-callback", test_night_and_callback);
 	g_test_add_func("/albedo/clustered-force", test_clustered_force);
 	g_test_add_func("/albedo/clustered-force/hst", test_clustered_force_hst);
+	g_test_add_func("/albedo/clustered-force/tumbling", test_bins_tumbling);
 	g_test_add_func("/albedo/earth-ir", test_earth_ir);
 	g_test_add_func("/albedo/ceres", test_ceres);
 	g_test_add_func("/albedo/bad-input", test_bad);

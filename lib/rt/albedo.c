@@ -20,6 +20,10 @@ void umb_albedo_free(struct umb_albedo_map *m)
 	free(m->cell_e);
 	free(m->cell_area_m2);
 	free(m->node);
+	free(m->leaf);
+	free(m->row_rad);
+	free(m->row_cell);
+	free(m->col_cs);
 	free(m);
 }
 
@@ -97,9 +101,12 @@ static int32_t build(struct umb_albedo_map *m, size_t i0, size_t i1, size_t j0, 
 		nd->cos_r = cos(r);
 		nd->sin_r = sin(r);
 	}
+	nd->cos_rn = nd->cos_r;
+	nd->sin_rn = nd->sin_r;
 	if (i1 - i0 == 1 && j1 - j0 == 1) {
 		nd->child[0] = nd->child[1] = -1;
 		nd->cell = (uint32_t)(i0 * m->n_lon + j0);
+		m->leaf[nd->cell] = id;
 		double mo[3], rho = m->refl[nd->cell];
 		rect_moment(nd->lat0, nd->lat1, nd->lon0, nd->lon1, mo);
 		umb_v3_scale(nd->m_e, mo, rho);
@@ -129,7 +136,61 @@ static int32_t build(struct umb_albedo_map *m, size_t i0, size_t i1, size_t j0, 
 	for (int q = 0; q < 6; q++)
 		nd->m2_e[q] = m->node[a].m2_e[q] + m->node[b].m2_e[q];
 	nd->cell = 0;
+	/* nested radius: the children's caps about c_e (triangle inequality),
+	 * 1e-9 rad more at each level so that rounding cannot let a cell's own
+	 * cap reach past an ancestor's */
+	double rn = nd->cos_r <= -1.0 ? M_PI : acos(fmax(-1.0, fmin(1.0, nd->cos_r)));
+	for (int q = 0; q < 2; q++) {
+		const struct umb_albedo_node *ch = m->node + nd->child[q];
+		double rc = ch->cos_rn <= -1.0 ? M_PI : acos(fmax(-1.0, fmin(1.0, ch->cos_rn)));
+		double d = acos(fmax(-1.0, fmin(1.0, umb_v3_dot(nd->c_e, ch->c_e))));
+		rn = fmax(rn, d + rc + 1e-9);
+	}
+	if (rn >= M_PI) {
+		nd->cos_rn = -1.0;
+		nd->sin_rn = 0.0;
+	} else {
+		nd->cos_rn = cos(rn);
+		nd->sin_rn = sin(rn);
+	}
 	return id;
+}
+
+/* The cell of column 0 of band i at reflectivity 1 in the frame of its
+ * centroid (a cell is symmetric about its central meridian, so every
+ * cell of the band is this one turned about the polar axis): area, |M1| /
+ * area, cos and sin of the centroid's latitude, and the spread C = M2 - W
+ * c c^T as cc, cn, nn, ee (c-e and n-e vanish by the symmetry). */
+static void row_cell(const struct umb_albedo_map *m, size_t i, double out[8])
+{
+	const double dlat = M_PI / m->n_lat, dlon = 2.0 * M_PI / m->n_lon;
+	double l0 = -M_PI_2 + dlat * (double)i, l1 = -M_PI_2 + dlat * (double)(i + 1);
+	double o0 = -M_PI, o1 = -M_PI + dlon, mo[3], m2[6], A = m->cell_area_m2[i];
+	rect_moment(l0, l1, o0, o1, mo);
+	umb_albedo_rect_m2(l0, l1, o0, o1, 1.0, m2);
+	double c[3] = { mo[0] / A, mo[1] / A, mo[2] / A }, al = umb_v3_norm(c);
+	double cxy = hypot(c[0], c[1]) / al, cz = c[2] / al, lon = atan2(c[1], c[0]);
+	double e1[3] = { cxy * cos(lon), cxy * sin(lon), cz };
+	double e2[3] = { -cz * cos(lon), -cz * sin(lon), cxy };
+	double e3[3] = { -sin(lon), cos(lon), 0.0 };
+	double C[3][3] = { { m2[0] - A * c[0] * c[0], m2[3] - A * c[0] * c[1], m2[4] - A * c[0] * c[2] },
+			   { 0, m2[1] - A * c[1] * c[1], m2[5] - A * c[1] * c[2] },
+			   { 0, 0, m2[2] - A * c[2] * c[2] } };
+	C[1][0] = C[0][1];
+	C[2][0] = C[0][2];
+	C[2][1] = C[1][2];
+	double Ce1[3], Ce2[3], Ce3[3];
+	umb_m3_mul_v3(Ce1, (const double (*)[3])C, e1);
+	umb_m3_mul_v3(Ce2, (const double (*)[3])C, e2);
+	umb_m3_mul_v3(Ce3, (const double (*)[3])C, e3);
+	out[0] = A;
+	out[1] = al;
+	out[2] = cxy;
+	out[3] = cz;
+	out[4] = umb_v3_dot(e1, Ce1);
+	out[5] = umb_v3_dot(e2, Ce1);
+	out[6] = umb_v3_dot(e2, Ce2);
+	out[7] = umb_v3_dot(e3, Ce3);
 }
 
 /* Cell centres, band areas, the global mean and the quadtree of a map
@@ -147,11 +208,20 @@ static enum umb_status finish(struct umb_albedo_map *m, struct umb_err *err)
 	free(m->cell_e);
 	free(m->cell_area_m2);
 	free(m->node);
+	free(m->leaf);
+	free(m->row_rad);
+	free(m->row_cell);
+	free(m->col_cs);
 	m->cell_e = malloc(bytes);
 	m->cell_area_m2 = malloc(m->n_lat * sizeof *m->cell_area_m2);
 	m->node = malloc(nodes);
+	m->leaf = malloc(m->n_lat * m->n_lon * sizeof *m->leaf);
+	m->row_rad = malloc(2 * m->n_lat * sizeof *m->row_rad);
+	m->row_cell = malloc(8 * m->n_lat * sizeof *m->row_cell);
+	m->col_cs = malloc(2 * m->n_lon * sizeof *m->col_cs);
 	m->n_nodes = 0;
-	if (!m->cell_e || !m->cell_area_m2 || !m->node)
+	if (!m->cell_e || !m->cell_area_m2 || !m->node || !m->leaf || !m->row_rad || !m->row_cell ||
+	    !m->col_cs)
 		return umb_err_set(err, UMB_ERR_NOMEM, "albedo: out of memory for %zu x %zu cells",
 				   m->n_lat, m->n_lon);
 	for (size_t i = 0; i < m->n_lat; i++) {
@@ -169,6 +239,23 @@ static enum umb_status finish(struct umb_albedo_map *m, struct umb_err *err)
 	}
 	m->global_mean = sum / wsum;
 	build(m, 0, m->n_lat, 0, m->n_lon);
+	for (size_t i = 0; i < m->n_lat; i++) {
+		double lo = M_PI, hi = 0.0;
+		for (size_t j = 0; j < m->n_lon; j++) {
+			const struct umb_albedo_node *nd = m->node + m->leaf[i * m->n_lon + j];
+			double r = nd->cos_r <= -1.0 ? M_PI : acos(fmax(-1.0, fmin(1.0, nd->cos_r)));
+			lo = fmin(lo, r);
+			hi = fmax(hi, r);
+		}
+		m->row_rad[2 * i] = lo;
+		m->row_rad[2 * i + 1] = hi;
+		row_cell(m, i, m->row_cell + 8 * i);
+	}
+	for (size_t j = 0; j < m->n_lon; j++) {
+		double lon = -M_PI + dlon * ((double)j + 0.5);
+		m->col_cs[2 * j] = cos(lon);
+		m->col_cs[2 * j + 1] = sin(lon);
+	}
 	return UMB_OK;
 }
 

@@ -8,6 +8,8 @@
 #include "umbra/frames.h"
 #include "umbra/vecmath.h"
 
+#include "albedo_bins.h"
+
 #define MAX_SOURCES 65536
 #define C_LIGHT 299792458.0
 
@@ -38,6 +40,9 @@ struct umb_albedo_force {
 	 * cluster level (umb_albedo_force_new) */
 	double (*node_u)[3], *node_h, *node_f;
 	float *cube_walk_h, *cube_walk_f, *cube_cl_h[UMB_ALBEDO_FORCE_REFINE + 1];
+	/* exact binning on the table's cells (bilinear lookups, albedo_bins.c) */
+	struct umb_alb_bins bins;
+	int bins_ok;
 };
 
 #define CUBE_N 8
@@ -158,6 +163,7 @@ void umb_albedo_force_free(struct umb_albedo_force *w)
 {
 	if (!w)
 		return;
+	umb_alb_bins_free(&w->bins);
 	free(w->src);
 	free(w->ce);
 	free(w->cs);
@@ -245,6 +251,12 @@ enum umb_status umb_albedo_force_new(const struct umb_table *srp, double tol_N,
 			return umb_err_set(err, UMB_ERR_INVALID, "albedo force: the table has no %s channel",
 					   names[q]);
 		}
+	int bb = umb_alb_bins_init(&w->bins, srp, w->ch);
+	if (bb < 0) {
+		umb_albedo_force_free(w);
+		return umb_err_set(err, UMB_ERR_NOMEM, "albedo force: out of memory");
+	}
+	w->bins_ok = bb == 0;
 	int lb = local_bounds(w);
 	if (lb) {
 		umb_albedo_force_free(w);
@@ -439,6 +451,12 @@ static double bin(struct umb_albedo_force *w, int level, double rad)
 	return part / C_LIGHT;
 }
 
+/* the exact bins serve: a table they allow and bilinear lookups */
+static int exact_bins(const struct umb_albedo_force *w, enum umb_interp interp)
+{
+	return w->bins_ok && ((unsigned)interp & UMB_INTERP_METHOD_MASK) == UMB_INTERP_BILINEAR;
+}
+
 enum umb_status umb_albedo_force_end(struct umb_albedo_force *w, const double dcm_be[3][3],
 				     enum umb_interp interp, double f_b[3], double t_ref_b[3],
 				     struct umb_albedo_force_report *report)
@@ -450,7 +468,15 @@ enum umb_status umb_albedo_force_end(struct umb_albedo_force *w, const double dc
 	w->interp = interp;
 	if (w->n_over)
 		return UMB_ERR_RANGE; /* more sources than the buffer: never with the walk's blocks */
-	if (w->tol_N > 0.0 && w->n > 1) {
+	if (w->tol_N > 0.0 && w->n > 0 && exact_bins(w, interp)) {
+		/* bilinear: the sources binned on the table's cells, exact but for
+		 * the bins' angles; the merged sources' hidden directions remain */
+		umb_alb_bins_begin(&w->bins, dcm_be);
+		for (size_t k = 0; k < w->n; k++)
+			umb_alb_bins_add(&w->bins, w->src[k], w->src[k][3]);
+		lookups = umb_alb_bins_end(&w->bins, f, t, &bound);
+		bound += walk_part(w);
+	} else if (w->tol_N > 0.0 && w->n > 1) {
 		rad = UMB_ALBEDO_FORCE_CLUSTER_RAD;
 		angles(w);
 		/* the walk's part cannot shrink with the clusters: they are refined
@@ -505,6 +531,28 @@ enum umb_status umb_albedo_force_eval(struct umb_albedo_force *w, const struct u
 {
 	struct umb_albedo_result res;
 	umb_albedo_force_begin(w, r_e);
+	if (w->tol_N > 0.0 && exact_bins(w, interp)) {
+		/* bilinear: the full sum's own sources (the per-cell sum by the
+		 * flat pass, the same to the bit) on the table's cells */
+		double f[3], t[3], bound;
+		umb_alb_bins_begin(&w->bins, dcm_be);
+		umb_alb_flat_bins(map, r_e, sun_e, phi_W_m2, opts, &w->bins, &res);
+		w->n_total = res.n_sources;
+		w->e_total = res.e_total_W_m2;
+		size_t n_cells = umb_alb_bins_end(&w->bins, f, t, &bound);
+		if (f_b)
+			umb_v3_copy(f_b, f);
+		if (t_ref_b)
+			umb_v3_copy(t_ref_b, t);
+		if (report) {
+			report->e_total_W_m2 = w->e_total;
+			report->n_sources = w->n_total;
+			report->n_lookups = n_cells;
+			report->cluster_rad = 0.0;
+			report->bound_N = bound;
+		}
+		return UMB_OK;
+	}
 	/* clustered: the cells that the horizon or the terminator crosses stay
 	 * single sources (the walk's edge pieces, bounded only by 2 F_max times
 	 * their upper bound, were 7/8 of the bound on the HST benchmark) */

@@ -32,20 +32,11 @@
 
 #include "umbra/vecmath.h"
 
+#include "albedo_walk.h"
+
 #define NODE_STACK 128 /* > tree depth: 2 log2(cells) + 2 */
 #define PIECE_STACK 256 /* 3 per level x depth <= 40 */
 #define MAX_PIECE_DEPTH 16
-
-struct walk {
-	const struct umb_albedo_map *m;
-	double r_e[3], zen[3], sun[3], r, cos_h, gamma_h, k; /* k = phi / pi */
-	double block_rad, edge_sin;
-	int per_cell, emit, edge_cells;
-	umb_albedo_source_fn src;
-	umb_albedo_source_ex_fn src_ex;
-	void *ctx;
-	struct umb_albedo_result *res;
-};
 
 /* Bounds of the angle between the unit vector a and the points of a cap of
  * angular radius (cos_r, sin_r) about c: cosines of the nearest and of the
@@ -76,7 +67,7 @@ static double soft_pos(double x, double h)
  * and E u to s.  The lit factor s.n and the seen factor n.zen - R/r are
  * each linear across a small piece, so a piece crossed by the terminator
  * or the horizon counts the mean of their positive parts. */
-static void piece(const struct walk *w, const double mo[3], double a, double b, double *e,
+static void piece(const struct umb_alb_walk *w, const double mo[3], double a, double b, double *e,
 		  double s[3])
 {
 	const double R = UMB_ALBEDO_R_EARTH_M;
@@ -121,8 +112,8 @@ static void piece(const struct walk *w, const double mo[3], double a, double b, 
  *     int f ~ W f(c) + 1/2 tr(H_f(c) C)
  * (the linear term vanishes about the centroid), the error is of third
  * order in the angular size of the piece seen from the spacecraft. */
-static void piece2(const struct walk *w, double W, const double m1[3], const double m2[6],
-		   double *e, double s[3], double *spread)
+void umb_alb_piece2(const struct umb_alb_walk *w, double W, const double m1[3], const double m2[6],
+		    double *e, double s[3], double *spread)
 {
 	const double R = UMB_ALBEDO_R_EARTH_M;
 	w->res->n_evals++;
@@ -170,7 +161,7 @@ static void piece2(const struct walk *w, double W, const double m1[3], const dou
 		*spread += 0.5 * E * R * R * fmax(0.0, trC - umb_v3_dot(p, Cp) / P2) / (W * P2);
 }
 
-static void emit(const struct walk *w, double e, const double s[3], double spread, double edge)
+void umb_alb_emit(const struct umb_alb_walk *w, double e, const double s[3], double spread, double edge)
 {
 	struct umb_albedo_result *res = w->res;
 	double sn = umb_v3_norm(s), u[3];
@@ -191,7 +182,7 @@ static void emit(const struct walk *w, double e, const double s[3], double sprea
 
 /* Upper bound of a node's irradiance (W/m^2): k W max(n.s) max(cos t_sat)
  * / d_min^2, each factor at its extreme over the node's cap. */
-static double node_bound(const struct walk *w, const struct umb_albedo_node *nd)
+static double node_bound(const struct umb_alb_walk *w, const struct umb_albedo_node *nd)
 {
 	const double R = UMB_ALBEDO_R_EARTH_M;
 	double zn, zf, sn = 1.0, sf;
@@ -209,7 +200,7 @@ struct rect {
 
 /* What to do with a piece of centre c, angular radius (cr, sr): 0 drop,
  * 1 integrate as one piece, 2 cut, 3 one soft piece (crossed by an edge). */
-static int classify(const struct walk *w, const double c[3], double cr, double sr, int block)
+static int classify(const struct umb_alb_walk *w, const double c[3], double cr, double sr, int block)
 {
 	const double R = UMB_ALBEDO_R_EARTH_M;
 	double zn, zf, sn, sf;
@@ -234,7 +225,7 @@ static int classify(const struct walk *w, const double c[3], double cr, double s
 }
 
 /* One cell of reflectivity rho (its leaf node nd, which needs cutting). */
-static void cell(const struct walk *w, const struct umb_albedo_node *nd, double rho,
+static void cell(const struct umb_alb_walk *w, const struct umb_albedo_node *nd, double rho,
 		 double *e, double s[3])
 {
 	struct rect st[PIECE_STACK];
@@ -282,73 +273,124 @@ static void cell(const struct walk *w, const struct umb_albedo_node *nd, double 
 		m2[3] = W * (c[0] * c[1] + va * N[0] * N[1] + vb * Ea[0] * Ea[1]);
 		m2[4] = W * (c[0] * c[2] + va * N[0] * N[2] + vb * Ea[0] * Ea[2]);
 		m2[5] = W * (c[1] * c[2] + va * N[1] * N[2] + vb * Ea[1] * Ea[2]);
-		piece2(w, W, mo, m2, e, s, NULL);
+		umb_alb_piece2(w, W, mo, m2, e, s, NULL);
 	}
+}
+
+int umb_alb_walk_init(struct umb_alb_walk *w, const struct umb_albedo_map *m, const double r_e[3],
+		      const double sun_e[3], double phi_W_m2, const struct umb_albedo_opts *opts,
+		      struct umb_albedo_result *res)
+{
+	const double R = UMB_ALBEDO_R_EARTH_M;
+	memset(res, 0, sizeof *res);
+	memset(w, 0, sizeof *w);
+	w->m = m;
+	w->res = res;
+	w->r = umb_v3_norm(r_e);
+	if (!(w->r > R) || !(phi_W_m2 > 0.0))
+		return 0;
+	umb_v3_copy(w->r_e, r_e);
+	umb_v3_scale(w->zen, r_e, 1.0 / w->r);
+	if (!(opts && opts->emit)) {
+		umb_v3_copy(w->sun, sun_e);
+		umb_v3_normalize(w->sun, w->sun);
+	}
+	w->cos_h = R / w->r;
+	w->gamma_h = acos(w->cos_h);
+	w->k = phi_W_m2 / M_PI;
+	w->block_rad = opts && opts->block_rad > 0.0 ? opts->block_rad : UMB_ALBEDO_BLOCK_RAD;
+	double ef = opts && opts->edge_fraction > 0.0 ? opts->edge_fraction : UMB_ALBEDO_EDGE_FRACTION;
+	w->edge_sin = sin(0.5 * ef * w->gamma_h);
+	w->per_cell = opts && opts->per_cell;
+	w->edge_cells = opts && opts->edge_cells;
+	w->emit = opts && opts->emit;
+	if (w->emit)
+		umb_v3_set(w->sun, 0.0, 0.0, 0.0); /* a = 1, grad a = 0 in piece2 */
+	return 1;
+}
+
+void umb_alb_leaf(const struct umb_alb_walk *w, const struct umb_albedo_node *nd, double *e,
+		  double s[3])
+{
+	int k = classify(w, nd->c_e, nd->cos_r, nd->sin_r, 0);
+	if (k == 0)
+		return;
+	if (k == 1) {
+		umb_alb_piece2(w, nd->w_m2, nd->m_e, nd->m2_e, e, s, NULL);
+		return;
+	}
+	if (k == 3) {
+		double a = 0.5 * (nd->lat1 - nd->lat0);
+		double b = 0.5 * (nd->lon1 - nd->lon0) * hypot(nd->c_e[0], nd->c_e[1]);
+		piece(w, nd->m_e, a, b, e, s);
+		return;
+	}
+	double rho = w->m->refl[nd->cell];
+	if (rho > 0.0)
+		cell(w, nd, rho, e, s);
+}
+
+/* The per-cell walk drops a node only when its nested cap (which holds
+ * the caps of all the cells below it, umbra/albedo.h) is wholly beyond
+ * the horizon or dark: then every cell below it would drop itself, so the
+ * per-cell sum is that of the cells by their own caps (what the flat
+ * pass, umb_albedo_irradiance_flat, adds up). */
+static int nested_dropped(const struct umb_alb_walk *w, const struct umb_albedo_node *nd)
+{
+	double zn, zf, sn, sf;
+	cap_bounds(nd->c_e, nd->cos_rn, nd->sin_rn, w->zen, &zn, &zf);
+	if (zn <= w->cos_h)
+		return 1;
+	if (w->emit)
+		return 0;
+	cap_bounds(nd->c_e, nd->cos_rn, nd->sin_rn, w->sun, &sn, &sf);
+	return sn <= 0.0;
 }
 
 static void irradiance(const struct umb_albedo_map *m, const double r_e[3], const double sun_e[3],
 		       double phi_W_m2, const struct umb_albedo_opts *opts, umb_albedo_source_fn src,
 		       umb_albedo_source_ex_fn src_ex, void *ctx, struct umb_albedo_result *res)
 {
-	const double R = UMB_ALBEDO_R_EARTH_M;
-	memset(res, 0, sizeof *res);
-	struct walk w = { .m = m, .src = src, .src_ex = src_ex, .ctx = ctx, .res = res };
-	w.r = umb_v3_norm(r_e);
-	if (!(w.r > R) || !(phi_W_m2 > 0.0))
+	struct umb_alb_walk w;
+	if (!umb_alb_walk_init(&w, m, r_e, sun_e, phi_W_m2, opts, res))
 		return;
-	umb_v3_copy(w.r_e, r_e);
-	umb_v3_scale(w.zen, r_e, 1.0 / w.r);
-	if (!(opts && opts->emit)) {
-		umb_v3_copy(w.sun, sun_e);
-		umb_v3_normalize(w.sun, w.sun);
-	}
-	w.cos_h = R / w.r;
-	w.gamma_h = acos(w.cos_h);
-	w.k = phi_W_m2 / M_PI;
-	w.block_rad = opts && opts->block_rad > 0.0 ? opts->block_rad : UMB_ALBEDO_BLOCK_RAD;
-	double ef = opts && opts->edge_fraction > 0.0 ? opts->edge_fraction : UMB_ALBEDO_EDGE_FRACTION;
-	w.edge_sin = sin(0.5 * ef * w.gamma_h);
-	w.per_cell = opts && opts->per_cell;
-	w.edge_cells = opts && opts->edge_cells;
-	w.emit = opts && opts->emit;
-	if (w.emit)
-		umb_v3_set(w.sun, 0.0, 0.0, 0.0); /* a = 1, grad a = 0 in piece2 */
+	w.src = src;
+	w.src_ex = src_ex;
+	w.ctx = ctx;
 
 	int32_t st[NODE_STACK];
 	int top = 0;
 	st[top++] = 0;
 	while (top) {
 		const struct umb_albedo_node *nd = m->node + st[--top];
-		int leaf = nd->child[0] < 0;
-		int k = classify(&w, nd->c_e, nd->cos_r, nd->sin_r, !leaf);
-		if (k == 0)
-			continue;
-		if (k == 1 && (leaf || !w.per_cell)) {
-			double e = 0.0, s[3] = { 0, 0, 0 }, sp = 0.0;
-			piece2(&w, nd->w_m2, nd->m_e, nd->m2_e, &e, s, leaf ? NULL : &sp);
-			emit(&w, e, s, sp, 0.0);
+		if (nd->child[0] < 0) {
+			double e = 0.0, s[3] = { 0, 0, 0 };
+			umb_alb_leaf(&w, nd, &e, s);
+			umb_alb_emit(&w, e, s, 0.0, 0.0);
 			continue;
 		}
-		if (k == 3 && (leaf || !(w.per_cell || w.edge_cells))) {
+		int k = w.per_cell ? (nested_dropped(&w, nd) ? 0 : 2)
+				   : classify(&w, nd->c_e, nd->cos_r, nd->sin_r, 1);
+		if (k == 0)
+			continue;
+		if (k == 1) {
+			double e = 0.0, s[3] = { 0, 0, 0 }, sp = 0.0;
+			umb_alb_piece2(&w, nd->w_m2, nd->m_e, nd->m2_e, &e, s, &sp);
+			umb_alb_emit(&w, e, s, sp, 0.0);
+			continue;
+		}
+		if (k == 3 && !w.edge_cells) {
 			double e = 0.0, s[3] = { 0, 0, 0 };
 			double a = 0.5 * (nd->lat1 - nd->lat0);
 			double b = 0.5 * (nd->lon1 - nd->lon0) * hypot(nd->c_e[0], nd->c_e[1]);
 			piece(&w, nd->m_e, a, b, &e, s);
-			emit(&w, e, s, 0.0, !leaf && e > 0.0 ? fmax(e, node_bound(&w, nd)) : 0.0);
+			umb_alb_emit(&w, e, s, 0.0, e > 0.0 ? fmax(e, node_bound(&w, nd)) : 0.0);
 			continue;
 		}
-		if (!leaf) {
-			/* child[0] follows its parent in memory (depth-first build):
-			 * visit it first, so the walk reads the nodes in order */
-			st[top++] = nd->child[1];
-			st[top++] = nd->child[0];
-			continue;
-		}
-		double rho = m->refl[nd->cell], e = 0.0, s[3] = { 0, 0, 0 };
-		if (!(rho > 0.0))
-			continue;
-		cell(&w, nd, rho, &e, s);
-		emit(&w, e, s, 0.0, 0.0);
+		/* child[0] follows its parent in memory (depth-first build):
+		 * visit it first, so the walk reads the nodes in order */
+		st[top++] = nd->child[1];
+		st[top++] = nd->child[0];
 	}
 	double sn = umb_v3_norm(res->s_e);
 	if (sn > 0.0)

@@ -44,6 +44,8 @@ struct umb_albedo_node {
 	double m2_e[6];       /* sum of rho int e e^T dA: xx yy zz xy xz yz (m^2) */
 	double c_e[3];        /* unit vector of the rectangle's centre */
 	double cos_r, sin_r;  /* angular radius of the rectangle about c_e (bound) */
+	double cos_rn, sin_rn; /* nested radius: holds the caps of every node below
+				* (the per-cell walk's drop test) */
 	double lat0, lat1, lon0, lon1; /* rad */
 	int32_t child[2];     /* -1: a single cell */
 	uint32_t cell;        /* index of the cell when a leaf */
@@ -57,6 +59,14 @@ struct umb_albedo_map {
 	double global_mean;   /* area-weighted mean reflectivity */
 	struct umb_albedo_node *node; /* quadtree, node[0] = the whole sphere */
 	size_t n_nodes;
+	int32_t *leaf;        /* [n_lat * n_lon] the leaf node of each cell */
+	double *row_rad;      /* [2 n_lat] least and largest cap radius (rad) of the
+			       * cells of each band (the flat pass) */
+	double *row_cell;     /* [8 n_lat] a cell of each band of reflectivity 1: area
+			       * (m^2), |M1| / area, the centroid's cos and sin of
+			       * latitude, the spread M2 - W c c^T (m^2) in its frame
+			       * (centroid, north, east): cc, cn, nn, ee (the flat pass) */
+	double *col_cs;       /* [2 n_lon] cos and sin of each column's centre longitude */
 };
 
 /* Read a grid: a CSV of n_lat rows (latitude bands from the South Pole
@@ -157,6 +167,17 @@ void umb_albedo_irradiance_ex(const struct umb_albedo_map *m, const double r_e[3
 			      const double sun_e[3], double phi_W_m2,
 			      const struct umb_albedo_opts *opts, umb_albedo_source_ex_fn src,
 			      void *ctx, struct umb_albedo_result *res);
+
+/* The per-cell sum (umb_albedo_irradiance with per_cell = 1, whatever
+ * opts->per_cell says) by a flat pass over the map's latitude bands
+ * (lib/rt/albedo_flat.c): the cells that may be seen and lit are arcs of
+ * longitude in closed form per band, no quadtree descent.  Every source
+ * equals the walk's to the bit; they come in another order (band by band),
+ * so the sums agree to rounding.  No allocation. */
+void umb_albedo_irradiance_flat(const struct umb_albedo_map *m, const double r_e[3],
+				const double sun_e[3], double phi_W_m2,
+				const struct umb_albedo_opts *opts, umb_albedo_source_fn src, void *ctx,
+				struct umb_albedo_result *res);
 
 /* umb_albedo_irradiance with the default options; returns the number of
  * sources; *e_total_W_m2 and *e_nadir_W_m2 may be NULL. */

@@ -1,10 +1,21 @@
 /* Umbra: the multi-directional albedo (and Earth infrared) force through
- * the SRP table, with its sources grouped into direction clusters
- * (lib/rt/albedo_force.c, docs/physics.md "Albedo force").
+ * the SRP table, with its sources summed per table cell or grouped into
+ * direction clusters (lib/rt/albedo_force.c, docs/physics.md "Albedo
+ * force").
  *
  * Every albedo source k (umbra/albedo.h) pushes with E_k / c from its
  * direction u_k, so the force is F = sum_k (E_k / c) F_n(u_k), one table
- * lookup per source (the "full sum").  The sources are binned into cells
+ * lookup per source (the "full sum").
+ *
+ * Bilinear lookups on a whole table with uniform axes closing the azimuth
+ * circle and both pole rows: the exact bins (lib/rt/albedo_bins.c).  Inside
+ * a table cell F_n is bilinear, so the sources in it add up exactly to one
+ * blend of the cell's four nodes with the sums of E times the four
+ * bilinear weights; the sources are the full sum's own (the per-cell sum
+ * by the flat pass, umb_albedo_irradiance_flat), so bound_N holds only the
+ * bins' angle error (polynomial atan2) and rounding, ~1e-5 of |F|.
+ *
+ * Otherwise (bicubic): the sources are binned into cells
  * of a polar grid about nadir of angular size cluster_rad; a cluster with
  * irradiance E_c = sum E_k and S_c = sum E_k u_k is looked up once at u_c =
  * S_c / |S_c|.  About u_c the first-order term vanishes, and the error is

@@ -1,0 +1,59 @@
+/* Internal to lib/rt: the albedo force through a bilinear SRP table by
+ * exact binning of the sources on the table's cells (lib/rt/albedo_bins.c,
+ * used by lib/rt/albedo_force.c). */
+#ifndef UMBRA_ALBEDO_BINS_H
+#define UMBRA_ALBEDO_BINS_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "umbra/table.h"
+
+struct umb_alb_bins {
+	const struct umb_table *t;
+	int ch[6];                 /* Fx Fy Fz Tx Ty Tz */
+	double (*acc)[4];          /* [n_el - 1][n_az]: sum E w00, E w01, E w10, E w11 */
+	uint32_t *used;            /* cells with a source, in the order first met */
+	size_t n_used;
+	double slope_az, slope_el; /* largest |dF_n| per rad of azimuth / elevation (m^2/rad) */
+	double f_max;              /* largest |F_n| of the nodes (m^2) */
+	double e_sum;              /* sum of the binned E (W/m^2) */
+	double dcm_be[3][3];       /* body from ECEF */
+};
+
+/* Workspace for t with the force and torque channels ch; 0: ready, 1: the
+ * table does not allow exact binning (not a whole table with uniform axes
+ * closing the azimuth circle and both poles, i.e. not t->direct_bilinear
+ * with pole rows), -1: out of memory. */
+int umb_alb_bins_init(struct umb_alb_bins *b, const struct umb_table *t, const int ch[6]);
+void umb_alb_bins_free(struct umb_alb_bins *b);
+
+/* Empty the bins for the attitude dcm_be (body from ECEF). */
+void umb_alb_bins_begin(struct umb_alb_bins *b, const double dcm_be[3][3]);
+
+/* One source: unit direction u_e (ECEF) and irradiance e (W/m^2). */
+void umb_alb_bins_add(struct umb_alb_bins *b, const double u_e[3], double e_W_m2);
+
+/* Force f (N) and torque t (N m, about the table's reference point) of
+ * the binned sources, one blend per occupied table cell; *bound_N: bound
+ * on |f - sum of one bilinear lookup per source| (the bins' azimuth and
+ * elevation within UMB_ALB_BIN_ANGLE_RAD, and rounding); returns the
+ * number of occupied cells. */
+size_t umb_alb_bins_end(struct umb_alb_bins *b, double f[3], double t[3], double *bound_N);
+
+/* The per-cell albedo sum (umb_albedo_irradiance_flat) straight into the
+ * bins (begun by the caller): the cells wholly lit, seen and small in the
+ * frame of their band (the same sources as the per-cell walk's to
+ * rounding), the others exactly as the walk takes them
+ * (lib/rt/albedo_flat.c).  res as umb_albedo_irradiance's. */
+struct umb_albedo_map;
+struct umb_albedo_opts;
+struct umb_albedo_result;
+void umb_alb_flat_bins(const struct umb_albedo_map *m, const double r_e[3], const double sun_e[3],
+		       double phi_W_m2, const struct umb_albedo_opts *opts, struct umb_alb_bins *bins,
+		       struct umb_albedo_result *res);
+
+/* Largest error (rad) of the bins' azimuth and elevation (albedo_bins.c). */
+#define UMB_ALB_BIN_ANGLE_RAD 2.5e-6
+
+#endif

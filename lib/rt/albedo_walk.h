@@ -1,0 +1,43 @@
+/* Internal to lib/rt: the pieces of the albedo irradiance integral
+ * (lib/rt/albedo_integrate.c), shared by the quadtree walk
+ * (umb_albedo_irradiance) and the flat pass over the map's rows
+ * (lib/rt/albedo_flat.c, umb_albedo_irradiance_flat), so that a map cell
+ * gives the same source, to the bit, in both. */
+#ifndef UMBRA_ALBEDO_WALK_H
+#define UMBRA_ALBEDO_WALK_H
+
+#include "umbra/albedo.h"
+
+struct umb_alb_walk {
+	const struct umb_albedo_map *m;
+	double r_e[3], zen[3], sun[3], r, cos_h, gamma_h, k; /* k = phi / pi */
+	double block_rad, edge_sin;
+	int per_cell, emit, edge_cells;
+	umb_albedo_source_fn src;
+	umb_albedo_source_ex_fn src_ex;
+	void *ctx;
+	struct umb_albedo_result *res;
+};
+
+/* Set up w (and zero res) for the spacecraft at r_e; 0: nothing to
+ * integrate (inside the Earth or no light). */
+int umb_alb_walk_init(struct umb_alb_walk *w, const struct umb_albedo_map *m, const double r_e[3],
+		      const double sun_e[3], double phi_W_m2, const struct umb_albedo_opts *opts,
+		      struct umb_albedo_result *res);
+
+/* A piece wholly lit and seen: the second-order rule on its moments
+ * W, M1, M2; *spread (may be NULL) gets the spread of its directions. */
+void umb_alb_piece2(const struct umb_alb_walk *w, double W, const double m1[3], const double m2[6],
+		    double *e, double s[3], double *spread);
+
+/* A map cell (its leaf node) as the per-cell walk takes it: classified by
+ * its own cap, then one second-order piece, one soft piece or cut; adds
+ * its irradiance to *e and E u to s. */
+void umb_alb_leaf(const struct umb_alb_walk *w, const struct umb_albedo_node *nd, double *e,
+		  double s[3]);
+
+/* Report a source of irradiance e and sum E u = s (nothing when e <= 0). */
+void umb_alb_emit(const struct umb_alb_walk *w, double e, const double s[3], double spread,
+		  double edge);
+
+#endif
