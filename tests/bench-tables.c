@@ -12,7 +12,7 @@
  *      exact shadows (--shadows exact) against the sampled default on the same
  *      directions: a 30-degree grid, then the 5-degree table in both modes;
  *      the 1-degree exact table with --exact-1deg (~20 min here); --no-full:
- *      the 30-degree grid only (for profiling).
+ *      the 30-degree grid only (for profiling; --grid DEG sets its step).
  *  (e) with --adaptive-only (benchmark 'tables-adaptive'): the adaptive mode
  *      (umb_tablegen_options.adaptive_tol) against the uniform default, both
  *      against exact shadows at 200 nodes; 5-degree table (both modes timed)
@@ -373,8 +373,10 @@ int main(int argc, char **argv)
 	struct umb_err err = { 0 };
 	int full = 1, one_deg = 1, exact_only = 0, exact_1deg = 0, adaptive_only = 0, uniform_1deg = 0;
 	int only_1deg = 0;
-	double tol_1deg = 0.5, coarse_1deg = 4;
+	double tol_1deg = 0.5, coarse_1deg = 4, grid_deg = 30;
 	for (int i = 1; i < argc; i++) {
+		if (i + 1 < argc && strcmp(argv[i], "--grid") == 0)
+			grid_deg = atof(argv[i + 1]);
 		if (i + 1 < argc && strcmp(argv[i], "--tol") == 0)
 			tol_1deg = atof(argv[i + 1]);
 		if (i + 1 < argc && strcmp(argv[i], "--coarse") == 0)
@@ -423,7 +425,7 @@ int main(int argc, char **argv)
 		/* (d): exact against sampled, same directions, same run */
 		struct umb_tablegen_options x = o;
 		x.shadows = UMB_SHADOWS_EXACT;
-		int bad = full_table(s, surf, &o, 30) || full_table(s, surf, &x, 30) ||
+		int bad = full_table(s, surf, &o, grid_deg) || full_table(s, surf, &x, grid_deg) ||
 			  (full && (full_table(s, surf, &o, 5) || full_table(s, surf, &x, 5))) ||
 			  (exact_1deg && full_table(s, surf, &x, 1));
 		free(surf);

@@ -33,7 +33,11 @@
  * vertex above the plane can only be touched through rounding errors, which
  * eps exceeds by construction (the same argument that excludes self-hits,
  * see the top of illum.c).  A facet with no candidate left is exactly 1
- * without any sampling. */
+ * without any sampling.  The grid's cells hold their facets nearest first
+ * (largest depth along u) with float boxes rounded outwards, so a query
+ * stops in a cell at the first facet behind f and rejects by box on memory
+ * read in order; the exact shadows (umb_cull_candidates) do test (3)
+ * themselves, with the heights they need anyway. */
 #include "illum_internal.h"
 
 #include <math.h>
@@ -79,6 +83,14 @@ struct gcons {
 	unsigned i0, i1;
 };
 
+/* A facet binned in a grid cell, with its projected box and largest depth
+ * rounded outwards to float: a cheap first test on memory read in order,
+ * which only rejects what cull_keep rejects. */
+struct cell_item {
+	float box[4], dmax;
+	uint32_t g;
+};
+
 struct cull {
 	const struct umb_mesh *m;
 	double u[3], ex[3], ey[3], delta, size;
@@ -91,7 +103,7 @@ struct cull {
 	uint32_t *cell_start; /* [gn^2 + 1] */
 	int (*span)[2];      /* [gn] cells x0..x1 of each grid row a triangle covers */
 	double bin_pad, query_pad; /* how far outside a triangle its cells reach, binned / queried */
-	uint32_t *cell_item;
+	struct cell_item *cell_item; /* [cell_start[gn^2]] the facets binned in each cell */
 	uint32_t *stamp;     /* [n_facets]: last facet (+1) that looked at it */
 	uint32_t *cand;      /* [n_facets] candidates of the current facet */
 	struct gcons *gc;    /* [n_facets] their constraints */
@@ -125,6 +137,19 @@ void umb_cull_free(struct cull *c)
 /* fmin / fmax of an accumulator and x (x NaN: acc), inlined */
 static inline double acc_min(double acc, double x) { return x < acc ? x : acc; }
 static inline double acc_max(double acc, double x) { return x > acc ? x : acc; }
+
+/* x rounded to a float not above / not below it */
+static inline float float_down(double x)
+{
+	float f = (float)x;
+	return (double)f > x ? nextafterf(f, -INFINITY) : f;
+}
+
+static inline float float_up(double x)
+{
+	float f = (float)x;
+	return (double)f < x ? nextafterf(f, INFINITY) : f;
+}
 
 /* Grid cell of coordinate x along axis a, clamped to the grid (NaN: 0).
  * The clamp comes first, so truncation is floor. */
@@ -202,6 +227,51 @@ static int tri_spans(const struct cull *c, size_t f, double pad, int *y0, int (*
 		span[n][1] = x1 < r[1] ? x1 : r[1];
 	}
 	return n;
+}
+
+/* The facets 0..n-1 by largest depth d first, equal depths in facet order
+ * (LSD radix sort on the order-preserving integer image of the doubles, 8
+ * bits a pass, stable); 0 when out of memory. */
+static int depth_order(const double *d, size_t n, uint32_t *order)
+{
+	uint64_t *key = malloc((n ? n : 1) * 2 * sizeof *key);
+	uint32_t *tmp = malloc((n ? n : 1) * sizeof *tmp);
+	if (!key || !tmp) {
+		free(key);
+		free(tmp);
+		return 0;
+	}
+	uint64_t *k2 = key + n;
+	if (n == 0)
+		goto done;
+	for (size_t i = 0; i < n; i++) {
+		uint64_t b;
+		memcpy(&b, d + i, sizeof b);
+		/* ascending for ascending doubles, then inverted: largest first */
+		b = (b >> 63) ? ~b : b | (UINT64_C(1) << 63);
+		key[i] = ~b;
+		order[i] = (uint32_t)i;
+	}
+	for (int shift = 0; shift < 64; shift += 8) {
+		size_t count[257] = { 0 };
+		for (size_t i = 0; i < n; i++)
+			count[((key[i] >> shift) & 0xff) + 1]++;
+		if (count[((key[0] >> shift) & 0xff) + 1] == n)
+			continue; /* one digit value: the pass would keep the order */
+		for (int b = 0; b < 256; b++)
+			count[b + 1] += count[b];
+		for (size_t i = 0; i < n; i++) {
+			size_t p = count[(key[i] >> shift) & 0xff]++;
+			k2[p] = key[i];
+			tmp[p] = order[i];
+		}
+		memcpy(key, k2, n * sizeof *key);
+		memcpy(order, tmp, n * sizeof *order);
+	}
+done:
+	free(key);
+	free(tmp);
+	return 1;
 }
 
 /* Project the mesh along u and bin the facets; returns 0 when out of memory. */
@@ -288,6 +358,7 @@ static int cull_build(struct cull *c, const struct umb_scene *scene, const doubl
 	uint32_t *row0 = malloc((nf + 1) * sizeof *row0);
 	int *fy0 = malloc((nf ? nf : 1) * sizeof *fy0);
 	uint32_t *fill = NULL;
+	uint32_t *order = NULL;
 	int ok = 0;
 	if (!spans || !row0 || !fy0)
 		goto out;
@@ -314,24 +385,35 @@ static int cull_build(struct cull *c, const struct umb_scene *scene, const doubl
 	row0[nf] = (uint32_t)n_rows;
 	for (size_t i = 0; i < ncell; i++)
 		c->cell_start[i + 1] += c->cell_start[i];
-	c->cell_item = malloc((nitems ? nitems : 1) * sizeof(uint32_t));
+	c->cell_item = malloc((nitems ? nitems : 1) * sizeof *c->cell_item);
 	fill = malloc((ncell ? ncell : 1) * sizeof(uint32_t));
 	if (!c->cell_item || !fill)
 		goto out;
 	memcpy(fill, c->cell_start, ncell * sizeof(uint32_t));
-	for (size_t f = 0; f < nf; f++)
+	/* binned nearest first (largest depth along u), so that a query can stop
+	 * in a cell at the first facet wholly behind the querying one */
+	order = malloc((nf ? nf : 1) * sizeof *order);
+	if (!order || !depth_order(c->dmax, nf, order))
+		goto out;
+	for (size_t k = 0; k < nf; k++) {
+		size_t f = order[k];
+		const double *bx = c->box + 4 * f;
+		struct cell_item it = { { float_down(bx[0]), float_up(bx[1]), float_down(bx[2]),
+					  float_up(bx[3]) }, float_up(c->dmax[f]), (uint32_t)f };
 		for (uint32_t r = row0[f]; r < row0[f + 1]; r++) {
 			const int *sr = spans[r];
 			size_t row = (size_t)(fy0[f] + (int)(r - row0[f])) * c->gn;
 			for (int x = sr[0]; x <= sr[1]; x++)
-				c->cell_item[fill[row + x]++] = (uint32_t)f;
+				c->cell_item[fill[row + x]++] = it;
 		}
+	}
 	ok = 1;
 out:
 	free(spans);
 	free(row0);
 	free(fy0);
 	free(fill);
+	free(order);
 	return ok;
 }
 
@@ -348,8 +430,10 @@ struct cull *umb_cull_new(const struct umb_scene *scene, const double u[3], unsi
 	return c;
 }
 
-/* Is facet g (not f) a possible occluder of front-facing facet f? */
-static int cull_keep(const struct cull *c, size_t f, size_t g, const double fb[4], double fdmin)
+/* Is facet g (not f) a possible occluder of front-facing facet f?  With
+ * height 0 the test of a vertex above f's plane is left to the caller. */
+static int cull_keep(const struct cull *c, size_t f, size_t g, const double fb[4], double fdmin,
+		     int height)
 {
 	const struct umb_mesh *m = c->m;
 	const double *gb = c->box + 4 * g, *n = m->normals + 3 * f;
@@ -358,6 +442,8 @@ static int cull_keep(const struct cull *c, size_t f, size_t g, const double fb[4
 		return 0;
 	if (!(c->dmax[g] > fdmin - c->delta))
 		return 0;
+	if (!height)
+		return 1;
 	for (int i = 0; i < 3; i++) {
 		const double *v = m->vertices + 3 * m->indices[3 * g + i];
 		double d[3];
@@ -368,31 +454,51 @@ static int cull_keep(const struct cull *c, size_t f, size_t g, const double fb[4
 	return 0;
 }
 
-/* Candidates of facet f into c->cand; fb is f's projected box padded by delta. */
-static void cull_candidates(struct cull *c, size_t f, const double fb[4], double fdmin)
+/* Candidates of facet f into c->cand; fb is f's projected box padded by
+ * delta (height: as cull_keep). */
+static void cull_candidates(struct cull *c, size_t f, const double fb[4], double fdmin,
+			    int height)
 {
 	uint32_t mark = (uint32_t)f + 1;
 	c->n_cand = 0;
 	if (!c->cell_start) {
 		for (size_t g = 0; g < c->m->n_facets; g++)
-			if (g != f && cull_keep(c, f, g, fb, fdmin))
+			if (g != f && cull_keep(c, f, g, fb, fdmin, height))
 				c->cand[c->n_cand++] = (uint32_t)g;
 		return;
 	}
 	c->stamp[f] = mark;
+	/* the items' float boxes and depths are rounded outwards, so this
+	 * rejects only what cull_keep would */
+	double dlim = fdmin - c->delta;
+	float fl[4] = { float_down(fb[0]), float_up(fb[1]), float_down(fb[2]), float_up(fb[3]) };
+	float dl = float_down(dlim);
 	int y0, n = tri_spans(c, f, c->query_pad, &y0, c->span);
 	for (int y = 0; y < n; y++)
 		for (int x = c->span[y][0]; x <= c->span[y][1]; x++) {
 			size_t cell = (size_t)(y0 + y) * c->gn + x;
-			for (uint32_t i = c->cell_start[cell]; i < c->cell_start[cell + 1]; i++) {
-				uint32_t g = c->cell_item[i];
-				if (c->stamp[g] != mark) {
-					c->stamp[g] = mark;
-					if (cull_keep(c, f, g, fb, fdmin))
-						c->cand[c->n_cand++] = g;
-				}
+			const struct cell_item *it = c->cell_item + c->cell_start[cell];
+			const struct cell_item *end = c->cell_item + c->cell_start[cell + 1];
+			/* nearest first: the rest of the cell is behind f */
+			for (; it < end && it->dmax > dl; it++) {
+				uint32_t g = it->g;
+				if (c->stamp[g] == mark)
+					continue; /* seen in an earlier cell */
+				c->stamp[g] = mark;
+				if ((it->box[0] > fl[1]) | (it->box[1] < fl[0]) | (it->box[2] > fl[3]) |
+				    (it->box[3] < fl[2]))
+					continue;
+				if (cull_keep(c, f, g, fb, fdmin, height))
+					c->cand[c->n_cand++] = g;
 			}
 		}
+}
+
+const double *umb_cull_boxes(const struct cull *c, double ex[3], double ey[3])
+{
+	umb_v3_copy(ex, c->ex);
+	umb_v3_copy(ey, c->ey);
+	return c->box;
 }
 
 size_t umb_cull_candidates(struct cull *c, size_t f, const uint32_t **cand)
@@ -403,7 +509,7 @@ size_t umb_cull_candidates(struct cull *c, size_t f, const uint32_t **cand)
 		fb[i] = c->box[4 * f + i] + ((i & 1) ? 2.0 : -2.0) * c->delta;
 	for (int i = 0; i < 3; i++)
 		fdmin = acc_min(fdmin, c->vq[3 * t[i] + 2]);
-	cull_candidates(c, f, fb, fdmin);
+	cull_candidates(c, f, fb, fdmin, 0);
 	/* in grid-cell order (or facet order when scanned): fixed by the mesh
 	 * and the direction, whatever the threads or shards */
 	*cand = c->cand;
@@ -655,7 +761,7 @@ int umb_cull_facet(struct cull *c, struct batch *b, size_t f, const struct layou
 		fb[i] = c->box[4 * f + i] + ((i & 1) ? 2.0 : -2.0) * c->delta;
 	for (int i = 0; i < 3; i++)
 		fdmin = acc_min(fdmin, c->vq[3 * t[i] + 2]);
-	cull_candidates(c, f, fb, fdmin);
+	cull_candidates(c, f, fb, fdmin, 1);
 	if (c->n_cand == 0) {
 		ty->count[f] = n_cells;
 		return 0;

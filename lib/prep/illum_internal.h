@@ -200,11 +200,16 @@ void umb_cull_free(struct cull *c);
 int umb_cull_facet(struct cull *c, struct batch *b, size_t f, const struct layout *lay);
 
 /* The possible occluders of front-facing facet f (a superset: projected
- * boxes overlapping within the culling margin, some vertex ahead along u and
- * some vertex above f's plane by more than eps / 4), in an order fixed by
+ * boxes overlapping within the culling margin and some vertex ahead along u;
+ * whether a vertex is above f's plane is left to the caller), in an order fixed by
  * the mesh and u (grid cells, or facets when scanned), for the exact
  * shadows (shadow_exact.c).  *cand points into c and
  * stays valid until the next call.  Returns their number. */
 size_t umb_cull_candidates(struct cull *c, size_t f, const uint32_t **cand);
+
+/* The projection of c: unit ex, ey (perpendicular to u, ex x ey = u) and
+ * the projected box of every facet along them (x min, x max, y min, y max;
+ * [4 n_facets], valid while c lives). */
+const double *umb_cull_boxes(const struct cull *c, double ex[3], double ey[3]);
 
 #endif

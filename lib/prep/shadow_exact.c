@@ -24,6 +24,10 @@
  * shadowed, which is what all candidates would give (every lit piece would
  * lie inside it; it is a candidate, as its shadow covers f).  On HST ~60 %
  * of the wholly shadowed facets are decided so, most by the first hint.
+ * An occluder whose box in the culling projection (perpendicular to u)
+ * misses the image there of the lit pieces' box is skipped before anything
+ * is computed for it, and a piece wholly on one side of an occluder's edge
+ * line is not copied (what the split would give, found from the signs).
  * The lit area is the sum of the pieces' areas and the lit centroid their
  * area-weighted centroid (fan triangulation of each convex piece).  A facet
  * from which nothing was removed gets exactly 1 and its exact centroid.
@@ -55,6 +59,8 @@
 
 #define EXACT_LINE_EPS 1e-12
 #define EXACT_AREA_EPS 1e-13
+/* Margin of the occluder reject in the culling projection, per model size */
+#define EXACT_MAP_PAD 1e-9
 /* Most corners of one convex piece: each corner is on a different cutting
  * line, so this takes more than 60 occluder edges bounding one piece. */
 #define EXACT_MAX_CORNERS 64
@@ -177,19 +183,34 @@ static void reset_triangle(struct exact_work *w, const struct pt tri[3])
 	memcpy(w->box, w->a[0].box, sizeof w->box);
 }
 
-/* Split convex polygon p (n corners) by the line through o with unit
- * direction e: inside (left, d >= 0) into in, outside into out.  Corners
- * within tol of the line go to both.  Returns 0 when a part would exceed
- * EXACT_MAX_CORNERS. */
-static int split(const struct pt *p, int n, struct pt o, struct pt e, double tol, struct pt *in,
-		 int *nin, struct pt *out, int *nout)
+/* Signed distances d of the n corners of p from the line through o with
+ * unit direction e (left positive), 0 within tol; returns which signs occur
+ * (1: some positive, 2: some negative) and sets *nz to the corners on it. */
+static int line_dist(const struct pt *p, int n, struct pt o, struct pt e, double tol, double *d,
+		     int *nz)
 {
-	double d[EXACT_MAX_CORNERS];
-	int ni = 0, no = 0;
+	int sides = 0, z = 0;
 	for (int i = 0; i < n; i++) {
 		double v = e.x * (p[i].y - o.y) - e.y * (p[i].x - o.x);
-		d[i] = fabs(v) <= tol ? 0.0 : v;
+		if (fabs(v) <= tol) {
+			d[i] = 0.0;
+			z++;
+		} else {
+			d[i] = v;
+			sides |= v > 0 ? 1 : 2;
+		}
 	}
+	*nz = z;
+	return sides;
+}
+
+/* Split convex polygon p (n corners, distances d from a line: line_dist)
+ * into its part inside (left, d >= 0) in and outside out.  Corners on the
+ * line go to both.  Returns 0 when a part would exceed EXACT_MAX_CORNERS. */
+static int split(const struct pt *p, int n, const double *d, struct pt *in, int *nin,
+		 struct pt *out, int *nout)
+{
+	int ni = 0, no = 0;
 	for (int i = 0; i < n; i++) {
 		int j = i + 1 == n ? 0 : i + 1;
 		if (ni + 2 > EXACT_MAX_CORNERS || no + 2 > EXACT_MAX_CORNERS)
@@ -246,9 +267,22 @@ static int subtract(struct exact_work *w, const struct pt *q, int nq, const doub
 		const struct pt *cur = w->a[k].p;
 		int nc = w->a[k].n, n_out = 0, side = 0;
 		for (int e = 0; e < ne && nc >= 3; e++) {
-			int nin;
+			int nin, nz;
+			double d[EXACT_MAX_CORNERS];
 			struct piece *o = &out[n_out];
-			if (!split(cur, nc, eo[e], ed[e], tol, buf[side], &nin, o->p, &o->n))
+			int sides = line_dist(cur, nc, eo[e], ed[e], tol, d, &nz);
+			/* what split would give, without copying: all inside (the
+			 * outside part is the < 3 corners on the line), or all
+			 * outside (nothing inside: the piece stays whole) */
+			if (nz < 3 && nc + 2 <= EXACT_MAX_CORNERS) {
+				if (!(sides & 2))
+					continue;
+				if (!(sides & 1)) {
+					nc = 0;
+					break;
+				}
+			}
+			if (!split(cur, nc, d, buf[side], &nin, o->p, &o->n))
 				goto oom;
 			if (o->n >= 3 && poly_area2(o->p, o->n) > area_eps2)
 				n_out++;
@@ -380,11 +414,56 @@ static int occluder_polygon(const struct umb_mesh *m, size_t g, const struct fra
 	return k;
 }
 
+/* The culling projection (umb_cull_boxes: every facet's box along ex, ey
+ * perpendicular to u) and, for the facet being clipped, the affine map of
+ * its frame into it (a point of f's plane goes where its ray along u
+ * does) and the box there of the lit pieces' box, grown by pad. */
+struct cull_map {
+	const double *box;
+	double ex[3], ey[3], pad;
+	double x0, xx, xy, y0, yx, yy;
+	double lb[4];
+};
+
+static void cull_map_facet(struct cull_map *cm, const struct frame *fr)
+{
+	cm->x0 = umb_v3_dot(fr->a, cm->ex);
+	cm->xx = umb_v3_dot(fr->ex, cm->ex);
+	cm->xy = umb_v3_dot(fr->ey, cm->ex);
+	cm->y0 = umb_v3_dot(fr->a, cm->ey);
+	cm->yx = umb_v3_dot(fr->ex, cm->ey);
+	cm->yy = umb_v3_dot(fr->ey, cm->ey);
+}
+
+/* cm->lb from the lit pieces' box b (the map is affine: the image of a box
+ * is a parallelogram inside this box) */
+static void cull_map_box(struct cull_map *cm, const double b[4])
+{
+	double xa = cm->xx * b[0], xb = cm->xx * b[1], ya = cm->xy * b[2], yb = cm->xy * b[3];
+	cm->lb[0] = cm->x0 + dmin(xa, xb) + dmin(ya, yb) - cm->pad;
+	cm->lb[1] = cm->x0 + dmax(xa, xb) + dmax(ya, yb) + cm->pad;
+	xa = cm->yx * b[0];
+	xb = cm->yx * b[1];
+	ya = cm->yy * b[2];
+	yb = cm->yy * b[3];
+	cm->lb[2] = cm->y0 + dmin(xa, xb) + dmin(ya, yb) - cm->pad;
+	cm->lb[3] = cm->y0 + dmax(xa, xb) + dmax(ya, yb) + cm->pad;
+}
+
+/* Does g's projection miss the lit pieces' box (by more than pad)?  Then
+ * its shadow misses every lit piece: occluder_polygon and subtract would
+ * change nothing. */
+static inline int cull_map_misses(const struct cull_map *cm, size_t g)
+{
+	const double *gb = cm->box + 4 * g;
+	return (gb[0] > cm->lb[1]) | (gb[1] < cm->lb[0]) | (gb[2] > cm->lb[3]) | (gb[3] < cm->lb[2]);
+}
+
 /* Lit fraction and lit centroid of front-facing facet f.  Returns 0 on
  * overflow (out of memory or corners). */
-static int exact_facet(const struct umb_scene *scene, struct cull *cu, struct exact_work *w,
-		       size_t f, const double u[3], double *fraction, double centroid[3],
-		       uint8_t *cls)
+static int exact_facet(const struct umb_scene *scene, struct cull *cu, struct cull_map *cm,
+		       struct exact_work *w, size_t f, const double u[3], double *fraction,
+		       double centroid[3], uint8_t *cls)
 {
 	const struct umb_mesh *m = scene->mesh;
 	const uint32_t *t = m->indices + 3 * f, *cand;
@@ -418,11 +497,15 @@ static int exact_facet(const struct umb_scene *scene, struct cull *cu, struct ex
 	 * one that shadows f whole decides it (fraction 0, whatever the other
 	 * occluders and their order: every lit piece would be inside it) */
 	reset_triangle(w, tri);
+	cull_map_facet(cm, &fr);
+	cull_map_box(cm, w->box);
 	for (int h = 0; h < w->n_hint; h++) {
 		struct pt q[6];
 		double qb[4];
 		size_t g = w->hint[h];
-		int nq = g == f ? 0 : occluder_polygon(m, g, &fr, h_skip, tol, area_eps2, w->box, q, qb);
+		int nq = g == f || cull_map_misses(cm, g)
+				 ? 0
+				 : occluder_polygon(m, g, &fr, h_skip, tol, area_eps2, w->box, q, qb);
 		if (nq == 0)
 			continue;
 		if (subtract(w, q, nq, qb, tol, area_eps2) && w->na > 0)
@@ -444,6 +527,8 @@ static int exact_facet(const struct umb_scene *scene, struct cull *cu, struct ex
 	for (size_t i = 0; i < nc && w->na > 0; i++) {
 		struct pt q[6];
 		double qb[4];
+		if (cull_map_misses(cm, cand[i]))
+			continue;
 		int nq = occluder_polygon(m, cand[i], &fr, h_skip, tol, area_eps2, w->box,
 					  q, qb);
 		if (nq == 0)
@@ -451,6 +536,7 @@ static int exact_facet(const struct umb_scene *scene, struct cull *cu, struct ex
 		if (subtract(w, q, nq, qb, tol, area_eps2)) {
 			removed = 1;
 			work_box(w);
+			cull_map_box(cm, w->box);
 		}
 		if (w->na == 0) { /* cand[i] took the last lit piece */
 			int h = 0;
@@ -487,6 +573,7 @@ enum umb_status umb_illum_compute_exact(const struct umb_scene *scene, const dou
 {
 	const struct umb_mesh *m;
 	struct exact_work w = { 0 };
+	struct cull_map cm;
 	struct cull *cu = NULL;
 	double u[3], *frac = NULL, *cen = NULL;
 	uint8_t *cls = NULL;
@@ -517,6 +604,9 @@ enum umb_status umb_illum_compute_exact(const struct umb_scene *scene, const dou
 				 nf);
 		goto done;
 	}
+	/* far above the rounding of the boxes and the map (~1e-15 size) */
+	cm.box = umb_cull_boxes(cu, cm.ex, cm.ey);
+	cm.pad = EXACT_MAP_PAD * scene->size_m;
 	for (size_t f = 0; f < nf; f++) {
 		if (!(umb_v3_dot(m->normals + 3 * f, u) > 0.0)) {
 			cls[f] = UMB_FACET_BACK;
@@ -524,7 +614,7 @@ enum umb_status umb_illum_compute_exact(const struct umb_scene *scene, const dou
 			umb_v3_copy(cen + 3 * f, m->centroids + 3 * f);
 			continue;
 		}
-		if (!exact_facet(scene, cu, &w, f, u, &frac[f], cen + 3 * f, &cls[f])) {
+		if (!exact_facet(scene, cu, &cm, &w, f, u, &frac[f], cen + 3 * f, &cls[f])) {
 			st = umb_err_set(err, UMB_ERR_NOMEM,
 					 "exact shadows: facet %zu: out of memory or a lit piece of more "
 					 "than %d corners", f, EXACT_MAX_CORNERS);
