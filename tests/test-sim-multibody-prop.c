@@ -17,6 +17,8 @@
  *      keeps its angular momentum about it;
  *  (d) Tsiolkovsky: the centre of mass's velocity change of a long burn is
  *      Isp g0 ln(m0 / m1) to the bound of the mass held over each step;
+ *  the thrusters' set-up check is about the system's centre of mass at t0
+ *  (the point the forces act through), not the hub's;
  *  bad input: an unknown propellant_body, a tank's body, a flexible body, a
  *  load not less than the body's mass, a dry inertia that is not positive
  *  definite: exit 2 naming group and key, nothing written. */
@@ -394,6 +396,61 @@ static void test_bad(void)
 		"body carrying it (the hub");
 }
 
+/* The thrusters' set-up check is about the system's centre of mass at t0,
+ * the point the forces act through: a hub (80 kg, CoM at its origin) with a
+ * welded body (80 kg at z = -1) has its CoM at z = -0.5.  Eight thrusters
+ * in the plane z = z0, pushing along +-x and +-y, make torques (r - c) x d
+ * with no x or y part about a point c in that plane: they control all three
+ * axes about the hub's CoM but not about the system's when z0 = -0.5, and
+ * the other way round when z0 = 0.  Returns the exit status of umbra sim;
+ * its stderr into *err_out. */
+static int thruster_check(const char *tag, double z0, char **err_out)
+{
+	char *path = g_strdup_printf("%s/%s.ini", tmpdir, tag);
+	char *out = g_strdup_printf("%s/out-%s", tmpdir, tag);
+	char *text = umb_test_strdup_printf_c(
+		"[simulation]\nepoch = 2024-06-21T00:00:00\nduration_s = 2\nstep_s = 0.5\nintegrator = rk4\nseed = 1\n"
+		"[environment]\natmosphere = none\nmagnetic = none\n"
+		"[output]\nfile = out.csv\nevery = 1\nchannels = time,thr_torque_b\n"
+		"[orbit]\ntype = state\nr_m = %.17g, 0, 0\nv_m_s = 0, 0, 0\n"
+		"[attitude]\ntype = quaternion\nq_bi = 1, 0, 0, 0\nw_b_rad_s = 0, 0, 0\n"
+		"[spacecraft]\nmass_kg = 80\ninertia_kgm2 = 10, 12, 8\ncom_m = 0, 0, 0\ndisturbances = none\n"
+		"[body:tank]\njoint = fixed\nposition_m = 0, 0, -1\nmass_kg = 80\ncom_m = 0, 0, 0\n"
+		"inertia_kgm2 = 5, 5, 5\n"
+		"[thrusters]\ncount = 8\npositions_m = 1,0,%.17g, -1,0,%.17g, 1,0,%.17g, -1,0,%.17g, "
+		"0,1,%.17g, 0,-1,%.17g, 0,1,%.17g, 0,-1,%.17g\n"
+		"directions = 0,1,0, 0,-1,0, 0,-1,0, 0,1,0, 1,0,0, -1,0,0, -1,0,0, 1,0,0\nthrust_N = 1\nisp_s = 200\n",
+		R0, z0, z0, z0, z0, z0, z0, z0, z0);
+	const char *args[] = { "sim", path, "-o", out, "--quiet", NULL };
+	int rc;
+	g_assert_true(g_file_set_contents(path, text, -1, NULL));
+	rc = umb_test_run_argv(NULL, err_out, args);
+	g_test_message("%s (thrusters in the plane z = %g m): exit %d: %s", tag, z0, rc, *err_out ? *err_out : "");
+	if (rc)
+		g_assert_false(g_file_test(out, G_FILE_TEST_EXISTS));
+	g_free(text);
+	g_free(out);
+	g_free(path);
+	return rc;
+}
+
+static void test_thruster_check_com(void)
+{
+	char *e = NULL;
+	/* through the system's CoM: no x or y torque about it (the hub-CoM check
+	 * accepted this set, whose x and y torques then came from the arm of
+	 * 0.5 m to a point the forces do not act through) */
+	g_assert_cmpint(thruster_check("thr-sys-plane", -0.5, &e), ==, 2);
+	g_assert_nonnull(strstr(e, "[thrusters] positions_m, directions: the 8 thrusters cannot produce a torque "
+				   "along +x (body), about the centre of mass at (0, 0, -0.5) m"));
+	g_free(e);
+	e = NULL;
+	/* through the hub's CoM, 0.5 m from the system's: controllable (the
+	 * hub-CoM check refused it) */
+	g_assert_cmpint(thruster_check("thr-hub-plane", 0, &e), ==, 0);
+	g_free(e);
+}
+
 int main(int argc, char **argv)
 {
 	int rc;
@@ -405,6 +462,7 @@ int main(int argc, char **argv)
 	g_test_add_func("/sim-multibody-prop/momentum", test_momentum);
 	g_test_add_func("/sim-multibody-prop/angular-momentum", test_angular_momentum);
 	g_test_add_func("/sim-multibody-prop/bad-input", test_bad);
+	g_test_add_func("/sim-multibody-prop/thruster-check-com", test_thruster_check_com);
 	rc = g_test_run();
 	umb_test_rm_rf(tmpdir);
 	g_free(tmpdir);

@@ -223,6 +223,7 @@ static void test_component_limit(void)
 	g_assert_cmpint(umb_rb_body_init(&body, 100, I, com0, NULL, 0, &err), ==, UMB_OK);
 	memset(&setup, 0, sizeof setup);
 	setup.body = &body;
+	umb_v3_copy(setup.com_sys_b, body.com_b);
 	setup.dt_s = 1;
 	memset(&t, 0, sizeof t);
 	g_assert_cmpint(umb_thrusters_type.init(&t, &c, &setup, &err), ==, UMB_OK);

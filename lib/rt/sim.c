@@ -356,6 +356,12 @@ enum umb_status umb_sim_add_component(struct umb_sim *sim, size_t index, const s
 	setup.epoch_tt[1] = sim->epoch.tt[1];
 	setup.dt_s = sim->dt_s;
 	setup.multibody = sc->mb != NULL;
+	if (sc->mb) {
+		double J_b[3][3];
+		umb_mb_inertia_b(sc->mb, sc->y, J_b, setup.com_sys_b);
+	} else {
+		umb_v3_copy(setup.com_sys_b, sc->body.com_b);
+	}
 	setup.step_increments = &want_increments;
 	st = t->init(c.state, config, &setup, err);
 	if (!st && want_increments && !sc->increments)

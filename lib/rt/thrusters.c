@@ -245,8 +245,10 @@ enum umb_status umb_thr_init(struct umb_thr *t, const struct umb_thr_config *cfg
 			columns(t, com_b, a);
 			if (nnls(a, cfg->control_force ? 6 : 3, n, want, u) > 1e-9)
 				return umb_err_set(err, UMB_ERR_INVALID, "positions_m, directions: the %d thrusters cannot produce "
-						   "a %s along %s (body)%s", n, kind ? "pure force" : "torque", axis_name[ax],
-						   cfg->control_force && !kind ? " without a net force" : "");
+						   "a %s along %s (body)%s, about the centre of mass at (%g, %g, %g) m",
+						   n, kind ? "pure force" : "torque", axis_name[ax],
+						   cfg->control_force && !kind ? " without a net force" : "",
+						   com_b[0], com_b[1], com_b[2]);
 		}
 	return UMB_OK;
 }
@@ -348,7 +350,9 @@ static enum umb_status comp_init(void *state, const void *config, const struct u
 {
 	struct umb_thr *t = state;
 	const struct umb_rb_body *b = setup->body;
-	enum umb_status st = umb_thr_init(t, config, b->com_b, err);
+	/* the set-up check about the point the forces act through: the whole
+	 * spacecraft's centre of mass (multi-body: the system's at t0) */
+	enum umb_status st = umb_thr_init(t, config, setup->com_sys_b, err);
 	/* multi-body: the builder names the carrying body (umb_thr_set_carrier) */
 	if (st || setup->multibody)
 		return st;

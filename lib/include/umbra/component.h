@@ -80,6 +80,9 @@ struct umb_comp_setup {
 	double epoch_tt[2];    /* TT Julian date of the simulation start (two parts) */
 	double dt_s;           /* external step (s) */
 	int multibody;         /* 1: a multi-body spacecraft (body is its hub; umbra/multibody.h) */
+	double com_sys_b[3];   /* the whole spacecraft's centre of mass at the start (m, body; multi-body:
+				* hub frame, every body at its initial joint coordinates): the point the
+				* surface and actuator forces act through (body->com_b when rigid) */
 	/* A component that measures the motion within a step sets *step_increments
 	 * = 1 (when not NULL): the simulator then integrates the true angle and
 	 * velocity increments with the state and gives them in umb_comp_io. */
