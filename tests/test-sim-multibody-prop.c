@@ -19,6 +19,9 @@
  *      Isp g0 ln(m0 / m1) to the bound of the mass held over each step;
  *  the thrusters' set-up check is about the system's centre of mass at t0
  *  (the point the forces act through), not the hub's;
+ *  the IMU senses the specific force of the hub's point at the system's
+ *  centre of mass: the welded tank spacecraft's equal the rigid one's, and
+ *  a hub with a sliding spring mass senses the joint reaction exactly;
  *  bad input: an unknown propellant_body, a tank's body, a flexible body, a
  *  load not less than the body's mass, a dry inertia that is not positive
  *  definite: exit 2 naming group and key, nothing written. */
@@ -396,6 +399,95 @@ static void test_bad(void)
 		"body carrying it (the hub");
 }
 
+/* The IMU on a multi-body spacecraft senses the specific force of the hub's
+ * point at the system's centre of mass: the welded tank spacecraft of (a),
+ * tumbling under the 20.6 N push while 2.5 kg burn, gives the same velocity
+ * (and angle) increments as the rigid spacecraft of the combined mass
+ * properties (F / m_sys; the hub's F / m_hub was 110/80 of it). */
+static void test_imu_welded(void)
+{
+	const char *ch = "time,imu_dv,imu_dtheta,mass_sys";
+	char *smb = g_strconcat(mb_sc, "[imu]\n", NULL), *sr = g_strconcat(rigid_sc, "[imu]\n", NULL);
+	char *pm = scenario("imu-mb", 200, 0.5, ch, "0.01, -0.02, 0.03", smb, "20, 5, 0", 5, "0, 0, 0.8");
+	char *pr = scenario("imu-rigid", 200, 0.5, ch, "0.01, -0.02, 0.03", sr, "20, 5, 0", 5, "0, 0, 0");
+	struct csv a, b;
+	double ddv = 0, dth = 0, dvmax = 0, thmax = 0;
+	run(pm, "imu-mb", &a);
+	run(pr, "imu-rigid", &b);
+	g_assert_cmpuint(a.rows->len, ==, 401);
+	g_assert_cmpuint(b.rows->len, ==, a.rows->len);
+	int v = col(&a, "imu_dv_x_m_s"), th = col(&a, "imu_dtheta_x_rad");
+	g_assert_cmpint(col(&b, "imu_dv_x_m_s"), ==, v);
+	for (guint i = 0; i < a.rows->len; i++)
+		for (int k = 0; k < 3; k++) {
+			ddv = fmax(ddv, fabs(AT(&a, i, v + k) - AT(&b, i, v + k)));
+			dth = fmax(dth, fabs(AT(&a, i, th + k) - AT(&b, i, th + k)));
+			dvmax = fmax(dvmax, fabs(AT(&b, i, v + k)));
+			thmax = fmax(thmax, fabs(AT(&b, i, th + k)));
+		}
+	g_test_message("IMU, welded tank vs rigid over 200 s: |d dv| %.3g of %.4g m/s, |d dtheta| %.3g of %.4g rad",
+		       ddv, dvmax, dth, thmax);
+	/* F/m dt = 20.6 / 110 0.5 = 0.094 m/s a step, the rate 0.04 rad/s */
+	g_assert_cmpfloat(dvmax, >, 0.05);
+	g_assert_cmpfloat(thmax, >, 0.01);
+	/* the two formulations agree to rounding (as the attitude, 1e-10) */
+	g_assert_cmpfloat(ddv, <, 1e-10 * dvmax);
+	g_assert_cmpfloat(dth, <, 1e-10 * thmax);
+	g_test_message("VALIDATION|IMU on a multi-body spacecraft: welded tank|rigid spacecraft of the combined mass "
+		       "properties, velocity increments under thrust, 2.5 kg burnt, 200 s|401|%.2e|1e-10|rel", ddv / dvmax);
+	csv_free(&a);
+	csv_free(&b);
+	g_free(pm);
+	g_free(pr);
+	g_free(smb);
+	g_free(sr);
+}
+
+/* The joint reactions: a hub (M = 80 kg) and a body (m = 20 kg) on a
+ * prismatic spring (k = 50 N/m) along x through both centres of mass,
+ * released at rest from x0 = 0.1 m, no thrust: x = x0 cos wt, w^2 = k (1/M
+ * + 1/m), and the hub moves by -m/(M+m) x (its centre of mass with the
+ * system's at rest), so the IMU on the hub senses velocity increments
+ * m/(M+m) x0 w (sin w t1 - sin w t0) along x, and -m/(M+m) times the change
+ * of the simulated joint rate (momentum: at every stage M a_hub = -m (a_hub
+ * + x'')).  The hub's own F / m is 0 here: the former IMU saw nothing. */
+static void test_imu_spring(void)
+{
+	const char *sc = "[spacecraft]\nmass_kg = 80\ninertia_kgm2 = 10, 12, 8\ncom_m = 0, 0, 0\ndisturbances = none\n"
+			 "[body:slide]\njoint = prismatic\naxis = 1, 0, 0\nposition_m = 0.5, 0, 0\nmass_kg = 20\n"
+			 "com_m = 0, 0, 0\ninertia_kgm2 = 1, 1, 1\nstiffness = 50\ninitial_pos = 0.1\n[imu]\n";
+	const char *ch = "time,imu_dv,joint_pos,joint_rate";
+	const double M = 80, m = 20, k = 50, x0 = 0.1, w = sqrt(k * (1 / M + 1 / m)), dt = 0.01;
+	char *p = scenario("imu-spring", 20, dt, ch, "0, 0, 0", sc, "0, 0, 0", 0, "0, 0, 0");
+	struct csv c;
+	double worst = 0, peak = 0, worst_x = 0, worst_p = 0;
+	run(p, "imu-spring", &c);
+	int v = col(&c, "imu_dv_x_m_s"), jp = col(&c, "joint_pos_slide_m"), jr = col(&c, "joint_rate_slide_m_s");
+	for (guint i = 1; i < c.rows->len; i++) {
+		double t1 = AT(&c, i, 0), t0 = AT(&c, i - 1, 0);
+		double ex = m / (M + m) * x0 * w * (sin(w * t1) - sin(w * t0));
+		double mom = -m / (M + m) * (AT(&c, i, jr) - AT(&c, i - 1, jr));
+		worst = fmax(worst, fabs(AT(&c, i, v) - ex));
+		worst_p = fmax(worst_p, fabs(AT(&c, i, v) - mom));
+		peak = fmax(peak, fabs(ex));
+		worst_x = fmax(worst_x, fabs(AT(&c, i, jp) - x0 * cos(w * t1)));
+		g_assert_cmpfloat(fabs(AT(&c, i, v + 1)), <, 1e-15);
+		g_assert_cmpfloat(fabs(AT(&c, i, v + 2)), <, 1e-15);
+	}
+	g_test_message("IMU on a hub with a sliding spring mass: |dv - closed form| %.3g, |dv - momentum| %.3g of "
+		       "%.4g m/s (joint %.3g m from x0 cos wt), w = %.6f rad/s", worst, worst_p, peak, worst_x, w);
+	/* RK4 at w dt = 0.018: the phase error w t (w dt)^4 / 120 ~ 3e-8 after
+	 * 20 s dominates the closed-form comparison; the momentum balance holds
+	 * stage by stage, to rounding */
+	g_assert_cmpfloat(worst, <, 2e-7 * peak);
+	g_assert_cmpfloat(worst_p, <, 1e-13 * peak);
+	g_test_message("VALIDATION|IMU on a multi-body spacecraft: joint reaction|hub of a prismatic spring-mass pair, "
+		       "dv = m/(M+m) x0 w (sin w t1 - sin w t0), RK4 0.01 s, 20 s|%u|%.2e|2e-7|rel", c.rows->len - 1,
+		       worst / peak);
+	csv_free(&c);
+	g_free(p);
+}
+
 /* The thrusters' set-up check is about the system's centre of mass at t0,
  * the point the forces act through: a hub (80 kg, CoM at its origin) with a
  * welded body (80 kg at z = -1) has its CoM at z = -0.5.  Eight thrusters
@@ -463,6 +555,8 @@ int main(int argc, char **argv)
 	g_test_add_func("/sim-multibody-prop/angular-momentum", test_angular_momentum);
 	g_test_add_func("/sim-multibody-prop/bad-input", test_bad);
 	g_test_add_func("/sim-multibody-prop/thruster-check-com", test_thruster_check_com);
+	g_test_add_func("/sim-multibody-prop/imu-welded", test_imu_welded);
+	g_test_add_func("/sim-multibody-prop/imu-spring", test_imu_spring);
 	rc = g_test_run();
 	umb_test_rm_rf(tmpdir);
 	g_free(tmpdir);

@@ -632,6 +632,20 @@ int umb_mb_deriv(struct umb_mb *mb, const struct umb_mb_loads *loads,
 	return 0;
 }
 
+void umb_mb_hub_specific_force_b(const struct umb_mb *mb, const double *y, const double p_b[3], double f_b[3])
+{
+	/* a0 is [w'; the hub origin's acceleration] in the free-fall frame (the
+	 * uniform field is added only to dydt): the classical acceleration of
+	 * a point of a rigid body, a_o + w' x p + w x (w x p) */
+	const double *w = y + UMB_RB_W;
+	double t[3], wp[3];
+	umb_v3_cross(t, mb->a0, p_b);
+	umb_v3_add(f_b, mb->a0 + 3, t);
+	umb_v3_cross(wp, w, p_b);
+	umb_v3_cross(t, w, wp);
+	umb_v3_add(f_b, f_b, t);
+}
+
 void umb_mb_interface_forces(const struct umb_mb *mb, double f[][6])
 {
 	/* f_k = I_k a_k + P' eta'' + v_k x* (I_k v_k + P' eta') + sum over the

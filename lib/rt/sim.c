@@ -526,16 +526,26 @@ static int rhs(double t_s, const double *y, double *dydt, void *p)
 	int bad = sc->mb ? umb_mb_deriv(sc->mb, &sc->mb_loads, gravity_stage, &c->g, t_s, y, dydt)
 			 : umb_rb_deriv(&sc->body, &sc->loads, gravity_stage, &c->g, t_s, y, dydt);
 	if (!bad && sc->increments) {
-		/* alpha' = w_b, upsilon' = f_b = C_bi(q) force_i / m at this stage
-		 * (the surface and actuator force is held in GCRF over the step,
-		 * as the dynamics take it; gravity and third bodies are not sensed) */
-		double q[4], dcm_bi[3][3], f_i[3];
-		memcpy(q, y + UMB_RB_Q, sizeof q);
-		umb_q_normalize(q);
-		umb_q_to_dcm(dcm_bi, q);
-		umb_v3_scale(f_i, sc->loads.force_i, 1.0 / sc->body.mass_kg);
+		/* alpha' = w_b, upsilon' = f_b, the specific force at this stage
+		 * (gravity and third bodies act on the proof mass too: not sensed).
+		 * Rigid: C_bi(q) force_i / m at the centre of mass (the surface and
+		 * actuator force is held in GCRF over the step, as the dynamics
+		 * take it).  Multi-body: the acceleration of the hub's point at the
+		 * system's centre of mass of the step start, from the dynamics of
+		 * this stage (every body's loads, the joint reactions and the
+		 * hub's rotation about that point; a welded system gives the rigid
+		 * body's C_bi force_i / m_sys). */
 		umb_v3_copy(dydt + sc->n_dyn, y + UMB_RB_W);
-		umb_m3_mul_v3(dydt + sc->n_dyn + 3, dcm_bi, f_i);
+		if (sc->mb) {
+			umb_mb_hub_specific_force_b(sc->mb, y, sc->com_sys_b, dydt + sc->n_dyn + 3);
+		} else {
+			double q[4], dcm_bi[3][3], f_i[3];
+			memcpy(q, y + UMB_RB_Q, sizeof q);
+			umb_q_normalize(q);
+			umb_q_to_dcm(dcm_bi, q);
+			umb_v3_scale(f_i, sc->loads.force_i, 1.0 / sc->body.mass_kg);
+			umb_m3_mul_v3(dydt + sc->n_dyn + 3, dcm_bi, f_i);
+		}
 	}
 	return bad;
 }

@@ -148,6 +148,15 @@ int umb_mb_deriv(struct umb_mb *mb, const struct umb_mb_loads *loads,
 		 umb_rb_gravity_fn gravity, void *gravity_ctx,
 		 double t_s, const double *y, double *dydt);
 
+/* Specific force at the point p_b fixed on the hub (m, hub frame), after
+ * umb_mb_deriv at the state y: that point's acceleration without the
+ * uniform field (gravity and the loads' accel_i, which act on a proof mass
+ * alike and are not sensed), a_0 + w' x p + w x (w x p) with a_0 the hub
+ * origin's, so every external force (the hub's and the bodies' own loads)
+ * and every joint reaction (springs, drives, flexible modes, slosh) shows
+ * in it.  f_b: m/s^2, hub axes.  Uses the work arrays of that call. */
+void umb_mb_hub_specific_force_b(const struct umb_mb *mb, const double *y, const double p_b[3], double f_b[3]);
+
 /* Total energy in the centre-of-mass frame: kinetic (every body, wheels as
  * umb_rb_energy, modal) plus joint springs, stops and modal strain (J);
  * the orbital kinetic energy of the centre of mass is left out. */
