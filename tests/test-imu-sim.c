@@ -592,6 +592,55 @@ static void test_dopri_truth(void)
 		       "2e-9|rad", DP_STEPS, worst_th);
 }
 
+/* The same with the IMU sampling every 4 steps (sample_s = 0.4 s): each
+ * reading is the mean rate of its 0.4 s, which propagates the filter over
+ * its interval when it arrives (the attitude stays the truth at the
+ * samples); between them the estimate is extrapolated with the rate linear
+ * through the last two means, exact here at every step: the controller's
+ * rate is w0 + a t and the attitude the truth.  The former propagation,
+ * each step with the midpoint of the two readings that bound it (held
+ * sample means), lagged: measured 1.0e-3 rad/s and 2.3e-3 rad after 20 s. */
+static void test_ekf_sample_mean(void)
+{
+	struct run r;
+	struct umb_ekf_config ec;
+	struct rate_log log;
+	const double I[3] = { 10, 12, 8 }, w0[3] = { 0, 0, 0.3 }, dt = 0.1;
+	const double a = 0.08 / I[2];
+	double worst_w = 0, worst_q = 0;
+	memset(&log, 0, sizeof log);
+	log.tz = 0.08;
+	run_start(&r, 100, I, w0, dt, dt / 10, torque_z_log, &log);
+	add_imu(&r, UMB_IMU_COMP_NONE, 4 * dt);
+	memset(&ec, 0, sizeof ec);
+	ec.sigma_v = 1e-6;
+	ec.sigma_u = 1e-9;
+	ec.st_sigma_b[0] = ec.st_sigma_b[1] = ec.st_sigma_b[2] = 1e-5;
+	ec.init_sigma_att = 1e-4;
+	ec.init_sigma_bias = 1e-6;
+	ec.update_s = 1e6; /* initialised at t = 0, no update after */
+	ec.feed_controller = 1;
+	g_assert_cmpint(umb_sim_add_component(&r.sim, 0, &umb_ekf_type, &ec, NULL), ==, UMB_OK);
+	for (int k = 0; k <= 200; k++) {
+		evaluate(&r);
+		if (k >= 8) { /* two readings: the rate's slope is known */
+			worst_w = fmax(worst_w, fabs(log.w_z[k] - (w0[2] + a * k * dt)));
+			worst_q = fmax(worst_q, q_angle(log.q[k], r.sim.sc[0].y + UMB_RB_Q));
+		}
+		if (k < 200)
+			integrate(&r);
+	}
+	g_assert_cmpint(log.n, ==, 201);
+	g_test_message("EKF on the IMU's 4-step sample means: controller rate within %.2e rad/s of w(t), attitude "
+		       "within %.2e rad of the truth over 20 s", worst_w, worst_q);
+	g_assert_cmpfloat(worst_w, <, 1e-12);
+	g_assert_cmpfloat(worst_q, <, 1e-10);
+	g_test_message("VALIDATION|EKF propagation on the IMU's sample means (sample_s = 4 steps)|constant angular "
+		       "acceleration, attitude = truth, controller rate = w0 + a t at every step|193|%.2e|1e-12|rad/s",
+		       worst_w);
+	umb_sim_finish(&r.sim);
+}
+
 /* A spacecraft without an IMU integrates no extra state. */
 static void test_no_imu_no_state(void)
 {
@@ -614,6 +663,7 @@ int main(int argc, char **argv)
 	g_test_add_func("/imu-sim/constant-acceleration", test_constant_acceleration);
 	g_test_add_func("/imu-sim/spin-force", test_spin_force);
 	g_test_add_func("/imu-sim/ekf-step-mean", test_ekf_step_mean);
+	g_test_add_func("/imu-sim/ekf-sample-mean", test_ekf_sample_mean);
 	g_test_add_func("/imu-sim/no-imu-no-state", test_no_imu_no_state);
 	g_test_add_func("/imu-sim/dopri-truth", test_dopri_truth);
 	return g_test_run();

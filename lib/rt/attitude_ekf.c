@@ -1,7 +1,9 @@
 /* The [ekf] component: star tracker + gyro multiplicative EKF (umbra/mekf.h),
  * initialised from the first valid star-tracker attitude (bias 0), propagated
- * every external step with the measured rate, updated every update_s with the
- * star tracker's attitude when it is valid. */
+ * with the measured rate (point samples: every external step with the mean of
+ * the two readings that bound it; the IMU's interval means: each sample
+ * interval with its mean when it arrives, extrapolated to the steps between),
+ * updated every update_s with the star tracker's attitude when it is valid. */
 #include "umbra/attitude_ekf.h"
 
 #include <math.h>
@@ -55,29 +57,78 @@ static void comp_finish(void *state)
 	(void)state;
 }
 
+/* Point samples (the [sensors] gyro): propagate the step with the mean of
+ * the two readings that bound it; the controller gets the reading. */
+static void point_samples(struct umb_ekf *e, const struct umb_comp_io *io, const double w_meas[3], double w_end[3])
+{
+	if (e->started) {
+		double w_mid[3];
+		for (int i = 0; i < 3; i++)
+			w_mid[i] = 0.5 * (e->w_prev_b[i] + w_meas[i]);
+		umb_mekf_propagate(&e->f, w_mid, io->dt_s);
+	}
+	umb_v3_copy(w_end, w_meas);
+	umb_v3_copy(e->w_prev_b, w_meas);
+}
+
+/* Interval means (the IMU): a new reading, the mean rate of its interval,
+ * propagates the filter from its time to now with it (the rotation of the
+ * interval is that of its mean rate: exact for a fixed axis, and the whole
+ * interval since the filter's time); between readings the filter waits.
+ * w_end: the rate now, linear through the last two means (centred on their
+ * intervals), the last mean alone when there is one, the reading before. */
+static void interval_means(struct umb_ekf *e, const struct umb_comp_io *io, const double w_meas[3], double w_end[3])
+{
+	double c = 0;
+	if (e->started)
+		e->lag++;
+	if (e->n_means)
+		e->since++;
+	if (io->w_meas_interval_s > 0) {
+		long n = lround(io->w_meas_interval_s / io->dt_s);
+		if (e->started)
+			umb_mekf_propagate(&e->f, w_meas, (double)e->lag * io->dt_s);
+		e->lag = 0;
+		umb_v3_copy(e->w_prev_b, e->w_last_b);
+		umb_v3_copy(e->w_last_b, w_meas);
+		e->n_prev = e->n_last;
+		e->n_last = n > 0 ? n : 1;
+		e->since = 0;
+		e->n_means++;
+	}
+	if (e->n_means >= 2) /* centres n_last/2 + since and -(n_last + n_prev)/2 steps apart */
+		c = (double)(e->n_last + 2 * e->since) / (double)(e->n_last + e->n_prev);
+	for (int i = 0; i < 3; i++)
+		w_end[i] = e->n_means ? (1 + c) * e->w_last_b[i] - c * e->w_prev_b[i] : w_meas[i];
+}
+
+/* The filter extrapolated over its lag to now (interval means between
+ * readings): the attitude by the mean of the linear rate over the lag. */
+static void extrapolate(struct umb_ekf *e, double dt_s)
+{
+	double w[3], c = 0;
+	if (e->n_means >= 2)
+		c = (double)(e->n_last + 2 * e->since - e->lag) / (double)(e->n_last + e->n_prev);
+	for (int i = 0; i < 3; i++)
+		w[i] = (1 + c) * e->w_last_b[i] - c * e->w_prev_b[i];
+	e->now = e->f;
+	umb_mekf_propagate(&e->now, w, (double)e->lag * dt_s);
+}
+
 static void comp_step(void *state, struct umb_comp_io *io, struct umb_rng *rng)
 {
 	struct umb_ekf *e = state;
 	struct umb_ctrl_input *m = io->meas;
+	const struct umb_mekf *est = &e->f;
 	double w_meas[3], w_end[3];
-	const int mean = io->w_meas_step_mean;
 	(void)rng;
 	umb_v3_copy(w_meas, m->w_b_meas_rad_s);
-	if (e->started) {
-		/* a point sample (the [sensors] gyro): the mean of the readings
-		 * that bound the step; the IMU's reading is already the step's mean */
-		double w_mid[3];
-		for (int i = 0; i < 3; i++)
-			w_mid[i] = mean ? w_meas[i] : 0.5 * (e->w_prev_b[i] + w_meas[i]);
-		umb_mekf_propagate(&e->f, w_mid, io->dt_s);
-	}
-	/* the rate now: a step mean lags by half a step, so extrapolate the
-	 * last two (the first one as it is) */
-	for (int i = 0; i < 3; i++)
-		w_end[i] = mean && e->prev_step_mean ? 1.5 * w_meas[i] - 0.5 * e->w_prev_b[i] : w_meas[i];
-	umb_v3_copy(e->w_prev_b, w_meas);
-	e->prev_step_mean = mean;
-	if (m->q_valid && io->t_s >= e->next_t_s - 1e-9) {
+	if (io->w_meas_means)
+		interval_means(e, io, w_meas, w_end);
+	else
+		point_samples(e, io, w_meas, w_end);
+	/* updates at the filter's time: with interval means at the readings */
+	if (m->q_valid && io->t_s >= e->next_t_s - 1e-9 && (!e->started || e->lag == 0)) {
 		if (!e->started || e->rejected_in_row >= 3) {
 			double bias[3] = { 0, 0, 0 };
 			if (e->started)
@@ -85,6 +136,7 @@ static void comp_step(void *state, struct umb_comp_io *io, struct umb_rng *rng)
 			umb_mekf_init(&e->f, m->q_bi_meas, bias, e->cfg.init_sigma_att, e->cfg.init_sigma_bias, e->cfg.sigma_v,
 				      e->cfg.sigma_u);
 			e->started = 1;
+			e->lag = 0;
 			e->rejected_in_row = 0;
 		} else if (umb_mekf_update(&e->f, m->q_bi_meas, e->cfg.st_sigma_b)) {
 			e->rejected++;
@@ -97,17 +149,21 @@ static void comp_step(void *state, struct umb_comp_io *io, struct umb_rng *rng)
 	}
 	if (!e->started)
 		return;
+	if (e->lag > 0) {
+		extrapolate(e, io->dt_s);
+		est = &e->now;
+	}
 	e->valid = 1;
-	memcpy(e->q_bi, e->f.q_bi, sizeof e->q_bi);
-	umb_v3_copy(e->bias_b, e->f.bias_b);
+	memcpy(e->q_bi, est->q_bi, sizeof e->q_bi);
+	umb_v3_copy(e->bias_b, est->bias_b);
 	for (int i = 0; i < 3; i++)
-		e->sigma_b[i] = sqrt(e->f.P[i][i]);
-	e->nees = umb_mekf_nees(&e->f, io->q_bi, e->err_b);
+		e->sigma_b[i] = sqrt(est->P[i][i]);
+	e->nees = umb_mekf_nees(est, io->q_bi, e->err_b);
 	if (e->cfg.feed_controller) {
-		memcpy(m->q_bi_meas, e->f.q_bi, sizeof e->f.q_bi);
+		memcpy(m->q_bi_meas, est->q_bi, sizeof est->q_bi);
 		m->q_valid = 1;
 		for (int i = 0; i < 3; i++)
-			m->w_b_meas_rad_s[i] = w_end[i] - e->f.bias_b[i];
+			m->w_b_meas_rad_s[i] = w_end[i] - est->bias_b[i];
 	}
 }
 

@@ -332,10 +332,12 @@ static void comp_step(void *state, struct umb_comp_io *io, struct umb_rng *rng)
 	if (io->dtheta_step_b) {
 		/* the truth integrated with the state over the step that ends now
 		 * (none yet at the first step): the outputs are back-differences */
+		io->w_meas_means = 1;
 		if (io->dt_step_s > 0) {
-			umb_imu_step_increments(imu, rng, io->dtheta_step_b, io->dv_step_b, io->dt_step_s);
-			/* sampling every step: the reading is this step's mean rate */
-			io->w_meas_step_mean = !(imu->cfg.sample_s > io->dt_s * (1 + 1e-9));
+			/* a new reading: the mean rate of the sample interval that ends now */
+			double interval_s = imu->t_acc_s + io->dt_step_s;
+			if (umb_imu_step_increments(imu, rng, io->dtheta_step_b, io->dv_step_b, io->dt_step_s))
+				io->w_meas_interval_s = interval_s;
 		}
 	} else {
 		/* a caller without increments: rate and specific force (the

@@ -869,7 +869,8 @@ static enum umb_status evaluate_sc(struct umb_sim *sim, struct umb_sim_sc *sc, c
 			io.dtheta_step_b = sc->increments ? sc->inc_dtheta_b : NULL;
 			io.dv_step_b = sc->increments ? sc->inc_dv_b : NULL;
 			io.dt_step_s = sc->inc_dt_s;
-			io.w_meas_step_mean = 0;
+			io.w_meas_means = 0;
+			io.w_meas_interval_s = 0;
 			run_components(sc, UMB_COMP_SENSOR, &io);
 		}
 		if (sc->ctrl) {

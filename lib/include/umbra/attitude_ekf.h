@@ -3,10 +3,13 @@
  * attitude, run after the sensor components; with feed_controller (default) the
  * controller gets the estimated attitude and the bias-corrected rate instead of the
  * raw measurements.  A rate that is a point sample (the [sensors] gyro) propagates a
- * step with the mean of the readings that bound it; the IMU sampling every step gives
- * the step's mean rate (umb_comp_io.w_meas_step_mean), which propagates the step
- * alone, and the controller then gets the rate at the step's end extrapolated from
- * the last two means, 3/2 w_k - 1/2 w_k-1 (exact for a rate linear in time).  Three
+ * step with the mean of the readings that bound it.  The IMU's readings are the means
+ * of its sample intervals (umb_comp_io.w_meas_means, w_meas_interval_s): the filter
+ * propagates each interval with its mean when the reading arrives, so it lives at the
+ * IMU's sample times (a star-tracker update waits for the next one), and between them
+ * it gives the estimate extrapolated to the step: the rate linear through the last two
+ * means (at a sample, 3/2 w_k - 1/2 w_k-1 for equal intervals; exact for a rate linear
+ * in time) and the attitude propagated with its mean since the sample.  Three
  * refused updates in a row (residual above 5 sigma: the estimate lost) restart the
  * filter from the star tracker's attitude, keeping the bias estimate. */
 #ifndef UMBRA_ATTITUDE_EKF_H
@@ -43,9 +46,16 @@ struct umb_ekf {
 	struct umb_mekf f;
 	int started;
 	int rejected_in_row;     /* consecutive refused updates: 3 restart the filter */
-	double w_prev_b[3];      /* the rate reading of the previous step */
-	int prev_step_mean;      /* it was a step mean (umb_comp_io.w_meas_step_mean) */
+	double w_prev_b[3];      /* the rate reading of the previous step (point samples), the
+				  * mean of the interval before the last one (interval means) */
 	double next_t_s;
+	/* interval means (umb_comp_io.w_meas_means): */
+	double w_last_b[3];      /* the last reading, the mean over its interval */
+	int n_means;             /* readings so far (2 and more: extrapolate) */
+	long n_last, n_prev;     /* external steps in the last and the previous interval */
+	long since;              /* external steps since the last reading */
+	long lag;                /* external steps the filter is behind the current one */
+	struct umb_mekf now;     /* the filter extrapolated to the current step */
 };
 
 extern const struct umb_comp_type umb_ekf_type;

@@ -136,11 +136,16 @@ struct umb_comp_io {
 	 * the first step (no interval yet). */
 	const double *dtheta_step_b, *dv_step_b;
 	double dt_step_s;
-	/* 0 at the start of the step; a sensor that puts the mean rate of the
-	 * external step that ends now in meas->w_b_meas_rad_s (the IMU sampling
-	 * every step) sets 1, and an estimator then propagates that step with it
-	 * alone (umbra/attitude_ekf.h) */
-	int w_meas_step_mean;
+	/* 0 at the start of the step.  A sensor whose rate readings are interval
+	 * means (the IMU: the increments of its sample interval over its length)
+	 * sets w_meas_means = 1 at every step, and w_meas_interval_s to the length
+	 * of that interval (s) at a step where meas->w_b_meas_rad_s is a new
+	 * reading, the mean over [t - w_meas_interval_s, t] (between its samples
+	 * the reading is the last one, held).  Both stay 0 for a point sample
+	 * (the [sensors] gyro).  An estimator then propagates each interval with
+	 * its mean (umbra/attitude_ekf.h). */
+	int w_meas_means;
+	double w_meas_interval_s;
 };
 
 enum umb_comp_phase { UMB_COMP_SENSOR, UMB_COMP_ACTUATOR };
