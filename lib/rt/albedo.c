@@ -24,6 +24,8 @@ void umb_albedo_free(struct umb_albedo_map *m)
 	free(m->row_rad);
 	free(m->row_cell);
 	free(m->col_cs);
+	free(m->cut_row);
+	free(m->cut_col);
 	free(m);
 }
 
@@ -161,7 +163,7 @@ static int32_t build(struct umb_albedo_map *m, size_t i0, size_t i1, size_t j0, 
  * cell of the band is this one turned about the polar axis): area, |M1| /
  * area, cos and sin of the centroid's latitude, and the spread C = M2 - W
  * c c^T as cc, cn, nn, ee (c-e and n-e vanish by the symmetry). */
-static void row_cell(const struct umb_albedo_map *m, size_t i, double out[8])
+static void row_cell(const struct umb_albedo_map *m, size_t i, double out[UMB_ALBEDO_ROW_CELL])
 {
 	const double dlat = M_PI / m->n_lat, dlon = 2.0 * M_PI / m->n_lon;
 	double l0 = -M_PI_2 + dlat * (double)i, l1 = -M_PI_2 + dlat * (double)(i + 1);
@@ -191,6 +193,37 @@ static void row_cell(const struct umb_albedo_map *m, size_t i, double out[8])
 	out[5] = umb_v3_dot(e2, Ce1);
 	out[6] = umb_v3_dot(e2, Ce2);
 	out[7] = umb_v3_dot(e3, Ce3);
+	/* the half-sizes of the soft piece of a cell crossed by an edge */
+	out[8] = 0.5 * (l1 - l0);
+	out[9] = 0.5 * dlon * cos(0.5 * (l0 + l1));
+}
+
+/* The trigonometry of the 2 x 2 pieces of a cut cell (albedo_integrate.c
+ * cell), from the leaves' own bounds by cell's own expressions, so that
+ * the pieces are the same to the bit as computed there. */
+static void cut_tables(struct umb_albedo_map *m)
+{
+	for (size_t i = 0; i < m->n_lat; i++) {
+		const struct umb_albedo_node *nd = m->node + m->leaf[i * m->n_lon];
+		double lh = 0.5 * (nd->lat0 + nd->lat1), b[3] = { nd->lat0, lh, nd->lat1 };
+		for (int h = 0; h < 2; h++) {
+			double l0 = b[h], l1 = b[h + 1], lm = 0.5 * (l0 + l1), *o = m->cut_row + 10 * i + 5 * h;
+			o[0] = cos(lm);
+			o[1] = sin(lm);
+			o[2] = (l0 < 0.0 && l1 > 0.0) ? 1.0 : cos(fmin(fabs(l0), fabs(l1)));
+			o[3] = sin(l0);
+			o[4] = sin(l1);
+		}
+	}
+	for (size_t j = 0; j < m->n_lon; j++) {
+		const struct umb_albedo_node *nd = m->node + m->leaf[j];
+		double oh = 0.5 * (nd->lon0 + nd->lon1), b[3] = { nd->lon0, oh, nd->lon1 };
+		for (int h = 0; h < 2; h++) {
+			double om = 0.5 * (b[h] + b[h + 1]);
+			m->cut_col[4 * j + 2 * h] = cos(om);
+			m->cut_col[4 * j + 2 * h + 1] = sin(om);
+		}
+	}
 }
 
 /* Cell centres, band areas, the global mean and the quadtree of a map
@@ -212,16 +245,20 @@ static enum umb_status finish(struct umb_albedo_map *m, struct umb_err *err)
 	free(m->row_rad);
 	free(m->row_cell);
 	free(m->col_cs);
+	free(m->cut_row);
+	free(m->cut_col);
 	m->cell_e = malloc(bytes);
 	m->cell_area_m2 = malloc(m->n_lat * sizeof *m->cell_area_m2);
 	m->node = malloc(nodes);
 	m->leaf = malloc(m->n_lat * m->n_lon * sizeof *m->leaf);
 	m->row_rad = malloc(2 * m->n_lat * sizeof *m->row_rad);
-	m->row_cell = malloc(8 * m->n_lat * sizeof *m->row_cell);
+	m->row_cell = malloc(UMB_ALBEDO_ROW_CELL * m->n_lat * sizeof *m->row_cell);
 	m->col_cs = malloc(2 * m->n_lon * sizeof *m->col_cs);
+	m->cut_row = malloc(10 * m->n_lat * sizeof *m->cut_row);
+	m->cut_col = malloc(4 * m->n_lon * sizeof *m->cut_col);
 	m->n_nodes = 0;
 	if (!m->cell_e || !m->cell_area_m2 || !m->node || !m->leaf || !m->row_rad || !m->row_cell ||
-	    !m->col_cs)
+	    !m->col_cs || !m->cut_row || !m->cut_col)
 		return umb_err_set(err, UMB_ERR_NOMEM, "albedo: out of memory for %zu x %zu cells",
 				   m->n_lat, m->n_lon);
 	for (size_t i = 0; i < m->n_lat; i++) {
@@ -249,13 +286,14 @@ static enum umb_status finish(struct umb_albedo_map *m, struct umb_err *err)
 		}
 		m->row_rad[2 * i] = lo;
 		m->row_rad[2 * i + 1] = hi;
-		row_cell(m, i, m->row_cell + 8 * i);
+		row_cell(m, i, m->row_cell + UMB_ALBEDO_ROW_CELL * i);
 	}
 	for (size_t j = 0; j < m->n_lon; j++) {
 		double lon = -M_PI + dlon * ((double)j + 0.5);
 		m->col_cs[2 * j] = cos(lon);
 		m->col_cs[2 * j + 1] = sin(lon);
 	}
+	cut_tables(m);
 	return UMB_OK;
 }
 

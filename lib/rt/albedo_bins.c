@@ -58,7 +58,16 @@ int umb_alb_bins_init(struct umb_alb_bins *b, const struct umb_table *t, const i
 	const size_t na = t->n_az, ne = t->n_el, n = (ne - 1) * na;
 	b->acc = calloc(n, sizeof *b->acc);
 	b->used = malloc(n * sizeof *b->used);
-	if (!b->acc || !b->used) {
+	b->stamp = calloc(n, sizeof *b->stamp);
+	b->n_cells = n;
+	b->naz = (long)na;
+	b->nel = (long)ne;
+	b->el0 = t->el[0];
+	b->el_inv_step = t->el_inv_step;
+	b->az0 = t->az[0];
+	b->az_inv_step = t->az_inv_step;
+	b->az_last = t->az[na - 1] - t->az[0];
+	if (!b->acc || !b->used || !b->stamp) {
 		umb_alb_bins_free(b);
 		return -1;
 	}
@@ -86,14 +95,18 @@ void umb_alb_bins_free(struct umb_alb_bins *b)
 {
 	free(b->acc);
 	free(b->used);
+	free(b->stamp);
 	b->acc = NULL;
 	b->used = NULL;
+	b->stamp = NULL;
 }
 
 void umb_alb_bins_begin(struct umb_alb_bins *b, const double dcm_be[3][3])
 {
-	for (size_t k = 0; k < b->n_used; k++)
-		memset(b->acc[b->used[k]], 0, sizeof b->acc[0]);
+	if (++b->gen == 0) { /* the stamps wrapped: none is current */
+		memset(b->stamp, 0, b->n_cells * sizeof *b->stamp);
+		b->gen = 1;
+	}
 	b->n_used = 0;
 	b->e_sum = 0.0;
 	memcpy(b->dcm_be, dcm_be, sizeof b->dcm_be);
@@ -102,14 +115,46 @@ void umb_alb_bins_begin(struct umb_alb_bins *b, const double dcm_be[3][3])
 /* atan2(y, x) in [-pi, pi] within UMB_ALB_BIN_ANGLE_RAD (odd polynomial
  * on [0, 1] after the octant reduction; its largest error over a sweep of
  * 1e7 points is 1.66e-6 rad) */
+#define BIN_ATAN_POLY(t, t2)                                                                    \
+	((t) * (0.99997726 + (t2) * (-0.33262347 + (t2) * (0.19354346 + (t2) * (-0.11643287 +     \
+	 (t2) * (0.05265332 - (t2) * 0.01172120))))))
+
+#if defined(__GNUC__)
+typedef double bin_v2d __attribute__((vector_size(16)));
+typedef long long bin_v2i __attribute__((vector_size(16)));
+
+static inline bin_v2d sel(bin_v2i m, bin_v2d a, bin_v2d b)
+{
+	return (bin_v2d)(((bin_v2i)a & m) | ((bin_v2i)b & ~m));
+}
+
+/* the azimuth atan2(y, x) and the elevation atan2(z, rho) at once, lane
+ * by lane the scalar polynomial's operations (one SIMD register for the
+ * pair where the target has one) */
+static inline void bin_azel(double x, double y, double z, double rho, double *az, double *el)
+{
+	const bin_v2i sign = { (long long)0x8000000000000000ULL, (long long)0x8000000000000000ULL };
+	bin_v2d Y = { y, z }, X = { x, rho };
+	bin_v2d ax = (bin_v2d)((bin_v2i)X & ~sign), ay = (bin_v2d)((bin_v2i)Y & ~sign);
+	bin_v2i swap = ay > ax;
+	bin_v2d mx = sel(swap, ay, ax), mn = sel(swap, ax, ay);
+	bin_v2i zero = mx == (bin_v2d){ 0.0, 0.0 };
+	bin_v2d t = mn / sel(zero, (bin_v2d){ 1.0, 1.0 }, mx), t2 = t * t;
+	bin_v2d a = BIN_ATAN_POLY(t, t2);
+	a = sel(swap, M_PI_2 - a, a);
+	a = sel(X < (bin_v2d){ 0.0, 0.0 }, M_PI - a, a);
+	a = (bin_v2d)((bin_v2i)a ^ ((bin_v2i)Y & sign));
+	*az = a[0];
+	*el = a[1];
+}
+#else
 static double bin_atan2(double y, double x)
 {
 	double ax = fabs(x), ay = fabs(y), mx = ax > ay ? ax : ay, mn = ax > ay ? ay : ax;
 	if (!(mx > 0.0))
 		return 0.0;
 	double t = mn / mx, t2 = t * t;
-	double a = t * (0.99997726 + t2 * (-0.33262347 + t2 * (0.19354346 + t2 * (-0.11643287 +
-		   t2 * (0.05265332 - t2 * 0.01172120)))));
+	double a = BIN_ATAN_POLY(t, t2);
 	if (ay > ax)
 		a = M_PI_2 - a;
 	if (x < 0.0)
@@ -117,38 +162,46 @@ static double bin_atan2(double y, double x)
 	return y < 0.0 ? -a : a;
 }
 
+static inline void bin_azel(double x, double y, double z, double rho, double *az, double *el)
+{
+	*az = bin_atan2(y, x);
+	*el = bin_atan2(z, rho);
+}
+#endif
+
 void umb_alb_bins_add(struct umb_alb_bins *b, const double u_e[3], double e)
 {
-	const struct umb_table *t = b->t;
 	const double (*d)[3] = b->dcm_be;
 	double x = d[0][0] * u_e[0] + d[0][1] * u_e[1] + d[0][2] * u_e[2];
 	double y = d[1][0] * u_e[0] + d[1][1] * u_e[1] + d[1][2] * u_e[2];
 	double z = d[2][0] * u_e[0] + d[2][1] * u_e[1] + d[2][2] * u_e[2];
-	double az = bin_atan2(y, x), el = bin_atan2(z, sqrt(x * x + y * y));
+	double az, el;
+	bin_azel(x, y, z, sqrt(x * x + y * y), &az, &el);
 	/* the cell and the place in it, as umb_table_interp's bilinear path */
-	const long naz = (long)t->n_az, nel = (long)t->n_el;
-	double qe = (el - t->el[0]) * t->el_inv_step;
+	const long naz = b->naz, nel = b->nel;
+	double qe = (el - b->el0) * b->el_inv_step;
 	long j = qe >= (double)(nel - 2) ? nel - 2 : qe < 0.0 ? 0 : (long)qe;
 	double fe = qe - (double)j;
 	fe = fe < 0.0 ? 0.0 : fe > 1.0 ? 1.0 : fe;
-	double xa = az - t->az[0];
+	double xa = az - b->az0;
 	if (xa < 0.0)
 		xa += 2.0 * M_PI;
 	if (xa >= 2.0 * M_PI)
 		xa -= 2.0 * M_PI;
-	double qa = xa * t->az_inv_step, fa;
+	double qa = xa * b->az_inv_step, fa;
 	long i = qa >= (double)(naz - 1) ? naz - 1 : qa < 0.0 ? 0 : (long)qa;
-	if (i + 1 < naz) {
+	if (i + 1 < naz)
 		fa = qa - (double)i;
-	} else {
-		double x0 = t->az[naz - 1] - t->az[0];
-		fa = (xa - x0) / (2.0 * M_PI - x0);
-	}
+	else
+		fa = (xa - b->az_last) / (2.0 * M_PI - b->az_last);
 	fa = fa < 0.0 ? 0.0 : fa > 1.0 ? 1.0 : fa;
 	size_t c = (size_t)j * (size_t)naz + (size_t)i;
 	double *a = b->acc[c];
-	if (a[0] == 0.0 && a[1] == 0.0 && a[2] == 0.0 && a[3] == 0.0)
+	if (b->stamp[c] != b->gen) {
+		b->stamp[c] = b->gen;
 		b->used[b->n_used++] = (uint32_t)c;
+		a[0] = a[1] = a[2] = a[3] = 0.0;
+	}
 	double e0 = e * (1.0 - fe), e1 = e * fe;
 	a[0] += e0 * (1.0 - fa);
 	a[1] += e0 * fa;

@@ -14,7 +14,10 @@ struct umb_alb_bins {
 	int ch[6];                 /* Fx Fy Fz Tx Ty Tz */
 	double (*acc)[4];          /* [n_el - 1][n_az]: sum E w00, E w01, E w10, E w11 */
 	uint32_t *used;            /* cells with a source, in the order first met */
-	size_t n_used;
+	size_t n_used, n_cells;
+	uint32_t *stamp, gen;      /* a cell's sums are current when its stamp is gen */
+	long naz, nel;             /* the table's axes, as the lookup reads them */
+	double el0, el_inv_step, az0, az_inv_step, az_last;
 	double slope_az, slope_el; /* largest |dF_n| per rad of azimuth / elevation (m^2/rad) */
 	double f_max;              /* largest |F_n| of the nodes (m^2) */
 	double e_sum;              /* sum of the binned E (W/m^2) */
@@ -45,7 +48,9 @@ size_t umb_alb_bins_end(struct umb_alb_bins *b, double f[3], double t[3], double
  * bins (begun by the caller): the cells wholly lit, seen and small in the
  * frame of their band (the same sources as the per-cell walk's to
  * rounding), the others exactly as the walk takes them
- * (lib/rt/albedo_flat.c).  res as umb_albedo_irradiance's. */
+ * (lib/rt/albedo_flat.c).  res as umb_albedo_irradiance's, but for the
+ * sources of the band-frame pieces only e_total_W_m2 and n_sources (s_e,
+ * e_nadir_W_m2 and u_mean_e are partial). */
 struct umb_albedo_map;
 struct umb_albedo_opts;
 struct umb_albedo_result;

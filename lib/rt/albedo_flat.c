@@ -91,6 +91,17 @@ struct band {
 	struct umb_alb_bins *bins; /* the fused pass: inner cells straight to the bins */
 };
 
+/* A source of the fused pass: the bins, and of the result's sums only the
+ * total and the count (what the force reports) */
+static void inner_source(const struct umb_alb_walk *w, struct umb_alb_bins *bins, const double u[3],
+			 double E)
+{
+	struct umb_albedo_result *res = w->res;
+	res->e_total_W_m2 += E;
+	res->n_sources++;
+	umb_alb_bins_add(bins, u, E);
+}
+
 /* An inner cell (wholly lit, seen and small) of reflectivity rho in the
  * band of row constants rc (umbra/albedo.h row_cell) at the column of
  * cos, sin (cl, sl): the second-order rule of umb_alb_piece2 written in
@@ -126,13 +137,80 @@ static void inner_cell(const struct umb_alb_walk *w, struct umb_alb_bins *bins, 
 		return;
 	double Rc = R * al * cxy, u[3] = { (Rc * cl - x[0]) * iP, (Rc * sl - x[1]) * iP,
 					  (R * al * cz - x[2]) * iP };
-	struct umb_albedo_result *res = w->res;
-	res->e_total_W_m2 += E;
-	umb_v3_axpy(res->s_e, res->s_e, E, u);
-	res->e_nadir_W_m2 -= E * umb_v3_dot(u, w->zen);
-	res->n_sources++;
-	umb_alb_bins_add(bins, u, E);
+	inner_source(w, bins, u, E);
 }
+
+/* A cell crossed by the horizon or the terminator, small enough to be one
+ * soft piece (classify's 3): umb_alb_leaf's piece written in the frame of
+ * the band (its centroid direction, north and east at it, and its
+ * half-sizes the same for the whole band), the same value to rounding:
+ * the lit and the seen factors, each linear across the piece, count by
+ * the mean of their positive parts. */
+static void soft_cell(const struct umb_alb_walk *w, struct umb_alb_bins *bins, const double *rc,
+		      double rho, double cl, double sl)
+{
+	const double R = UMB_ALBEDO_R_EARTH_M, *x = w->r_e, *sv = w->sun;
+	const double cxy = rc[2], cz = rc[3], ha = rc[8], hb = rc[9], r = w->r;
+	w->res->n_evals++;
+	double mn = rho * rc[0] * rc[1]; /* |M1| */
+	if (!(mn > 0.0))
+		return;
+	double A = x[0] * cl + x[1] * sl, As = sv[0] * cl + sv[1] * sl;
+	double r1 = cxy * A + cz * x[2], r2 = -cz * A + cxy * x[2], r3 = -x[0] * sl + x[1] * cl;
+	double s1 = cxy * As + cz * sv[2], s2 = -cz * As + cxy * sv[2], s3 = -sv[0] * sl + sv[1] * cl;
+	double x_zen = r1 / r - w->cos_h, hz = ha * fabs(r2 / r) + hb * fabs(r3 / r);
+	double lit = w->emit ? mn : mn * umb_alb_soft_pos(s1, ha * fabs(s2) + hb * fabs(s3));
+	double seen = umb_alb_soft_pos(x_zen, hz);
+	if (!(lit > 0.0) || !(seen > 0.0))
+		return;
+	double p1 = R - r1, p2 = -r2, p3 = -r3, d2 = p1 * p1 + p2 * p2 + p3 * p3, d = sqrt(d2);
+	double E = w->k * lit * (r * seen / d) / d2;
+	double Rc = R * cxy, iP = 1.0 / d;
+	double u[3] = { (Rc * cl - x[0]) * iP, (Rc * sl - x[1]) * iP, (R * cz - x[2]) * iP };
+	inner_source(w, bins, u, E);
+}
+
+#if defined(__GNUC__)
+typedef double alb_v2d __attribute__((vector_size(16)));
+
+/* Two inner cells of a band at once (columns of cos, sin cs0 and cs1):
+ * inner_cell's operations lane by lane (a pair of doubles in one SIMD
+ * register where the target has one), so each source is inner_cell's. */
+static void inner_pair(const struct umb_alb_walk *w, struct umb_alb_bins *bins, const double *rc,
+		       double rho0, double rho1, const double *cs0, const double *cs1)
+{
+	const double R = UMB_ALBEDO_R_EARTH_M, *x = w->r_e, *sv = w->sun;
+	const double al = rc[1], cxy = rc[2], cz = rc[3];
+	const alb_v2d cl = { cs0[0], cs1[0] }, sl = { cs0[1], cs1[1] }, rho = { rho0, rho1 };
+	alb_v2d A = x[0] * cl + x[1] * sl, As = sv[0] * cl + sv[1] * sl;
+	alb_v2d r1 = cxy * A + cz * x[2], r2 = -cz * A + cxy * x[2], r3 = -x[0] * sl + x[1] * cl;
+	alb_v2d s1 = cxy * As + cz * sv[2], s2 = -cz * As + cxy * sv[2], s3 = -sv[0] * sl + sv[1] * cl;
+	alb_v2d a = al * s1, b = al * r1 - R;
+	if (w->emit)
+		a = (alb_v2d){ 1.0, 1.0 };
+	w->res->n_evals += 2;
+	alb_v2d p1 = R * al - r1, p2 = -r2, p3 = -r3;
+	alb_v2d P2 = p1 * p1 + p2 * p2 + p3 * p3, P = { sqrt(P2[0]), sqrt(P2[1]) }, iP = 1.0 / P;
+	alb_v2d g = iP * iP * iP, g5 = g * iP * iP, g7 = g5 * iP * iP;
+	alb_v2d cc = rho * rc[4], cn = rho * rc[5], nn = rho * rc[6], ee = rho * rc[7];
+	alb_v2d Cp1 = cc * p1 + cn * p2, Cp2 = cn * p1 + nn * p2, Cp3 = ee * p3;
+	alb_v2d Cs1 = cc * s1 + cn * s2, Cs2 = cn * s1 + nn * s2, Cs3 = ee * s3;
+	alb_v2d pCp = p1 * Cp1 + p2 * Cp2 + p3 * Cp3, trC = cc + nn + ee;
+	alb_v2d tr_Hg_C = R * R * (15.0 * g7 * pCp - 3.0 * g5 * trC);
+	alb_v2d gCp = (a * r1 + b * s1) * Cp1 + (a * r2 + b * s2) * Cp2 + (a * r3 + b * s3) * Cp3;
+	alb_v2d cross = 2.0 * (-3.0 * R * g5) * gCp;
+	alb_v2d ab2 = 2.0 * g * (Cs1 * r1 + Cs2 * r2 + Cs3 * r3);
+	alb_v2d E = w->k * (rho * rc[0] * a * b * g + 0.5 * (a * b * tr_Hg_C + cross + ab2));
+	double Rc = R * al * cxy;
+	alb_v2d u0 = (Rc * cl - x[0]) * iP, u1 = (Rc * sl - x[1]) * iP, u2 = (R * al * cz - x[2]) * iP;
+	for (int k = 0; k < 2; k++) {
+		if (!(a[k] > 0.0) || !(b[k] > 0.0) || !(rho[k] > 0.0) || !(E[k] > 0.0))
+			continue;
+		double u[3] = { u0[k], u1[k], u2[k] };
+		inner_source(w, bins, u, E[k]);
+	}
+}
+#endif
 
 static void band_run(const struct umb_alb_walk *w, const struct band *b, long j0, long j1)
 {
@@ -140,23 +218,49 @@ static void band_run(const struct umb_alb_walk *w, const struct band *b, long j0
 	const long n = (long)m->n_lon;
 	const double dlon = 2.0 * M_PI / (double)n;
 	const int32_t *leaf = m->leaf + b->i * m->n_lon;
-	const double *rc = m->row_cell + 8 * b->i, *rho = m->refl + b->i * m->n_lon;
+	const double *rc = m->row_cell + UMB_ALBEDO_ROW_CELL * b->i, *rho = m->refl + b->i * m->n_lon;
+	long held = -1; /* an inner cell waiting for a second one (the fused pass) */
 	for (long j = j0; j < j1; j++) {
 		long jj = j >= n ? j - n : j;
-		const struct umb_albedo_node *nd = m->node + leaf[jj];
 		double lon = -M_PI + dlon * ((double)jj + 0.5), e = 0.0, s[3] = { 0, 0, 0 };
 		double dz = fabs(wrap_pi(lon - b->lon_z)), ds = fabs(wrap_pi(lon - b->lon_s));
 		int inner = !b->exact && dz < b->dz_in && ds < b->ds_in && dz > b->dsm;
 		if (inner && b->bins) {
+#if defined(__GNUC__)
+			if (held < 0) {
+				held = jj;
+				continue;
+			}
+			inner_pair(w, b->bins, rc, rho[held], rho[jj], m->col_cs + 2 * held,
+				   m->col_cs + 2 * jj);
+			held = -1;
+#else
 			inner_cell(w, b->bins, rc, rho[jj], m->col_cs[2 * jj], m->col_cs[2 * jj + 1]);
+#endif
 			continue;
 		}
-		if (inner)
+		const struct umb_albedo_node *nd = m->node + leaf[jj];
+		if (b->bins) {
+			/* the cell's own classification, then the band-frame pieces */
+			int k = umb_alb_leaf_kind(w, nd);
+			if (k == 1) {
+				inner_cell(w, b->bins, rc, rho[jj], m->col_cs[2 * jj], m->col_cs[2 * jj + 1]);
+				continue;
+			}
+			if (k == 3) {
+				soft_cell(w, b->bins, rc, rho[jj], m->col_cs[2 * jj], m->col_cs[2 * jj + 1]);
+				continue;
+			}
+			umb_alb_leaf_as(w, nd, k, &e, s);
+		} else if (inner) {
 			umb_alb_piece2(w, nd->w_m2, nd->m_e, nd->m2_e, &e, s, NULL);
-		else
+		} else {
 			umb_alb_leaf(w, nd, &e, s);
+		}
 		umb_alb_emit(w, e, s, 0.0, 0.0);
 	}
+	if (held >= 0)
+		inner_cell(w, b->bins, rc, rho[held], m->col_cs[2 * held], m->col_cs[2 * held + 1]);
 }
 
 static void bins_sink(void *ctx, const double u_e[3], double e_W_m2)

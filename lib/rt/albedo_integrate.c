@@ -196,6 +196,7 @@ static double node_bound(const struct umb_alb_walk *w, const struct umb_albedo_n
 struct rect {
 	double l0, l1, o0, o1;
 	int depth;
+	const double *rt, *ct; /* the map's tables for a first piece (umbra/albedo.h), or NULL */
 };
 
 /* What to do with a piece of centre c, angular radius (cr, sr): 0 drop,
@@ -231,16 +232,28 @@ static void cell(const struct umb_alb_walk *w, const struct umb_albedo_node *nd,
 	struct rect st[PIECE_STACK];
 	int top = 0;
 	double lh = 0.5 * (nd->lat0 + nd->lat1), oh = 0.5 * (nd->lon0 + nd->lon1);
-	st[top++] = (struct rect){ nd->lat0, lh, nd->lon0, oh, 1 };
-	st[top++] = (struct rect){ nd->lat0, lh, oh, nd->lon1, 1 };
-	st[top++] = (struct rect){ lh, nd->lat1, nd->lon0, oh, 1 };
-	st[top++] = (struct rect){ lh, nd->lat1, oh, nd->lon1, 1 };
+	/* the first four pieces' trigonometry, from the map's tables (the same
+	 * expressions of the same bounds: the same bits) */
+	const size_t ci = nd->cell / w->m->n_lon, cj = nd->cell % w->m->n_lon;
+	const double *rt = w->m->cut_row + 10 * ci, *ct = w->m->cut_col + 4 * cj;
+	st[top++] = (struct rect){ nd->lat0, lh, nd->lon0, oh, 1, rt, ct };
+	st[top++] = (struct rect){ nd->lat0, lh, oh, nd->lon1, 1, rt, ct + 2 };
+	st[top++] = (struct rect){ lh, nd->lat1, nd->lon0, oh, 1, rt + 5, ct };
+	st[top++] = (struct rect){ lh, nd->lat1, oh, nd->lon1, 1, rt + 5, ct + 2 };
 	while (top) {
 		struct rect q = st[--top];
 		double lm = 0.5 * (q.l0 + q.l1), om = 0.5 * (q.o0 + q.o1), c[3], mo[3];
-		umb_v3_set(c, cos(lm) * cos(om), cos(lm) * sin(om), sin(lm));
-		/* angular radius bound: half the meridian side plus half the widest parallel */
-		double cmax = (q.l0 < 0.0 && q.l1 > 0.0) ? 1.0 : cos(fmin(fabs(q.l0), fabs(q.l1)));
+		double cl, sl, co, so, cmax, s0, s1;
+		if (q.rt) {
+			cl = q.rt[0], sl = q.rt[1], cmax = q.rt[2], s0 = q.rt[3], s1 = q.rt[4];
+			co = q.ct[0], so = q.ct[1];
+		} else {
+			cl = cos(lm), sl = sin(lm), co = cos(om), so = sin(om);
+			/* angular radius bound: half the meridian side plus half the widest parallel */
+			cmax = (q.l0 < 0.0 && q.l1 > 0.0) ? 1.0 : cos(fmin(fabs(q.l0), fabs(q.l1)));
+			s0 = sin(q.l0), s1 = sin(q.l1);
+		}
+		umb_v3_set(c, cl * co, cl * so, sl);
 		double rad = 0.5 * (q.l1 - q.l0) + 0.5 * (q.o1 - q.o0) * cmax;
 		int k = classify(w, c, cos(rad), sin(rad), 0);
 		if (k == 0)
@@ -248,23 +261,21 @@ static void cell(const struct umb_alb_walk *w, const struct umb_albedo_node *nd,
 		if (k == 2 && q.depth < MAX_PIECE_DEPTH && top + 4 <= PIECE_STACK) {
 			lh = lm;
 			oh = om;
-			st[top++] = (struct rect){ q.l0, lh, q.o0, oh, q.depth + 1 };
-			st[top++] = (struct rect){ q.l0, lh, oh, q.o1, q.depth + 1 };
-			st[top++] = (struct rect){ lh, q.l1, q.o0, oh, q.depth + 1 };
-			st[top++] = (struct rect){ lh, q.l1, oh, q.o1, q.depth + 1 };
+			st[top++] = (struct rect){ q.l0, lh, q.o0, oh, q.depth + 1, NULL, NULL };
+			st[top++] = (struct rect){ q.l0, lh, oh, q.o1, q.depth + 1, NULL, NULL };
+			st[top++] = (struct rect){ lh, q.l1, q.o0, oh, q.depth + 1, NULL, NULL };
+			st[top++] = (struct rect){ lh, q.l1, oh, q.o1, q.depth + 1, NULL, NULL };
 			continue;
 		}
 		/* midpoint moment: rho A c, A = R^2 dlon (sin l1 - sin l0) */
-		double A = UMB_ALBEDO_R_EARTH_M * UMB_ALBEDO_R_EARTH_M * (q.o1 - q.o0) *
-			   (sin(q.l1) - sin(q.l0));
+		double A = UMB_ALBEDO_R_EARTH_M * UMB_ALBEDO_R_EARTH_M * (q.o1 - q.o0) * (s1 - s0);
 		umb_v3_scale(mo, c, rho * A);
-		double ha = 0.5 * (q.l1 - q.l0), hb = 0.5 * (q.o1 - q.o0) * cos(lm);
+		double ha = 0.5 * (q.l1 - q.l0), hb = 0.5 * (q.o1 - q.o0) * cl;
 		if (k == 3) {
 			piece(w, mo, ha, hb, e, s);
 			continue;
 		}
 		/* spread of a small flat rectangle: (a^2/3) N N^T + (b^2/3) E E^T */
-		double cl = cos(lm), sl = sin(lm), co = cos(om), so = sin(om);
 		double N[3] = { -sl * co, -sl * so, cl }, Ea[3] = { -so, co, 0.0 };
 		double va = ha * ha / 3.0, vb = hb * hb / 3.0, W = rho * A, m2[6];
 		m2[0] = W * (c[0] * c[0] + va * N[0] * N[0] + vb * Ea[0] * Ea[0]);
@@ -309,10 +320,19 @@ int umb_alb_walk_init(struct umb_alb_walk *w, const struct umb_albedo_map *m, co
 	return 1;
 }
 
-void umb_alb_leaf(const struct umb_alb_walk *w, const struct umb_albedo_node *nd, double *e,
-		  double s[3])
+int umb_alb_leaf_kind(const struct umb_alb_walk *w, const struct umb_albedo_node *nd)
 {
-	int k = classify(w, nd->c_e, nd->cos_r, nd->sin_r, 0);
+	return classify(w, nd->c_e, nd->cos_r, nd->sin_r, 0);
+}
+
+double umb_alb_soft_pos(double x, double h)
+{
+	return soft_pos(x, h);
+}
+
+void umb_alb_leaf_as(const struct umb_alb_walk *w, const struct umb_albedo_node *nd, int k,
+		     double *e, double s[3])
+{
 	if (k == 0)
 		return;
 	if (k == 1) {
@@ -328,6 +348,12 @@ void umb_alb_leaf(const struct umb_alb_walk *w, const struct umb_albedo_node *nd
 	double rho = w->m->refl[nd->cell];
 	if (rho > 0.0)
 		cell(w, nd, rho, e, s);
+}
+
+void umb_alb_leaf(const struct umb_alb_walk *w, const struct umb_albedo_node *nd, double *e,
+		  double s[3])
+{
+	umb_alb_leaf_as(w, nd, classify(w, nd->c_e, nd->cos_r, nd->sin_r, 0), e, s);
 }
 
 /* The per-cell walk drops a node only when its nested cap (which holds

@@ -36,6 +36,15 @@ void umb_alb_piece2(const struct umb_alb_walk *w, double W, const double m1[3], 
 void umb_alb_leaf(const struct umb_alb_walk *w, const struct umb_albedo_node *nd, double *e,
 		  double s[3]);
 
+/* What the walk does with a cell by its own cap: 0 drop, 1 one
+ * second-order piece, 2 cut, 3 one soft piece; umb_alb_leaf_as: do it. */
+int umb_alb_leaf_kind(const struct umb_alb_walk *w, const struct umb_albedo_node *nd);
+void umb_alb_leaf_as(const struct umb_alb_walk *w, const struct umb_albedo_node *nd, int kind,
+		     double *e, double s[3]);
+
+/* Mean of max(0, x') for x' uniform in [x - h, x + h] (the soft piece). */
+double umb_alb_soft_pos(double x, double h);
+
 /* Report a source of irradiance e and sum E u = s (nothing when e <= 0). */
 void umb_alb_emit(const struct umb_alb_walk *w, double e, const double s[3], double spread,
 		  double edge);

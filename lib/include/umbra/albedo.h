@@ -51,6 +51,8 @@ struct umb_albedo_node {
 	uint32_t cell;        /* index of the cell when a leaf */
 };
 
+#define UMB_ALBEDO_ROW_CELL 10
+
 struct umb_albedo_map {
 	size_t n_lat, n_lon;  /* latitude bands (south to north) x longitude bands (from -180 deg east) */
 	double *refl;         /* [n_lat * n_lon] reflectivity fraction, row 0 = south */
@@ -62,11 +64,17 @@ struct umb_albedo_map {
 	int32_t *leaf;        /* [n_lat * n_lon] the leaf node of each cell */
 	double *row_rad;      /* [2 n_lat] least and largest cap radius (rad) of the
 			       * cells of each band (the flat pass) */
-	double *row_cell;     /* [8 n_lat] a cell of each band of reflectivity 1: area
-			       * (m^2), |M1| / area, the centroid's cos and sin of
-			       * latitude, the spread M2 - W c c^T (m^2) in its frame
-			       * (centroid, north, east): cc, cn, nn, ee (the flat pass) */
+	double *row_cell;     /* [UMB_ALBEDO_ROW_CELL n_lat] a cell of each band of
+			       * reflectivity 1: area (m^2), |M1| / area, the centroid's
+			       * cos and sin of latitude, the spread M2 - W c c^T (m^2)
+			       * in its frame (centroid, north, east): cc, cn, nn, ee;
+			       * the half-sizes (rad) of its soft piece (the flat pass) */
 	double *col_cs;       /* [2 n_lon] cos and sin of each column's centre longitude */
+	double *cut_row;      /* [10 n_lat] the south and north halves of each band: cos
+			       * and sin of their mid-latitude, their widest parallel's
+			       * cos, sin of their bounds (a cell cut in 2 x 2 pieces) */
+	double *cut_col;      /* [4 n_lon] the west and east halves of each column: cos
+			       * and sin of their mid-longitude */
 };
 
 /* Read a grid: a CSV of n_lat rows (latitude bands from the South Pole
