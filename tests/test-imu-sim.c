@@ -600,14 +600,14 @@ static void test_dopri_truth(void)
  * rate is w0 + a t and the attitude the truth.  The former propagation,
  * each step with the midpoint of the two readings that bound it (held
  * sample means), lagged: measured 1.0e-3 rad/s and 2.3e-3 rad after 20 s. */
-static void test_ekf_sample_mean(void)
+static void ekf_sample_mean(double update_s, double *worst_w, double *worst_q, double *rejected)
 {
 	struct run r;
 	struct umb_ekf_config ec;
+	struct umb_ekf *ekf;
 	struct rate_log log;
 	const double I[3] = { 10, 12, 8 }, w0[3] = { 0, 0, 0.3 }, dt = 0.1;
 	const double a = 0.08 / I[2];
-	double worst_w = 0, worst_q = 0;
 	memset(&log, 0, sizeof log);
 	log.tz = 0.08;
 	run_start(&r, 100, I, w0, dt, dt / 10, torque_z_log, &log);
@@ -618,27 +618,46 @@ static void test_ekf_sample_mean(void)
 	ec.st_sigma_b[0] = ec.st_sigma_b[1] = ec.st_sigma_b[2] = 1e-5;
 	ec.init_sigma_att = 1e-4;
 	ec.init_sigma_bias = 1e-6;
-	ec.update_s = 1e6; /* initialised at t = 0, no update after */
+	ec.update_s = update_s;
 	ec.feed_controller = 1;
 	g_assert_cmpint(umb_sim_add_component(&r.sim, 0, &umb_ekf_type, &ec, NULL), ==, UMB_OK);
+	ekf = umb_sim_component(&r.sim, 0, &umb_ekf_type, 0);
+	*worst_w = *worst_q = 0;
 	for (int k = 0; k <= 200; k++) {
 		evaluate(&r);
 		if (k >= 8) { /* two readings: the rate's slope is known */
-			worst_w = fmax(worst_w, fabs(log.w_z[k] - (w0[2] + a * k * dt)));
-			worst_q = fmax(worst_q, q_angle(log.q[k], r.sim.sc[0].y + UMB_RB_Q));
+			*worst_w = fmax(*worst_w, fabs(log.w_z[k] - (w0[2] + a * k * dt)));
+			*worst_q = fmax(*worst_q, q_angle(log.q[k], r.sim.sc[0].y + UMB_RB_Q));
 		}
 		if (k < 200)
 			integrate(&r);
 	}
 	g_assert_cmpint(log.n, ==, 201);
+	*rejected = ekf->rejected;
+	umb_sim_finish(&r.sim);
+}
+
+static void test_ekf_sample_mean(void)
+{
+	double ww, wq, rej, uw, uq, urej;
+	ekf_sample_mean(1e6, &ww, &wq, &rej); /* initialised at t = 0, no update after */
 	g_test_message("EKF on the IMU's 4-step sample means: controller rate within %.2e rad/s of w(t), attitude "
-		       "within %.2e rad of the truth over 20 s", worst_w, worst_q);
-	g_assert_cmpfloat(worst_w, <, 1e-12);
-	g_assert_cmpfloat(worst_q, <, 1e-10);
+		       "within %.2e rad of the truth over 20 s", ww, wq);
+	g_assert_cmpfloat(ww, <, 1e-12);
+	g_assert_cmpfloat(wq, <, 1e-10);
+	/* the (exact) tracker every step: its updates wait for the samples,
+	 * where the filter is at the tracker's time, so they agree with it
+	 * (applied to the filter still at the last sample, 0.1..0.3 s and
+	 * 0.03..0.1 rad behind, they would be outliers) */
+	ekf_sample_mean(0.1, &uw, &uq, &urej);
+	g_test_message("... with a tracker update due every step: rate %.2e rad/s, attitude %.2e rad, %g refused",
+		       uw, uq, urej);
+	g_assert_cmpfloat(urej, ==, 0);
+	g_assert_cmpfloat(uq, <, 1e-10);
+	g_assert_cmpfloat(uw, <, 1e-9);
 	g_test_message("VALIDATION|EKF propagation on the IMU's sample means (sample_s = 4 steps)|constant angular "
 		       "acceleration, attitude = truth, controller rate = w0 + a t at every step|193|%.2e|1e-12|rad/s",
-		       worst_w);
-	umb_sim_finish(&r.sim);
+		       ww);
 }
 
 /* A spacecraft without an IMU integrates no extra state. */

@@ -12,6 +12,8 @@
  *    accelerates at (axis . T_pivot) / J, T_pivot the body's SRP torque
  *    about the hinge, J its inertia about the hinge axis (0.1 %: the load
  *    changes with the angle and the Sun over the run; 7.9e-5 measured);
+ *  - the IMU senses a body's own load: a welded array whose part table
+ *    carries all the SRP gives velocity increments F dt / m_sys;
  *  - bad input exits 2 naming the group and key, nothing written: a table
  *    that is not the body's part, a joint table on a fixed joint, a joint
  *    table whose axis is not the body's, joint_table_body naming no body,
@@ -279,6 +281,46 @@ static void test_load_on_body(void)
 	g_free(text);
 }
 
+/* The IMU senses the bodies' own loads: the array welded to the hub (a
+ * fixed joint, its static part table, the hub without a table), so all the
+ * SRP acts on the array body and the whole spacecraft (101 kg) moves as a
+ * rigid body under it: each step's velocity increment is F dt / m_sys with
+ * F the step's f_srp_b (held in GCRF; the body turns by ~1e-8 rad over a
+ * step under the SRP torque, far below the tolerance).  The former IMU took
+ * the hub's force alone, here none: it sensed 0. */
+static void test_imu_body_load(void)
+{
+	char **h = NULL, *tab = g_build_filename(tmpdir, "static-part.utab", NULL);
+	char *mesh = g_build_filename(tmpdir, "sat.obj", NULL);
+	const char *jt[] = { "tables", mesh, "--part", "array", "--shadows", "exact", "--step-deg", "15", "--quiet",
+			     "-o", tab, NULL };
+	const double m_sys = 101, dt = 0.1;
+	make_table(jt);
+	char *text = umb_test_strdup_printf_c("[spacecraft]\nmass_kg = 100\ninertia_kgm2 = 10, 10, 10\n"
+					      "disturbances = srp\n[body:array]\njoint = fixed\nposition_m = 0.625,0,0\n"
+					      "mass_kg = 1\ncom_m = 1,0,0\ninertia_kgm2 = 0.1,0.1,0.1\nsrp_table = %s\n"
+					      "[imu]\n", tab);
+	GPtrArray *r = run_ok("imu-body-load", 2, "time,f_srp_b,imu_dv", 1, text, &h);
+	int cf = col_of(h, "f_srp_b_x_N"), cv = col_of(h, "imu_dv_x_m_s");
+	double worst = 0, peak = 0;
+	for (guint i = 1; i < r->len; i++)
+		for (int k = 0; k < 3; k++) {
+			double ex = AT(r, i - 1, cf + k) / m_sys * dt;
+			worst = fmax(worst, fabs(AT(r, i, cv + k) - ex));
+			peak = fmax(peak, fabs(ex));
+		}
+	g_test_message("IMU with the load on a welded body only: |dv - F dt / m_sys| %.3g of %.4g m/s", worst, peak);
+	g_assert_cmpfloat(peak, >, 1e-10); /* lit: ~1e-5 N on 101 kg */
+	g_assert_cmpfloat(worst, <, 1e-6 * peak);
+	g_test_message("VALIDATION|IMU on a multi-body spacecraft: a body's own table load|welded array with its part "
+		       "table, hub without one: dv = F dt / m_sys, 20 steps|%u|%.2e|1e-6|rel", r->len - 1, worst / peak);
+	g_ptr_array_unref(r);
+	g_strfreev(h);
+	g_free(text);
+	g_free(mesh);
+	g_free(tab);
+}
+
 static void expect_refused(const char *tag, const char *extra_text, const char *want)
 {
 	char *p = write_scenario(tag, 1, "time", 1, extra_text), *out = g_strdup_printf("%s/refused-%s/sub", tmpdir, tag), *e = NULL;
@@ -331,6 +373,7 @@ int main(int argc, char **argv)
 	g_test_add_func("/sim-multibody-tables/pose-equals-whole", test_pose_equals_whole);
 	g_test_add_func("/sim-multibody-tables/load-on-body", test_load_on_body);
 	g_test_add_func("/sim-multibody-tables/bad-input", test_bad_input);
+	g_test_add_func("/sim-multibody-tables/imu-body-load", test_imu_body_load);
 	int rc = g_test_run();
 	umb_test_rm_rf(tmpdir);
 	return rc;
