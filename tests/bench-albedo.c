@@ -8,10 +8,13 @@
  * bicubic, the full sum against the direction clusters; the irradiance
  * alone.  Issue 12's targets: under 20 us per evaluation and at least 10x
  * faster than the full sum.  Times are thread CPU time, best of 5 passes
- * over the orbit (instruction counts: valgrind --tool=callgrind). */
+ * over the orbit.  Instruction counts: valgrind --tool=callgrind
+ * bench-albedo --count full (or bins), less --count none (the setup), over
+ * the 96 points. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include <time.h>
 
 #include "umbra/albedo.h"
@@ -28,8 +31,12 @@ static double now_s(void)
 
 #define NPT 96
 
-int main(void)
+int main(int argc, char **argv)
 {
+	/* --count full|bins|none: the setup and one pass of one scheme only, for
+	 * instruction counts (valgrind --tool=callgrind, per evaluation: the
+	 * difference to "none" over NPT) */
+	const char *count = argc > 2 && !strcmp(argv[1], "--count") ? argv[2] : NULL;
 	struct umb_err err = { 0 };
 	struct umb_table *t = NULL;
 	const char *src = getenv("UMBRA_SOURCE_DIR");
@@ -66,8 +73,27 @@ int main(void)
 			dcm[k][2][q] = z[q];
 		}
 	}
-		/* the full sums first: they set the tolerance (1e-3 of the mean |F|) */
 	struct umb_albedo_opts per_cell = { .per_cell = 1 };
+	if (count) {
+		struct umb_albedo_force *w = NULL;
+		int full = !strcmp(count, "full"), none = !strcmp(count, "none");
+		if (!full && !none && strcmp(count, "bins")) {
+			fprintf(stderr, "bench-albedo: --count full|bins|none\n");
+			return 2;
+		}
+		umb_albedo_force_new(t, full ? 0.0 : 4.5e-8, &w, &err);
+		for (int k = 0; k < NPT && !none; k++) {
+			double f[3];
+			umb_albedo_force_eval(w, m, r_e[k], sun, 1361.0, dcm[k], full ? &per_cell : NULL,
+					      UMB_INTERP_BILINEAR, f, NULL, NULL);
+		}
+		umb_albedo_force_free(w);
+		umb_albedo_free(m);
+		umb_table_free(t);
+		free(v);
+		return 0;
+	}
+	/* the full sums first: they set the tolerance (1e-3 of the mean |F|) */
 	static const enum umb_interp how[2] = { UMB_INTERP_BILINEAR, UMB_INTERP_BICUBIC };
 	static const char *const how_name[2] = { "bilinear", "bicubic" };
 	double best_full[2] = { 1e30, 1e30 }, best_fast[2] = { 1e30, 1e30 }, fmean = 0.0;

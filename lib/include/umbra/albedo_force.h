@@ -60,8 +60,9 @@ struct umb_albedo_force;
 struct umb_albedo_force_report {
 	double e_total_W_m2;  /* summed irradiance of the sources */
 	size_t n_sources;     /* sources of the irradiance walk */
-	size_t n_lookups;     /* table lookups (clusters, or sources for the full sum) */
-	double cluster_rad;   /* cluster size used (0: full sum) */
+	size_t n_lookups;     /* table lookups (clusters, or sources for the full sum), or
+			       * blends of occupied table cells (exact bins) */
+	double cluster_rad;   /* cluster size used (0: full sum or exact bins) */
 	double bound_N;       /* bound on |F - F_full| (N), 0 for the full sum */
 };
 
