@@ -19,7 +19,9 @@
  *      then the 1-degree one (adaptive timed; --uniform-1deg times the uniform
  *      one too, ~200 s; --only-1deg: only the 1-degree table at TOL 0.5;
  *      --tol X and --coarse DEG set TOL and the coarse step of that table,
- *      default 0.5 and 4).  The host's load average is printed with it.
+ *      default 0.5 and 4; --region: instead, the 1-degree region of
+ *      docs/physics.md, azimuth -180..0 and elevation 0..40 degrees, against
+ *      exact shadows at 300 nodes, for tuning).  The host's load average is printed with it.
  * Arguments: [--no-full] skips (c), [--no-1deg] the 1-degree table.  Figures
  * (wall and process CPU time) are printed; nothing is asserted except that
  * the generator ran. */
@@ -238,6 +240,25 @@ static struct umb_table *new_table(double az_step, double el_step, size_t stride
 	return t;
 }
 
+/* The 1-degree region of docs/physics.md: azimuth -180..0, elevation 0..40
+ * degrees (7,421 directions). */
+static struct umb_table *new_region_table(void)
+{
+	double az[181], el[41];
+	const struct umb_table_channel *ch;
+	size_t nch;
+	struct umb_table *t = NULL;
+	struct umb_err err = { 0 };
+	for (int i = 0; i <= 180; i++)
+		az[i] = (-180.0 + i) * M_PI / 180.0;
+	for (int i = 0; i <= 40; i++)
+		el[i] = i * M_PI / 180.0;
+	umb_tablegen_channels(UMB_TABLEGEN_SRP, &ch, &nch);
+	if (umb_table_new("srp", az, 181, el, 41, ch, nch, &t, &err))
+		t = NULL;
+	return t;
+}
+
 /* (c): a full-sphere SRP table of step_deg, timed; nonzero on failure. */
 static int full_table(const struct umb_scene *s, const struct umb_surface *surf,
 		      const struct umb_tablegen_options *o, double step_deg)
@@ -289,13 +310,13 @@ static struct ferr force_err(const double *a, const double *ref, size_t n, size_
 
 static int adaptive_case(const struct umb_scene *s, const struct umb_surface *surf,
 			 const struct umb_tablegen_options *o, double step_deg, double coarse_deg,
-			 const double *tols, size_t n_tol, size_t n_ref, int uniform_table)
+			 const double *tols, size_t n_tol, size_t n_ref, int uniform_table, int region)
 {
 	struct umb_err err = { 0 };
 	struct umb_tablegen_stats st;
 	struct umb_tablegen_work *w = NULL;
 	const size_t nch = 7;
-	struct umb_table *t = new_table(step_deg, step_deg, 0);
+	struct umb_table *t = region ? new_region_table() : new_table(step_deg, step_deg, 0);
 	if (!t || umb_tablegen_work_new(s, &w, &err))
 		return 1;
 	size_t nd = umb_table_n_dirs(t), *nodes = malloc(n_ref * sizeof *nodes);
@@ -323,13 +344,20 @@ static int adaptive_case(const struct umb_scene *s, const struct umb_surface *su
 			return 1;
 		}
 	}
-	printf("(e) %g-degree table, reference: exact shadows at %zu nodes off the coarse grid "
-	       "(%.1f s CPU with the uniform values there)\n", step_deg, n_ref, cpu_s() - c0);
+	printf("(e) %g-degree %s table, reference: exact shadows at %zu nodes off the coarse grid "
+	       "(%.1f s CPU with the uniform values there)\n", step_deg,
+	       region ? "region (az -180..0, el 0..40)" : "full-sphere", n_ref, cpu_s() - c0);
 	struct ferr eu = force_err(uni, ref, n_ref, nch);
 	printf("    uniform (default spacing) vs exact: force max %.3g, RMS %.3g of max|F|\n", eu.max,
 	       eu.rms);
-	if (uniform_table && full_table(s, surf, &u1, step_deg))
-		return 1;
+	if (uniform_table) {
+		double load[3] = { NAN, NAN, NAN };
+		if (full_table(s, surf, &u1, step_deg))
+			return 1;
+		if (getloadavg(load, 3) < 1)
+			load[0] = NAN;
+		printf("    (uniform table above: load average %.1f at its end)\n", load[0]);
+	}
 	for (size_t q = 0; q < n_tol; q++) {
 		struct umb_tablegen_options a = *o;
 		a.adaptive_tol = tols[q];
@@ -372,7 +400,7 @@ int main(int argc, char **argv)
 	struct umb_scene *s = NULL;
 	struct umb_err err = { 0 };
 	int full = 1, one_deg = 1, exact_only = 0, exact_1deg = 0, adaptive_only = 0, uniform_1deg = 0;
-	int only_1deg = 0;
+	int only_1deg = 0, region = 0;
 	double tol_1deg = 0.5, coarse_1deg = 4, grid_deg = 30;
 	for (int i = 1; i < argc; i++) {
 		if (i + 1 < argc && strcmp(argv[i], "--grid") == 0)
@@ -383,6 +411,7 @@ int main(int argc, char **argv)
 			coarse_1deg = atof(argv[i + 1]);
 		adaptive_only |= strcmp(argv[i], "--adaptive-only") == 0;
 		only_1deg |= strcmp(argv[i], "--only-1deg") == 0;
+		region |= strcmp(argv[i], "--region") == 0;
 		uniform_1deg |= strcmp(argv[i], "--uniform-1deg") == 0;
 		full &= strcmp(argv[i], "--no-full") != 0;
 		one_deg &= strcmp(argv[i], "--no-1deg") != 0;
@@ -412,9 +441,10 @@ int main(int argc, char **argv)
 		/* (e): adaptive against uniform and exact, 5- then 1-degree table */
 		static const double tols[] = { 0.5, 0.25 };
 		const double tols_1deg[] = { tol_1deg, 0.25 };
-		int bad = (!only_1deg && adaptive_case(s, surf, &o, 5, 20, tols, 2, 200, 1)) ||
-			  (one_deg && adaptive_case(s, surf, &o, 1, coarse_1deg, tols_1deg,
-						    only_1deg ? 1 : 2, 200, uniform_1deg));
+		int bad = region ? adaptive_case(s, surf, &o, 1, coarse_1deg, tols_1deg, 1, 300, 0, 1)
+			     : (!only_1deg && adaptive_case(s, surf, &o, 5, 20, tols, 2, 200, 1, 0)) ||
+				       (one_deg && adaptive_case(s, surf, &o, 1, coarse_1deg, tols_1deg,
+								 only_1deg ? 1 : 2, 200, uniform_1deg, 0));
 		free(surf);
 		umb_scene_free(s);
 		umb_materials_free(mats);

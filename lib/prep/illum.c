@@ -36,6 +36,14 @@
  * outcome as a bit, and a nearby direction may take the cells on which the
  * recorded corners agree without a ray (guard cells excepted); the tallies
  * are the same integers, so the results stay independent of the order.
+ * Their plan (umb_illum_plan_new) gives a facet whose fan cells above
+ * would be long needles (a side from A longer than
+ * ILLUM_COMPACT_ELONGATION spacings per strip) compact cells instead: the
+ * same strips and counts, cut by lines perpendicular to BC (slab_cell), of
+ * unequal areas, so its lit fraction and centroid are area-weighted sums
+ * over its cells' bits in cell order (plan_result): again independent of
+ * the order rays come back in.  A shadow edge across the needles misplaces
+ * up to a whole needle; across compact cells, at most a cell.
  */
 #include "illum_internal.h"
 #include "umbra-config.h"
@@ -375,6 +383,120 @@ static inline uint64_t word_mask(size_t w, size_t k0, size_t k1)
 /* Most bytes of ray origins one plan may hold. */
 #define MAX_PLAN_BYTES ((size_t)1 << 31)
 
+/* The compact cells of an adaptive table's plan (see umb_illum_plan):
+ * strip i of facet ABC (BC its longest edge) as above, cut into its n
+ * cells by lines perpendicular to BC, evenly spaced over the strip's
+ * extent along BC (the width of its base, u = (i+1)/m, so n = strip_cells
+ * as before).  In the plane: x along BC from B, y towards A. */
+struct slab_frame {
+	const double *b;
+	double ex[3], ey[3];
+	double xa, ya, len; /* A = (xa, ya), C = (len, 0) */
+};
+
+static void slab_frame_of(const struct layout *lay, struct slab_frame *sf)
+{
+	double bc[3], ba[3], t[3];
+	sf->b = lay->b;
+	umb_v3_sub(bc, lay->c, lay->b);
+	umb_v3_sub(ba, lay->a, lay->b);
+	sf->len = umb_v3_normalize(sf->ex, bc);
+	sf->xa = umb_v3_dot(ba, sf->ex);
+	umb_v3_scale(t, sf->ex, sf->xa);
+	umb_v3_sub(t, ba, t);
+	sf->ya = umb_v3_normalize(sf->ey, t);
+}
+
+/* Clip polygon p (n corners, n <= 6) to x >= x0 (side > 0) or x <= x0
+ * (side < 0) into q; returns its corners. */
+static int clip_x(const double (*p)[2], int n, double x0, double side, double (*q)[2])
+{
+	int k = 0;
+	for (int i = 0; i < n; i++) {
+		const double *a = p[i], *c = p[(i + 1) % n];
+		double da = side * (a[0] - x0), dc = side * (c[0] - x0);
+		if (da >= 0) {
+			q[k][0] = a[0];
+			q[k][1] = a[1];
+			k++;
+		}
+		if ((da > 0 && dc < 0) || (da < 0 && dc > 0)) {
+			double t = da / (da - dc);
+			q[k][0] = x0;
+			q[k][1] = a[1] + t * (c[1] - a[1]);
+			k++;
+		}
+	}
+	return k;
+}
+
+/* Area and centroid (body frame) of cell j of strip i (of m, n cells). */
+static void slab_cell(const struct slab_frame *sf, unsigned m, unsigned i, unsigned n, unsigned j,
+		      double *area, double c[3])
+{
+	double u0 = (double)i / m, u1 = (double)(i + 1) / m;
+	/* the strip: P(u) = A + u (B - A), Q(u) = A + u (C - A) */
+	double p[4][2] = { { sf->xa * (1 - u0), sf->ya * (1 - u0) },
+			   { sf->xa * (1 - u1), sf->ya * (1 - u1) },
+			   { sf->xa + u1 * (sf->len - sf->xa), sf->ya * (1 - u1) },
+			   { sf->xa + u0 * (sf->len - sf->xa), sf->ya * (1 - u0) } };
+	double x_lo = sf->xa * (1 - u1), w = u1 * sf->len / n;
+	double x0 = x_lo + w * j, x1 = j + 1 == n ? x_lo + u1 * sf->len : x_lo + w * (j + 1);
+	double q1[8][2], q2[8][2];
+	int k1 = clip_x((const double (*)[2])p, 4, x0, 1.0, q1);
+	int k2 = clip_x((const double (*)[2])q1, k1, x1, -1.0, q2);
+	double s = 0, sx = 0, sy = 0;
+	for (int t = 1; t + 1 < k2; t++) {
+		double a2 = (q2[t][0] - q2[0][0]) * (q2[t + 1][1] - q2[0][1]) -
+			    (q2[t][1] - q2[0][1]) * (q2[t + 1][0] - q2[0][0]);
+		s += a2;
+		sx += a2 * (q2[0][0] + q2[t][0] + q2[t + 1][0]);
+		sy += a2 * (q2[0][1] + q2[t][1] + q2[t + 1][1]);
+	}
+	double x, y;
+	if (s != 0) {
+		x = sx / (3 * s);
+		y = sy / (3 * s);
+	} else { /* a cell of no area (a degenerate facet): its slab's middle on the base */
+		x = 0.5 * (x0 + x1);
+		y = sf->ya * (1 - 0.5 * (u0 + u1));
+	}
+	*area = 0.5 * fabs(s);
+	for (int q = 0; q < 3; q++)
+		c[q] = sf->b[q] + x * sf->ex[q] + y * sf->ey[q];
+}
+
+/* Lit fraction and lit centroid of partly lit facet f of a plan's mask
+ * from the lit bits of its cells (their areas and centroids, in cell
+ * order: the same sums whatever order the rays came back in). */
+static void plan_result(const struct umb_illum_plan *pl, const uint64_t *bits, size_t f,
+			double *fraction, double centroid[3])
+{
+	double a_all = 0, a_lit = 0, c[3] = { 0, 0, 0 };
+	for (size_t k = pl->cell0[f]; k < pl->cell0[f + 1]; k++) {
+		double a = pl->cell_area[k];
+		a_all += a;
+		if (!(bits[k >> 6] >> (k & 63) & 1))
+			continue;
+		a_lit += a;
+		for (int q = 0; q < 3; q++)
+			c[q] += a * pl->cell_c[k][q];
+	}
+	*fraction = a_all > 0 ? a_lit / a_all : 0.0;
+	for (int q = 0; q < 3; q++)
+		centroid[q] = a_lit > 0 ? c[q] / a_lit : pl->cell_c[pl->cell0[f]][q];
+}
+
+/* Facets whose fan cells would be longer than this many spacings get
+ * compact cells in a plan (see umb_illum_plan).  Measured (projected lit
+ * area against exact shadows, 80 directions at the default spacing, all
+ * cells traced): HST RMS 0.062 m^2 against the fan cells' 0.125 with 2,
+ * 0.115 with 4, 0.107 with 16 (its cylinder's facets, 2-4 spacings per
+ * strip, gain most); Kepler 0.00250 against 0.00223 and sat.obj 0.00100
+ * against 0.00091 with 2 (their shadow edges run along the long facets,
+ * where the needles are as fine as compact cells). */
+#define ILLUM_COMPACT_ELONGATION 2.0
+
 void umb_illum_plan_free(struct umb_illum_plan *p)
 {
 	if (!p)
@@ -384,6 +506,9 @@ void umb_illum_plan_free(struct umb_illum_plan *p)
 	free(p->strip_k0);
 	free(p->lay);
 	free(p->org_l);
+	free(p->cell_area);
+	free(p->cell_c);
+	free(p->compact);
 	free(p->guard);
 	free(p->n_guard);
 	free(p->guard_w);
@@ -429,14 +554,19 @@ enum umb_status umb_illum_plan_new(const struct umb_scene *scene, double spacing
 				   "(use a larger spacing)", nc);
 	}
 	p->org_l = malloc(bytes ? bytes : 1);
+	p->cell_area = malloc((nc ? nc : 1) * sizeof *p->cell_area);
+	p->cell_c = malloc((nc ? nc : 1) * sizeof *p->cell_c);
+	p->compact = malloc(nf ? nf : 1);
 	p->strip_k0 = malloc((ns + 1) * sizeof *p->strip_k0);
 	p->guard = calloc((nc + 63) / 64 + 1, sizeof *p->guard);
 	p->guard_w = calloc((nc + 63) / 64 + 1, sizeof *p->guard_w);
-	if (!p->org_l || !p->strip_k0 || !p->guard || !p->guard_w)
+	if (!p->org_l || !p->cell_area || !p->cell_c || !p->compact || !p->strip_k0 || !p->guard ||
+	    !p->guard_w)
 		goto nomem;
 	for (size_t f = 0; f < nf; f++) {
 		const struct layout *lay = &p->lay[f];
 		double e1[3], e2[3], off[3];
+		struct slab_frame sf = { 0 };
 		size_t k = p->cell0[f];
 		double gd = floor(guard_rel * lay->cells_per_u);
 		unsigned gw = gd < 1 ? 1 : gd > 65536 ? 65536 : (unsigned)gd;
@@ -445,14 +575,32 @@ enum umb_status umb_illum_plan_new(const struct umb_scene *scene, double spacing
 		umb_v3_sub(e1, lay->b, lay->a);
 		umb_v3_sub(e2, lay->c, lay->a);
 		umb_v3_scale(off, m->normals + 3 * f, scene->eps_m);
+		slab_frame_of(lay, &sf);
+		/* the fan cells' length: a side from A over the strips, against the spacing */
+		double d_ab[3], d_ac[3];
+		umb_v3_sub(d_ab, lay->b, lay->a);
+		umb_v3_sub(d_ac, lay->c, lay->a);
+		double ab = umb_v3_norm(d_ab), ac = umb_v3_norm(d_ac);
+		p->compact[f] = fmax(ab, ac) / lay->m > ILLUM_COMPACT_ELONGATION * spacing_m;
+		const double mm = (double)lay->m * lay->m;
 		for (unsigned i = 0; i < lay->m; i++) {
 			unsigned n = strip_cells(lay, i);
 			double U = strip_u(i, lay->m);
 			p->strip_k0[p->strip0[f] + i] = k;
 			for (unsigned j = 0; j < n; j++, k++) {
-				double si, ti;
-				cell_st(U, n, j, &si, &ti);
-				cell_origin(scene, lay->a, e1, e2, si, ti, off, p->org_l + 3 * k);
+				if (p->compact[f]) {
+					double o[3];
+					slab_cell(&sf, lay->m, i, n, j, &p->cell_area[k], p->cell_c[k]);
+					umb_v3_add(o, p->cell_c[k], off);
+					umb_scene_to_local(scene, o, p->org_l + 3 * k);
+				} else { /* the cells and rays of umb_illum_compute */
+					double si, ti;
+					cell_st(U, n, j, &si, &ti);
+					cell_origin(scene, lay->a, e1, e2, si, ti, off, p->org_l + 3 * k);
+					p->cell_area[k] = m->areas[f] * (2.0 * i + 1.0) / (mm * n);
+					for (int q = 0; q < 3; q++)
+						p->cell_c[k][q] = lay->a[q] + si * e1[q] + ti * e2[q];
+				}
 				/* lattices centred on the middle strip and cell */
 				if (i % ge == ((lay->m - 1) / 2) % ge && j % ge == ((n - 1) / 2) % ge) {
 					p->guard[k >> 6] |= (uint64_t)1 << (k & 63);
@@ -542,6 +690,7 @@ static size_t prior_facet(struct batch *b, const struct umb_illum_prior *pr, siz
 			/* decided lit: every corner lit, not a guard; traced: the
 			 * corners disagree, or a guard */
 			uint64_t L = a & mask & ~G, T = ((o & ~a) | G) & mask;
+			b->bits[w] |= L; /* for plan_result */
 			/* j of bit q of word w: w * 64 + q - ks */
 			int64_t base = (int64_t)(w * 64) - (int64_t)ks;
 			uint64_t cnt = (uint64_t)popcount64(L), pos = 0;
@@ -687,9 +836,14 @@ static enum umb_status compute_core(const struct umb_scene *scene, const double 
 	/* batch holds a 64-byte aligned packet */
 	b = aligned_alloc(64, (sizeof *b + 63) / 64 * 64);
 	uint8_t *bad = plan ? calloc(nf ? nf : 1, 1) : NULL;
-	if (!b || !ty.lit || !ty.odd || (plan && !bad)) {
+	/* with a plan, the lit bit of every cell of this direction: bits_lit
+	 * (a coarse node keeps them), else our own */
+	const size_t n_words = plan ? (plan->n_cells + 63) / 64 : 0;
+	uint64_t *bits_own = plan && !bits_lit ? malloc((n_words ? n_words : 1) * sizeof *bits_own) : NULL;
+	if (!b || !ty.lit || !ty.odd || (plan && !bad) || (plan && !bits_lit && !bits_own)) {
 		free(b);
 		free(bad);
+		free(bits_own);
 		if (plan)
 			ty.strip0 = NULL, ty.lay = NULL;
 		tally_free(&ty);
@@ -701,15 +855,14 @@ static enum umb_status compute_core(const struct umb_scene *scene, const double 
 		b->plan = plan;
 		b->cellbase = plan->strip_k0;
 		b->bad = bad;
-		b->bits = bits_lit;
-		if (bits_lit) {
-			memset(bits_lit, 0, (plan->n_cells + 63) / 64 * sizeof *bits_lit);
-		}
+		b->bits = bits_lit ? bits_lit : bits_own;
+		memset(b->bits, 0, n_words * sizeof *b->bits);
 	}
 	int culling = method != UMB_ILLUM_REGULAR && n_cull > 0;
 	if (culling && !(cu = umb_cull_new(scene, u, mmax, n_cull > CULL_SCAN_MAX))) {
 		free(b);
 		free(bad);
+		free(bits_own);
 		if (plan)
 			ty.strip0 = NULL, ty.lay = NULL;
 		tally_free(&ty);
@@ -761,6 +914,9 @@ static enum umb_status compute_core(const struct umb_scene *scene, const double 
 				ty.lit[ty.strip0[f] + i] = 0;
 				ty.odd[ty.strip0[f] + i] = 0;
 			}
+			const size_t k0 = plan->cell0[f], k1 = plan->cell0[f + 1];
+			for (size_t w = k0 >> 6; w <= (k1 - 1) >> 6; w++)
+				b->bits[w] &= ~word_mask(w, k0, k1);
 			redo++;
 		}
 		if (redo) {
@@ -789,6 +945,8 @@ static enum umb_status compute_core(const struct umb_scene *scene, const double 
 		} else if (lit == 0.0) {
 			il->cls[f] = UMB_FACET_SHADOWED;
 			umb_v3_copy(c, c0);
+		} else if (plan && plan->compact[f]) {
+			plan_result(plan, b->bits, f, &il->lit_fraction[f], c);
 		} else {
 			facet_result(&ty, f, &ty.lay[f], &il->lit_fraction[f], c);
 		}
@@ -800,6 +958,7 @@ static enum umb_status compute_core(const struct umb_scene *scene, const double 
 	il->decided = n_decided;
 	free(b);
 	free(bad);
+	free(bits_own);
 	if (plan)
 		ty.strip0 = NULL, ty.lay = NULL;
 	tally_free(&ty);

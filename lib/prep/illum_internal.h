@@ -120,9 +120,12 @@ void umb_illum_queue_cells(struct batch *b, size_t f, const struct layout *lay, 
 /* The direction-independent part of the masks of one mesh at one spacing,
  * built once per adaptive table (umb_illum_plan_new): cells are numbered
  * over the whole mesh, facet f's cells cell0[f] .. cell0[f+1]-1 strip by
- * strip, strips likewise (strip0, strip_k0); the ray origin of every cell
- * (its centroid moved eps along the normal, in Embree's frame: the floats
- * umb_illum_compute traces from); and the two guard lattices of
+ * strip, strips likewise (strip0, strip_k0), as many as umb_illum_compute
+ * samples; the fan cells of umb_illum_compute, or on a facet where those
+ * would be needles (compact[f]) compact cells (illum.c, top); the area,
+ * centroid and ray origin of every cell (its centroid moved eps along the
+ * normal, in Embree's frame: on fan cells the floats umb_illum_compute
+ * traces from); and the two guard lattices of
  * umb_illum_compute_prior (every G-th strip and cell of a facet: on a
  * facet shadow edges cross G = min(guard_rel x its longest edge /
  * spacing, 3), on one taken whole G = guard_rel x its longest edge /
@@ -135,6 +138,9 @@ struct umb_illum_plan {
 	size_t *strip_k0;         /* [n_strips + 1] first cell of each strip */
 	struct layout *lay;       /* [nf] */
 	float *org_l;             /* [3 n_cells] */
+	double *cell_area;        /* [n_cells] area of each cell (m^2) */
+	double (*cell_c)[3];      /* [n_cells] its centroid (body frame) */
+	uint8_t *compact;         /* [nf] 1: compact cells, 0: the fan cells of umb_illum_compute */
 	uint64_t *guard;          /* [(n_cells + 63) / 64] guard bit of every cell (shadow edges) */
 	size_t *n_guard;          /* [nf] guard cells of each facet */
 	uint64_t *guard_w;        /* the same for facets taken whole */

@@ -3,10 +3,14 @@
  *
  * The table's direction grid is cut into coarse cells of about
  * adaptive_coarse_deg (every K-th node in elevation and azimuth, the last
- * node of a partial axis added).  The coarse nodes are sampled in full (the
- * mask of umb_illum_compute, bit for bit), and the outcome of every sample
- * cell is kept as one bit (its ray unoccluded; 0 on a facet facing away);
- * the cells of a facet at one spacing do not depend on the direction.  A
+ * node of a partial axis added).  The coarse nodes are sampled in full, and
+ * the outcome of every sample cell is kept as one bit (its ray unoccluded;
+ * 0 on a facet facing away); the cells of a facet at one spacing do not
+ * depend on the direction.  The cells are those of umb_illum_compute (the
+ * same rays, bit for bit) except on facets where those would be long
+ * needles, which get compact cells of the same number (umb_illum_plan,
+ * illum.c): there the adaptive table samples shadow edges better than the
+ * uniform one, and differs from it at the coarse nodes too.  A
  * direction inside a coarse cell then decides, on every facet facing it,
  * each cell on which all corners agree (lit, or not lit) without a ray,
  * and traces the others (the cells the shadow edges cross between the
@@ -71,14 +75,13 @@ static int axis_coarse(size_t n, size_t k, int wrap, size_t **c, size_t *nc, uin
 }
 
 /* Steps of the coarse grid: about coarse_deg over the axis' mean step. */
-static size_t coarse_k(const double *v, size_t n, double span, double coarse_deg)
+static size_t coarse_k(size_t n, double span, double coarse_deg)
 {
 	if (n < 2)
 		return 1;
 	double step = span / (double)(n - 1);
 	double k = floor(coarse_deg * M_PI / 180.0 / step + 0.5);
 	return k < 1 ? 1 : k > (double)n ? n : (size_t)k;
-	(void)v;
 }
 
 void umb_adapt_free(struct umb_adapt *a)
@@ -123,7 +126,6 @@ enum umb_status umb_adapt_new(const struct umb_table *t, const struct umb_scene 
 		return st;
 	}
 	a->w_lit = (a->plan->n_cells + 63) / 64;
-	a->stride = a->w_lit;
 	/* the azimuth axis closes the circle as umb_table_prepare decides it */
 	int wrap = 0;
 	if (t->n_az >= 2) {
@@ -134,8 +136,8 @@ enum umb_status umb_adapt_new(const struct umb_table *t, const struct umb_scene 
 	}
 	double az_span = t->n_az > 1 ? t->az[t->n_az - 1] - t->az[0] : 0;
 	double el_span = t->n_el > 1 ? t->el[t->n_el - 1] - t->el[0] : 0;
-	a->k_az = coarse_k(t->az, t->n_az, az_span, coarse_deg);
-	a->k_el = coarse_k(t->el, t->n_el, el_span, coarse_deg);
+	a->k_az = coarse_k(t->n_az, az_span, coarse_deg);
+	a->k_el = coarse_k(t->n_el, el_span, coarse_deg);
 	if (axis_coarse(t->n_el, a->k_el, 0, &a->el_c, &a->n_el_c, &a->el_lo, &a->el_hi) ||
 	    axis_coarse(t->n_az, a->k_az, wrap, &a->az_c, &a->n_az_c, &a->az_lo, &a->az_hi))
 		goto nomem;
@@ -148,7 +150,6 @@ enum umb_status umb_adapt_new(const struct umb_table *t, const struct umb_scene 
 	for (size_t i = 0; i < nc; i++)
 		a->slot[i] = -1;
 	/* the coarse nodes the directions [d0, d1) need: their corners */
-	size_t n_needed = 0;
 	for (size_t d = t->d0; d < t->d1; d++) {
 		size_t ie = d / t->n_az, ia = d % t->n_az;
 		uint32_t e2[2] = { a->el_lo[ie], a->el_hi[ie] }, z2[2] = { a->az_lo[ia], a->az_hi[ia] };
@@ -157,20 +158,20 @@ enum umb_status umb_adapt_new(const struct umb_table *t, const struct umb_scene 
 				int32_t *s = slot_at(a, e2[p], z2[q]);
 				if (*s < 0) {
 					*s = 0;
-					n_needed++;
+					a->n_slots++;
 				}
 			}
 	}
 	size_t bytes;
-	if (!umb_mul3_size(n_needed, a->stride, sizeof(uint64_t), &bytes) || bytes > MAX_CODE_BYTES) {
+	if (!umb_mul3_size(a->n_slots, a->w_lit, sizeof(uint64_t), &bytes) || bytes > MAX_CODE_BYTES) {
+		size_t ns = a->n_slots, ncells = a->plan->n_cells;
 		umb_adapt_free(a);
 		return umb_err_set(err, UMB_ERR_RANGE,
 				   "adaptive: %zu coarse directions x %zu sample cells is more than 2 GiB of "
-				   "bits (use a larger adaptive coarse step or spacing)", n_needed,
-				   a->plan->n_cells);
+				   "bits (use a larger adaptive coarse step or spacing)", ns, ncells);
 	}
 	a->bits = malloc(bytes ? bytes : 1);
-	a->items = malloc((n_needed ? n_needed : 1) * sizeof *a->items);
+	a->items = malloc((a->n_slots ? a->n_slots : 1) * sizeof *a->items);
 	if (!a->bits || !a->items)
 		goto nomem;
 	/* slots and items in direction order (deterministic) */
@@ -182,7 +183,6 @@ enum umb_status umb_adapt_new(const struct umb_table *t, const struct umb_scene 
 			*s = (int32_t)a->n_items;
 			a->items[a->n_items++] = a->el_c[ie_c] * t->n_az + a->az_c[ia_c];
 		}
-	a->n_slots = a->n_items;
 	*out = a;
 	return UMB_OK;
 nomem:
@@ -200,7 +200,7 @@ uint64_t *umb_adapt_slot(struct umb_adapt *a, size_t d)
 {
 	size_t ie = d / a->t->n_az, ia = d % a->t->n_az;
 	int32_t s = *slot_at(a, a->el_lo[ie], a->az_lo[ia]);
-	return s < 0 ? NULL : a->bits + (size_t)s * a->stride;
+	return s < 0 ? NULL : a->bits + (size_t)s * a->w_lit;
 }
 
 void umb_adapt_prior(const struct umb_adapt *a, size_t d, struct umb_illum_prior *pr)
@@ -213,7 +213,7 @@ void umb_adapt_prior(const struct umb_adapt *a, size_t d, struct umb_illum_prior
 		for (int q = 0; q < 2; q++) {
 			if ((p && e2[1] == e2[0]) || (q && z2[1] == z2[0]))
 				continue;
-			const uint64_t *b = a->bits + (size_t)*slot_at(a, e2[p], z2[q]) * a->stride;
+			const uint64_t *b = a->bits + (size_t)*slot_at(a, e2[p], z2[q]) * a->w_lit;
 			pr->lit[pr->n++] = b;
 		}
 }

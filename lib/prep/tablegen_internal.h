@@ -21,11 +21,11 @@ struct umb_adapt {
 	uint32_t *az_lo, *az_hi;   /* [n_az]; az_hi == n_az_c: the cell that wraps to 0 */
 	int32_t *slot;             /* [n_el_c n_az_c] slot of a needed coarse node, or -1 */
 	struct umb_illum_plan *plan; /* cells, ray origins and guards of the mesh */
-	size_t w_lit;              /* words of the cell bits */
-	size_t stride;             /* words per coarse node: w_lit */
-	uint64_t *bits;            /* [n_slots][stride]: lit bits of the cells */
-	size_t n_slots;
-	size_t *items;             /* [n_items] directions of the needed coarse nodes, increasing */
+	size_t w_lit;              /* words of the cell bits of one coarse node */
+	uint64_t *bits;            /* [n_slots][w_lit]: lit bits of the cells */
+	size_t n_slots;            /* coarse nodes needed */
+	size_t *items;             /* [n_items] directions of the needed coarse nodes, increasing
+				    * (n_items == n_slots once built) */
 	size_t n_items;
 };
 
