@@ -119,7 +119,7 @@ void umb_alb_bins_begin(struct umb_alb_bins *b, const double dcm_be[3][3])
 	((t) * (0.99997726 + (t2) * (-0.33262347 + (t2) * (0.19354346 + (t2) * (-0.11643287 +     \
 	 (t2) * (0.05265332 - (t2) * 0.01172120))))))
 
-#if defined(__GNUC__)
+#if defined(__GNUC__) && !defined(UMB_ALB_NO_VEC)
 typedef double bin_v2d __attribute__((vector_size(16)));
 typedef long long bin_v2i __attribute__((vector_size(16)));
 
@@ -130,7 +130,7 @@ static inline bin_v2d sel(bin_v2i m, bin_v2d a, bin_v2d b)
 
 /* the azimuth atan2(y, x) and the elevation atan2(z, rho) at once, lane
  * by lane the scalar polynomial's operations (one SIMD register for the
- * pair where the target has one) */
+ * pair where the target has one; -DUMB_ALB_NO_VEC: the scalar one) */
 static inline void bin_azel(double x, double y, double z, double rho, double *az, double *el)
 {
 	const bin_v2i sign = { (long long)0x8000000000000000ULL, (long long)0x8000000000000000ULL };

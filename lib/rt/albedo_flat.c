@@ -170,12 +170,14 @@ static void soft_cell(const struct umb_alb_walk *w, struct umb_alb_bins *bins, c
 	inner_source(w, bins, u, E);
 }
 
-#if defined(__GNUC__)
+#if defined(__GNUC__) && !defined(UMB_ALB_NO_VEC)
 typedef double alb_v2d __attribute__((vector_size(16)));
 
 /* Two inner cells of a band at once (columns of cos, sin cs0 and cs1):
  * inner_cell's operations lane by lane (a pair of doubles in one SIMD
- * register where the target has one), so each source is inner_cell's. */
+ * register where the target has one), so each source is inner_cell's
+ * (-DUMB_ALB_NO_VEC: the scalar path alone, to check it; the sources then
+ * reach the bins in another order, so the sums differ by rounding). */
 static void inner_pair(const struct umb_alb_walk *w, struct umb_alb_bins *bins, const double *rc,
 		       double rho0, double rho1, const double *cs0, const double *cs1)
 {
@@ -226,7 +228,7 @@ static void band_run(const struct umb_alb_walk *w, const struct band *b, long j0
 		double dz = fabs(wrap_pi(lon - b->lon_z)), ds = fabs(wrap_pi(lon - b->lon_s));
 		int inner = !b->exact && dz < b->dz_in && ds < b->ds_in && dz > b->dsm;
 		if (inner && b->bins) {
-#if defined(__GNUC__)
+#if defined(__GNUC__) && !defined(UMB_ALB_NO_VEC)
 			if (held < 0) {
 				held = jj;
 				continue;
