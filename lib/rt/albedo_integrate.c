@@ -193,10 +193,14 @@ static double node_bound(const struct umb_alb_walk *w, const struct umb_albedo_n
 	return w->k * nd->w_m2 * fmax(0.0, sn) * w->r * fmax(0.0, zn - w->cos_h) / (dl * dl * dl);
 }
 
+/* A piece of a cell.  The first four (depth 1) read their trigonometry
+ * from the map's tables (rt, ct); deeper ones carry their edges' sines and
+ * cosines (sl0 .. co1), so that no piece below depth 1 calls libm. */
 struct rect {
 	double l0, l1, o0, o1;
 	int depth;
 	const double *rt, *ct; /* the map's tables for a first piece (umbra/albedo.h), or NULL */
+	double sl0, cl0, sl1, cl1, so0, co0, so1, co1;
 };
 
 /* What to do with a piece of centre c, angular radius (cr, sr): 0 drop,
@@ -225,12 +229,55 @@ static int classify(const struct umb_alb_walk *w, const double c[3], double cr, 
 	(void)block;
 }
 
-/* One cell of reflectivity rho (its leaf node nd, which needs cutting). */
+/* sin and cos of x: for |x| <= 0.25 rad their series to x^11 / x^10, within
+ * 1 ulp (the next terms are below 1.3e-16 of the value there), else libm. */
+static void small_sincos(double x, double *s, double *c)
+{
+	if (!(fabs(x) <= 0.25)) {
+		*s = sin(x);
+		*c = cos(x);
+		return;
+	}
+	double x2 = x * x;
+	*c = 1.0 - 0.5 * x2 * (1.0 - x2 / 12.0 * (1.0 - x2 / 30.0 * (1.0 - x2 / 56.0 * (1.0 - x2 / 90.0))));
+	*s = x * (1.0 - x2 / 6.0 * (1.0 - x2 / 20.0 * (1.0 - x2 / 42.0 * (1.0 - x2 / 72.0 * (1.0 - x2 / 110.0)))));
+}
+
+/* The four quarters of q (cut at lm, om, whose sines and cosines are given),
+ * pushed on st in the order south-west, south-east, north-west, north-east. */
+static int push_quarters(struct rect *st, int top, const struct rect *q, double lm, double sm_l,
+			 double cm_l, double om, double sm_o, double cm_o)
+{
+	for (int a = 0; a < 2; a++)
+		for (int b = 0; b < 2; b++) {
+			struct rect *r = &st[top++];
+			*r = *q;
+			r->depth = q->depth + 1;
+			r->rt = r->ct = NULL;
+			if (a == 0)
+				r->l1 = lm, r->sl1 = sm_l, r->cl1 = cm_l;
+			else
+				r->l0 = lm, r->sl0 = sm_l, r->cl0 = cm_l;
+			if (b == 0)
+				r->o1 = om, r->so1 = sm_o, r->co1 = cm_o;
+			else
+				r->o0 = om, r->so0 = sm_o, r->co0 = cm_o;
+		}
+	return top;
+}
+
+/* One cell of reflectivity rho (its leaf node nd, which needs cutting).
+ * A piece of depth d spans 2^-d of the cell each way; below depth 1 the
+ * sines and cosines of its middle follow from its edges' by sum to product,
+ *     cos m = (cos a + cos b) / (2 cos h),  sin m = (sin a + sin b) / (2 cos h),
+ * m = (a + b) / 2, h = (b - a) / 2, with cos h of each depth from the cell's
+ * by the half-angle recurrence cos(h/2) = sqrt((1 + cos h) / 2). */
 static void cell(const struct umb_alb_walk *w, const struct umb_albedo_node *nd, double rho,
 		 double *e, double s[3])
 {
 	struct rect st[PIECE_STACK];
-	int top = 0;
+	double ch_l[MAX_PIECE_DEPTH + 2], ch_o[MAX_PIECE_DEPTH + 2];
+	int top = 0, n_ch = 0;
 	double lh = 0.5 * (nd->lat0 + nd->lat1), oh = 0.5 * (nd->lon0 + nd->lon1);
 	/* the first four pieces' trigonometry, from the map's tables (the same
 	 * expressions of the same bounds: the same bits) */
@@ -243,34 +290,49 @@ static void cell(const struct umb_alb_walk *w, const struct umb_albedo_node *nd,
 	while (top) {
 		struct rect q = st[--top];
 		double lm = 0.5 * (q.l0 + q.l1), om = 0.5 * (q.o0 + q.o1), c[3], mo[3];
-		double cl, sl, co, so, cmax, s0, s1;
+		double cl, sl, co, so, cmax, s0, s1, cr, sr;
+		double rad0 = 0.5 * (q.l1 - q.l0), rad1 = 0.5 * (q.o1 - q.o0);
 		if (q.rt) {
 			cl = q.rt[0], sl = q.rt[1], cmax = q.rt[2], s0 = q.rt[3], s1 = q.rt[4];
 			co = q.ct[0], so = q.ct[1];
+			cr = cos(rad0 + rad1 * cmax);
+			sr = sin(rad0 + rad1 * cmax);
 		} else {
-			cl = cos(lm), sl = sin(lm), co = cos(om), so = sin(om);
-			/* angular radius bound: half the meridian side plus half the widest parallel */
-			cmax = (q.l0 < 0.0 && q.l1 > 0.0) ? 1.0 : cos(fmin(fabs(q.l0), fabs(q.l1)));
-			s0 = sin(q.l0), s1 = sin(q.l1);
+			double il = 0.5 / ch_l[q.depth], io = 0.5 / ch_o[q.depth];
+			sl = (q.sl0 + q.sl1) * il, cl = (q.cl0 + q.cl1) * il;
+			so = (q.so0 + q.so1) * io, co = (q.co0 + q.co1) * io;
+			/* angular radius bound: half the meridian side plus half the
+			 * widest parallel (the cosine of the edge nearer the equator) */
+			cmax = (q.l0 < 0.0 && q.l1 > 0.0) ? 1.0 : fmax(q.cl0, q.cl1);
+			s0 = q.sl0, s1 = q.sl1;
+			small_sincos(rad0 + rad1 * cmax, &sr, &cr);
 		}
 		umb_v3_set(c, cl * co, cl * so, sl);
-		double rad = 0.5 * (q.l1 - q.l0) + 0.5 * (q.o1 - q.o0) * cmax;
-		int k = classify(w, c, cos(rad), sin(rad), 0);
+		int k = classify(w, c, cr, sr, 0);
 		if (k == 0)
 			continue;
 		if (k == 2 && q.depth < MAX_PIECE_DEPTH && top + 4 <= PIECE_STACK) {
-			lh = lm;
-			oh = om;
-			st[top++] = (struct rect){ q.l0, lh, q.o0, oh, q.depth + 1, NULL, NULL };
-			st[top++] = (struct rect){ q.l0, lh, oh, q.o1, q.depth + 1, NULL, NULL };
-			st[top++] = (struct rect){ lh, q.l1, q.o0, oh, q.depth + 1, NULL, NULL };
-			st[top++] = (struct rect){ lh, q.l1, oh, q.o1, q.depth + 1, NULL, NULL };
+			if (q.rt) { /* a first piece: its edges once, then the recurrences */
+				q.sl0 = sin(q.l0), q.cl0 = cos(q.l0), q.sl1 = sin(q.l1), q.cl1 = cos(q.l1);
+				q.so0 = sin(q.o0), q.co0 = cos(q.o0), q.so1 = sin(q.o1), q.co1 = cos(q.o1);
+				/* the middles of q itself by libm as the tables hold them */
+			}
+			if (!n_ch) { /* cos of a piece's half sizes at each depth */
+				ch_l[0] = cos(0.5 * (nd->lat1 - nd->lat0));
+				ch_o[0] = cos(0.5 * (nd->lon1 - nd->lon0));
+				for (int d = 1; d < MAX_PIECE_DEPTH + 2; d++) {
+					ch_l[d] = sqrt(0.5 * (1.0 + ch_l[d - 1]));
+					ch_o[d] = sqrt(0.5 * (1.0 + ch_o[d - 1]));
+				}
+				n_ch = 1;
+			}
+			top = push_quarters(st, top, &q, lm, sl, cl, om, so, co);
 			continue;
 		}
 		/* midpoint moment: rho A c, A = R^2 dlon (sin l1 - sin l0) */
 		double A = UMB_ALBEDO_R_EARTH_M * UMB_ALBEDO_R_EARTH_M * (q.o1 - q.o0) * (s1 - s0);
 		umb_v3_scale(mo, c, rho * A);
-		double ha = 0.5 * (q.l1 - q.l0), hb = 0.5 * (q.o1 - q.o0) * cl;
+		double ha = rad0, hb = rad1 * cl;
 		if (k == 3) {
 			piece(w, mo, ha, hb, e, s);
 			continue;
