@@ -12,11 +12,9 @@
 #include "umbra/cnum.h"
 #include "umbra/vecmath.h"
 
-void umb_albedo_free(struct umb_albedo_map *m)
+/* The arrays finish() derives from the reflectivities. */
+static void free_derived(struct umb_albedo_map *m)
 {
-	if (!m)
-		return;
-	free(m->refl);
 	free(m->cell_e);
 	free(m->cell_area_m2);
 	free(m->node);
@@ -26,6 +24,14 @@ void umb_albedo_free(struct umb_albedo_map *m)
 	free(m->col_cs);
 	free(m->cut_row);
 	free(m->cut_col);
+}
+
+void umb_albedo_free(struct umb_albedo_map *m)
+{
+	if (!m)
+		return;
+	free(m->refl);
+	free_derived(m);
 	free(m);
 }
 
@@ -238,15 +244,7 @@ static enum umb_status finish(struct umb_albedo_map *m, struct umb_err *err)
 	    m->n_lat * m->n_lon > INT32_MAX / 2)
 		return umb_err_set(err, UMB_ERR_NOMEM, "albedo: %zu x %zu cells is too large",
 				   m->n_lat, m->n_lon);
-	free(m->cell_e);
-	free(m->cell_area_m2);
-	free(m->node);
-	free(m->leaf);
-	free(m->row_rad);
-	free(m->row_cell);
-	free(m->col_cs);
-	free(m->cut_row);
-	free(m->cut_col);
+	free_derived(m);
 	m->cell_e = malloc(bytes);
 	m->cell_area_m2 = malloc(m->n_lat * sizeof *m->cell_area_m2);
 	m->node = malloc(nodes);

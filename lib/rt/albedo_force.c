@@ -457,6 +457,24 @@ static int exact_bins(const struct umb_albedo_force *w, enum umb_interp interp)
 	return w->bins_ok && ((unsigned)interp & UMB_INTERP_METHOD_MASK) == UMB_INTERP_BILINEAR;
 }
 
+/* The force, torque and report of an evaluation to the caller's outputs. */
+static void put_result(const struct umb_albedo_force *w, const double f[3], const double t[3],
+		       size_t lookups, double rad, double bound, double f_b[3], double t_ref_b[3],
+		       struct umb_albedo_force_report *report)
+{
+	if (f_b)
+		umb_v3_copy(f_b, f);
+	if (t_ref_b)
+		umb_v3_copy(t_ref_b, t);
+	if (report) {
+		report->e_total_W_m2 = w->e_total;
+		report->n_sources = w->n_total;
+		report->n_lookups = lookups;
+		report->cluster_rad = rad;
+		report->bound_N = bound;
+	}
+}
+
 enum umb_status umb_albedo_force_end(struct umb_albedo_force *w, const double dcm_be[3][3],
 				     enum umb_interp interp, double f_b[3], double t_ref_b[3],
 				     struct umb_albedo_force_report *report)
@@ -509,17 +527,7 @@ enum umb_status umb_albedo_force_end(struct umb_albedo_force *w, const double dc
 	}
 	if (st)
 		return st;
-	if (f_b)
-		umb_v3_copy(f_b, f);
-	if (t_ref_b)
-		umb_v3_copy(t_ref_b, t);
-	if (report) {
-		report->e_total_W_m2 = w->e_total;
-		report->n_sources = w->n_total;
-		report->n_lookups = lookups;
-		report->cluster_rad = rad;
-		report->bound_N = bound;
-	}
+	put_result(w, f, t, lookups, rad, bound, f_b, t_ref_b, report);
 	return UMB_OK;
 }
 
@@ -540,17 +548,7 @@ enum umb_status umb_albedo_force_eval(struct umb_albedo_force *w, const struct u
 		w->n_total = res.n_sources;
 		w->e_total = res.e_total_W_m2;
 		size_t n_cells = umb_alb_bins_end(&w->bins, f, t, &bound);
-		if (f_b)
-			umb_v3_copy(f_b, f);
-		if (t_ref_b)
-			umb_v3_copy(t_ref_b, t);
-		if (report) {
-			report->e_total_W_m2 = w->e_total;
-			report->n_sources = w->n_total;
-			report->n_lookups = n_cells;
-			report->cluster_rad = 0.0;
-			report->bound_N = bound;
-		}
+		put_result(w, f, t, n_cells, 0.0, bound, f_b, t_ref_b, report);
 		return UMB_OK;
 	}
 	/* clustered: the cells that the horizon or the terminator crosses stay
