@@ -50,6 +50,11 @@
 /* Grid cells per side: CULL_GRID_PER_ROOT sqrt(facets), at most CULL_MAX_GRID */
 #define CULL_GRID_PER_ROOT 2.0
 #define CULL_MAX_GRID 1024
+/* ... for umb_cull_candidates (the exact shadows): coarser, as a query there
+ * visits every cell of the facet's triangle and the binning is per
+ * direction (HST, 24 directions: 1.92e9 instructions at 2, 1.85e9 at 0.7,
+ * 1.84e9 at 1, 1.92e9 at 0.5, 2.31e9 at 4) */
+#define CULL_EXACT_GRID_PER_ROOT 1.0
 /* Relative costs of deciding one strip against one candidate and of tracing
  * one ray (tuned with the thresholds in illum_internal.h). */
 #define CULL_ROW_COST 100.0
@@ -339,7 +344,8 @@ static int cull_build(struct cull *c, const struct umb_scene *scene, const doubl
 	}
 	if (!use_grid)
 		return 1; /* candidates by scanning every facet */
-	double gn = ceil(CULL_GRID_PER_ROOT * sqrt((double)nf));
+	double gn = ceil((use_grid == 2 ? CULL_EXACT_GRID_PER_ROOT : CULL_GRID_PER_ROOT) *
+			 sqrt((double)nf));
 	c->gn = gn < 1 ? 1 : gn > CULL_MAX_GRID ? CULL_MAX_GRID : (int)gn;
 	for (int i = 0; i < 2; i++) {
 		double w = nf ? ghi[i] - glo[i] : 0.0;
@@ -488,7 +494,9 @@ static void cull_candidates(struct cull *c, size_t f, const double fb[4], double
 				if ((it->box[0] > fl[1]) | (it->box[1] < fl[0]) | (it->box[2] > fl[3]) |
 				    (it->box[3] < fl[2]))
 					continue;
-				if (cull_keep(c, f, g, fb, fdmin, height))
+				/* without the height test, the exact shadows take the
+				 * few more the float tests let through (a superset) */
+				if (!height || cull_keep(c, f, g, fb, fdmin, height))
 					c->cand[c->n_cand++] = g;
 			}
 		}

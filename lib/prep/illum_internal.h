@@ -195,7 +195,8 @@ struct cull;
 
 /* Project the mesh along unit u (max_strips: most strips of a facet to
  * cull; use_grid: bin the projection in a grid rather than scan every facet
- * for candidates).  NULL when out of memory. */
+ * for candidates, 2: a coarser grid for umb_cull_candidates).  NULL when out
+ * of memory. */
 struct cull *umb_cull_new(const struct umb_scene *scene, const double u[3], unsigned max_strips,
 			  int use_grid);
 void umb_cull_free(struct cull *c);

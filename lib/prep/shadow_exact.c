@@ -159,6 +159,14 @@ static double poly_moments(const struct pt *p, int n, double *mx, double *my)
 	return s;
 }
 
+/* *d = *s, only the corners in use (a piece is ~1 KiB, most use few) */
+static inline void piece_copy(struct piece *d, const struct piece *s)
+{
+	d->n = s->n;
+	memcpy(d->box, s->box, sizeof d->box);
+	memcpy(d->p, s->p, (size_t)s->n * sizeof *d->p);
+}
+
 /* Room for one more piece in w->a (pointers into it move). */
 static int grow(struct exact_work *w)
 {
@@ -317,7 +325,7 @@ static int subtract(struct exact_work *w, const struct pt *q, int nq, const doub
 		for (size_t k = 0; k < w->na; k++)
 			if (w->a[k].n) {
 				if (j != k)
-					w->a[j] = w->a[k];
+					piece_copy(&w->a[j], &w->a[k]);
 				j++;
 			}
 		w->na = j;
@@ -598,7 +606,7 @@ enum umb_status umb_illum_compute_exact(const struct umb_scene *scene, const dou
 	frac = malloc((nf ? nf : 1) * sizeof *frac);
 	cen = malloc(3 * (nf ? nf : 1) * sizeof *cen);
 	cls = malloc(nf ? nf : 1);
-	cu = umb_cull_new(scene, u, 1, nf > CULL_SCAN_MAX);
+	cu = umb_cull_new(scene, u, 1, nf > CULL_SCAN_MAX ? 2 : 0);
 	if (!w.a || !frac || !cen || !cls || !cu) {
 		st = umb_err_set(err, UMB_ERR_NOMEM, "out of memory for the exact shadows of %zu facets",
 				 nf);
