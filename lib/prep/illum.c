@@ -376,8 +376,12 @@ static inline uint64_t word_mask(size_t w, size_t k0, size_t k1)
  * facet whose cells the corners do not all agree on, every G-th strip and
  * cell with G = min(guard_rel x longest edge / spacing, EDGE_MAX); on a
  * facet they agree on wholly, G = guard_rel x longest edge / spacing, and
- * only on facets of at least WHOLE_MIN cells. */
-#define ILLUM_GUARD_EDGE_MAX 3u
+ * only on facets of at least WHOLE_MIN cells.  EDGE_MAX 5 since the
+ * compact cells (HST 1-degree region of docs/physics.md, TOL 0.5, 4-degree
+ * coarse cells, against exact shadows): 3 traced 24,052 rays per direction,
+ * 2.3e-3 / 5.5e-4 of max|F| (max / RMS); 4 20,374, 2.7e-3 / 6.1e-4; 5
+ * 18,803, 2.8e-3 / 6.2e-4; the uniform default 4.8e-3 / 1.07e-3. */
+#define ILLUM_GUARD_EDGE_MAX 5u
 #define ILLUM_GUARD_WHOLE_MIN 64u
 
 /* Most bytes of ray origins one plan may hold. */

@@ -128,7 +128,7 @@ void umb_illum_queue_cells(struct batch *b, size_t f, const struct layout *lay, 
  * traces from); and the two guard lattices of
  * umb_illum_compute_prior (every G-th strip and cell of a facet: on a
  * facet shadow edges cross G = min(guard_rel x its longest edge /
- * spacing, 3), on one taken whole G = guard_rel x its longest edge /
+ * spacing, 5), on one taken whole G = guard_rel x its longest edge /
  * spacing and only from 64 cells on; ILLUM_GUARD_* in illum.c). */
 struct umb_illum_plan {
 	size_t nf, n_cells, n_strips;
