@@ -10,7 +10,7 @@
  * F11 exactly: four sums per occupied cell and one blend, whatever the
  * number of sources, and no direction-cluster error.  The cell and (fa,
  * fe) are found as umb_table_interp's bilinear path finds them, from an
- * azimuth and elevation by a polynomial atan2 (bin_atan2, within
+ * azimuth and elevation by a polynomial atan2 (umb_alb_bin_atan2, within
  * UMB_ALB_BIN_ANGLE_RAD); F is continuous and piecewise bilinear in (az,
  * el), so an angle off by d moves a source's F by at most slope d, the
  * largest node difference per unit angle along that axis, wherever the
@@ -112,13 +112,6 @@ void umb_alb_bins_begin(struct umb_alb_bins *b, const double dcm_be[3][3])
 	memcpy(b->dcm_be, dcm_be, sizeof b->dcm_be);
 }
 
-/* atan2(y, x) in [-pi, pi] within UMB_ALB_BIN_ANGLE_RAD (odd polynomial
- * on [0, 1] after the octant reduction; its largest error over a sweep of
- * 1e7 points is 1.66e-6 rad) */
-#define BIN_ATAN_POLY(t, t2)                                                                    \
-	((t) * (0.99997726 + (t2) * (-0.33262347 + (t2) * (0.19354346 + (t2) * (-0.11643287 +     \
-	 (t2) * (0.05265332 - (t2) * 0.01172120))))))
-
 #if defined(__GNUC__) && !defined(UMB_ALB_NO_VEC)
 typedef double bin_v2d __attribute__((vector_size(16)));
 typedef long long bin_v2i __attribute__((vector_size(16)));
@@ -140,7 +133,7 @@ static inline void bin_azel(double x, double y, double z, double rho, double *az
 	bin_v2d mx = sel(swap, ay, ax), mn = sel(swap, ax, ay);
 	bin_v2i zero = mx == (bin_v2d){ 0.0, 0.0 };
 	bin_v2d t = mn / sel(zero, (bin_v2d){ 1.0, 1.0 }, mx), t2 = t * t;
-	bin_v2d a = BIN_ATAN_POLY(t, t2);
+	bin_v2d a = UMB_ALB_BIN_ATAN_POLY(t, t2);
 	a = sel(swap, M_PI_2 - a, a);
 	a = sel(X < (bin_v2d){ 0.0, 0.0 }, M_PI - a, a);
 	a = (bin_v2d)((bin_v2i)a ^ ((bin_v2i)Y & sign));
@@ -148,24 +141,10 @@ static inline void bin_azel(double x, double y, double z, double rho, double *az
 	*el = a[1];
 }
 #else
-static double bin_atan2(double y, double x)
-{
-	double ax = fabs(x), ay = fabs(y), mx = ax > ay ? ax : ay, mn = ax > ay ? ay : ax;
-	if (!(mx > 0.0))
-		return 0.0;
-	double t = mn / mx, t2 = t * t;
-	double a = BIN_ATAN_POLY(t, t2);
-	if (ay > ax)
-		a = M_PI_2 - a;
-	if (x < 0.0)
-		a = M_PI - a;
-	return y < 0.0 ? -a : a;
-}
-
 static inline void bin_azel(double x, double y, double z, double rho, double *az, double *el)
 {
-	*az = bin_atan2(y, x);
-	*el = bin_atan2(z, rho);
+	*az = umb_alb_bin_atan2(y, x);
+	*el = umb_alb_bin_atan2(z, rho);
 }
 #endif
 

@@ -382,34 +382,14 @@ static double walk_part(const struct umb_albedo_force *w)
 	return b / C_LIGHT;
 }
 
-/* atan2(y, x) in [-pi, pi] within 2e-6 rad (odd polynomial on [0, 1]
- * after the octant reduction): the clusters only need some partition of
- * the directions, the bound is computed from the clusters as binned, so
- * the bins' edges need not be exact (libm's atan2 and hypot were 17 % of
- * the clustered evaluation). */
-static double bin_atan2(double y, double x)
-{
-	double ax = fabs(x), ay = fabs(y), mx = ax > ay ? ax : ay, mn = ax > ay ? ay : ax;
-	if (!(mx > 0.0))
-		return 0.0;
-	double t = mn / mx, t2 = t * t;
-	double a = t * (0.99997726 + t2 * (-0.33262347 + t2 * (0.19354346 + t2 * (-0.11643287 +
-		   t2 * (0.05265332 - t2 * 0.01172120)))));
-	if (ay > ax)
-		a = M_PI_2 - a;
-	if (x < 0.0)
-		a = M_PI - a;
-	return y < 0.0 ? -a : a;
-}
-
 /* nadir angle and azimuth (+ pi) of each stored source, once per call */
 static void angles(struct umb_albedo_force *w)
 {
 	for (size_t k = 0; k < w->n; k++) {
 		double *u = w->src[k];
 		double cz = umb_v3_dot(u, w->zen), cx = umb_v3_dot(u, w->ex), cy = umb_v3_dot(u, w->ey);
-		u[4] = bin_atan2(sqrt(cx * cx + cy * cy), cz);
-		u[5] = bin_atan2(cy, cx) + M_PI;
+		u[4] = umb_alb_bin_atan2(sqrt(cx * cx + cy * cy), cz);
+		u[5] = umb_alb_bin_atan2(cy, cx) + M_PI;
 	}
 }
 
