@@ -476,10 +476,9 @@ static void slab_cell(const struct slab_frame *sf, unsigned m, unsigned i, unsig
 static void plan_result(const struct umb_illum_plan *pl, const uint64_t *bits, size_t f,
 			double *fraction, double centroid[3])
 {
-	double a_all = 0, a_lit = 0, c[3] = { 0, 0, 0 };
+	double a_all = pl->cells_area[f], a_lit = 0, c[3] = { 0, 0, 0 };
 	for (size_t k = pl->cell0[f]; k < pl->cell0[f + 1]; k++) {
 		double a = pl->cell_area[k];
-		a_all += a;
 		if (!(bits[k >> 6] >> (k & 63) & 1))
 			continue;
 		a_lit += a;
@@ -511,6 +510,7 @@ void umb_illum_plan_free(struct umb_illum_plan *p)
 	free(p->lay);
 	free(p->org_l);
 	free(p->cell_area);
+	free(p->cells_area);
 	free(p->cell_c);
 	free(p->compact);
 	free(p->guard);
@@ -559,12 +559,13 @@ enum umb_status umb_illum_plan_new(const struct umb_scene *scene, double spacing
 	}
 	p->org_l = malloc(bytes ? bytes : 1);
 	p->cell_area = malloc((nc ? nc : 1) * sizeof *p->cell_area);
+	p->cells_area = calloc(nf ? nf : 1, sizeof *p->cells_area);
 	p->cell_c = malloc((nc ? nc : 1) * sizeof *p->cell_c);
 	p->compact = malloc(nf ? nf : 1);
 	p->strip_k0 = malloc((ns + 1) * sizeof *p->strip_k0);
 	p->guard = calloc((nc + 63) / 64 + 1, sizeof *p->guard);
 	p->guard_w = calloc((nc + 63) / 64 + 1, sizeof *p->guard_w);
-	if (!p->org_l || !p->cell_area || !p->cell_c || !p->compact || !p->strip_k0 || !p->guard ||
+	if (!p->org_l || !p->cell_area || !p->cells_area || !p->cell_c || !p->compact || !p->strip_k0 || !p->guard ||
 	    !p->guard_w)
 		goto nomem;
 	for (size_t f = 0; f < nf; f++) {
@@ -618,6 +619,10 @@ enum umb_status umb_illum_plan_new(const struct umb_scene *scene, double spacing
 		}
 	}
 	p->strip_k0[ns] = nc;
+	/* each facet's cell areas summed once, in cell order (plan_result) */
+	for (size_t f = 0; f < nf; f++)
+		for (size_t k = p->cell0[f]; k < p->cell0[f + 1]; k++)
+			p->cells_area[f] += p->cell_area[k];
 	*out = p;
 	return UMB_OK;
 nomem:

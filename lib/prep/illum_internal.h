@@ -139,6 +139,7 @@ struct umb_illum_plan {
 	struct layout *lay;       /* [nf] */
 	float *org_l;             /* [3 n_cells] */
 	double *cell_area;        /* [n_cells] area of each cell (m^2) */
+	double *cells_area;       /* [nf] sum of its cells' cell_area in cell order (m^2) */
 	double (*cell_c)[3];      /* [n_cells] its centroid (body frame) */
 	uint8_t *compact;         /* [nf] 1: compact cells, 0: the fan cells of umb_illum_compute */
 	uint64_t *guard;          /* [(n_cells + 63) / 64] guard bit of every cell (shadow edges) */
