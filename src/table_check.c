@@ -250,7 +250,7 @@ static void json_channels(struct json *j, const struct umb_table *t, const struc
 
 int table_check(int argc, char **argv)
 {
-	char *materials = NULL, **args = NULL, *unit = NULL, *scale = NULL;
+	char *materials = NULL, **args = NULL, *unit = NULL, *scale = NULL, *shadows = NULL;
 	int samples = 300, threads = 0, json = 0, quiet = 0, bicubic = 0;
 	double max_rel = 0;
 	GOptionEntry entries[] = {
@@ -267,6 +267,9 @@ int table_check(int argc, char **argv)
 		{ "bicubic", 0, 0, G_OPTION_ARG_NONE, &bicubic, "check bicubic instead of bilinear interpolation", NULL },
 		{ "max-rel-error", 0, 0, G_OPTION_ARG_DOUBLE, &max_rel,
 		  "exit 1 when a channel's max error relative to its scale exceeds this", "X" },
+		{ "shadows", 0, 0, G_OPTION_ARG_STRING, &shadows,
+		  "shadows of the direct values: sampled or exact (default: the table's own; exact on a "
+		  "sampled table measures its whole error, sampling and interpolation)", "MODE" },
 		{ "threads", 'j', 0, G_OPTION_ARG_INT, &threads, "worker threads (default: all)", "N" },
 		{ "json", 0, 0, G_OPTION_ARG_NONE, &json, "print the result as JSON", NULL },
 		{ "quiet", 'q', 0, G_OPTION_ARG_NONE, &quiet, "no progress bar", NULL },
@@ -298,7 +301,12 @@ int table_check(int argc, char **argv)
 		"|F| times half the model size (bounding-box diagonal / 2), so a torque that is ~0 by\n"
 		"symmetry is judged against the torque a force at the model's edge would make; other\n"
 		"channels: the largest |value|.  The shadows mode (sampled or exact) and spacing are\n"
-		"the table's own (provenance tablegen.shadows, tablegen.spacing_m).\n"
+		"the table's own (provenance tablegen.shadows, tablegen.spacing_m) unless --shadows is\n"
+		"given: --shadows exact compares a sampled table with exact (polygon-clipped) shadows, so\n"
+		"the error reported is the table's whole error, its sampling's and its interpolation's.\n"
+		"A table made with --adaptive is compared with uniform sampling at its spacing (or exact\n"
+		"shadows): the adaptive decisions need the table's coarse grid, so the error includes\n"
+		"how far the adaptive sampling is from the uniform one.\n"
 		"Extra axes: every node of a speed_ratio / temp_ratio axis (drag) or of the joint_angle\n"
 		"axis (a --part table, the mesh posed at each angle) is checked as a table of its own\n"
 		"(scales over that node's directions); the report lists each node, then the largest\n"
@@ -331,6 +339,15 @@ int table_check(int argc, char **argv)
 	}
 	if (options_from_table(t, &o, args[0]))
 		goto out;
+	const enum umb_illum_shadows table_shadows = o.shadows;
+	const int table_adaptive = umb_table_get_prov(t, "tablegen.adaptive_tol") != NULL;
+	if (shadows) {
+		struct umb_err e = { 0 };
+		if (umb_illum_shadows_parse(shadows, &o.shadows, &e)) {
+			tool_fail(CMD, "--shadows: %s", e.msg);
+			goto out;
+		}
+	}
 	if (mesh_units(t, args[0], unit, scale, &lo) || tables_model_load(CMD, args[1], &lo, materials, &model))
 		goto out;
 	model_ok = 1;
@@ -419,6 +436,9 @@ int table_check(int argc, char **argv)
 		json_kv_string(&j, "table", args[0]);
 		json_kv_string(&j, "mesh", args[1]);
 		json_kv_string(&j, "interpolation", bicubic ? "bicubic" : "bilinear");
+		json_kv_string(&j, "table_shadows", umb_illum_shadows_str(table_shadows));
+		json_kv_bool(&j, "table_adaptive", table_adaptive);
+		json_kv_string(&j, "reference_shadows", umb_illum_shadows_str(o.shadows));
 		json_kv_int(&j, "candidates", (long long)all.n_candidates);
 		json_kv_int(&j, "samples", (long long)all.n_samples);
 		json_kv_int(&j, "rays", (long long)all.rays);
@@ -444,6 +464,9 @@ int table_check(int argc, char **argv)
 	} else {
 		printf("%s: %s interpolation error at %zu of %zu between-node directions (%zu rays)\n",
 		       args[0], bicubic ? "bicubic" : "bilinear", all.n_samples, all.n_candidates, all.rays);
+		printf("direct values: %s shadows%s (the table: %s%s)\n", umb_illum_shadows_str(o.shadows),
+		       o.shadows == UMB_SHADOWS_SAMPLED ? ", uniform sampling" : "",
+		       umb_illum_shadows_str(table_shadows), table_adaptive ? ", adaptive sampling" : "");
 		if (t->n_x)
 			printf("at each of the %zu extra-axis nodes, then the largest over them:\n", nk);
 		for (size_t k = 0; k < (t->n_x ? nk + 1 : 1); k++) {
@@ -477,6 +500,7 @@ out:
 	g_free(materials);
 	g_free(unit);
 	g_free(scale);
+	g_free(shadows);
 	g_strfreev(args);
 	return rc;
 }

@@ -186,6 +186,62 @@ static void test_check(void)
 	g_free(t);
 }
 
+static double json_number(const char *json, const char *key)
+{
+	const char *p = strstr(json, key);
+	double v = -1;
+	g_assert_nonnull(p);
+	g_assert_cmpint(umb_test_sscanf_c(p + strlen(key), " : %lf", &v), ==, 1);
+	return v;
+}
+
+/* umbra table check --shadows exact on a sampled table: the direct values
+ * with exact shadows, so the error is the table's whole error.  On sat.obj
+ * (wings shadowing the body), sampled coarsely (8 rays across), the two
+ * references see different errors (measured 0.101 against the sampled
+ * values, 0.088 against exact ones: at 30 degrees the interpolation error
+ * dominates and the sampled direct values carry sampling noise of their own);
+ * on a convex body (no shadows) both give the same numbers to the last
+ * digit.  A mode that does not exist is refused naming the option. */
+static void test_check_reference(void)
+{
+	char *t = tmp("check-ref.utab"), *own = NULL, *ex = NULL, *err = NULL;
+	const char *mesh = "meshes/generated/sat.obj";
+	g_assert_cmpint(umb_test_run(NULL, NULL, "tables", mesh, "--kind", "srp", "--step-deg", "30",
+				  "--rays-across", "8", "--quiet", "-o", t, NULL), ==, 0);
+	g_assert_cmpint(umb_test_run(&own, NULL, "table", "check", t, mesh, "--samples", "40", "--quiet",
+				  "--json", NULL), ==, 0);
+	g_assert_cmpint(umb_test_run(&ex, NULL, "table", "check", t, mesh, "--samples", "40", "--quiet",
+				  "--shadows", "exact", "--json", NULL), ==, 0);
+	g_assert_nonnull(strstr(own, "\"reference_shadows\": \"sampled\""));
+	g_assert_nonnull(strstr(ex, "\"reference_shadows\": \"exact\""));
+	g_assert_nonnull(strstr(ex, "\"table_shadows\": \"sampled\""));
+	g_assert_nonnull(strstr(ex, "\"table_adaptive\": false"));
+	double e_own = json_number(own, "\"max_rel_error\""), e_ex = json_number(ex, "\"max_rel_error\"");
+	g_test_message("sat.obj, 8 rays across, 30 deg: max rel error %.3g against sampled, %.3g against exact",
+		       e_own, e_ex);
+	g_assert_cmpfloat(fabs(e_ex - e_own), >, 1e-3);
+	g_free(own);
+	g_free(ex);
+	g_assert_cmpint(umb_test_run(NULL, &err, "table", "check", t, mesh, "--shadows", "polygon",
+				  "--quiet", NULL), ==, 2);
+	g_assert_nonnull(strstr(err, "--shadows"));
+	g_assert_nonnull(strstr(err, "polygon"));
+	g_free(err);
+	/* convex: nothing to shadow, the two references agree exactly */
+	mesh = "meshes/nasa42/Cubesat_1U.obj";
+	g_assert_cmpint(umb_test_run(NULL, NULL, "tables", mesh, "--kind", "srp", "--step-deg", "30",
+				  "--rays-across", "8", "--quiet", "-o", t, NULL), ==, 0);
+	g_assert_cmpint(umb_test_run(&own, NULL, "table", "check", t, mesh, "--samples", "20", "--quiet",
+				  "--json", NULL), ==, 0);
+	g_assert_cmpint(umb_test_run(&ex, NULL, "table", "check", t, mesh, "--samples", "20", "--quiet",
+				  "--shadows", "exact", "--json", NULL), ==, 0);
+	g_assert_cmpfloat(json_number(own, "\"max_rel_error\""), ==, json_number(ex, "\"max_rel_error\""));
+	g_free(own);
+	g_free(ex);
+	g_free(t);
+}
+
 /* Bad input: exit 2, a message naming the problem, no output file. */
 static void test_bad_input(void)
 {
@@ -264,6 +320,7 @@ int main(int argc, char **argv)
 	g_test_add_func("/tables/cli/threads-shards", test_threads_shards);
 	g_test_add_func("/tables/cli/speed-axis", test_speed_axis);
 	g_test_add_func("/tables/cli/check", test_check);
+	g_test_add_func("/tables/cli/check-reference", test_check_reference);
 	g_test_add_func("/tables/cli/bad-input", test_bad_input);
 	int rc = g_test_run();
 	char *cmd = g_strdup_printf("rm -rf '%s'", tmpdir);
