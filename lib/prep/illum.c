@@ -476,18 +476,27 @@ static void slab_cell(const struct slab_frame *sf, unsigned m, unsigned i, unsig
 static void plan_result(const struct umb_illum_plan *pl, const uint64_t *bits, size_t f,
 			double *fraction, double centroid[3])
 {
-	double a_all = pl->cells_area[f], a_lit = 0, c[3] = { 0, 0, 0 };
-	for (size_t k = pl->cell0[f]; k < pl->cell0[f + 1]; k++) {
-		double a = pl->cell_area[k];
-		if (!(bits[k >> 6] >> (k & 63) & 1))
-			continue;
-		a_lit += a;
-		for (int q = 0; q < 3; q++)
-			c[q] += a * pl->cell_c[k][q];
+	const size_t k0 = pl->cell0[f], k1 = pl->cell0[f + 1];
+	double a_all = pl->cells_area[f], a_lit = 0, cx = 0, cy = 0, cz = 0;
+	/* the lit bits in increasing k (ctz): the sums of a loop over every
+	 * cell, in the same order, without a branch per cell; the sums in
+	 * locals, not an array the compiler keeps in memory */
+	for (size_t w = k0 >> 6; w <= (k1 - 1) >> 6; w++) {
+		uint64_t L = bits[w] & word_mask(w, k0, k1);
+		while (L) {
+			size_t k = w * 64 + (unsigned)__builtin_ctzll(L);
+			L &= L - 1;
+			double a = pl->cell_area[k];
+			a_lit += a;
+			cx += a * pl->cell_c[k][0];
+			cy += a * pl->cell_c[k][1];
+			cz += a * pl->cell_c[k][2];
+		}
 	}
 	*fraction = a_all > 0 ? a_lit / a_all : 0.0;
+	const double c[3] = { cx, cy, cz };
 	for (int q = 0; q < 3; q++)
-		centroid[q] = a_lit > 0 ? c[q] / a_lit : pl->cell_c[pl->cell0[f]][q];
+		centroid[q] = a_lit > 0 ? c[q] / a_lit : pl->cell_c[k0][q];
 }
 
 /* Facets whose fan cells would be longer than this many spacings get
@@ -681,11 +690,40 @@ static size_t prior_facet(struct batch *b, const struct umb_illum_prior *pr, siz
 		}
 		return k1 - k0 - pl->n_guard_w[f];
 	}
+	uint64_t lit_f = 0;
+	size_t traced = 0;
+	if (pl->compact[f]) {
+		/* compact cells: plan_result sums the bits; strips need no tallies,
+		 * so the facet's words are walked once (not per strip) */
+		size_t s = pl->strip0[f];
+		for (size_t w = k0 >> 6; w <= (k1 - 1) >> 6; w++) {
+			uint64_t mask = word_mask(w, k0, k1), a = ~(uint64_t)0, o = 0;
+			for (unsigned c = 0; c < pr->n; c++) {
+				a &= pr->lit[c][w];
+				o |= pr->lit[c][w];
+			}
+			uint64_t G = pl->guard[w] & mask;
+			uint64_t L = a & mask & ~G, T = ((o & ~a) | G) & mask;
+			b->bits[w] |= L;
+			lit_f += popcount64(L);
+			while (T) {
+				unsigned q = (unsigned)__builtin_ctzll(T);
+				uint64_t bit = (uint64_t)1 << q;
+				size_t k = w * 64 + q;
+				T &= T - 1;
+				while (pl->strip_k0[s + 1] <= k)
+					s++;
+				uint8_t flag = !(G & bit) ? 0 : (a & bit) ? 2 : (o & bit) ? 0 : 1;
+				batch_add_o(b, f, s, (unsigned)(k - pl->strip_k0[s]), pl->org_l + 3 * k, flag);
+				traced++;
+			}
+		}
+		ty->count[f] += (double)lit_f;
+		return k1 - k0 - traced;
+	}
 	static const uint64_t bitm[6] = { 0xAAAAAAAAAAAAAAAAull, 0xCCCCCCCCCCCCCCCCull,
 					  0xF0F0F0F0F0F0F0F0ull, 0xFF00FF00FF00FF00ull,
 					  0xFFFF0000FFFF0000ull, 0xFFFFFFFF00000000ull };
-	uint64_t lit_f = 0;
-	size_t decided = 0;
 	for (size_t s = pl->strip0[f]; s < pl->strip0[f + 1]; s++) {
 		size_t ks = pl->strip_k0[s], ke = pl->strip_k0[s + 1];
 		uint64_t lit = 0, odd = 0;
@@ -703,12 +741,12 @@ static size_t prior_facet(struct batch *b, const struct umb_illum_prior *pr, siz
 			/* j of bit q of word w: w * 64 + q - ks */
 			int64_t base = (int64_t)(w * 64) - (int64_t)ks;
 			uint64_t cnt = (uint64_t)popcount64(L), pos = 0;
-			for (int q = 0; q < 6; q++)
-				pos += (uint64_t)popcount64(L & bitm[q]) << q;
+			if (cnt)
+				for (int q = 0; q < 6; q++)
+					pos += (uint64_t)popcount64(L & bitm[q]) << q;
 			lit += cnt;
 			/* sum of 2j + 1 over the lit bits */
 			odd += 2 * (pos + (uint64_t)((int64_t)cnt * base)) + cnt;
-			decided += (size_t)popcount64(mask & ~T);
 			while (T) {
 				unsigned q = (unsigned)__builtin_ctzll(T);
 				uint64_t bit = (uint64_t)1 << q;
@@ -717,6 +755,7 @@ static size_t prior_facet(struct batch *b, const struct umb_illum_prior *pr, siz
 				uint8_t flag = !(G & bit) ? 0 : (a & bit) ? 2 : (o & bit) ? 0 : 1;
 				batch_add_o(b, f, s, (unsigned)(base + (int64_t)q), pl->org_l + 3 * (w * 64 + q),
 					    flag);
+				traced++;
 			}
 		}
 		lit_f += lit;
@@ -724,7 +763,7 @@ static size_t prior_facet(struct batch *b, const struct umb_illum_prior *pr, siz
 		ty->odd[s] += odd;
 	}
 	ty->count[f] += (double)lit_f; /* whole numbers: exact in any order */
-	return decided;
+	return k1 - k0 - traced;
 }
 
 static enum umb_status compute_core(const struct umb_scene *scene, const double dir[3],
