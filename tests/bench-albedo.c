@@ -5,12 +5,14 @@
  * 1e-3 of the mean |F|: bilinear lookups, the full cell sum (one source per
  * map cell, one table lookup each) against the exact bins (the same
  * sources by the flat pass, summed per table cell, lib/rt/albedo_bins.c);
- * bicubic, the full sum against the direction clusters; the irradiance
- * alone.  Issue 12's targets: under 20 us per evaluation and at least 10x
+ * bicubic, the full sum against the direction clusters; bilinear, the
+ * blocks (lib/rt/albedo_blocks.c: nodes of cells as one source where
+ * their certified bound fits) at tolerances of 1e-3 to 3 x the mean |F|;
+ * the irradiance alone.  Issue 12's targets: under 20 us per evaluation and at least 10x
  * faster than the full sum.  Times are thread CPU time, best of 5 passes
  * over the orbit.  Instruction counts: valgrind --tool=callgrind
- * bench-albedo --count full (or bins), less --count none (the setup), over
- * the 96 points. */
+ * bench-albedo --count full (or bins, or blocks: at 3 x the mean |F|),
+ * less --count none (the setup), over the 96 points. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -76,12 +78,14 @@ int main(int argc, char **argv)
 	struct umb_albedo_opts per_cell = { .per_cell = 1 };
 	if (count) {
 		struct umb_albedo_force *w = NULL;
-		int full = !strcmp(count, "full"), none = !strcmp(count, "none");
-		if (!full && !none && strcmp(count, "bins")) {
-			fprintf(stderr, "bench-albedo: --count full|bins|none\n");
+		int full = !strcmp(count, "full"), none = !strcmp(count, "none"), blk = !strcmp(count, "blocks");
+		if (!full && !none && !blk && strcmp(count, "bins")) {
+			fprintf(stderr, "bench-albedo: --count full|bins|blocks|none\n");
 			return 2;
 		}
-		umb_albedo_force_new(t, full ? 0.0 : 4.5e-8, &w, &err);
+		umb_albedo_force_new(t, full ? 0.0 : blk ? 1.35e-4 : 4.5e-8, &w, &err);
+		if (blk)
+			umb_albedo_force_set_scheme(w, UMB_ALBEDO_SCHEME_BLOCKS);
 		for (int k = 0; k < NPT && !none; k++) {
 			double f[3];
 			umb_albedo_force_eval(w, m, r_e[k], sun, 1361.0, dcm[k], full ? &per_cell : NULL,
@@ -143,6 +147,62 @@ int main(int argc, char **argv)
 		       "(tolerance %.3g N)\n", fm, worst, worst / fm, worst_b, 1e-3 * fmean);
 		umb_albedo_force_free(full);
 		umb_albedo_force_free(fast);
+	}
+	/* the blocks (certified bound against the full sum) at tolerances of
+	 * the mean |F| */
+	static const double rel_tol[] = { 1e-3, 3e-3, 1e-2, 3e-2, 1e-1, 3e-1, 1.0, 3.0 };
+	enum { N_TOL = sizeof rel_tol / sizeof rel_tol[0] };
+	double best_blk[N_TOL];
+	{
+		struct umb_albedo_force *full = NULL;
+		double F[NPT][3];
+		umb_albedo_force_new(t, 0.0, &full, &err);
+		for (int k = 0; k < NPT; k++)
+			umb_albedo_force_eval(full, m, r_e[k], sun, 1361.0, dcm[k], &per_cell,
+					      UMB_INTERP_BILINEAR, F[k], NULL, NULL);
+		umb_albedo_force_free(full);
+		printf("blocks (bilinear, certified bound against the full sum):\n");
+		for (int q = 0; q < N_TOL; q++) {
+			struct umb_albedo_force *blk = NULL;
+			double tol = rel_tol[q] * fmean, worst = 0.0, worst_b = 0.0, ratio = 0.0;
+			size_t n_src = 0, n_blk = 0, n_held = 0, n_in = 0, n_lit = 0;
+			umb_albedo_force_new(t, tol, &blk, &err);
+			umb_albedo_force_set_scheme(blk, UMB_ALBEDO_SCHEME_BLOCKS);
+			best_blk[q] = 1e30;
+			for (int pass = 0; pass < 5; pass++) {
+				double t0 = now_s();
+				for (int k = 0; k < NPT; k++) {
+					double f[3], d[3];
+					struct umb_albedo_force_report rep;
+					umb_albedo_force_eval(blk, m, r_e[k], sun, 1361.0, dcm[k], NULL,
+							      UMB_INTERP_BILINEAR, f, NULL, &rep);
+					if (pass)
+						continue;
+					umb_v3_sub(d, f, F[k]);
+					double e = umb_v3_norm(d);
+					worst = fmax(worst, e);
+					worst_b = fmax(worst_b, rep.bound_N);
+					n_src += rep.n_sources;
+					n_blk += rep.n_blocks;
+					if (rep.n_sources) {
+						n_lit++;
+						n_held += e <= rep.bound_N;
+						n_in += rep.bound_N <= tol;
+						ratio = fmax(ratio, e / rep.bound_N);
+					}
+				}
+				best_blk[q] = fmin(best_blk[q], (now_s() - t0) / NPT);
+			}
+			printf("  tolerance %.0e of mean |F| (%.3g N): %.1f us per evaluation (%.1fx the full sum, "
+			       "%.1fx the exact bins), %.0f sources of which %.0f blocks per lit point; worst |F - "
+			       "F_full| %.3g N (%.2g of mean |F|), worst bound %.3g N, largest error/bound %.2f; "
+			       "bound held at %zu of %zu lit points, within the tolerance at %zu\n",
+			       rel_tol[q], tol, best_blk[q] * 1e6, best_full[0] / best_blk[q],
+			       best_fast[0] / best_blk[q], (double)n_src / (double)n_lit,
+			       (double)n_blk / (double)n_lit, worst, worst / fmean, worst_b, ratio, n_held, n_lit,
+			       n_in);
+			umb_albedo_force_free(blk);
+		}
 	}
 	/* the irradiance alone: the per-cell walk, its flat pass, the blocks */
 	double best_w[3] = { 1e30, 1e30, 1e30 };

@@ -213,12 +213,12 @@ static void test_far_field(void)
  * F_full| <= bound_N, and the torque follows the force; the night side
  * gives nothing. */
 struct orbit_stats {
-	size_t n, n_cert, lk_full, lk_cl;
+	size_t n, n_cert, lk_full, lk_cl, n_blocks;
 	double fmax_n, worst, worst_b, worst_ratio, worst_t;
 };
 
-static void force_orbit(const char *table, double tol, int npt, enum umb_interp interp, int tumble,
-			int emit, struct orbit_stats *o)
+static void force_orbit_as(const char *table, double tol, int npt, enum umb_interp interp, int tumble,
+			   int emit, enum umb_albedo_scheme scheme, struct orbit_stats *o)
 {
 	struct umb_err err = { 0 };
 	struct umb_table *t = NULL;
@@ -238,6 +238,7 @@ static void force_orbit(const char *table, double tol, int npt, enum umb_interp 
 	memset(o, 0, sizeof *o);
 	g_assert_cmpint(umb_albedo_force_new(t, 0.0, &full, &err), ==, UMB_OK);
 	g_assert_cmpint(umb_albedo_force_new(t, tol, &cl, &err), ==, UMB_OK);
+	umb_albedo_force_set_scheme(cl, scheme);
 	for (int k = 0; k < npt; k++) {
 		double u = 2 * M_PI * k / npt, r_e[3], dcm[3][3], ff[3], fc[3], tf[3], tc[3], d[3];
 		double p[3] = { cos(u), sin(u) * cos(inc), sin(u) * sin(inc) };
@@ -282,6 +283,7 @@ static void force_orbit(const char *table, double tol, int npt, enum umb_interp 
 		o->fmax_n = fmax(o->fmax_n, fn);
 		o->lk_full += rf.n_lookups;
 		o->lk_cl += rc.n_lookups;
+		o->n_blocks += rc.n_blocks;
 		o->n++;
 	}
 	g_assert_cmpuint(o->n, >, (size_t)npt / 4);
@@ -292,6 +294,51 @@ static void force_orbit(const char *table, double tol, int npt, enum umb_interp 
 	umb_table_free(t);
 	g_free(v);
 	g_free(path);
+}
+
+static void force_orbit(const char *table, double tol, int npt, enum umb_interp interp, int tumble,
+			int emit, struct orbit_stats *o)
+{
+	force_orbit_as(table, tol, npt, interp, tumble, emit, UMB_ALBEDO_SCHEME_AUTO, o);
+}
+
+/* The blocks (lib/rt/albedo_blocks.c): nodes of several cells as one
+ * source where their certified bound against their cells (third-order
+ * Taylor remainders, the directions through the table's slopes) fits
+ * their share of the tolerance.  That bound is some 650 times the error:
+ * no block fits below ~1 x the mean |F| on this orbit (docs/physics.md),
+ * so the tolerances here are loose ones, 1 and 3 x the mean |F| of HST
+ * (4.5e-5 N) and 1.5 x the peak for Kepler tumbling, reflected light and
+ * emission: blocks are taken, and the bound, compared with the full sum,
+ * holds at every lit point (it fails if the bound is wrong) and is within
+ * the tolerance. */
+static void test_blocks_force(void)
+{
+	struct orbit_stats o;
+	static const double tol_hst[2] = { 4.5e-5, 1.35e-4 };
+	for (int q = 0; q < 2; q++) {
+		force_orbit_as("tables/hst-srp-10deg.utab", tol_hst[q], 96, UMB_INTERP_BILINEAR, 0, 0,
+			       UMB_ALBEDO_SCHEME_BLOCKS, &o);
+		g_test_message("blocks, HST, tolerance %.3g N: %zu lit points, %.1f blocks per point, worst "
+			       "|F - F_full| %.3g N, worst bound %.3g N, largest error/bound %.3g, within the "
+			       "tolerance at %zu", tol_hst[q], o.n, (double)o.n_blocks / (double)o.n, o.worst,
+			       o.worst_b, o.worst_ratio, o.n_cert);
+		g_assert_cmpuint(o.n_blocks, >, 0);
+		g_assert_cmpuint(o.n_cert, ==, o.n);
+		if (q == 1)
+			g_test_message("VALIDATION|albedo force|blocks (certified bound) vs full cell sum, HST SRP table, bilinear, 1x1.25 deg grid, 700 km orbit, tolerance 3 x the mean force|%zu|%.2g|1.35e-4 N (bound_N, met at every point)|N",
+				       o.n, o.worst);
+	}
+	for (int emit = 0; emit < 2; emit++) {
+		force_orbit_as("tables/kepler-srp-10deg.utab", 2.4e-5, 40, UMB_INTERP_BILINEAR, 1, emit,
+			       UMB_ALBEDO_SCHEME_BLOCKS, &o);
+		g_test_message("blocks, Kepler tumbling, %s: %zu points, %.1f blocks per point, worst |F - "
+			       "F_full| %.3g N, worst bound %.3g N, largest error/bound %.3g", emit ? "emission" :
+			       "reflection", o.n, (double)o.n_blocks / (double)o.n, o.worst, o.worst_b,
+			       o.worst_ratio);
+		g_assert_cmpuint(o.n_blocks, >, 0);
+		g_assert_cmpuint(o.n_cert, ==, o.n);
+	}
 }
 
 /* Kepler, bilinear: the tolerance 2e-8 N (~1e-3 of the peak force) is met,
@@ -501,6 +548,7 @@ int main(int argc, char **argv)
 	g_test_add_func("/albedo/clustered-force", test_clustered_force);
 	g_test_add_func("/albedo/clustered-force/hst", test_clustered_force_hst);
 	g_test_add_func("/albedo/clustered-force/tumbling", test_bins_tumbling);
+	g_test_add_func("/albedo/blocks-force", test_blocks_force);
 	g_test_add_func("/albedo/earth-ir", test_earth_ir);
 	g_test_add_func("/albedo/ceres", test_ceres);
 	g_test_add_func("/albedo/bad-input", test_bad);

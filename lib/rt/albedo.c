@@ -80,6 +80,25 @@ static void unit_latlon(double lat, double lon, double e[3])
 	umb_v3_set(e, cos(lat) * cos(lon), cos(lat) * sin(lon), sin(lat));
 }
 
+/* The spread of a node about its light centroid (umbra/albedo.h s2_m2,
+ * s3_m2): |n - c|^2 = 1 + |c|^2 - 2 n.c, n.c >= |c| cos(r + beta) over the
+ * nested cap of radius r about c_e, beta the angle of c from c_e. */
+static void node_spread(struct umb_albedo_node *nd)
+{
+	nd->s2_m2 = nd->s3_m2 = 0.0;
+	if (!(nd->w_m2 > 0.0))
+		return;
+	double c[3], cn;
+	umb_v3_scale(c, nd->m_e, 1.0 / nd->w_m2);
+	cn = umb_v3_norm(c);
+	double rn = nd->cos_rn <= -1.0 ? M_PI : acos(fmax(-1.0, fmin(1.0, nd->cos_rn)));
+	double beta = cn > 0.0 ? acos(fmax(-1.0, fmin(1.0, umb_v3_dot(c, nd->c_e) / cn))) : M_PI;
+	double far = cn * cos(fmin(M_PI, rn + beta + 1e-9));
+	double rmax = sqrt(fmax(0.0, 1.0 + cn * cn - 2.0 * far)) * (1.0 + 1e-12);
+	nd->s2_m2 = nd->w_m2 * fmax(0.0, 1.0 - cn * cn) + 1e-15 * nd->w_m2;
+	nd->s3_m2 = rmax * nd->s2_m2;
+}
+
 /* Quadtree over the cells: each node halves the longer side (in angle) of
  * its rectangle of cells. */
 static int32_t build(struct umb_albedo_map *m, size_t i0, size_t i1, size_t j0, size_t j1)
@@ -120,6 +139,10 @@ static int32_t build(struct umb_albedo_map *m, size_t i0, size_t i1, size_t j0, 
 		umb_v3_scale(nd->m_e, mo, rho);
 		nd->w_m2 = rho * m->cell_area_m2[i0];
 		umb_albedo_rect_m2(nd->lat0, nd->lat1, nd->lon0, nd->lon1, rho, nd->m2_e);
+		node_spread(nd);
+		nd->s2_cells_m2 = nd->s2_m2;
+		nd->s3_cells_m2 = nd->s3_m2;
+		nd->sin_r_cells = nd->cos_r > 0.0 ? nd->sin_r : 1.0;
 		return id;
 	}
 	int32_t a, b;
@@ -161,6 +184,10 @@ static int32_t build(struct umb_albedo_map *m, size_t i0, size_t i1, size_t j0, 
 		nd->cos_rn = cos(rn);
 		nd->sin_rn = sin(rn);
 	}
+	node_spread(nd);
+	nd->s2_cells_m2 = m->node[a].s2_cells_m2 + m->node[b].s2_cells_m2;
+	nd->s3_cells_m2 = m->node[a].s3_cells_m2 + m->node[b].s3_cells_m2;
+	nd->sin_r_cells = fmax(m->node[a].sin_r_cells, m->node[b].sin_r_cells);
 	return id;
 }
 
@@ -237,7 +264,7 @@ static void cut_tables(struct umb_albedo_map *m)
 static enum umb_status finish(struct umb_albedo_map *m, struct umb_err *err)
 {
 	const double R = UMB_ALBEDO_R_EARTH_M, dlon = 2.0 * M_PI / m->n_lon;
-	double sum = 0.0, wsum = 0.0;
+	double sum = 0.0, wsum = 0.0, rmax = 0.0;
 	size_t bytes, nodes;
 	if (!umb_mul3_size(m->n_lat, m->n_lon, 3 * sizeof *m->cell_e, &bytes) ||
 	    !umb_mul3_size(m->n_lat, m->n_lon, 2 * sizeof *m->node, &nodes) ||
@@ -269,10 +296,12 @@ static enum umb_status finish(struct umb_albedo_map *m, struct umb_err *err)
 			double lon = -M_PI + dlon * ((double)j + 0.5);
 			unit_latlon(lat, lon, m->cell_e + 3 * (i * m->n_lon + j));
 			sum += m->cell_area_m2[i] * m->refl[i * m->n_lon + j];
+			rmax = fmax(rmax, m->refl[i * m->n_lon + j]);
 			wsum += m->cell_area_m2[i];
 		}
 	}
 	m->global_mean = sum / wsum;
+	m->refl_max = rmax;
 	build(m, 0, m->n_lat, 0, m->n_lon);
 	for (size_t i = 0; i < m->n_lat; i++) {
 		double lo = M_PI, hi = 0.0;

@@ -59,6 +59,17 @@ void umb_alb_flat_bins(const struct umb_albedo_map *m, const double r_e[3], cons
 		       double phi_W_m2, const struct umb_albedo_opts *opts, struct umb_alb_bins *bins,
 		       struct umb_albedo_result *res);
 
+/* The albedo force by blocks (lib/rt/albedo_blocks.c): the per-cell walk
+ * into the bins (begun by the caller), but for nodes wholly lit and seen
+ * whose certified bound against their cells' sum is within their share of
+ * tol_N (N), which are one source each; *bound_N: the sum of the accepted
+ * nodes' bounds (the bins' own part comes from umb_alb_bins_end);
+ * *n_blocks: the nodes taken as one source.  res as umb_albedo_irradiance's. */
+void umb_alb_blocks_bins(const struct umb_albedo_map *m, const double r_e[3], const double sun_e[3],
+			 double phi_W_m2, const struct umb_albedo_opts *opts, double tol_N,
+			 struct umb_alb_bins *bins, struct umb_albedo_result *res, double *bound_N,
+			 size_t *n_blocks);
+
 /* Largest error (rad) of the bins' azimuth and elevation (albedo_bins.c). */
 #define UMB_ALB_BIN_ANGLE_RAD 2.5e-6
 

@@ -43,7 +43,21 @@ struct umb_albedo_force {
 	/* exact binning on the table's cells (bilinear lookups, albedo_bins.c) */
 	struct umb_alb_bins bins;
 	int bins_ok;
+	enum umb_albedo_scheme scheme;
 };
+
+void umb_albedo_force_set_scheme(struct umb_albedo_force *w, enum umb_albedo_scheme scheme)
+{
+	w->scheme = scheme;
+}
+
+/* the blocks serve (bilinear, exact bins allowed): only when chosen; AUTO
+ * takes the exact bins, faster than the blocks at every tolerance measured
+ * (docs/physics.md "Albedo force") */
+static int use_blocks(const struct umb_albedo_force *w)
+{
+	return w->scheme == UMB_ALBEDO_SCHEME_BLOCKS;
+}
 
 #define CUBE_N 8
 #define CUBE_TEXELS (6 * CUBE_N * CUBE_N)
@@ -452,6 +466,7 @@ static void put_result(const struct umb_albedo_force *w, const double f[3], cons
 		report->n_lookups = lookups;
 		report->cluster_rad = rad;
 		report->bound_N = bound;
+		report->n_blocks = 0;
 	}
 }
 
@@ -522,13 +537,20 @@ enum umb_status umb_albedo_force_eval(struct umb_albedo_force *w, const struct u
 	if (w->tol_N > 0.0 && exact_bins(w, interp)) {
 		/* bilinear: the full sum's own sources (the per-cell sum by the
 		 * flat pass, the same to the bit) on the table's cells */
-		double f[3], t[3], bound;
+		double f[3], t[3], bound, bound_blocks = 0.0;
+		size_t n_blocks = 0;
 		umb_alb_bins_begin(&w->bins, dcm_be);
-		umb_alb_flat_bins(map, r_e, sun_e, phi_W_m2, opts, &w->bins, &res);
+		if (use_blocks(w))
+			umb_alb_blocks_bins(map, r_e, sun_e, phi_W_m2, opts, w->tol_N, &w->bins, &res,
+					    &bound_blocks, &n_blocks);
+		else
+			umb_alb_flat_bins(map, r_e, sun_e, phi_W_m2, opts, &w->bins, &res);
 		w->n_total = res.n_sources;
 		w->e_total = res.e_total_W_m2;
 		size_t n_cells = umb_alb_bins_end(&w->bins, f, t, &bound);
-		put_result(w, f, t, n_cells, 0.0, bound, f_b, t_ref_b, report);
+		put_result(w, f, t, n_cells, 0.0, bound + bound_blocks, f_b, t_ref_b, report);
+		if (report)
+			report->n_blocks = n_blocks;
 		return UMB_OK;
 	}
 	/* clustered: the cells that the horizon or the terminator crosses stay

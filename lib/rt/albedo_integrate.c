@@ -41,8 +41,8 @@
 /* Bounds of the angle between the unit vector a and the points of a cap of
  * angular radius (cos_r, sin_r) about c: cosines of the nearest and of the
  * farthest angle. */
-static void cap_bounds(const double c[3], double cos_r, double sin_r, const double a[3],
-		       double *cos_near, double *cos_far)
+void umb_alb_cap_bounds(const double c[3], double cos_r, double sin_r, const double a[3],
+			double *cos_near, double *cos_far)
 {
 	double ca = umb_v3_dot(c, a), sa = sqrt(fmax(0.0, 1.0 - ca * ca));
 	*cos_near = ca >= cos_r ? 1.0 : ca * cos_r + sa * sin_r;
@@ -186,9 +186,9 @@ static double node_bound(const struct umb_alb_walk *w, const struct umb_albedo_n
 {
 	const double R = UMB_ALBEDO_R_EARTH_M;
 	double zn, zf, sn = 1.0, sf;
-	cap_bounds(nd->c_e, nd->cos_r, nd->sin_r, w->zen, &zn, &zf);
+	umb_alb_cap_bounds(nd->c_e, nd->cos_r, nd->sin_r, w->zen, &zn, &zf);
 	if (!w->emit)
-		cap_bounds(nd->c_e, nd->cos_r, nd->sin_r, w->sun, &sn, &sf);
+		umb_alb_cap_bounds(nd->c_e, nd->cos_r, nd->sin_r, w->sun, &sn, &sf);
 	double dl = sqrt(fmax(R * R + w->r * w->r - 2.0 * R * w->r * zn, 1.0));
 	return w->k * nd->w_m2 * fmax(0.0, sn) * w->r * fmax(0.0, zn - w->cos_h) / (dl * dl * dl);
 }
@@ -209,11 +209,11 @@ static int classify(const struct umb_alb_walk *w, const double c[3], double cr, 
 {
 	const double R = UMB_ALBEDO_R_EARTH_M;
 	double zn, zf, sn, sf;
-	cap_bounds(c, cr, sr, w->zen, &zn, &zf);
+	umb_alb_cap_bounds(c, cr, sr, w->zen, &zn, &zf);
 	if (w->emit) {
 		sn = sf = 1.0; /* emission: no terminator */
 	} else {
-		cap_bounds(c, cr, sr, w->sun, &sn, &sf);
+		umb_alb_cap_bounds(c, cr, sr, w->sun, &sn, &sf);
 	}
 	if (zn <= w->cos_h || sn <= 0.0)
 		return 0; /* wholly beyond the horizon or dark */
@@ -423,15 +423,15 @@ void umb_alb_leaf(const struct umb_alb_walk *w, const struct umb_albedo_node *nd
  * the horizon or dark: then every cell below it would drop itself, so the
  * per-cell sum is that of the cells by their own caps (what the flat
  * pass, umb_albedo_irradiance_flat, adds up). */
-static int nested_dropped(const struct umb_alb_walk *w, const struct umb_albedo_node *nd)
+int umb_alb_nested_dropped(const struct umb_alb_walk *w, const struct umb_albedo_node *nd)
 {
 	double zn, zf, sn, sf;
-	cap_bounds(nd->c_e, nd->cos_rn, nd->sin_rn, w->zen, &zn, &zf);
+	umb_alb_cap_bounds(nd->c_e, nd->cos_rn, nd->sin_rn, w->zen, &zn, &zf);
 	if (zn <= w->cos_h)
 		return 1;
 	if (w->emit)
 		return 0;
-	cap_bounds(nd->c_e, nd->cos_rn, nd->sin_rn, w->sun, &sn, &sf);
+	umb_alb_cap_bounds(nd->c_e, nd->cos_rn, nd->sin_rn, w->sun, &sn, &sf);
 	return sn <= 0.0;
 }
 
@@ -457,7 +457,7 @@ static void irradiance(const struct umb_albedo_map *m, const double r_e[3], cons
 			umb_alb_emit(&w, e, s, 0.0, 0.0);
 			continue;
 		}
-		int k = w.per_cell ? (nested_dropped(&w, nd) ? 0 : 2)
+		int k = w.per_cell ? (umb_alb_nested_dropped(&w, nd) ? 0 : 2)
 				   : classify(&w, nd->c_e, nd->cos_r, nd->sin_r, 1);
 		if (k == 0)
 			continue;

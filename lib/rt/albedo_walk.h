@@ -42,6 +42,15 @@ int umb_alb_leaf_kind(const struct umb_alb_walk *w, const struct umb_albedo_node
 void umb_alb_leaf_as(const struct umb_alb_walk *w, const struct umb_albedo_node *nd, int kind,
 		     double *e, double s[3]);
 
+/* Cosines of the nearest and farthest angle between the unit vector a and
+ * the points of the cap of angular radius (cos_r, sin_r) about c. */
+void umb_alb_cap_bounds(const double c[3], double cos_r, double sin_r, const double a[3],
+			double *cos_near, double *cos_far);
+
+/* 1: the node's nested cap is wholly beyond the horizon or dark (the
+ * per-cell walk drops it: each cell below it would drop itself). */
+int umb_alb_nested_dropped(const struct umb_alb_walk *w, const struct umb_albedo_node *nd);
+
 /* Mean of max(0, x') for x' uniform in [x - h, x + h] (the soft piece). */
 double umb_alb_soft_pos(double x, double h);
 

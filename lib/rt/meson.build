@@ -47,6 +47,7 @@ rt_sources = files(
   'albedo_dspose.c',
   'albedo_force.c',
   'albedo_bins.c',
+  'albedo_blocks.c',
   'earth_ir.c',
   'drag_fmf.c',
   'table.c',

@@ -49,6 +49,12 @@ struct umb_albedo_node {
 	double lat0, lat1, lon0, lon1; /* rad */
 	int32_t child[2];     /* -1: a single cell */
 	uint32_t cell;        /* index of the cell when a leaf */
+	/* for the block scheme's remainder bound (lib/rt/albedo_blocks.c), n
+	 * the unit normal and c = m_e / w_m2 the light centroid: */
+	double s2_m2;         /* int rho |n - c|^2 dA = w (1 - |c|^2) (m^2) */
+	double s3_m2;         /* bound of int rho |n - c|^3 dA: s2 max |n - c| over the nested cap */
+	double s2_cells_m2, s3_cells_m2; /* the same summed over its cells, each about its own centroid */
+	double sin_r_cells;   /* largest sin of its cells' cap radius */
 };
 
 #define UMB_ALBEDO_ROW_CELL 10
@@ -59,6 +65,7 @@ struct umb_albedo_map {
 	double *cell_e;       /* [3 n_lat n_lon] unit vector of each cell's centre (ECEF) */
 	double *cell_area_m2; /* [n_lat] area of a cell of each band on the sphere */
 	double global_mean;   /* area-weighted mean reflectivity */
+	double refl_max;      /* largest reflectivity */
 	struct umb_albedo_node *node; /* quadtree, node[0] = the whole sphere */
 	size_t n_nodes;
 	int32_t *leaf;        /* [n_lat * n_lon] the leaf node of each cell */

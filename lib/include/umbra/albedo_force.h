@@ -64,7 +64,24 @@ struct umb_albedo_force_report {
 			       * blends of occupied table cells (exact bins) */
 	double cluster_rad;   /* cluster size used (0: full sum or exact bins) */
 	double bound_N;       /* bound on |F - F_full| (N), 0 for the full sum */
+	size_t n_blocks;      /* nodes of several cells taken as one source (blocks) */
 };
+
+/* How a tolerance above 0 is met with bilinear lookups (bicubic: always
+ * the direction clusters): the exact bins over the full sum's own sources,
+ * or blocks: nodes of the map's quadtree as one source each where a
+ * certified bound of what that changes against their cells fits their
+ * share of the tolerance (lib/rt/albedo_blocks.c; report n_blocks, and
+ * their bounds in bound_N).  AUTO (the default): the exact bins, which
+ * were faster at every tolerance measured (docs/physics.md "Albedo
+ * force": the bound is far above the error, no block fits below ~1 x the
+ * force on the benchmark). */
+enum umb_albedo_scheme {
+	UMB_ALBEDO_SCHEME_AUTO = 0,
+	UMB_ALBEDO_SCHEME_BINS,
+	UMB_ALBEDO_SCHEME_BLOCKS,
+};
+void umb_albedo_force_set_scheme(struct umb_albedo_force *w, enum umb_albedo_scheme scheme);
 
 /* Workspace for the SRP table srp (kept, not copied; a whole table, not a
  * part), with the force channels Fx Fy Fz and torque channels Tx Ty Tz;
