@@ -36,8 +36,9 @@
  * without any sampling.  The grid's cells hold their facets nearest first
  * (largest depth along u) with float boxes rounded outwards, so a query
  * stops in a cell at the first facet behind f and rejects by box on memory
- * read in order; the exact shadows (umb_cull_candidates) do test (3)
- * themselves, with the heights they need anyway. */
+ * read in order; the exact shadows (umb_cull_each_candidate) do test (3)
+ * themselves, with the heights they need anyway, and stop the query as soon
+ * as the facet is found shadowed whole. */
 #include "illum_internal.h"
 
 #include <math.h>
@@ -50,7 +51,7 @@
 /* Grid cells per side: CULL_GRID_PER_ROOT sqrt(facets), at most CULL_MAX_GRID */
 #define CULL_GRID_PER_ROOT 2.0
 #define CULL_MAX_GRID 1024
-/* ... for umb_cull_candidates (the exact shadows): coarser, as a query there
+/* ... for umb_cull_each_candidate (the exact shadows): coarser, as a query there
  * visits every cell of the facet's triangle and the binning is per
  * direction (HST, 24 directions: 1.92e9 instructions at 2, 1.85e9 at 0.7,
  * 1.84e9 at 1, 1.92e9 at 0.5, 2.31e9 at 4) */
@@ -143,17 +144,32 @@ void umb_cull_free(struct cull *c)
 static inline double acc_min(double acc, double x) { return x < acc ? x : acc; }
 static inline double acc_max(double acc, double x) { return x > acc ? x : acc; }
 
-/* x rounded to a float not above / not below it */
+/* x rounded to a float not above / not below it (the neighbour of a float
+ * towards -inf / +inf by its bits, as nextafterf: the float after 0 is the
+ * smallest subnormal of the sign wanted, an infinity steps to the largest
+ * finite float) */
 static inline float float_down(double x)
 {
 	float f = (float)x;
-	return (double)f > x ? nextafterf(f, -INFINITY) : f;
+	if (!((double)f > x))
+		return f;
+	uint32_t b;
+	memcpy(&b, &f, sizeof b);
+	b = f > 0.0f ? b - 1 : f < 0.0f ? b + 1 : UINT32_C(0x80000001);
+	memcpy(&f, &b, sizeof f);
+	return f;
 }
 
 static inline float float_up(double x)
 {
 	float f = (float)x;
-	return (double)f < x ? nextafterf(f, INFINITY) : f;
+	if (!((double)f < x))
+		return f;
+	uint32_t b;
+	memcpy(&b, &f, sizeof b);
+	b = f > 0.0f ? b + 1 : f < 0.0f ? b - 1 : UINT32_C(0x00000001);
+	memcpy(&f, &b, sizeof f);
+	return f;
 }
 
 /* Grid cell of coordinate x along axis a, clamped to the grid (NaN: 0).
@@ -436,10 +452,8 @@ struct cull *umb_cull_new(const struct umb_scene *scene, const double u[3], unsi
 	return c;
 }
 
-/* Is facet g (not f) a possible occluder of front-facing facet f?  With
- * height 0 the test of a vertex above f's plane is left to the caller. */
-static int cull_keep(const struct cull *c, size_t f, size_t g, const double fb[4], double fdmin,
-		     int height)
+/* Is facet g (not f) a possible occluder of front-facing facet f? */
+static int cull_keep(const struct cull *c, size_t f, size_t g, const double fb[4], double fdmin)
 {
 	const struct umb_mesh *m = c->m;
 	const double *gb = c->box + 4 * g, *n = m->normals + 3 * f;
@@ -448,8 +462,6 @@ static int cull_keep(const struct cull *c, size_t f, size_t g, const double fb[4
 		return 0;
 	if (!(c->dmax[g] > fdmin - c->delta))
 		return 0;
-	if (!height)
-		return 1;
 	for (int i = 0; i < 3; i++) {
 		const double *v = m->vertices + 3 * m->indices[3 * g + i];
 		double d[3];
@@ -461,15 +473,14 @@ static int cull_keep(const struct cull *c, size_t f, size_t g, const double fb[4
 }
 
 /* Candidates of facet f into c->cand; fb is f's projected box padded by
- * delta (height: as cull_keep). */
-static void cull_candidates(struct cull *c, size_t f, const double fb[4], double fdmin,
-			    int height)
+ * 2 delta. */
+static void cull_candidates(struct cull *c, size_t f, const double fb[4], double fdmin)
 {
 	uint32_t mark = (uint32_t)f + 1;
 	c->n_cand = 0;
 	if (!c->cell_start) {
 		for (size_t g = 0; g < c->m->n_facets; g++)
-			if (g != f && cull_keep(c, f, g, fb, fdmin, height))
+			if (g != f && cull_keep(c, f, g, fb, fdmin))
 				c->cand[c->n_cand++] = (uint32_t)g;
 		return;
 	}
@@ -494,9 +505,7 @@ static void cull_candidates(struct cull *c, size_t f, const double fb[4], double
 				if ((it->box[0] > fl[1]) | (it->box[1] < fl[0]) | (it->box[2] > fl[3]) |
 				    (it->box[3] < fl[2]))
 					continue;
-				/* without the height test, the exact shadows take the
-				 * few more the float tests let through (a superset) */
-				if (!height || cull_keep(c, f, g, fb, fdmin, height))
+				if (cull_keep(c, f, g, fb, fdmin))
 					c->cand[c->n_cand++] = g;
 			}
 		}
@@ -509,7 +518,7 @@ const double *umb_cull_boxes(const struct cull *c, double ex[3], double ey[3])
 	return c->box;
 }
 
-size_t umb_cull_candidates(struct cull *c, size_t f, const uint32_t **cand)
+int umb_cull_each_candidate(struct cull *c, size_t f, umb_cull_visit_fn visit, void *ctx)
 {
 	const uint32_t *t = c->m->indices + 3 * f;
 	double fb[4], fdmin = INFINITY;
@@ -517,11 +526,49 @@ size_t umb_cull_candidates(struct cull *c, size_t f, const uint32_t **cand)
 		fb[i] = c->box[4 * f + i] + ((i & 1) ? 2.0 : -2.0) * c->delta;
 	for (int i = 0; i < 3; i++)
 		fdmin = acc_min(fdmin, c->vq[3 * t[i] + 2]);
-	cull_candidates(c, f, fb, fdmin, 0);
+	double dlim = fdmin - c->delta;
 	/* in grid-cell order (or facet order when scanned): fixed by the mesh
 	 * and the direction, whatever the threads or shards */
-	*cand = c->cand;
-	return c->n_cand;
+	if (!c->cell_start) {
+		for (size_t g = 0; g < c->m->n_facets; g++) {
+			const double *gb = c->box + 4 * g;
+			if (g == f || gb[0] > fb[1] || gb[1] < fb[0] || gb[2] > fb[3] || gb[3] < fb[2] ||
+			    !(c->dmax[g] > dlim))
+				continue;
+			float b[4] = { float_down(gb[0]), float_up(gb[1]), float_down(gb[2]),
+				       float_up(gb[3]) };
+			if (visit(ctx, (uint32_t)g, b))
+				return 1;
+		}
+		return 0;
+	}
+	uint32_t mark = (uint32_t)f + 1;
+	c->stamp[f] = mark;
+	/* the float boxes and depths of the items are rounded outwards, so
+	 * these tests reject only what the exact ones would (a superset is
+	 * visited) */
+	float fl[4] = { float_down(fb[0]), float_up(fb[1]), float_down(fb[2]), float_up(fb[3]) };
+	float dl = float_down(dlim);
+	int y0, n = tri_spans(c, f, c->query_pad, &y0, c->span);
+	for (int y = 0; y < n; y++)
+		for (int x = c->span[y][0]; x <= c->span[y][1]; x++) {
+			size_t cell = (size_t)(y0 + y) * c->gn + x;
+			const struct cell_item *it = c->cell_item + c->cell_start[cell];
+			const struct cell_item *end = c->cell_item + c->cell_start[cell + 1];
+			/* nearest first: the rest of the cell is behind f */
+			for (; it < end && it->dmax > dl; it++) {
+				uint32_t g = it->g;
+				if (c->stamp[g] == mark)
+					continue; /* seen in an earlier cell */
+				c->stamp[g] = mark;
+				if ((it->box[0] > fl[1]) | (it->box[1] < fl[0]) | (it->box[2] > fl[3]) |
+				    (it->box[3] < fl[2]))
+					continue;
+				if (visit(ctx, g, it->box))
+					return 1;
+			}
+		}
+	return 0;
 }
 
 /* Build the constraints of candidate g for facet f (m strips, sample
@@ -769,7 +816,7 @@ int umb_cull_facet(struct cull *c, struct batch *b, size_t f, const struct layou
 		fb[i] = c->box[4 * f + i] + ((i & 1) ? 2.0 : -2.0) * c->delta;
 	for (int i = 0; i < 3; i++)
 		fdmin = acc_min(fdmin, c->vq[3 * t[i] + 2]);
-	cull_candidates(c, f, fb, fdmin, 1);
+	cull_candidates(c, f, fb, fdmin);
 	if (c->n_cand == 0) {
 		ty->count[f] = n_cells;
 		return 0;

@@ -196,7 +196,7 @@ struct cull;
 
 /* Project the mesh along unit u (max_strips: most strips of a facet to
  * cull; use_grid: bin the projection in a grid rather than scan every facet
- * for candidates, 2: a coarser grid for umb_cull_candidates).  NULL when out
+ * for candidates, 2: a coarser grid for umb_cull_each_candidate).  NULL when out
  * of memory. */
 struct cull *umb_cull_new(const struct umb_scene *scene, const double u[3], unsigned max_strips,
 			  int use_grid);
@@ -207,13 +207,16 @@ void umb_cull_free(struct cull *c);
  * nothing) when tracing every cell of f is expected to be cheaper. */
 int umb_cull_facet(struct cull *c, struct batch *b, size_t f, const struct layout *lay);
 
-/* The possible occluders of front-facing facet f (a superset: projected
- * boxes overlapping within the culling margin and some vertex ahead along u;
- * whether a vertex is above f's plane is left to the caller), in an order fixed by
- * the mesh and u (grid cells, or facets when scanned), for the exact
- * shadows (shadow_exact.c).  *cand points into c and
- * stays valid until the next call.  Returns their number. */
-size_t umb_cull_candidates(struct cull *c, size_t f, const uint32_t **cand);
+/* Called for each possible occluder g of a facet with g's projected box
+ * (as umb_cull_boxes, rounded outwards to float); nonzero stops the query. */
+typedef int (*umb_cull_visit_fn)(void *ctx, uint32_t g, const float box[4]);
+
+/* Visit the possible occluders of front-facing facet f (a superset:
+ * projected boxes overlapping within the culling margin and some vertex
+ * ahead along u; whether a vertex is above f's plane is left to visit), in
+ * an order fixed by the mesh and u (grid cells, or facets when scanned), for
+ * the exact shadows (shadow_exact.c).  Returns 1 when visit stopped it. */
+int umb_cull_each_candidate(struct cull *c, size_t f, umb_cull_visit_fn visit, void *ctx);
 
 /* The projection of c: unit ex, ey (perpendicular to u, ex x ey = u) and
  * the projected box of every facet along them (x min, x max, y min, y max;

@@ -7,7 +7,7 @@
  * p = q - t u with t = h(q) / (n.u) > 0, h(q) = (q - a).n its height above
  * f's plane: the shadow g casts on f's plane is the parallel projection
  * along u of the part of g above that plane.  So for each possible occluder
- * g (umb_cull_candidates: the culling grid of illum_cull.c, a superset),
+ * g (umb_cull_each_candidate: the culling grid of illum_cull.c, a superset),
  *  1. g is clipped to h >= 0 (Sutherland-Hodgman, one plane: at most 4 corners),
  *  2. projected along u onto f's plane (affine, so it stays convex) and
  *     expressed in a 2-D frame of the plane with origin a,
@@ -200,13 +200,11 @@ static int line_dist(const struct pt *p, int n, struct pt o, struct pt e, double
 	int sides = 0, z = 0;
 	for (int i = 0; i < n; i++) {
 		double v = e.x * (p[i].y - o.y) - e.y * (p[i].x - o.x);
-		if (fabs(v) <= tol) {
-			d[i] = 0.0;
-			z++;
-		} else {
-			d[i] = v;
-			sides |= v > 0 ? 1 : 2;
-		}
+		/* without branches (the signs are not predictable) */
+		int on = fabs(v) <= tol, s = v > 0 ? 1 : 2;
+		d[i] = on ? 0.0 : v;
+		z += on;
+		sides |= on ? 0 : s;
 	}
 	*nz = z;
 	return sides;
@@ -467,6 +465,51 @@ static inline int cull_map_misses(const struct cull_map *cm, size_t g)
 	return (gb[0] > cm->lb[1]) | (gb[1] < cm->lb[0]) | (gb[2] > cm->lb[3]) | (gb[3] < cm->lb[2]);
 }
 
+/* The same with g's float box from umb_cull_each_candidate (rounded outwards:
+ * it misses only where the exact box misses), read in order. */
+static inline int cull_map_misses_box(const struct cull_map *cm, const float gb[4])
+{
+	return (gb[0] > cm->lb[1]) | (gb[1] < cm->lb[0]) | (gb[2] > cm->lb[3]) | (gb[3] < cm->lb[2]);
+}
+
+/* What exact_visit needs of the facet being clipped. */
+struct visit {
+	const struct umb_mesh *m;
+	const struct frame *fr;
+	struct cull_map *cm;
+	struct exact_work *w;
+	double h_skip, tol, area_eps2;
+	int removed; /* some area was removed */
+};
+
+/* Subtract candidate g (float box gb in the culling projection) from the
+ * lit pieces; nonzero (stop) when none is left or on overflow. */
+static int exact_visit(void *ctx, uint32_t g, const float gb[4])
+{
+	struct visit *vs = ctx;
+	struct exact_work *w = vs->w;
+	struct pt q[6];
+	double qb[4];
+	if (cull_map_misses_box(vs->cm, gb))
+		return 0;
+	int nq = occluder_polygon(vs->m, g, vs->fr, vs->h_skip, vs->tol, vs->area_eps2, w->box, q,
+				  qb);
+	if (nq == 0)
+		return 0;
+	if (subtract(w, q, nq, qb, vs->tol, vs->area_eps2)) {
+		vs->removed = 1;
+		work_box(w);
+		cull_map_box(vs->cm, w->box);
+	}
+	if (w->na == 0) { /* g took the last lit piece */
+		int h = 0;
+		while (h < w->n_hint && w->hint[h] != g)
+			h++;
+		hint_front(w, h < EXACT_HINTS ? h : EXACT_HINTS - 1, g);
+	}
+	return w->overflow || w->na == 0;
+}
+
 /* Lit fraction and lit centroid of front-facing facet f.  Returns 0 on
  * overflow (out of memory or corners). */
 static int exact_facet(const struct umb_scene *scene, struct cull *cu, struct cull_map *cm,
@@ -474,12 +517,11 @@ static int exact_facet(const struct umb_scene *scene, struct cull *cu, struct cu
 		       double centroid[3], uint8_t *cls)
 {
 	const struct umb_mesh *m = scene->mesh;
-	const uint32_t *t = m->indices + 3 * f, *cand;
+	const uint32_t *t = m->indices + 3 * f;
 	const double *v[3] = { m->vertices + 3 * t[0], m->vertices + 3 * t[1], m->vertices + 3 * t[2] };
 	struct frame fr;
 	double ab[3], ac[3];
 	double tol = EXACT_LINE_EPS * scene->size_m, h_skip = 0.25 * scene->eps_m;
-	size_t nc;
 
 	*cls = UMB_FACET_LIT;
 	*fraction = 1.0;
@@ -527,34 +569,12 @@ static int exact_facet(const struct umb_scene *scene, struct cull *cu, struct cu
 			return 1;
 		}
 	}
-	nc = umb_cull_candidates(cu, f, &cand);
-	if (nc == 0)
-		return 1;
 	reset_triangle(w, tri);
-	int removed = 0;
-	for (size_t i = 0; i < nc && w->na > 0; i++) {
-		struct pt q[6];
-		double qb[4];
-		if (cull_map_misses(cm, cand[i]))
-			continue;
-		int nq = occluder_polygon(m, cand[i], &fr, h_skip, tol, area_eps2, w->box,
-					  q, qb);
-		if (nq == 0)
-			continue;
-		if (subtract(w, q, nq, qb, tol, area_eps2)) {
-			removed = 1;
-			work_box(w);
-			cull_map_box(cm, w->box);
-		}
-		if (w->na == 0) { /* cand[i] took the last lit piece */
-			int h = 0;
-			while (h < w->n_hint && w->hint[h] != cand[i])
-				h++;
-			hint_front(w, h < EXACT_HINTS ? h : EXACT_HINTS - 1, cand[i]);
-		}
-		if (w->overflow)
-			return 0;
-	}
+	struct visit vis = { m, &fr, cm, w, h_skip, tol, area_eps2, 0 };
+	umb_cull_each_candidate(cu, f, exact_visit, &vis);
+	if (w->overflow)
+		return 0;
+	int removed = vis.removed;
 	if (!removed)
 		return 1;
 	double s2 = 0.0, mx = 0.0, my = 0.0;
