@@ -677,6 +677,9 @@ static size_t prior_facet(struct batch *b, const struct umb_illum_prior *pr, siz
 		const uint8_t flag = all_lit ? 2 : 1;
 		if (all_lit)
 			ty->count[f] += (double)(k1 - k0 - pl->n_guard_w[f]);
+		if (all_lit && b->record) /* every bit (cleared again if a guard disagrees) */
+			for (size_t w = k0 >> 6; w <= (k1 - 1) >> 6; w++)
+				b->bits[w] |= word_mask(w, k0, k1);
 		for (size_t s = pl->strip0[f]; pl->n_guard_w[f] && s < pl->strip0[f + 1]; s++) {
 			size_t ks = pl->strip_k0[s], ke = pl->strip_k0[s + 1];
 			for (size_t w = ks >> 6; w <= (ke - 1) >> 6; w++) {
@@ -785,9 +788,10 @@ enum umb_status umb_illum_compute_prior(const struct umb_scene *scene, const dou
 					struct umb_illum *il, struct umb_err *err)
 {
 	if (!scene || !plan || plan->nf != scene->mesh->n_facets ||
-	    (prior && !(prior->n >= 1 && prior->n <= 4)) || (prior && bits_lit))
+	    (prior && !(prior->n >= 1 && prior->n <= 4)))
 		return umb_err_set(err, UMB_ERR_INVALID, "illumination: bad plan, prior or bit outputs");
-	return compute_core(scene, dir, plan->spacing_m, bits_lit ? UMB_ILLUM_REGULAR : UMB_ILLUM_CULLED,
+	return compute_core(scene, dir, plan->spacing_m,
+			    bits_lit && !prior ? UMB_ILLUM_REGULAR : UMB_ILLUM_CULLED,
 			    plan, prior, bits_lit, il, err);
 }
 
@@ -904,9 +908,10 @@ static enum umb_status compute_core(const struct umb_scene *scene, const double 
 		b->cellbase = plan->strip_k0;
 		b->bad = bad;
 		b->bits = bits_lit ? bits_lit : bits_own;
+		b->record = prior && bits_lit;
 		memset(b->bits, 0, n_words * sizeof *b->bits);
 	}
-	int culling = method != UMB_ILLUM_REGULAR && n_cull > 0;
+	int culling = method != UMB_ILLUM_REGULAR && n_cull > 0 && !prior; /* a prior decides alone */
 	if (culling && !(cu = umb_cull_new(scene, u, mmax, n_cull > CULL_SCAN_MAX))) {
 		free(b);
 		free(bad);

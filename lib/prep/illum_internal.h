@@ -109,6 +109,7 @@ struct batch {
 	uint8_t *bad;
 	uint8_t guard[UMB_PACKET];
 	const struct umb_illum_plan *plan; /* umb_illum_compute_prior: the cells' origins */
+	int record;                 /* prior and bits_lit: bits must end complete */
 };
 
 /* Queue cells j0..j1 of strip i of facet f (offset off off the facet,
@@ -165,12 +166,14 @@ struct umb_illum_prior {
 
 /* umb_illum_compute at the plan's spacing that (a) with bits_lit not NULL
  * also records, for every cell, whether its ray is unoccluded (cells of
- * back-facing facets 0; the whole mask then traced regularly, the same
- * mask); (b) with prior not NULL decides a front-facing facet's cell
- * without a ray where every corner agrees on it, tracing the others and
- * the plan's guard cells; a facet whose guard disagrees with its
- * prediction is sampled whole.  il->decided counts the cells decided
- * without a ray.  Not both. */
+ * back-facing facets 0; without a prior the whole mask then traced
+ * regularly, the same mask); (b) with prior not NULL decides a
+ * front-facing facet's cell without a ray where every corner agrees on
+ * it, tracing the others and the plan's guard cells; a facet whose guard
+ * disagrees with its prediction is sampled whole.  il->decided counts the
+ * cells decided without a ray.  Both: bits_lit gets the outcome of every
+ * cell of the decided mask (decided or traced), for the directions
+ * between this one and its neighbours (tablegen_adaptive.c). */
 enum umb_status umb_illum_compute_prior(const struct umb_scene *scene, const double dir[3],
 					const struct umb_illum_plan *plan,
 					const struct umb_illum_prior *prior, uint64_t *bits_lit,

@@ -578,13 +578,13 @@ struct fill_job {
 	size_t err_d;              /* direction of the first error (lowest d) */
 	struct umb_err err;
 	int running;               /* workers still running */
-	/* adaptive tables: the coarse codes, and the directions of the phase
-	 * being run (NULL: d0 + i); in the coarse phase a direction outside
-	 * [d0, d1) is a mask only */
+	/* adaptive tables: the coarse and mid codes, and the directions of the
+	 * phase being run (NULL: d0 + i): the coarse nodes, the mid nodes,
+	 * then the others; a coarse or mid node outside [d0, d1) is a mask
+	 * only */
 	struct umb_adapt *ad;
 	const size_t *items;
 	size_t n_items;
-	int coarse_phase;
 	atomic_size_t decided;
 };
 
@@ -599,15 +599,18 @@ static void job_error(struct fill_job *j, size_t d, const struct umb_err *e)
 	atomic_store(&j->stop, 1);
 }
 
-/* Direction d of an adaptive table's coarse phase outside the table's
- * range: only its mask, for its codes. */
+/* Coarse or mid node d of an adaptive table outside the table's range:
+ * only its mask, for its codes. */
 static enum umb_status coarse_mask(const struct fill_job *j, size_t d, struct umb_tablegen_work *w,
 				   struct umb_err *e)
 {
 	double u[3];
+	struct umb_illum_prior pr;
 	umb_table_dir(j->t, d, u, NULL, NULL);
 	uint64_t *b = umb_adapt_slot(j->ad, d);
-	enum umb_status st = umb_illum_compute_prior(j->scene, u, j->ad->plan, NULL, b, &w->il, e);
+	umb_adapt_prior(j->ad, d, &pr);
+	enum umb_status st =
+		umb_illum_compute_prior(j->scene, u, j->ad->plan, pr.n ? &pr : NULL, b, &w->il, e);
 	if (!st)
 		w->rays_traced += w->il.rays_traced;
 	return st;
@@ -641,12 +644,11 @@ static void *fill_worker(void *arg)
 		size_t r = d - j->t->d0;
 		struct umb_illum_prior pr;
 		struct adapt_call ac = { j->ad ? j->ad->plan : NULL, NULL, NULL }, *acp = NULL;
-		if (j->ad && j->coarse_phase) {
+		if (j->ad) {
+			/* a coarse node: its bits; a mid node: prior and bits; others: prior */
 			ac.bits_lit = umb_adapt_slot(j->ad, d);
-			acp = &ac;
-		} else if (j->ad) {
 			umb_adapt_prior(j->ad, d, &pr);
-			ac.prior = &pr;
+			ac.prior = pr.n ? &pr : NULL;
 			acp = &ac;
 		}
 		if (direction_flows(j->scene, j->surf, j->o, u, w, j->fl, j->ns, acp,
@@ -840,17 +842,20 @@ enum umb_status umb_tablegen_fill(const struct umb_scene *scene, const struct um
 			pthread_cond_destroy(&j.cond);
 			goto done;
 		}
-		j.items = j.ad->items;
-		j.n_items = j.ad->n_items;
-		j.coarse_phase = 1;
-		started = run_pool(&j, tid, umb_tablegen_n_threads(o->threads, j.n_items), nd, &cancelled);
+		started = 1;
+		for (int l = 0; l < j.ad->levels && started && !atomic_load(&j.stop); l++) {
+			j.items = j.ad->items[l];
+			j.n_items = j.ad->n_items[l];
+			if (j.n_items)
+				started = run_pool(&j, tid, umb_tablegen_n_threads(o->threads, j.n_items), nd,
+						   &cancelled);
+		}
 		size_t nfine = 0;
 		for (size_t d = t->d0; d < t->d1; d++)
-			if (!umb_adapt_is_coarse(j.ad, d))
+			if (umb_adapt_level(j.ad, d) == j.ad->levels)
 				fine[nfine++] = d;
 		j.items = fine;
 		j.n_items = nfine;
-		j.coarse_phase = 0;
 		if (started && !atomic_load(&j.stop) && nfine)
 			started = run_pool(&j, tid, umb_tablegen_n_threads(o->threads, nfine), nd, &cancelled);
 	} else {
@@ -909,7 +914,7 @@ enum umb_status umb_tablegen_fill(const struct umb_scene *scene, const struct um
 		stats->directions = nd;
 		stats->rays = atomic_load(&j.rays);
 		stats->rays_traced = atomic_load(&j.rays_traced);
-		stats->coarse = j.ad ? j.ad->n_items : 0;
+		stats->coarse = j.ad ? j.ad->n_items[0] : 0;
 		stats->facets_decided = atomic_load(&j.decided);
 	}
 done:

@@ -11,22 +11,31 @@
 #include "umbra/status.h"
 #include "umbra/table.h"
 
+/* Most grids kept: the coarse one and finer ones at half its step, a
+ * quarter, ... */
+#define UMB_ADAPT_MAX_LEVELS 4
+
 struct umb_adapt {
 	const struct umb_table *t;
 	size_t nf;                 /* facets */
 	size_t k_az, k_el;         /* table nodes per coarse cell */
-	size_t *el_c, *az_c;       /* [n_el_c], [n_az_c] coarse node indices */
-	size_t n_el_c, n_az_c;
-	uint32_t *el_lo, *el_hi;   /* [n_el] coarse positions below/above each node (equal on one) */
-	uint32_t *az_lo, *az_hi;   /* [n_az]; az_hi == n_az_c: the cell that wraps to 0 */
-	int32_t *slot;             /* [n_el_c n_az_c] slot of a needed coarse node, or -1 */
+	int levels;                /* grids kept: level l every (k >> l)-th node (1..MAX) */
+	/* per level l < levels, 0 the coarse grid: */
+	size_t *el_c[UMB_ADAPT_MAX_LEVELS], *az_c[UMB_ADAPT_MAX_LEVELS]; /* node indices */
+	size_t n_el_c[UMB_ADAPT_MAX_LEVELS], n_az_c[UMB_ADAPT_MAX_LEVELS];
+	/* [n_el], [n_az] grid positions below/above each node (equal on one;
+	 * az_hi == n_az_c: the cell that wraps to 0) */
+	uint32_t *el_lo[UMB_ADAPT_MAX_LEVELS], *el_hi[UMB_ADAPT_MAX_LEVELS];
+	uint32_t *az_lo[UMB_ADAPT_MAX_LEVELS], *az_hi[UMB_ADAPT_MAX_LEVELS];
+	int32_t *slot;             /* [n_el_c n_az_c of the finest kept grid] slot of a needed
+				    * node, or -1 */
 	struct umb_illum_plan *plan; /* cells, ray origins and guards of the mesh */
-	size_t w_lit;              /* words of the cell bits of one coarse node */
+	size_t w_lit;              /* words of the cell bits of one node */
 	uint64_t *bits;            /* [n_slots][w_lit]: lit bits of the cells */
-	size_t n_slots;            /* coarse nodes needed */
-	size_t *items;             /* [n_items] directions of the needed coarse nodes, increasing
-				    * (n_items == n_slots once built) */
-	size_t n_items;
+	size_t n_slots;            /* nodes needed (of every kept grid) */
+	size_t *items[UMB_ADAPT_MAX_LEVELS]; /* [n_items[l]] directions of the needed nodes of
+					      * level l, increasing */
+	size_t n_items[UMB_ADAPT_MAX_LEVELS];
 };
 
 /* The coarse grid of table t (whole or part: the coarse nodes its
@@ -39,15 +48,19 @@ enum umb_status umb_adapt_new(const struct umb_table *t, const struct umb_scene 
 			      struct umb_err *err);
 void umb_adapt_free(struct umb_adapt *a);
 
-/* Non-zero when direction d is a coarse node (sampled in full). */
-int umb_adapt_is_coarse(const struct umb_adapt *a, size_t d);
+/* Level of direction d: 0 a coarse node (sampled in full), l < levels a
+ * node of kept grid l (decided from the nodes of grid l - 1 around it, its
+ * bits kept), levels another (decided from the nodes of the finest kept
+ * grid around it). */
+int umb_adapt_level(const struct umb_adapt *a, size_t d);
 
-/* The bits of coarse node d (w_lit words), for umb_illum_compute_prior's
- * bits_lit, or NULL when d is not a needed coarse node.  Distinct d are distinct memory (threads may fill them at
- * once). */
+/* The bits of node d of a kept grid (w_lit words), for
+ * umb_illum_compute_prior's bits_lit, or NULL when d is not a needed one.
+ * Distinct d are distinct memory (threads may fill them at once). */
 uint64_t *umb_adapt_slot(struct umb_adapt *a, size_t d);
 
-/* The prior of direction d (every coarse node around it filled). */
+/* The prior of direction d of level l >= 1 (every node of grid l - 1
+ * around it filled); n = 0 for a coarse node. */
 void umb_adapt_prior(const struct umb_adapt *a, size_t d, struct umb_illum_prior *pr);
 
 /* Shared by tablegen.c and tablegen_check.c. */
