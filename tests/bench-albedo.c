@@ -18,6 +18,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "umbra/albedo.h"
 #include "umbra/albedo_force.h"
@@ -224,6 +225,11 @@ int main(int argc, char **argv)
 	printf("irradiance alone: per-cell walk %.1f us (%.0f sources), its flat pass %.1f us, "
 	       "blocks %.1f us (%.0f sources)\n", best_w[0] * 1e6, nsrc[0] / (5.0 * NPT),
 	       best_w[1] * 1e6, best_w[2] * 1e6, nsrc[2] / (5.0 * NPT));
+	double load[3] = { NAN, NAN, NAN };
+	if (getloadavg(load, 3) < 1)
+		load[0] = NAN;
+	printf("host load average %.1f (1 min) at the end, on %ld processors\n", load[0],
+	       sysconf(_SC_NPROCESSORS_ONLN));
 	printf("issue 12 targets (bilinear, under 20 us and >= 10x the full sum): %s\n",
 	       best_fast[0] < 20e-6 && best_full[0] >= 10.0 * best_fast[0] ? "met" : "not met");
 	umb_albedo_free(m);

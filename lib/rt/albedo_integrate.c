@@ -38,17 +38,6 @@
 #define PIECE_STACK 256 /* 3 per level x depth <= 40 */
 #define MAX_PIECE_DEPTH 16
 
-/* Bounds of the angle between the unit vector a and the points of a cap of
- * angular radius (cos_r, sin_r) about c: cosines of the nearest and of the
- * farthest angle. */
-void umb_alb_cap_bounds(const double c[3], double cos_r, double sin_r, const double a[3],
-			double *cos_near, double *cos_far)
-{
-	double ca = umb_v3_dot(c, a), sa = sqrt(fmax(0.0, 1.0 - ca * ca));
-	*cos_near = ca >= cos_r ? 1.0 : ca * cos_r + sa * sin_r;
-	*cos_far = ca <= -cos_r ? -1.0 : ca * cos_r - sa * sin_r;
-}
-
 /* Mean of max(0, x') for x' uniform in [x - h, x + h]: the lit (or seen)
  * share of a piece whose centre is at x from the terminator (horizon) and
  * that spans +-h across it. */
@@ -416,23 +405,6 @@ void umb_alb_leaf(const struct umb_alb_walk *w, const struct umb_albedo_node *nd
 		  double s[3])
 {
 	umb_alb_leaf_as(w, nd, classify(w, nd->c_e, nd->cos_r, nd->sin_r, 0), e, s);
-}
-
-/* The per-cell walk drops a node only when its nested cap (which holds
- * the caps of all the cells below it, umbra/albedo.h) is wholly beyond
- * the horizon or dark: then every cell below it would drop itself, so the
- * per-cell sum is that of the cells by their own caps (what the flat
- * pass, umb_albedo_irradiance_flat, adds up). */
-int umb_alb_nested_dropped(const struct umb_alb_walk *w, const struct umb_albedo_node *nd)
-{
-	double zn, zf, sn, sf;
-	umb_alb_cap_bounds(nd->c_e, nd->cos_rn, nd->sin_rn, w->zen, &zn, &zf);
-	if (zn <= w->cos_h)
-		return 1;
-	if (w->emit)
-		return 0;
-	umb_alb_cap_bounds(nd->c_e, nd->cos_rn, nd->sin_rn, w->sun, &sn, &sf);
-	return sn <= 0.0;
 }
 
 static void irradiance(const struct umb_albedo_map *m, const double r_e[3], const double sun_e[3],

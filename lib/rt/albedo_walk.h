@@ -6,6 +6,8 @@
 #ifndef UMBRA_ALBEDO_WALK_H
 #define UMBRA_ALBEDO_WALK_H
 
+#include <math.h>
+
 #include "umbra/albedo.h"
 
 struct umb_alb_walk {
@@ -43,13 +45,33 @@ void umb_alb_leaf_as(const struct umb_alb_walk *w, const struct umb_albedo_node 
 		     double *e, double s[3]);
 
 /* Cosines of the nearest and farthest angle between the unit vector a and
- * the points of the cap of angular radius (cos_r, sin_r) about c. */
-void umb_alb_cap_bounds(const double c[3], double cos_r, double sin_r, const double a[3],
-			double *cos_near, double *cos_far);
+ * the points of the cap of angular radius (cos_r, sin_r) about c (inline:
+ * the per-cell walk's inner loop). */
+static inline void umb_alb_cap_bounds(const double c[3], double cos_r, double sin_r,
+				      const double a[3], double *cos_near, double *cos_far)
+{
+	double ca = c[0] * a[0] + c[1] * a[1] + c[2] * a[2], sa = sqrt(fmax(0.0, 1.0 - ca * ca));
+	*cos_near = ca >= cos_r ? 1.0 : ca * cos_r + sa * sin_r;
+	*cos_far = ca <= -cos_r ? -1.0 : ca * cos_r - sa * sin_r;
+}
 
-/* 1: the node's nested cap is wholly beyond the horizon or dark (the
- * per-cell walk drops it: each cell below it would drop itself). */
-int umb_alb_nested_dropped(const struct umb_alb_walk *w, const struct umb_albedo_node *nd);
+/* 1: the node's nested cap (which holds the caps of all the cells below
+ * it, umbra/albedo.h) is wholly beyond the horizon or dark: then every cell
+ * below it would drop itself, so the per-cell walk drops the node and its
+ * sum is that of the cells by their own caps (what the flat pass,
+ * umb_albedo_irradiance_flat, adds up). */
+static inline int umb_alb_nested_dropped(const struct umb_alb_walk *w,
+					 const struct umb_albedo_node *nd)
+{
+	double zn, zf, sn, sf;
+	umb_alb_cap_bounds(nd->c_e, nd->cos_rn, nd->sin_rn, w->zen, &zn, &zf);
+	if (zn <= w->cos_h)
+		return 1;
+	if (w->emit)
+		return 0;
+	umb_alb_cap_bounds(nd->c_e, nd->cos_rn, nd->sin_rn, w->sun, &sn, &sf);
+	return sn <= 0.0;
+}
 
 /* Mean of max(0, x') for x' uniform in [x - h, x + h] (the soft piece). */
 double umb_alb_soft_pos(double x, double h);
