@@ -38,18 +38,6 @@
 #define PIECE_STACK 256 /* 3 per level x depth <= 40 */
 #define MAX_PIECE_DEPTH 16
 
-/* Mean of max(0, x') for x' uniform in [x - h, x + h]: the lit (or seen)
- * share of a piece whose centre is at x from the terminator (horizon) and
- * that spans +-h across it. */
-static double soft_pos(double x, double h)
-{
-	if (x >= h)
-		return x;
-	if (x <= -h)
-		return 0.0;
-	return (x + h) * (x + h) / (4.0 * h);
-}
-
 /* A piece with moment mo (sum rho int e dA, m^2), half-sizes a (rad,
  * north-south) and b (rad, east-west) about its centroid, or a = b = 0
  * when it lies wholly in the lit, seen region: adds its irradiance to *e
@@ -79,8 +67,8 @@ static void piece(const struct umb_alb_walk *w, const double mo[3], double a, do
 		}
 		double hs = a * fabs(umb_v3_dot(north, w->sun)) + b * fabs(umb_v3_dot(east, w->sun));
 		double hz = a * fabs(umb_v3_dot(north, w->zen)) + b * fabs(umb_v3_dot(east, w->zen));
-		lit = w->emit ? mn : mn * soft_pos(x_sun, hs);
-		seen = soft_pos(x_zen, hz);
+		lit = w->emit ? mn : mn * umb_alb_soft_pos(x_sun, hs);
+		seen = umb_alb_soft_pos(x_zen, hz);
 	}
 	if (!(lit > 0.0) || !(seen > 0.0))
 		return;
@@ -192,32 +180,6 @@ struct rect {
 	double sl0, cl0, sl1, cl1, so0, co0, so1, co1;
 };
 
-/* What to do with a piece of centre c, angular radius (cr, sr): 0 drop,
- * 1 integrate as one piece, 2 cut, 3 one soft piece (crossed by an edge). */
-static int classify(const struct umb_alb_walk *w, const double c[3], double cr, double sr, int block)
-{
-	const double R = UMB_ALBEDO_R_EARTH_M;
-	double zn, zf, sn, sf;
-	umb_alb_cap_bounds(c, cr, sr, w->zen, &zn, &zf);
-	if (w->emit) {
-		sn = sf = 1.0; /* emission: no terminator */
-	} else {
-		umb_alb_cap_bounds(c, cr, sr, w->sun, &sn, &sf);
-	}
-	if (zn <= w->cos_h || sn <= 0.0)
-		return 0; /* wholly beyond the horizon or dark */
-	double dl = sqrt(fmax(R * R + w->r * w->r - 2.0 * R * w->r * zn, 0.0));
-	/* small seen from the spacecraft: the 1/d^2 kernel is smooth over it */
-	int small = cr > 0.0 && 2.0 * R * sr <= w->block_rad * dl;
-	if (!small)
-		return 2;
-	if (zf > w->cos_h && sf > 0.0)
-		return 1; /* wholly lit and seen: the second-order rule */
-	/* crossed by the horizon or the terminator: cut down to edge_rad */
-	return sr > w->edge_sin ? 2 : 3;
-	(void)block;
-}
-
 /* sin and cos of x: for |x| <= 0.25 rad their series to x^11 / x^10, within
  * 1 ulp (the next terms are below 1.3e-16 of the value there), else libm. */
 static void small_sincos(double x, double *s, double *c)
@@ -297,7 +259,7 @@ static void cell(const struct umb_alb_walk *w, const struct umb_albedo_node *nd,
 			small_sincos(rad0 + rad1 * cmax, &sr, &cr);
 		}
 		umb_v3_set(c, cl * co, cl * so, sl);
-		int k = classify(w, c, cr, sr, 0);
+		int k = umb_alb_classify(w, c, cr, sr);
 		if (k == 0)
 			continue;
 		if (k == 2 && q.depth < MAX_PIECE_DEPTH && top + 4 <= PIECE_STACK) {
@@ -371,16 +333,6 @@ int umb_alb_walk_init(struct umb_alb_walk *w, const struct umb_albedo_map *m, co
 	return 1;
 }
 
-int umb_alb_leaf_kind(const struct umb_alb_walk *w, const struct umb_albedo_node *nd)
-{
-	return classify(w, nd->c_e, nd->cos_r, nd->sin_r, 0);
-}
-
-double umb_alb_soft_pos(double x, double h)
-{
-	return soft_pos(x, h);
-}
-
 void umb_alb_leaf_as(const struct umb_alb_walk *w, const struct umb_albedo_node *nd, int k,
 		     double *e, double s[3])
 {
@@ -404,7 +356,7 @@ void umb_alb_leaf_as(const struct umb_alb_walk *w, const struct umb_albedo_node 
 void umb_alb_leaf(const struct umb_alb_walk *w, const struct umb_albedo_node *nd, double *e,
 		  double s[3])
 {
-	umb_alb_leaf_as(w, nd, classify(w, nd->c_e, nd->cos_r, nd->sin_r, 0), e, s);
+	umb_alb_leaf_as(w, nd, umb_alb_classify(w, nd->c_e, nd->cos_r, nd->sin_r), e, s);
 }
 
 static void irradiance(const struct umb_albedo_map *m, const double r_e[3], const double sun_e[3],
@@ -430,7 +382,7 @@ static void irradiance(const struct umb_albedo_map *m, const double r_e[3], cons
 			continue;
 		}
 		int k = w.per_cell ? (umb_alb_nested_dropped(&w, nd) ? 0 : 2)
-				   : classify(&w, nd->c_e, nd->cos_r, nd->sin_r, 1);
+				   : umb_alb_classify(&w, nd->c_e, nd->cos_r, nd->sin_r);
 		if (k == 0)
 			continue;
 		if (k == 1) {

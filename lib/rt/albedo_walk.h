@@ -38,12 +38,6 @@ void umb_alb_piece2(const struct umb_alb_walk *w, double W, const double m1[3], 
 void umb_alb_leaf(const struct umb_alb_walk *w, const struct umb_albedo_node *nd, double *e,
 		  double s[3]);
 
-/* What the walk does with a cell by its own cap: 0 drop, 1 one
- * second-order piece, 2 cut, 3 one soft piece; umb_alb_leaf_as: do it. */
-int umb_alb_leaf_kind(const struct umb_alb_walk *w, const struct umb_albedo_node *nd);
-void umb_alb_leaf_as(const struct umb_alb_walk *w, const struct umb_albedo_node *nd, int kind,
-		     double *e, double s[3]);
-
 /* Cosines of the nearest and farthest angle between the unit vector a and
  * the points of the cap of angular radius (cos_r, sin_r) about c (inline:
  * the per-cell walk's inner loop). */
@@ -73,8 +67,53 @@ static inline int umb_alb_nested_dropped(const struct umb_alb_walk *w,
 	return sn <= 0.0;
 }
 
-/* Mean of max(0, x') for x' uniform in [x - h, x + h] (the soft piece). */
-double umb_alb_soft_pos(double x, double h);
+/* Mean of max(0, x') for x' uniform in [x - h, x + h]: the lit (or seen)
+ * share of a piece whose centre is at x from the terminator (horizon) and
+ * that spans +-h across it (the soft piece). */
+static inline double umb_alb_soft_pos(double x, double h)
+{
+	if (x >= h)
+		return x;
+	if (x <= -h)
+		return 0.0;
+	return (x + h) * (x + h) / (4.0 * h);
+}
+
+/* What to do with a piece of centre c, angular radius (cr, sr): 0 drop,
+ * 1 integrate as one piece, 2 cut, 3 one soft piece (crossed by an edge).
+ * Inline: every candidate cell of the walk and of the flat pass. */
+static inline int umb_alb_classify(const struct umb_alb_walk *w, const double c[3], double cr,
+				   double sr)
+{
+	const double R = UMB_ALBEDO_R_EARTH_M;
+	double zn, zf, sn, sf;
+	umb_alb_cap_bounds(c, cr, sr, w->zen, &zn, &zf);
+	if (w->emit) {
+		sn = sf = 1.0; /* emission: no terminator */
+	} else {
+		umb_alb_cap_bounds(c, cr, sr, w->sun, &sn, &sf);
+	}
+	if (zn <= w->cos_h || sn <= 0.0)
+		return 0; /* wholly beyond the horizon or dark */
+	double dl = sqrt(fmax(R * R + w->r * w->r - 2.0 * R * w->r * zn, 0.0));
+	/* small seen from the spacecraft: the 1/d^2 kernel is smooth over it */
+	int small = cr > 0.0 && 2.0 * R * sr <= w->block_rad * dl;
+	if (!small)
+		return 2;
+	if (zf > w->cos_h && sf > 0.0)
+		return 1; /* wholly lit and seen: the second-order rule */
+	/* crossed by the horizon or the terminator: cut down to edge_rad */
+	return sr > w->edge_sin ? 2 : 3;
+}
+
+/* What the walk does with a cell by its own cap: 0 drop, 1 one
+ * second-order piece, 2 cut, 3 one soft piece; umb_alb_leaf_as: do it. */
+static inline int umb_alb_leaf_kind(const struct umb_alb_walk *w, const struct umb_albedo_node *nd)
+{
+	return umb_alb_classify(w, nd->c_e, nd->cos_r, nd->sin_r);
+}
+void umb_alb_leaf_as(const struct umb_alb_walk *w, const struct umb_albedo_node *nd, int kind,
+		     double *e, double s[3]);
 
 /* Report a source of irradiance e and sum E u = s (nothing when e <= 0). */
 void umb_alb_emit(const struct umb_alb_walk *w, double e, const double s[3], double spread,
