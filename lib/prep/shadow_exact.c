@@ -340,24 +340,32 @@ struct frame {
 	double ex[3], ey[3], un, ux, uy;
 };
 
-/* Shadow of facet g on f's plane into q (corners, counter-clockwise);
- * returns their number (0: casts nothing of measure, or nothing within tol
- * of the box lb of the lit pieces). */
-static int occluder_polygon(const struct umb_mesh *m, size_t g, const struct frame *fr,
-			    double h_skip, double tol, double area_eps2, const double lb[4],
-			    struct pt q[6], double qb[4])
+/* The corners v of facet g, their offsets d from f's frame origin and
+ * heights h above f's plane; 0 when no corner is more than h_skip above it
+ * (g casts nothing: inlined where the candidates come, as most are
+ * rejected so). */
+static inline int occluder_heights(const struct umb_mesh *m, size_t g, const struct frame *fr,
+				   double h_skip, const double *v[3], double d[3][3], double h[3])
 {
 	const uint32_t *t = m->indices + 3 * g;
-	double h[3], hmax = -INFINITY, d[3][3];
-	const double *v[3];
+	double hmax = -INFINITY;
 	for (int i = 0; i < 3; i++) {
 		v[i] = m->vertices + 3 * t[i];
 		umb_v3_sub(d[i], v[i], fr->a);
 		h[i] = umb_v3_dot(d[i], fr->n);
 		hmax = dmax(hmax, h[i]);
 	}
-	if (!(hmax > h_skip))
-		return 0;
+	return hmax > h_skip;
+}
+
+/* Shadow on f's plane of the facet of corners v (offsets d, heights h:
+ * occluder_heights) into q (corners, counter-clockwise); returns their
+ * number (0: casts nothing of measure, or nothing within tol of the box lb
+ * of the lit pieces). */
+static int occluder_polygon(const double *v[3], const double d[3][3], const double h[3],
+			    const struct frame *fr, double tol, double area_eps2, const double lb[4],
+			    struct pt q[6], double qb[4])
+{
 	/* project the corners along u: x = (q - a).ex - h u.ex / u.n; the
 	 * part above the plane projects inside their box (the map is affine) */
 	struct pt pj[3];
@@ -376,7 +384,7 @@ static int occluder_polygon(const struct umb_mesh *m, size_t g, const struct fra
 	/* clip to h >= 0 */
 	int n = 0;
 	for (int i = 0; i < 3; i++) {
-		int j = (i + 1) % 3;
+		int j = i == 2 ? 0 : i + 1;
 		if (h[i] >= 0)
 			q[n++] = pj[i];
 		if ((h[i] > 0 && h[j] < 0) || (h[i] < 0 && h[j] > 0)) {
@@ -490,10 +498,12 @@ static int exact_visit(void *ctx, uint32_t g, const float gb[4])
 	struct exact_work *w = vs->w;
 	struct pt q[6];
 	double qb[4];
-	if (cull_map_misses_box(vs->cm, gb))
+	const double *v[3];
+	double d[3][3], hg[3];
+	if (cull_map_misses_box(vs->cm, gb) ||
+	    !occluder_heights(vs->m, g, vs->fr, vs->h_skip, v, d, hg))
 		return 0;
-	int nq = occluder_polygon(vs->m, g, vs->fr, vs->h_skip, vs->tol, vs->area_eps2, w->box, q,
-				  qb);
+	int nq = occluder_polygon(v, d, hg, vs->fr, vs->tol, vs->area_eps2, w->box, q, qb);
 	if (nq == 0)
 		return 0;
 	if (subtract(w, q, nq, qb, vs->tol, vs->area_eps2)) {
@@ -551,11 +561,13 @@ static int exact_facet(const struct umb_scene *scene, struct cull *cu, struct cu
 	cull_map_box(cm, w->box);
 	for (int h = 0; h < w->n_hint; h++) {
 		struct pt q[6];
-		double qb[4];
+		double qb[4], d[3][3], hg[3];
+		const double *vg[3];
 		size_t g = w->hint[h];
-		int nq = g == f || cull_map_misses(cm, g)
-				 ? 0
-				 : occluder_polygon(m, g, &fr, h_skip, tol, area_eps2, w->box, q, qb);
+		int nq = g == f || cull_map_misses(cm, g) ||
+				 !occluder_heights(m, g, &fr, h_skip, vg, d, hg)
+			 ? 0
+			 : occluder_polygon(vg, d, hg, &fr, tol, area_eps2, w->box, q, qb);
 		if (nq == 0)
 			continue;
 		if (subtract(w, q, nq, qb, tol, area_eps2) && w->na > 0)
