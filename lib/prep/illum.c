@@ -41,8 +41,8 @@
  * ILLUM_COMPACT_ELONGATION spacings per strip) compact cells instead: the
  * same strips and counts, cut by lines perpendicular to BC (slab_cell), of
  * unequal areas, so its lit fraction and centroid are area-weighted sums
- * over its cells' bits in cell order (plan_result): again independent of
- * the order rays come back in.  A shadow edge across the needles misplaces
+ * over its cells' bits (plan_result: prefix sums over the runs of lit
+ * cells), again independent of the order rays come back in.  A shadow edge across the needles misplaces
  * up to a whole needle; across compact cells, at most a cell.
  */
 #include "illum_internal.h"
@@ -380,8 +380,12 @@ static inline uint64_t word_mask(size_t w, size_t k0, size_t k1)
  * compact cells (HST 1-degree region of docs/physics.md, TOL 0.5, 4-degree
  * coarse cells, against exact shadows): 3 traced 24,052 rays per direction,
  * 2.3e-3 / 5.5e-4 of max|F| (max / RMS); 4 20,374, 2.7e-3 / 6.1e-4; 5
- * 18,803, 2.8e-3 / 6.2e-4; the uniform default 4.8e-3 / 1.07e-3. */
-#define ILLUM_GUARD_EDGE_MAX 5u
+ * 18,803, 2.8e-3 / 6.2e-4; the uniform default 4.8e-3 / 1.07e-3.  7 since
+ * the kept 2-degree grid (tablegen_adaptive.c): region 5 15,754, 2.88e-3 /
+ * 5.95e-4; 7 14,493, 2.88e-3 / 6.16e-4; 10 13,743, 2.85e-3 / 6.17e-4;
+ * whole 1-degree sphere (200 nodes) 5 15,141, 2.16e-3 / 4.89e-4; 7
+ * 13,744, 2.16e-3 / 5.09e-4 (uniform 4.70e-3 / 8.08e-4). */
+#define ILLUM_GUARD_EDGE_MAX 7u
 #define ILLUM_GUARD_WHOLE_MIN 64u
 
 /* Most bytes of ray origins one plan may hold. */
@@ -471,32 +475,42 @@ static void slab_cell(const struct slab_frame *sf, unsigned m, unsigned i, unsig
 }
 
 /* Lit fraction and lit centroid of partly lit facet f of a plan's mask
- * from the lit bits of its cells (their areas and centroids, in cell
- * order: the same sums whatever order the rays came back in). */
+ * from the lit bits of its cells: over each run of consecutive lit cells
+ * (found word by word from the bits' changes) the difference of the
+ * plan's prefix sums of the cells' areas and area moments (pre), so the
+ * cost follows the shadow edges, not the cells; the same sums whatever
+ * order the rays came back in. */
 static void plan_result(const struct umb_illum_plan *pl, const uint64_t *bits, size_t f,
 			double *fraction, double centroid[3])
 {
 	const size_t k0 = pl->cell0[f], k1 = pl->cell0[f + 1];
-	double a_all = pl->cells_area[f], a_lit = 0, cx = 0, cy = 0, cz = 0;
-	/* the lit bits in increasing k (ctz): the sums of a loop over every
-	 * cell, in the same order, without a branch per cell; the sums in
-	 * locals, not an array the compiler keeps in memory */
+	const double (*pre)[4] = pl->pre + f; /* pre[k]: the sums over cells k0 .. k - 1 */
+	double s[4] = { 0, 0, 0, 0 };
+	uint64_t carry = 0; /* the lit bit of the cell before the word */
+	size_t start = 0;
 	for (size_t w = k0 >> 6; w <= (k1 - 1) >> 6; w++) {
 		uint64_t L = bits[w] & word_mask(w, k0, k1);
-		while (L) {
-			size_t k = w * 64 + (unsigned)__builtin_ctzll(L);
-			L &= L - 1;
-			double a = pl->cell_area[k];
-			a_lit += a;
-			cx += a * pl->cell_c[k][0];
-			cy += a * pl->cell_c[k][1];
-			cz += a * pl->cell_c[k][2];
+		uint64_t X = L ^ (L << 1 | carry); /* a run starts (bit lit) or ends (not) */
+		carry = L >> 63;
+		while (X) {
+			unsigned q = (unsigned)__builtin_ctzll(X);
+			size_t k = w * 64 + q;
+			X &= X - 1;
+			if (L >> q & 1) {
+				start = k;
+			} else {
+				for (int i = 0; i < 4; i++)
+					s[i] += pre[k][i] - pre[start][i];
+			}
 		}
 	}
-	*fraction = a_all > 0 ? a_lit / a_all : 0.0;
-	const double c[3] = { cx, cy, cz };
+	if (carry) /* a run up to the last cell, k1 at a word's start (else it ended above) */
+		for (int i = 0; i < 4; i++)
+			s[i] += pre[k1][i] - pre[start][i];
+	double a_all = pre[k1][0];
+	*fraction = a_all > 0 ? s[0] / a_all : 0.0;
 	for (int q = 0; q < 3; q++)
-		centroid[q] = a_lit > 0 ? c[q] / a_lit : pl->cell_c[k0][q];
+		centroid[q] = s[0] > 0 ? pl->lay[f].a[q] + s[1 + q] / s[0] : pl->cell_c[k0][q];
 }
 
 /* Facets whose fan cells would be longer than this many spacings get
@@ -520,6 +534,7 @@ void umb_illum_plan_free(struct umb_illum_plan *p)
 	free(p->org_l);
 	free(p->cell_area);
 	free(p->cells_area);
+	free(p->pre);
 	free(p->cell_c);
 	free(p->compact);
 	free(p->guard);
@@ -569,12 +584,13 @@ enum umb_status umb_illum_plan_new(const struct umb_scene *scene, double spacing
 	p->org_l = malloc(bytes ? bytes : 1);
 	p->cell_area = malloc((nc ? nc : 1) * sizeof *p->cell_area);
 	p->cells_area = calloc(nf ? nf : 1, sizeof *p->cells_area);
+	p->pre = malloc((nc + nf + 1) * sizeof *p->pre);
 	p->cell_c = malloc((nc ? nc : 1) * sizeof *p->cell_c);
 	p->compact = malloc(nf ? nf : 1);
 	p->strip_k0 = malloc((ns + 1) * sizeof *p->strip_k0);
 	p->guard = calloc((nc + 63) / 64 + 1, sizeof *p->guard);
 	p->guard_w = calloc((nc + 63) / 64 + 1, sizeof *p->guard_w);
-	if (!p->org_l || !p->cell_area || !p->cells_area || !p->cell_c || !p->compact || !p->strip_k0 || !p->guard ||
+	if (!p->org_l || !p->cell_area || !p->cells_area || !p->pre || !p->cell_c || !p->compact || !p->strip_k0 || !p->guard ||
 	    !p->guard_w)
 		goto nomem;
 	for (size_t f = 0; f < nf; f++) {
@@ -628,10 +644,22 @@ enum umb_status umb_illum_plan_new(const struct umb_scene *scene, double spacing
 		}
 	}
 	p->strip_k0[ns] = nc;
-	/* each facet's cell areas summed once, in cell order (plan_result) */
-	for (size_t f = 0; f < nf; f++)
-		for (size_t k = p->cell0[f]; k < p->cell0[f + 1]; k++)
-			p->cells_area[f] += p->cell_area[k];
+	/* each facet's cell areas summed once, in cell order; the prefix sums
+	 * of the areas and the area moments about A (plan_result) */
+	for (size_t f = 0; f < nf; f++) {
+		double (*pre)[4] = p->pre + f, acc[4] = { 0, 0, 0, 0 };
+		for (size_t k = p->cell0[f]; k < p->cell0[f + 1]; k++) {
+			double a = p->cell_area[k];
+			for (int i = 0; i < 4; i++)
+				pre[k][i] = acc[i];
+			p->cells_area[f] += a;
+			acc[0] += a;
+			for (int q = 0; q < 3; q++)
+				acc[1 + q] += a * (p->cell_c[k][q] - p->lay[f].a[q]);
+		}
+		for (int i = 0; i < 4; i++)
+			pre[p->cell0[f + 1]][i] = acc[i];
+	}
 	*out = p;
 	return UMB_OK;
 nomem:
@@ -840,23 +868,30 @@ static enum umb_status compute_core(const struct umb_scene *scene, const double 
 	ty.strip0 = plan ? NULL : malloc((nf + 1) * sizeof(size_t));
 	ty.cells = malloc((nf ? nf : 1) * sizeof(size_t));
 	ty.lay = plan ? NULL : malloc((nf ? nf : 1) * sizeof *ty.lay);
-	if ((!plan && (!ty.strip0 || !ty.lay)) || !ty.cells) {
+	/* with a plan, the front-facing facets in increasing order: the loops
+	 * below walk them without a branch per facet on its side (which
+	 * mispredicts about every other facet) */
+	size_t *front = plan ? malloc((nf ? nf : 1) * sizeof *front) : NULL, n_front = 0;
+	if ((!plan && (!ty.strip0 || !ty.lay)) || !ty.cells || (plan && !front)) {
+		free(front);
 		tally_free(&ty);
 		return umb_err_set(err, UMB_ERR_NOMEM, "out of memory for the mask of %zu facets", nf);
 	}
 	/* refuse a spacing that would take hours rather than start the work */
 	double total = 0.0;
-	for (size_t f = 0; f < nf; f++) {
+	for (size_t f = 0; plan && f < nf; f++) {
+		size_t fr = umb_v3_dot(m->normals + 3 * f, u) > 0.0;
+		size_t c = fr * (plan->cell0[f + 1] - plan->cell0[f]);
+		unsigned ms = fr ? plan->lay[f].m : 0;
+		ty.cells[f] = c;
+		front[n_front] = f;
+		n_front += fr;
+		total += (double)c;
+		n_cull += c >= min_cells && c > 0;
+		mmax = ms > mmax ? ms : mmax;
+	}
+	for (size_t f = 0; !plan && f < nf; f++) {
 		ty.cells[f] = 0;
-		if (plan) {
-			if (umb_v3_dot(m->normals + 3 * f, u) > 0.0) {
-				ty.cells[f] = plan->cell0[f + 1] - plan->cell0[f];
-				total += (double)ty.cells[f];
-				n_cull += ty.cells[f] >= min_cells;
-				mmax = plan->lay[f].m > mmax ? plan->lay[f].m : mmax;
-			}
-			continue;
-		}
 		ty.strip0[f] = n_strips;
 		if (umb_v3_dot(m->normals + 3 * f, u) > 0.0) {
 			const struct layout *lay = &ty.lay[f];
@@ -878,6 +913,7 @@ static enum umb_status compute_core(const struct umb_scene *scene, const double 
 	if (total > MAX_RAYS) {
 		if (plan)
 			ty.strip0 = NULL, ty.lay = NULL;
+		free(front);
 		tally_free(&ty);
 		return umb_err_set(err, UMB_ERR_RANGE,
 				   "illumination spacing %g m would cast %.3g rays for one direction "
@@ -896,6 +932,7 @@ static enum umb_status compute_core(const struct umb_scene *scene, const double 
 		free(b);
 		free(bad);
 		free(bits_own);
+		free(front);
 		if (plan)
 			ty.strip0 = NULL, ty.lay = NULL;
 		tally_free(&ty);
@@ -916,6 +953,7 @@ static enum umb_status compute_core(const struct umb_scene *scene, const double 
 		free(b);
 		free(bad);
 		free(bits_own);
+		free(front);
 		if (plan)
 			ty.strip0 = NULL, ty.lay = NULL;
 		tally_free(&ty);
@@ -933,8 +971,14 @@ static enum umb_status compute_core(const struct umb_scene *scene, const double 
 	ty.count = il->lit_fraction;
 	memset(il->lit_fraction, 0, nf * sizeof(double));
 
+	/* the facets to walk: with a plan the front-facing ones (the others
+	 * back-facing from the start), else all */
+	const size_t n_walk = plan ? n_front : nf;
+	if (plan)
+		memset(il->cls, UMB_FACET_BACK, nf);
 	fp = umb_fp_enter();
-	for (size_t f = 0; f < nf; f++) {
+	for (size_t i = 0; i < n_walk; i++) {
+		const size_t f = plan ? front[i] : i;
 		if (ty.cells[f] == 0) {
 			il->cls[f] = UMB_FACET_BACK;
 			continue;
@@ -959,13 +1003,14 @@ static enum umb_status compute_core(const struct umb_scene *scene, const double 
 	if (prior) {
 		/* a guard that disagrees with the corners: the facet is sampled whole */
 		size_t redo = 0;
-		for (size_t f = 0; f < nf; f++) {
+		for (size_t i = 0; i < n_front; i++) {
+			const size_t f = front[i];
 			if (!bad[f])
 				continue;
 			ty.count[f] = 0;
-			for (unsigned i = 0; i < ty.lay[f].m; i++) {
-				ty.lit[ty.strip0[f] + i] = 0;
-				ty.odd[ty.strip0[f] + i] = 0;
+			for (unsigned t = 0; t < ty.lay[f].m; t++) {
+				ty.lit[ty.strip0[f] + t] = 0;
+				ty.odd[ty.strip0[f] + t] = 0;
 			}
 			const size_t k0 = plan->cell0[f], k1 = plan->cell0[f + 1];
 			for (size_t w = k0 >> 6; w <= (k1 - 1) >> 6; w++)
@@ -974,9 +1019,9 @@ static enum umb_status compute_core(const struct umb_scene *scene, const double 
 		}
 		if (redo) {
 			b->bad = NULL; /* no guards queued now */
-			for (size_t f = 0; f < nf; f++)
-				if (bad[f])
-					sample_facet_plan(b, f);
+			for (size_t i = 0; i < n_front; i++)
+				if (bad[front[i]])
+					sample_facet_plan(b, front[i]);
 			batch_flush(b);
 			/* the decided cells of those facets were traced after all */
 		}
@@ -984,7 +1029,10 @@ static enum umb_status compute_core(const struct umb_scene *scene, const double 
 	umb_fp_leave(fp);
 	umb_cull_free(cu);
 
-	for (size_t f = 0; f < nf; f++) {
+	if (plan && nf) /* the back-facing facets' centroids */
+		memcpy(il->lit_centroid, m->centroids, 3 * nf * sizeof *il->lit_centroid);
+	for (size_t i = 0; i < n_walk; i++) {
+		const size_t f = plan ? front[i] : i;
 		double *c = il->lit_centroid + 3 * f;
 		const double *c0 = m->centroids + 3 * f;
 		double lit = il->lit_fraction[f];
@@ -1012,6 +1060,7 @@ static enum umb_status compute_core(const struct umb_scene *scene, const double 
 	free(b);
 	free(bad);
 	free(bits_own);
+	free(front);
 	if (plan)
 		ty.strip0 = NULL, ty.lay = NULL;
 	tally_free(&ty);

@@ -129,7 +129,7 @@ void umb_illum_queue_cells(struct batch *b, size_t f, const struct layout *lay, 
  * traces from); and the two guard lattices of
  * umb_illum_compute_prior (every G-th strip and cell of a facet: on a
  * facet shadow edges cross G = min(guard_rel x its longest edge /
- * spacing, 5), on one taken whole G = guard_rel x its longest edge /
+ * spacing, 7), on one taken whole G = guard_rel x its longest edge /
  * spacing and only from 64 cells on; ILLUM_GUARD_* in illum.c). */
 struct umb_illum_plan {
 	size_t nf, n_cells, n_strips;
@@ -141,6 +141,9 @@ struct umb_illum_plan {
 	float *org_l;             /* [3 n_cells] */
 	double *cell_area;        /* [n_cells] area of each cell (m^2) */
 	double *cells_area;       /* [nf] sum of its cells' cell_area in cell order (m^2) */
+	double (*pre)[4];         /* [n_cells + nf + 1]: pre[k + f], k = cell0[f] .. cell0[f+1]:
+				   * the sums over its cells before k of the area and of
+				   * area x (centroid - A) (m^2, m^3) */
 	double (*cell_c)[3];      /* [n_cells] its centroid (body frame) */
 	uint8_t *compact;         /* [nf] 1: compact cells, 0: the fan cells of umb_illum_compute */
 	uint64_t *guard;          /* [(n_cells + 63) / 64] guard bit of every cell (shadow edges) */

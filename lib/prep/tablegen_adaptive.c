@@ -22,7 +22,7 @@
  * and traces the others (the cells the shadow edges cross between the
  * corners, and those of a facet turning away, which no corner where it
  * faces away sees lit) and a lattice of guard cells about adaptive_tol x
- * the facet's longest edge apart (at most 5 cells apart on a facet with
+ * the facet's longest edge apart (at most 7 cells apart on a facet with
  * shadow edges; none on a facet of fewer than 64 cells the corners agree
  * on wholly), whose rays must agree with the corners
  * (umb_illum_compute_prior, illum.c): a facet whose guard disagrees is
