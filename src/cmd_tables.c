@@ -216,7 +216,7 @@ static int tables_run(int argc, char **argv)
 		{ "adaptive", 0, 0, G_OPTION_ARG_DOUBLE, &op.adaptive,
 		  "sampled shadows, adaptive across directions: a coarse grid (--adaptive-coarse) sampled in "
 		  "full; between its nodes a sample cell on which every corner agrees is decided without a "
-		  "ray, except guard cells TOL x the facet's longest edge apart (at most 5 sample cells apart "
+		  "ray, except guard cells TOL x the facet's longest edge apart (at most 7 sample cells apart "
 		  "where shadow edges cross the facet; none on a facet of fewer than 64 cells seen wholly lit "
 		  "or wholly shadowed), which must agree (else the facet is sampled whole) (0 < TOL <= 1; "
 		  "default: off)", "TOL" },

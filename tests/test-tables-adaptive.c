@@ -217,6 +217,43 @@ static void test_determinism(void)
 	g_free(mg);
 }
 
+/* The same with three kept grids (coarse 40 degrees: every 8th node, then
+ * every 4th and every 2nd decided from the grid below and kept; the other
+ * directions from the 10-degree grid), three shards: a shard computes the
+ * kept nodes its directions need down to the coarse grid, outside its
+ * range too (tablegen_adaptive.c). */
+static void test_determinism_levels(void)
+{
+	char *a1 = tmp("l1.utab"), *a2 = tmp("l2.utab"), *mg = tmp("lmg.utab");
+	char *p[3] = { tmp("lp0.utab"), tmp("lp1.utab"), tmp("lp2.utab") };
+	const char *mk_1[] = { "tables", MESH, "--step-deg", "5", "--adaptive", "0.5", "--adaptive-coarse", "40",
+			       "-j", "1", "-q", "-o", a1, NULL };
+	const char *mk_2[] = { "tables", MESH, "--step-deg", "5", "--adaptive", "0.5", "--adaptive-coarse", "40",
+			       "-j", "2", "-q", "-o", a2, NULL };
+	run_ok(NULL, "adaptive table, 3 grids, -j 1", mk_1);
+	run_ok(NULL, "adaptive table, 3 grids, -j 2", mk_2);
+	for (int i = 0; i < 3; i++) {
+		char shard[8];
+		g_snprintf(shard, sizeof shard, "%d/3", i);
+		const char *mk_p[] = { "tables", MESH, "--step-deg", "5", "--adaptive", "0.5", "--adaptive-coarse",
+				       "40", "--shard", shard, "-j", "2", "-q", "-o", p[i], NULL };
+		run_ok(NULL, "adaptive shard of 3", mk_p);
+	}
+	const char *merge[] = { "table", "merge", p[0], p[1], p[2], "-o", mg, NULL };
+	run_ok(NULL, "merge", merge);
+	GBytes *b1 = bytes_of(a1), *b2 = bytes_of(a2), *bm = bytes_of(mg);
+	g_assert_true(g_bytes_equal(b1, b2));
+	g_assert_true(g_bytes_equal(b1, bm));
+	g_bytes_unref(b1);
+	g_bytes_unref(b2);
+	g_bytes_unref(bm);
+	g_free(a1);
+	g_free(a2);
+	g_free(mg);
+	for (int i = 0; i < 3; i++)
+		g_free(p[i]);
+}
+
 /* A convex body has no shadows: every facet is wholly lit or back-facing at
  * every direction, the adaptive table takes them whole and equals the
  * uniform one bit for bit. */
@@ -275,6 +312,7 @@ int main(int argc, char **argv)
 	tmpdir = g_dir_make_tmp("umbra-adaptive-XXXXXX", NULL);
 	g_assert_nonnull(tmpdir);
 	g_test_add_func("/tables/adaptive/determinism", test_determinism);
+	g_test_add_func("/tables/adaptive/determinism-levels", test_determinism_levels);
 	g_test_add_func("/tables/adaptive/strips-vs-exact", test_strips_vs_exact);
 	g_test_add_func("/tables/adaptive/sat-vs-exact", test_sat_vs_exact);
 	g_test_add_func("/tables/adaptive/convex", test_convex);
