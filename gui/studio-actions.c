@@ -309,6 +309,23 @@ static void act_open_file(GSimpleAction *a, GVariant *p, gpointer user)
 	studio_window_open(user, g_variant_get_string(p, NULL));
 }
 
+static void act_close(GSimpleAction *a, GVariant *p, gpointer user)
+{
+	gtk_window_close(GTK_WINDOW(user)); /* as the window manager's close button */
+}
+
+static void act_answer(GSimpleAction *a, GVariant *p, gpointer user)
+{
+	StudioWindow *w = user;
+	const char *v = g_variant_get_string(p, NULL);
+	if (!strcmp(v, "cancel"))
+		w->answer = GTK_RESPONSE_CANCEL;
+	else if (!strcmp(v, "discard"))
+		w->answer = GTK_RESPONSE_REJECT;
+	else
+		studio_window_error(w, GTK_MESSAGE_ERROR, "answer=%s: expected cancel or discard", v);
+}
+
 static void act_open_table_file(GSimpleAction *a, GVariant *p, gpointer user)
 {
 	StudioWindow *w = user;
@@ -565,6 +582,8 @@ static const struct action_def win_actions[] = {
 	A("save-to", act_save_to, "PATH", "save the mesh and PATH-stem.materials.ini"),
 	A("save-view", studio_dialog_save_view, NULL, "Save view as image dialog"),
 	A("save-view-to", act_save_view_to, "PATH.png", "write the 3D view (with scale bar and legend) as PNG"),
+	A("close", act_close, NULL, "close the window (asks first when there are edits not saved or a table job runs)"),
+	A("answer", act_answer, "cancel|discard", "the answer to the next such question, instead of asking"),
 	A("open-table", studio_dialog_open_table, NULL, "Open table dialog"),
 	A("open-table-file", act_open_table_file, "PATH", "show a table in the force-map tab"),
 	A("check", act_check, NULL, "normal-orientation check"),
@@ -585,7 +604,7 @@ static const struct action_def win_actions[] = {
 	A("set-dir", act_set_dir, "AZ,EL", "source direction of the dir/litfrac views (deg, body frame)"),
 	A("generate-table", act_generate_table, NULL, "Generate table dialog"),
 	A("generate-table-to", act_generate_table_to, "SPEC",
-	  "kind=srp|drag|area,step=DEG[,az=START:STEP:END][,el=...][,spacing=M][,bounces=N][,ref=X;Y;Z][,threads=N][,shadows=sampled|exact],out=PATH"),
+	  "kind=srp|drag|area,step=DEG[,az=START:STEP:END][,el=...][,spacing=M][,bounces=N][,ref=X;Y;Z][,threads=N][,shadows=sampled|exact][,band=solar|ir][,speed_ratio=S|START:STEP:END][,adaptive=TOL],out=PATH"),
 	A("shadows", act_shadows, "MODE",
 	  "sampled (rays on cells of the spacing) or exact (lit polygons by clipping): the masks of the six/dir/litfrac views"),
 	A("cancel-table", act_cancel_table, NULL, "cancel the table job (nothing written)"),

@@ -30,9 +30,51 @@ void studio_dialog_save(GSimpleAction *a, GVariant *p, gpointer user)
 	g_object_unref(fc);
 }
 
+gboolean studio_dialog_confirm_discard(StudioWindow *w, const char *doing, int closing)
+{
+	int edited = w->doc && w->doc->dirty, job = closing && w->job.running;
+	if (!edited && !job)
+		return TRUE;
+	GString *q = g_string_new(NULL);
+	if (edited) {
+		char *base = g_path_get_basename(w->doc->path);
+		g_string_append_printf(q, "%s has edits that are not saved.", base);
+		g_free(base);
+	}
+	if (job)
+		g_string_append_printf(q, "%sA table is being generated (%d of %d directions): closing cancels it and writes nothing.",
+				       edited ? " " : "", g_atomic_int_get(&w->job.done), g_atomic_int_get(&w->job.total));
+	g_string_append_printf(q, " %s %s?", edited ? "Save the mesh before" : "Go on", doing);
+	g_free(w->last_question);
+	w->last_question = g_string_free(q, FALSE);
+	w->n_questions++;
+	int r;
+	if (w->answer) { /* scripted (answer=cancel|discard) */
+		r = w->answer;
+		w->answer = 0;
+	} else {
+		GtkWidget *dlg = gtk_message_dialog_new(GTK_WINDOW(w), GTK_DIALOG_MODAL | GTK_DIALOG_DESTROY_WITH_PARENT,
+							GTK_MESSAGE_QUESTION, GTK_BUTTONS_NONE, "%s", w->last_question);
+		gtk_dialog_add_button(GTK_DIALOG(dlg), "_Cancel", GTK_RESPONSE_CANCEL);
+		gtk_dialog_add_button(GTK_DIALOG(dlg), edited ? "_Discard edits" : "_Close anyway", GTK_RESPONSE_REJECT);
+		if (edited)
+			gtk_dialog_add_button(GTK_DIALOG(dlg), "_Save…", GTK_RESPONSE_ACCEPT);
+		gtk_dialog_set_default_response(GTK_DIALOG(dlg), edited ? GTK_RESPONSE_ACCEPT : GTK_RESPONSE_CANCEL);
+		r = gtk_dialog_run(GTK_DIALOG(dlg));
+		gtk_widget_destroy(dlg);
+	}
+	if (r == GTK_RESPONSE_ACCEPT && edited) {
+		studio_dialog_save(NULL, NULL, w);
+		return w->doc && !w->doc->dirty; /* a cancelled or failed save keeps the window as it is */
+	}
+	return r == GTK_RESPONSE_REJECT;
+}
+
 void studio_dialog_open_mesh(GSimpleAction *a, GVariant *p, gpointer user)
 {
 	StudioWindow *w = user;
+	if (!studio_dialog_confirm_discard(w, "opening another mesh", 0))
+		return;
 	/* a GtkFileChooserDialog, not a native one: the native chooser has no extra widget */
 	GtkWidget *fc = gtk_file_chooser_dialog_new("Open a mesh", GTK_WINDOW(w), GTK_FILE_CHOOSER_ACTION_OPEN,
 						    "_Cancel", GTK_RESPONSE_CANCEL, "_Open", GTK_RESPONSE_ACCEPT, NULL);
@@ -87,7 +129,7 @@ static void on_recent_activated(GtkRecentChooser *rc, StudioWindow *w)
 {
 	char *uri = gtk_recent_chooser_get_current_uri(rc);
 	char *fn = uri ? g_filename_from_uri(uri, NULL, NULL) : NULL;
-	if (fn)
+	if (fn && studio_dialog_confirm_discard(w, "opening another mesh", 0))
 		studio_window_open(w, fn);
 	g_free(fn);
 	g_free(uri);

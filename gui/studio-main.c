@@ -47,6 +47,8 @@ static gboolean script_tick(gpointer user)
 {
 	struct script *s = user;
 	StudioWindow *w = s->w;
+	if (!w) /* closed (close step, answered discard): the steps after it do not run */
+		return G_SOURCE_REMOVE;
 	if (w->n_errors > s->errors_seen) {
 		/* an action failed (now, or a job or the GL view since the last
 		 * tick): the headless run exits non-zero, naming it */
@@ -174,6 +176,8 @@ static void script_free(struct script *s)
 {
 	if (!s)
 		return;
+	if (s->w)
+		g_object_remove_weak_pointer(G_OBJECT(s->w), (gpointer *)&s->w);
 	g_strfreev(s->steps);
 	g_free(s->wait_path);
 	g_free(s);
@@ -243,6 +247,7 @@ static int on_command_line(GApplication *gapp, GApplicationCommandLine *cl, stru
 
 	struct script *s = g_new0(struct script, 1);
 	s->w = w;
+	g_object_add_weak_pointer(G_OBJECT(w), (gpointer *)&s->w);
 	s->app = GTK_APPLICATION(gapp);
 	s->steps = (char **)g_ptr_array_free(steps, FALSE);
 	s->probe = -1;
@@ -269,6 +274,7 @@ static void on_startup(GApplication *app, gpointer user)
 	g_object_unref(css);
 	static const struct { const char *action; const char *accel[3]; } keys[] = {
 		{ "win.open", { "<Control>o", NULL } },
+		{ "win.close", { "<Control>w", NULL } },
 		{ "win.save", { "<Control>s", NULL } },
 		{ "win.undo", { "<Control>z", NULL } },
 		{ "win.redo", { "<Control><Shift>z", "<Control>y", NULL } },

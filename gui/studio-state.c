@@ -344,6 +344,8 @@ gboolean studio_window_write_state(StudioWindow *w, const char *path, long probe
 	member_str(b, "mode", modes[w->mode]);
 	member_int(b, "errors", w->n_errors);
 	member_str(b, "last_error", w->last_error);
+	member_int(b, "questions", w->n_questions);
+	member_str(b, "last_question", w->last_question);
 	member_str(b, "gl_error", w->gl_error);
 	member_int(b, "renders", w->render_count);
 	/* the source direction of the dir/litfrac views (deg, body frame) */

@@ -630,7 +630,7 @@ static void on_drop(GtkWidget *wid, GdkDragContext *ctx, int x, int y, GtkSelect
 	char **uris = gtk_selection_data_get_uris(data);
 	if (uris && uris[0]) {
 		char *fn = g_filename_from_uri(uris[0], NULL, NULL);
-		if (fn)
+		if (fn && studio_dialog_confirm_discard(w, "opening another mesh", 0))
 			studio_window_open(w, fn);
 		g_free(fn);
 	}
@@ -639,6 +639,13 @@ static void on_drop(GtkWidget *wid, GdkDragContext *ctx, int x, int y, GtkSelect
 }
 
 /* ---- construction ---- */
+
+/* The window manager's close button, Ctrl+W (win.close): edits not saved and a
+ * running table job are not dropped without asking. */
+static gboolean on_delete(GtkWidget *wid, GdkEvent *ev, StudioWindow *w)
+{
+	return !studio_dialog_confirm_discard(w, "closing the window", 1);
+}
 
 static void studio_window_dispose(GObject *obj)
 {
@@ -661,6 +668,7 @@ static void studio_window_finalize(GObject *obj)
 	g_free((char *)w->plot.title);
 	g_free(w->gl_error);
 	g_free(w->last_error);
+	g_free(w->last_question);
 	g_free(w->job_status);
 	g_free(w->job_message);
 	g_free(w->job_out);
@@ -697,6 +705,7 @@ static void studio_window_init(StudioWindow *w)
 	gtk_drag_dest_set(GTK_WIDGET(w), GTK_DEST_DEFAULT_ALL, NULL, 0, GDK_ACTION_COPY);
 	gtk_drag_dest_add_uri_targets(GTK_WIDGET(w));
 	g_signal_connect(w, "drag-data-received", G_CALLBACK(on_drop), w);
+	g_signal_connect(w, "delete-event", G_CALLBACK(on_delete), w);
 	/* keyboard focus on the view, not on the first selectable label */
 	gtk_window_set_focus(GTK_WINDOW(w), w->glarea);
 	gtk_combo_box_set_active_id(GTK_COMBO_BOX(w->mode_combo), "shaded");

@@ -115,6 +115,13 @@ struct _StudioWindow {
 	/* last error shown in the info bar, for the headless state dump */
 	char *last_error;
 	guint n_errors;
+
+	/* questions before edits or a running table job are dropped
+	 * (studio_dialog_confirm_discard), for the state dump; answer: the
+	 * scripted answer to the next one (answer=cancel|discard), 0: ask */
+	char *last_question;
+	guint n_questions;
+	int answer;
 };
 
 StudioWindow *studio_window_new(GtkApplication *app);
@@ -182,6 +189,10 @@ void studio_dialog_export_plot(GSimpleAction *a, GVariant *p, gpointer user);
 void studio_dialog_open_albedo(GSimpleAction *a, GVariant *p, gpointer user);
 void studio_dialog_save_view(GSimpleAction *a, GVariant *p, gpointer user);
 void studio_dialogs_header_menus(StudioWindow *w);
+/* Before the open mesh's edits not saved (and, closing, a running table job)
+ * are dropped by `doing` ("opening X", "closing the window"): ask Save /
+ * Discard / Cancel.  TRUE: go on (nothing to lose, saved, or discarded). */
+gboolean studio_dialog_confirm_discard(StudioWindow *w, const char *doing, int closing);
 
 G_END_DECLS
 

@@ -596,6 +596,56 @@ static void test_material_save(gconstpointer data)
 		g_free(*p);
 }
 
+/* Closing the window (the window manager's button, Ctrl+W: win.close) with
+ * edits not saved, or while a table is generated, asks first: Cancel keeps
+ * the window, the edits and the job; Discard closes.  Before, the window
+ * closed at once and the edits (or an hour of table job) were lost.  An
+ * unedited window closes without a question.  The scripted answer=
+ * replaces the click on the dialog's button. */
+static void test_close_asks(gconstpointer data)
+{
+	const struct studio_ctx *c = data;
+	SKIP_IF_NEEDED(c);
+	char *j0 = studio_tmp_path(c, "close-0.json"), *j1 = studio_tmp_path(c, "close-1.json"),
+	     *j2 = studio_tmp_path(c, "close-2.json"), *j3 = studio_tmp_path(c, "close-3.json"),
+	     *tab = studio_tmp_path(c, "close.utab");
+	char *b0 = g_strconcat("state=", j0, NULL), *b1 = g_strconcat("state=", j1, NULL),
+	     *b2 = g_strconcat("state=", j2, NULL), *b3 = g_strconcat("state=", j3, NULL),
+	     *gen = g_strconcat("generate-table-to=kind=srp,step=1,out=", tab, NULL);
+	const char *edited[] = { "--open", "meshes/generated/sat_flipped.obj", "--action", "flip=2",
+				 "--action", "answer=cancel", "--action", "close", "--action", b0,
+				 "--action", "answer=discard", "--action", "close", "--action", b1, NULL };
+	g_assert_cmpint(studio_run(c, edited, NULL, NULL), ==, 0);
+	JsonNode *st = studio_state_load(j0);
+	g_assert_cmpint(studio_state_int(st, "$.questions"), ==, 1);
+	char *q = studio_state_str(st, "$.last_question");
+	g_assert_nonnull(strstr(q, "sat_flipped.obj has edits that are not saved"));
+	g_assert_nonnull(strstr(q, "closing the window"));
+	g_free(q);
+	g_assert_cmpint(studio_state_int(st, "$.model.dirty"), ==, 1); /* still open, edits kept */
+	json_node_unref(st);
+	g_assert_false(g_file_test(j1, G_FILE_TEST_EXISTS)); /* discarded: closed before that step */
+
+	const char *clean[] = { "--open", "meshes/generated/sat.obj", "--action", "close", "--action", b2, NULL };
+	g_assert_cmpint(studio_run(c, clean, NULL, NULL), ==, 0);
+	g_assert_false(g_file_test(j2, G_FILE_TEST_EXISTS)); /* closed without asking */
+
+	const char *job[] = { "--open", "meshes/generated/sat.obj", "--action", gen, "--action", "answer=cancel",
+			      "--action", "close", "--action", b3, "--action", "cancel-table", "--action", "wait-table", NULL };
+	g_assert_cmpint(studio_run(c, job, NULL, NULL), ==, 0);
+	st = studio_state_load(j3);
+	g_assert_cmpint(studio_state_int(st, "$.questions"), ==, 1);
+	q = studio_state_str(st, "$.last_question");
+	g_assert_nonnull(strstr(q, "A table is being generated"));
+	g_free(q);
+	char *status = studio_state_str(st, "$.table.status");
+	g_assert_cmpstr(status, ==, "running"); /* Cancel kept the job */
+	g_free(status);
+	json_node_unref(st);
+	for (char **p = (char *[]){ j0, j1, j2, j3, tab, b0, b1, b2, b3, gen, NULL }; *p; p++)
+		g_free(*p);
+}
+
 /* A context below GL 3.3 (Mesa told to report 2.1): the drawing module's
  * error is shown in the viewport (gtk_gl_area_set_error) and the info bar,
  * and the rest of the window still works (the model opens, the check runs). */
@@ -921,6 +971,7 @@ int main(int argc, char **argv)
 	g_test_add_data_func("/studio/table-az-el-ranges", &c, test_table_ranges);
 	g_test_add_data_func("/studio/table-band-speed-ratio-adaptive", &c, test_table_options);
 	g_test_add_data_func("/studio/material-assign-save", &c, test_material_save);
+	g_test_add_data_func("/studio/close-asks-before-losing-edits", &c, test_close_asks);
 	g_test_add_data_func("/studio/table-provenance", &c, test_table_provenance);
 	g_test_add_data_func("/studio/gl-error-in-viewport", &c, test_gl_error);
 	g_test_add_data_func("/studio/box-select", &c, test_box_select);
