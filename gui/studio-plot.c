@@ -142,6 +142,39 @@ static void text(cairo_t *cr, double x, double y, double ax, double ay, const ch
 	cairo_show_text(cr, s);
 }
 
+/* The title over the plot frame (width w px, not over the colour bar): 14 px
+ * type, smaller (down to 9 px) when it is longer, and cut with an ellipsis
+ * when it does not fit even then (a narrow window, a long file name). */
+static void fit_title(cairo_t *cr, char *title, size_t cap, double w)
+{
+	cairo_text_extents_t e;
+	cairo_set_font_size(cr, 14);
+	cairo_text_extents(cr, title, &e);
+	if (e.x_advance <= w || w <= 0)
+		return;
+	double fs = 14 * w / e.x_advance;
+	cairo_set_font_size(cr, fs < 9 ? 9 : fs);
+	size_t n = strlen(title);
+	for (;;) {
+		cairo_text_extents(cr, title, &e);
+		if (e.x_advance <= w || n == 0)
+			break;
+		/* drop one UTF-8 character before the ellipsis */
+		if (n >= 3 && !strcmp(title + n - 3, "\u2026"))
+			n -= 3;
+		do { /* whole UTF-8 characters, until the ellipsis fits in cap */
+			while (n > 0 && ((unsigned char)title[n - 1] & 0xC0) == 0x80)
+				n--;
+			if (n > 0)
+				n--;
+		} while (n > 0 && n + 4 > cap);
+		strcpy(title + n, "\u2026");
+		n += 3;
+		if (n == 3)
+			break;
+	}
+}
+
 static void fmt_value(char *buf, size_t n, double v, double step)
 {
 	if (v != 0 && (step < 1e-4 || fabs(v) >= 1e5))
@@ -209,7 +242,7 @@ void studio_plot_draw(const struct studio_plot *p, cairo_t *cr, double width, do
 	if (!p->table || p->channel < 0 || (size_t)p->channel >= p->table->n_channels) {
 		cairo_set_source_rgb(cr, 0.4, 0.4, 0.4);
 		text(cr, width / 2, height / 2, 0.5, 0.5,
-		     "No table: generate one (Table > Generate) or open a table file");
+		     "No table: Generate table… (Ctrl+T) or Open table…");
 		cairo_restore(cr);
 		return;
 	}
@@ -240,7 +273,7 @@ void studio_plot_draw(const struct studio_plot *p, cairo_t *cr, double width, do
 		studio_snprintf(title, sizeof title, "%s (%s) along elevation at azimuth %.1f deg — %s%s%s",
 			 ch->name, unit, t->az[nearest(t->az, t->n_az, p->cut_deg / DEG)] * DEG, kind,
 			 p->title ? ", " : "", p->title ? p->title : "");
-	cairo_set_font_size(cr, 14);
+	fit_title(cr, title, sizeof title, f.w);
 	cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
 	text(cr, f.x0, 14, 0, 0, title);
 	cairo_set_font_size(cr, 12);

@@ -265,25 +265,39 @@ static void add_view(JsonBuilder *b, StudioWindow *w)
 	json_builder_end_object(b);
 }
 
+/* A widget's box in the window (screenshot pixels) and whether it is shown. */
+static void member_box(JsonBuilder *b, StudioWindow *w, const char *name, GtkWidget *widget)
+{
+	int x, y;
+	widget_origin(w, widget, &x, &y);
+	json_builder_set_member_name(b, name);
+	json_builder_begin_object(b);
+	member_int(b, "x", x);
+	member_int(b, "y", y);
+	member_int(b, "width", gtk_widget_get_allocated_width(widget));
+	member_int(b, "height", gtk_widget_get_allocated_height(widget));
+	member_int(b, "shown", gtk_widget_is_drawable(widget));
+	json_builder_end_object(b);
+}
+
 /* Where the side panel's last command row (the material combo with Assign
  * and Select) is in the window (screenshot pixels), and the window's size:
  * the commands must stay in sight at 1280 x 800 however long the reports. */
 static void add_controls(JsonBuilder *b, StudioWindow *w)
 {
-	int x, y;
-	widget_origin(w, w->assign_button, &x, &y);
 	GdkWindow *gw = gtk_widget_get_window(GTK_WIDGET(w));
+	GtkRequisition min;
+	gtk_widget_get_preferred_size(GTK_WIDGET(w), &min, NULL);
 	json_builder_set_member_name(b, "controls");
 	json_builder_begin_object(b);
 	member_int(b, "window_width", gw ? gdk_window_get_width(gw) : 0);
 	member_int(b, "window_height", gw ? gdk_window_get_height(gw) : 0);
-	json_builder_set_member_name(b, "assign_button");
-	json_builder_begin_object(b);
-	member_int(b, "x", x);
-	member_int(b, "y", y);
-	member_int(b, "width", gtk_widget_get_allocated_width(w->assign_button));
-	member_int(b, "height", gtk_widget_get_allocated_height(w->assign_button));
-	json_builder_end_object(b);
+	member_int(b, "min_width", min.width);   /* the window's minimum size */
+	member_int(b, "min_height", min.height);
+	member_box(b, w, "assign_button", w->assign_button);
+	/* the right-most controls of the 3D view and force-map pages */
+	member_box(b, w, "el_scale", w->el_scale);
+	member_box(b, w, "export_button", w->export_button);
 	json_builder_end_object(b);
 }
 

@@ -548,8 +548,14 @@ static void on_albedo_orbit(GtkSpinButton *b, StudioWindow *w)
 static void albedo_page(StudioWindow *w)
 {
 	GtkWidget *box = gtk_box_new(GTK_ORIENTATION_VERTICAL, 0);
-	GtkWidget *bar = gtk_box_new(GTK_ORIENTATION_HORIZONTAL, 6);
+	/* a flow box, as the other toolbars: its groups wrap in a narrow window */
+	GtkWidget *bar = gtk_flow_box_new();
+	gtk_flow_box_set_selection_mode(GTK_FLOW_BOX(bar), GTK_SELECTION_NONE);
+	gtk_flow_box_set_column_spacing(GTK_FLOW_BOX(bar), 6);
+	gtk_flow_box_set_row_spacing(GTK_FLOW_BOX(bar), 4);
+	gtk_flow_box_set_max_children_per_line(GTK_FLOW_BOX(bar), 8);
 	gtk_container_set_border_width(GTK_CONTAINER(bar), 4);
+	GtkWidget *orbit = gtk_box_new(GTK_ORIENTATION_HORIZONTAL, 6);
 	GtkWidget *open = gtk_button_new_with_label("Open albedo…");
 	gtk_actionable_set_action_name(GTK_ACTIONABLE(open), "win.albedo-open-dialog");
 	GtkWidget *play = gtk_button_new_with_label("Play / Pause");
@@ -560,12 +566,17 @@ static void albedo_page(StudioWindow *w)
 	gtk_spin_button_set_value(GTK_SPIN_BUTTON(w->albedo_inc), 98);
 	g_signal_connect(w->albedo_alt, "value-changed", G_CALLBACK(on_albedo_orbit), w);
 	g_signal_connect(w->albedo_inc, "value-changed", G_CALLBACK(on_albedo_orbit), w);
-	gtk_box_pack_start(GTK_BOX(bar), open, FALSE, FALSE, 0);
-	gtk_box_pack_start(GTK_BOX(bar), play, FALSE, FALSE, 0);
-	gtk_box_pack_start(GTK_BOX(bar), gtk_label_new("orbit altitude (km)"), FALSE, FALSE, 0);
-	gtk_box_pack_start(GTK_BOX(bar), w->albedo_alt, FALSE, FALSE, 0);
-	gtk_box_pack_start(GTK_BOX(bar), gtk_label_new("inclination (deg)"), FALSE, FALSE, 0);
-	gtk_box_pack_start(GTK_BOX(bar), w->albedo_inc, FALSE, FALSE, 0);
+	GtkWidget *files = gtk_box_new(GTK_ORIENTATION_HORIZONTAL, 6);
+	gtk_box_pack_start(GTK_BOX(files), open, FALSE, FALSE, 0);
+	gtk_box_pack_start(GTK_BOX(files), play, FALSE, FALSE, 0);
+	gtk_box_pack_start(GTK_BOX(orbit), gtk_label_new("orbit altitude (km)"), FALSE, FALSE, 0);
+	gtk_box_pack_start(GTK_BOX(orbit), w->albedo_alt, FALSE, FALSE, 0);
+	gtk_box_pack_start(GTK_BOX(orbit), gtk_label_new("inclination (deg)"), FALSE, FALSE, 0);
+	gtk_box_pack_start(GTK_BOX(orbit), w->albedo_inc, FALSE, FALSE, 0);
+	gtk_widget_set_halign(files, GTK_ALIGN_START);
+	gtk_widget_set_halign(orbit, GTK_ALIGN_START);
+	gtk_container_add(GTK_CONTAINER(bar), files);
+	gtk_container_add(GTK_CONTAINER(bar), orbit);
 	w->albedo_area = gtk_drawing_area_new();
 	gtk_widget_set_vexpand(w->albedo_area, TRUE);
 	g_signal_connect(w->albedo_area, "draw", G_CALLBACK(on_albedo_draw), w);
@@ -725,7 +736,7 @@ static void studio_window_class_init(StudioWindowClass *klass)
 	CHILD(facet_label); CHILD(material_combo); CHILD(assign_button); CHILD(selmat_button);
 	CHILD(notebook); CHILD(mode_combo); CHILD(overlay); CHILD(glarea); CHILD(hud); CHILD(dir_box);
 	CHILD(az_scale); CHILD(el_scale); CHILD(channel_combo); CHILD(plot_combo); CHILD(cut_spin);
-	CHILD(plot_readout); CHILD(plot_area); CHILD(status_label); CHILD(job_progress); CHILD(job_cancel);
+	CHILD(plot_readout); CHILD(plot_area); CHILD(export_button); CHILD(status_label); CHILD(job_progress); CHILD(job_cancel);
 	CHILD(az_adj); CHILD(el_adj); CHILD(cut_adj);
 #undef CHILD
 }

@@ -70,7 +70,7 @@ struct _StudioWindow {
 	GtkWidget *header, *infobar, *info_label, *report_label, *check_label, *facet_label;
 	GtkWidget *material_combo, *assign_button, *selmat_button, *notebook, *mode_combo;
 	GtkWidget *overlay, *glarea, *hud, *dir_box, *az_scale, *el_scale;
-	GtkWidget *channel_combo, *plot_combo, *cut_spin, *plot_readout, *plot_area;
+	GtkWidget *channel_combo, *plot_combo, *cut_spin, *plot_readout, *plot_area, *export_button;
 	GtkWidget *status_label, *job_progress, *job_cancel;
 	GtkAdjustment *az_adj, *el_adj, *cut_adj;
 

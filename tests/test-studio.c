@@ -766,6 +766,43 @@ static void test_albedo(gconstpointer data)
 	g_free(j);
 }
 
+/* A narrow window (960 x 600: half of a 1920-pixel screen)
+ * keeps every control in sight: the toolbars of the 3D view, the force map
+ * and the albedo tab wrap onto a second row, and the window's minimum width
+ * fits.  Before, the notebook was clipped under the side panel's pane
+ * below about 1,290 px: Iso, Fit, the elevation slider, the scale bar and
+ * Export PNG/SVG were out of the window at 1,024 px. */
+static void test_narrow_window(gconstpointer data)
+{
+	const struct studio_ctx *c = data;
+	SKIP_IF_NEEDED(c);
+	char *j0 = studio_tmp_path(c, "narrow-0.json"), *j1 = studio_tmp_path(c, "narrow-1.json");
+	char *b0 = g_strconcat("state=", j0, NULL), *b1 = g_strconcat("state=", j1, NULL);
+	const char *args[] = { "--open", "meshes/nasa42/HST.obj", "--size", "960x600", "--action", "frame",
+			       "--action", b0, "--action", "open-table-file=tables/kepler-srp-10deg.utab",
+			       "--action", "frame", "--action", b1, NULL };
+	g_assert_cmpint(studio_run(c, args, NULL, NULL), ==, 0);
+	JsonNode *st = studio_state_load(j0);
+	gint64 W = studio_state_int(st, "$.controls.window_width");
+	g_test_message("window %" G_GINT64_FORMAT " px wide, minimum %" G_GINT64_FORMAT " x %" G_GINT64_FORMAT, W,
+		       studio_state_int(st, "$.controls.min_width"), studio_state_int(st, "$.controls.min_height"));
+	g_assert_cmpint(studio_state_int(st, "$.controls.min_width"), <=, 960);
+	g_assert_cmpint(W, <=, 960 + 64); /* the size asked for (plus client-side shadow) */
+	g_assert_cmpint(studio_state_int(st, "$.controls.el_scale.shown"), ==, 1);
+	g_assert_cmpint(studio_state_int(st, "$.controls.el_scale.x") + studio_state_int(st, "$.controls.el_scale.width"),
+			<=, W);
+	g_assert_cmpint(studio_state_int(st, "$.view.x") + studio_state_int(st, "$.view.width"), <=, W);
+	g_assert_cmpint(studio_state_int(st, "$.scale_bar.right_x") + studio_state_int(st, "$.view.x"), <=, W);
+	json_node_unref(st);
+	st = studio_state_load(j1); /* the force-map tab */
+	g_assert_cmpint(studio_state_int(st, "$.controls.export_button.shown"), ==, 1);
+	g_assert_cmpint(studio_state_int(st, "$.controls.export_button.x") +
+			studio_state_int(st, "$.controls.export_button.width"), <=, W);
+	json_node_unref(st);
+	for (char **p = (char *[]){ j0, j1, b0, b1, NULL }; *p; p++)
+		g_free(*p);
+}
+
 /* At the default 1280 x 800 the side panel's commands stay in the window
  * when the reports are long: 30 facets of the CubeSat flipped on purpose
  * give a check report of 30 suspects (and Kepler's validation report is
@@ -980,6 +1017,7 @@ int main(int argc, char **argv)
 	g_test_add_data_func("/studio/help-lists-actions", &c, test_help);
 	g_test_add_data_func("/studio/force-map-seam-and-poles", &c, test_map_seam);
 	g_test_add_data_func("/studio/side-panel-at-1280x800", &c, test_side_panel_size);
+	g_test_add_data_func("/studio/narrow-window-nothing-clipped", &c, test_narrow_window);
 	int rc = g_test_run();
 	studio_ctx_finish(&c);
 	return rc;
