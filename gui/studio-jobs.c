@@ -145,6 +145,49 @@ static void on_kind_changed(GtkComboBox *kind, gpointer user)
 }
 
 /* Adaptive sampling applies to sampled shadows only. */
+/* The number typed into a spin button of the dialog (studio_spin_text_value):
+ * the spin button then shows it; FALSE and ge naming the field otherwise. */
+static gboolean spin_read(GtkWidget *spin, const char *what, int integer, double *v, GError **ge)
+{
+	GtkSpinButton *sb = GTK_SPIN_BUTTON(spin);
+	double lo, hi, cur = gtk_spin_button_get_value(sb);
+	gtk_spin_button_get_range(sb, &lo, &hi);
+	/* the text GTK shows for the current value (its default output: the
+	 * user's locale, the button's digits), only compared with what is typed */
+	char *shown = g_strdup_printf("%0.*f", (int)gtk_spin_button_get_digits(sb), cur), *why = NULL;
+	gboolean ok = studio_spin_text_value(gtk_entry_get_text(GTK_ENTRY(spin)), shown, cur, lo, hi, integer, v, &why);
+	g_free(shown);
+	if (!ok) {
+		g_set_error(ge, G_OPTION_ERROR, G_OPTION_ERROR_BAD_VALUE, "%s: %s", what, why);
+		g_free(why);
+		return FALSE;
+	}
+	if (*v != cur)
+		gtk_spin_button_set_value(sb, *v);
+	return TRUE;
+}
+
+static void show_refusal(GtkWidget *info, const char *msg)
+{
+	char *m = g_markup_printf_escaped("<span foreground='#c01c28'>%s</span>", msg);
+	gtk_label_set_markup(GTK_LABEL(info), m);
+	g_free(m);
+}
+
+/* "activate" (Enter) of a spin button, before GTK's own handler clamps or
+ * reverts what was typed and the dialog's default (Generate) runs. */
+static void on_spin_activate(GtkEntry *e, GtkWidget *info)
+{
+	GError *ge = NULL;
+	double v;
+	if (!spin_read(GTK_WIDGET(e), g_object_get_data(G_OBJECT(e), "umbra-what"),
+		       GPOINTER_TO_INT(g_object_get_data(G_OBJECT(e), "umbra-integer")), &v, &ge)) {
+		show_refusal(info, ge->message);
+		g_error_free(ge);
+		g_signal_stop_emission_by_name(e, "activate");
+	}
+}
+
 static void on_shadows_changed(GtkComboBox *shadows, gpointer user)
 {
 	GtkWidget *adaptive = user;
@@ -658,6 +701,19 @@ void studio_jobs_dialog(StudioWindow *w)
 	gtk_label_set_line_wrap(GTK_LABEL(info), TRUE);
 	gtk_grid_attach(GTK_GRID(grid), info, 0, row++, 3, 1);
 #undef LABEL
+	/* Enter in any field is Generate, as the default button */
+	for (GtkWidget **e = (GtkWidget *[]){ step, aze, ele, spacing, adaptive, bounces, speed, refe, out, NULL }; *e; e++)
+		gtk_entry_set_activates_default(GTK_ENTRY(*e), TRUE);
+	/* Enter in a spin button with a value out of range or no number: the
+	 * message, not GTK's silent clamping or reverting and then Generate */
+	static const char *const spin_names[] = { "Angle increment (deg)", "Ray spacing (m)", "Adaptive tolerance",
+						  "Specular bounces" };
+	GtkWidget *spins[] = { step, spacing, adaptive, bounces };
+	for (int i = 0; i < 4; i++) {
+		g_object_set_data(G_OBJECT(spins[i]), "umbra-what", (gpointer)spin_names[i]);
+		g_object_set_data(G_OBJECT(spins[i]), "umbra-integer", GINT_TO_POINTER(spins[i] == bounces));
+		g_signal_connect(spins[i], "activate", G_CALLBACK(on_spin_activate), info);
+	}
 	gtk_widget_show_all(dlg);
 	while (gtk_dialog_run(GTK_DIALOG(dlg)) == GTK_RESPONSE_OK) {
 		struct studio_tablegen_request req = { 0 };
@@ -669,25 +725,31 @@ void studio_jobs_dialog(StudioWindow *w)
 				break;
 		if (!ge && gtk_widget_get_sensitive(speed) && *speed_text)
 			check_speed(speed_text, &ge);
+		/* the numbers as typed (GTK's spin buttons keep their old value until
+		 * Enter or Tab, so a value typed before a click on Generate was not used) */
+		if (!ge)
+			spin_read(step, "Angle increment (deg)", 0, &req.step_deg, &ge);
+		if (!ge)
+			spin_read(spacing, "Ray spacing (m)", 0, &req.spacing_m, &ge);
+		if (!ge && gtk_widget_get_sensitive(adaptive))
+			spin_read(adaptive, "Adaptive tolerance", 0, &req.adaptive_tol, &ge);
+		double nb = 0;
+		if (!ge && gtk_widget_get_sensitive(bounces))
+			spin_read(bounces, "Specular bounces", 1, &nb, &ge);
 		if (!ge && !studio_parse_numbers(gtk_entry_get_text(GTK_ENTRY(refe)), ',', req.ref_m, 3))
 			g_set_error(&ge, G_OPTION_ERROR, G_OPTION_ERROR_BAD_VALUE,
 				    "Reference point '%s': expected X, Y, Z in metres", gtk_entry_get_text(GTK_ENTRY(refe)));
 		if (ge) { /* keep the dialog open with the parser's message */
-			char *m = g_markup_printf_escaped("<span foreground='#c01c28'>%s</span>", ge->message);
-			gtk_label_set_markup(GTK_LABEL(info), m);
-			g_free(m);
+			show_refusal(info, ge->message);
 			g_error_free(ge);
 			continue;
 		}
 		req.az_spec = *spec[0] ? g_strdup(spec[0]) : NULL;
 		req.el_spec = *spec[1] ? g_strdup(spec[1]) : NULL;
 		umb_tablegen_kind_parse(gtk_combo_box_get_active_id(GTK_COMBO_BOX(kind)), &req.kind);
-		req.step_deg = gtk_spin_button_get_value(GTK_SPIN_BUTTON(step));
-		req.spacing_m = gtk_spin_button_get_value(GTK_SPIN_BUTTON(spacing));
-		req.bounces = gtk_spin_button_get_value_as_int(GTK_SPIN_BUTTON(bounces));
+		req.bounces = (int)nb;
 		umb_illum_shadows_parse(gtk_combo_box_get_active_id(GTK_COMBO_BOX(shadows)), &req.shadows,
 					NULL);
-		req.adaptive_tol = gtk_spin_button_get_value(GTK_SPIN_BUTTON(adaptive));
 		req.band_ir = !g_strcmp0(gtk_combo_box_get_active_id(GTK_COMBO_BOX(band)), "ir");
 		req.speed_spec = req.kind == UMB_TABLEGEN_DRAG && *speed_text ? g_strdup(speed_text) : NULL;
 		req.ref_default = 0;

@@ -35,6 +35,39 @@ gboolean studio_parse_numbers(const char *s, char sep, double *out, int n)
 	return TRUE;
 }
 
+gboolean studio_spin_text_value(const char *text, const char *shown, double cur, double lo, double hi,
+				int integer, double *v, char **why)
+{
+	*why = NULL;
+	while (*text == ' ' || *text == '\t')
+		text++;
+	if (shown && !strcmp(text, shown)) {
+		*v = cur;
+		return TRUE;
+	}
+	char *end;
+	double x = g_strtod(text, &end);
+	const char *e = end;
+	while (*e == ' ' || *e == '\t')
+		e++;
+	if (end == text || *e || !isfinite(x)) {
+		*why = g_strdup_printf("'%s' is not a number", text);
+		return FALSE;
+	}
+	char a[G_ASCII_DTOSTR_BUF_SIZE], b[G_ASCII_DTOSTR_BUF_SIZE], c[G_ASCII_DTOSTR_BUF_SIZE];
+	if (integer && x != floor(x)) {
+		*why = g_strdup_printf("%s is not a whole number", studio_dtostr_short(a, x));
+		return FALSE;
+	}
+	if (x < lo || x > hi) {
+		*why = g_strdup_printf("%s is outside %s … %s", studio_dtostr_short(a, x), studio_dtostr_short(b, lo),
+				       studio_dtostr_short(c, hi));
+		return FALSE;
+	}
+	*v = x;
+	return TRUE;
+}
+
 /* The C locale for this thread while f runs (POSIX 2008 uselocale). */
 static locale_t c_locale_enter(void)
 {

@@ -16,6 +16,17 @@
  * "10,10" with sep ',' is two numbers.  FALSE (out untouched) otherwise. */
 gboolean studio_parse_numbers(const char *s, char sep, double *out, int n);
 
+/* The number typed into a spin button: text as typed, with a decimal point
+ * or the user's decimal comma (g_strtod: the locale's strtod, then the C
+ * locale's), blanks around it allowed.  shown is the text the spin button
+ * shows for its current value cur: text equal to it keeps cur at full
+ * precision (not the shown rounding).  FALSE, and *why (g_free it) saying
+ * so, when the text is not a number, not a whole number (integer set) or
+ * outside lo .. hi; else *v.  (GTK itself keeps the old value, or clamps
+ * to the range, without a word.) */
+gboolean studio_spin_text_value(const char *text, const char *shown, double cur, double lo, double hi,
+				int integer, double *v, char **why);
+
 /* printf family in the C locale ("%.3g" prints 1.5, never 1,5). */
 char *studio_strdup_printf(const char *fmt, ...) G_GNUC_PRINTF(1, 2);
 char *studio_strdup_vprintf(const char *fmt, va_list ap) G_GNUC_PRINTF(1, 0);

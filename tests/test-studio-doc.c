@@ -5,10 +5,12 @@
  * every configuration (also the sanitizer build, which has no GUI). */
 #include <glib.h>
 #include <glib/gstdio.h>
+#include <locale.h>
 #include <math.h>
 #include <string.h>
 
 #include "../gui/studio-doc.h"
+#include "../gui/studio-num.h"
 #include "testutil.h"
 #include "umbra/material.h"
 
@@ -180,6 +182,49 @@ static void test_shadows_mode(void)
 	studio_doc_free(d);
 }
 
+/* What the Generate-table dialog reads from a spin button (gui/studio-jobs.c):
+ * the typed text, not GTK's old value (a value typed before a click on
+ * Generate was dropped: a 30-degree, 0.05 m table came out at 5 degrees and
+ * the default spacing); refused with the reason when it is no number, not
+ * whole, or out of range (GTK clamps or reverts without a word); the shown
+ * text of the current value keeps it at full precision. */
+static void test_spin_text(void)
+{
+	double v = -1;
+	char *why = NULL;
+	g_assert_true(studio_spin_text_value("30", "5.0", 5, 0.5, 45, 0, &v, &why));
+	g_assert_cmpfloat(v, ==, 30);
+	g_assert_true(studio_spin_text_value(" 0.05 ", "0.0138", 0.013759087455286929, 0, 10, 0, &v, &why));
+	g_assert_cmpfloat(v, ==, 0.05);
+	g_assert_true(studio_spin_text_value("0.0138", "0.0138", 0.013759087455286929, 0, 10, 0, &v, &why));
+	g_assert_cmpfloat(v, ==, 0.013759087455286929); /* unchanged: not the shown rounding */
+	g_assert_false(studio_spin_text_value("abc", "5.0", 5, 0.5, 45, 0, &v, &why));
+	g_assert_cmpstr(why, ==, "'abc' is not a number");
+	g_free(why);
+	g_assert_false(studio_spin_text_value("0.25", "5.0", 5, 0.5, 45, 0, &v, &why));
+	g_assert_cmpstr(why, ==, "0.25 is outside 0.5 … 45");
+	g_free(why);
+	g_assert_false(studio_spin_text_value("2.5", "0", 0, 0, 8, 1, &v, &why));
+	g_assert_cmpstr(why, ==, "2.5 is not a whole number");
+	g_free(why);
+	g_assert_false(studio_spin_text_value("", "0", 0, 0, 8, 1, &v, &why));
+	g_free(why);
+	g_assert_false(studio_spin_text_value("5 deg", "5.0", 5, 0.5, 45, 0, &v, &why));
+	g_free(why);
+	/* a decimal comma in a comma-decimal locale, as GTK shows the value there */
+	char *old = g_strdup(setlocale(LC_NUMERIC, NULL));
+	if (setlocale(LC_NUMERIC, "de_DE.UTF-8")) {
+		g_assert_true(studio_spin_text_value("0,05", "0,0138", 0.013759087455286929, 0, 10, 0, &v, &why));
+		g_assert_cmpfloat(v, ==, 0.05);
+		g_assert_true(studio_spin_text_value("2.5", "5,0", 5, 0.5, 45, 0, &v, &why)); /* a point too */
+		g_assert_cmpfloat(v, ==, 2.5);
+	} else {
+		g_test_message("de_DE.UTF-8 not generated: decimal-comma input not tried");
+	}
+	setlocale(LC_NUMERIC, old);
+	g_free(old);
+}
+
 int main(int argc, char **argv)
 {
 	g_test_init(&argc, &argv, NULL);
@@ -187,5 +232,6 @@ int main(int argc, char **argv)
 	g_test_add_func("/studio-doc/material-save", test_material_save);
 	g_test_add_func("/studio-doc/open-error", test_open_error);
 	g_test_add_func("/studio-doc/shadows-mode", test_shadows_mode);
+	g_test_add_func("/studio-doc/spin-text-as-typed", test_spin_text);
 	return g_test_run();
 }
