@@ -245,6 +245,15 @@ static void on_assign_clicked(GtkButton *b, StudioWindow *w)
 	g_free(name);
 }
 
+/* Enter in the material name: Assign, when it can be pressed (facets selected) */
+static void on_material_activate(GtkEntry *e, StudioWindow *w)
+{
+	if (gtk_widget_is_sensitive(w->assign_button))
+		on_assign_clicked(GTK_BUTTON(w->assign_button), w);
+	else
+		studio_window_status(w, "Assign: select facets first (click, Ctrl+click, a box or Suspects)");
+}
+
 static void on_selmat_clicked(GtkButton *b, StudioWindow *w)
 {
 	if (!w->doc)
@@ -661,4 +670,5 @@ void studio_actions_install(StudioWindow *w)
 		g_action_map_add_action_entries(G_ACTION_MAP(w), &win_actions[i].e, 1, w);
 	g_signal_connect(w->assign_button, "clicked", G_CALLBACK(on_assign_clicked), w);
 	g_signal_connect(w->selmat_button, "clicked", G_CALLBACK(on_selmat_clicked), w);
+	g_signal_connect(gtk_bin_get_child(GTK_BIN(w->material_combo)), "activate", G_CALLBACK(on_material_activate), w);
 }

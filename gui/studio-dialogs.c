@@ -3,7 +3,9 @@
  * open an albedo grid, and the header bar's recent-files menu.  Each ends in
  * the same function the headless actions call (open-file, save-to, ...). */
 #include "studio-window.h"
+#include "studio-num.h"
 
+#include <float.h>
 #include <math.h>
 #include <string.h>
 
@@ -60,7 +62,9 @@ gboolean studio_dialog_confirm_discard(StudioWindow *w, const char *doing, int c
 		if (edited)
 			gtk_dialog_add_button(GTK_DIALOG(dlg), "_Save…", GTK_RESPONSE_ACCEPT);
 		gtk_dialog_set_default_response(GTK_DIALOG(dlg), edited ? GTK_RESPONSE_ACCEPT : GTK_RESPONSE_CANCEL);
+		w->question_open = 1;
 		r = gtk_dialog_run(GTK_DIALOG(dlg));
+		w->question_open = 0;
 		gtk_widget_destroy(dlg);
 	}
 	if (r == GTK_RESPONSE_ACCEPT && edited) {
@@ -112,14 +116,16 @@ void studio_dialog_open_mesh(GSimpleAction *a, GVariant *p, gpointer user)
 		char *fn = gtk_file_chooser_get_filename(GTK_FILE_CHOOSER(fc));
 		struct umb_mesh_load_options o = w->load_opts;
 		const char *st = gtk_entry_get_text(GTK_ENTRY(scale));
-		char *end = NULL;
-		o.scale = g_ascii_strtod(st, &end);
-		if (end == st || *end || !(o.scale > 0) || !isfinite(o.scale))
+		char *why = NULL;
+		/* as typed: a decimal point, or the locale's decimal comma as in the
+		 * spin buttons (0,001 was refused as "not a positive number" in de_DE) */
+		if (!studio_spin_text_value(st, NULL, 0, 0, DBL_MAX, 0, &o.scale, &why) || !(o.scale > 0))
 			studio_window_error(w, GTK_MESSAGE_ERROR, "Open %s: scale '%s' is not a positive number", fn, st);
 		else if (umb_mesh_unit_parse(gtk_combo_box_get_active_id(GTK_COMBO_BOX(unit)), &o.unit))
 			studio_window_error(w, GTK_MESSAGE_ERROR, "Open %s: no unit chosen", fn);
 		else
 			studio_window_open_with(w, fn, &o);
+		g_free(why);
 		g_free(fn);
 	}
 	gtk_widget_destroy(fc);

@@ -195,10 +195,25 @@ static gboolean on_scroll(GtkWidget *wid, GdkEventScroll *ev, StudioWindow *w)
 	gtk_widget_queue_draw(w->glarea);
 	return TRUE;
 }
+/* F fits the model, when the view has the keyboard focus: as a window-wide
+ * accelerator it took the letter from every text box ("gold_foil" typed as
+ * a material name became "gold_oil"). */
+static gboolean on_key(GtkWidget *wid, GdkEventKey *ev, StudioWindow *w)
+{
+	if ((ev->keyval == GDK_KEY_f || ev->keyval == GDK_KEY_F) &&
+	    !(ev->state & (GDK_CONTROL_MASK | GDK_MOD1_MASK | GDK_SUPER_MASK))) {
+		g_action_group_activate_action(G_ACTION_GROUP(w), "fit", NULL);
+		return TRUE;
+	}
+	return FALSE;
+}
+
 void studio_input_connect(StudioWindow *w)
 {
 	gtk_widget_add_events(w->glarea, GDK_BUTTON_PRESS_MASK | GDK_BUTTON_RELEASE_MASK |
-						 GDK_POINTER_MOTION_MASK | GDK_SCROLL_MASK | GDK_SMOOTH_SCROLL_MASK);
+						 GDK_POINTER_MOTION_MASK | GDK_SCROLL_MASK | GDK_SMOOTH_SCROLL_MASK |
+						 GDK_KEY_PRESS_MASK);
+	g_signal_connect(w->glarea, "key-press-event", G_CALLBACK(on_key), w);
 	g_signal_connect(w->glarea, "button-press-event", G_CALLBACK(on_press), w);
 	g_signal_connect(w->glarea, "button-release-event", G_CALLBACK(on_release), w);
 	g_signal_connect(w->glarea, "motion-notify-event", G_CALLBACK(on_motion), w);

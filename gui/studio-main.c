@@ -279,7 +279,6 @@ static void on_startup(GApplication *app, gpointer user)
 		{ "win.undo", { "<Control>z", NULL } },
 		{ "win.redo", { "<Control><Shift>z", "<Control>y", NULL } },
 		{ "win.check", { "<Control>k", NULL } },
-		{ "win.fit", { "f", NULL } },
 		{ "win.generate-table", { "<Control>t", NULL } },
 		{ "win.select-none", { "Escape", NULL } },
 		{ "win.save-view", { "<Control><Shift>e", NULL } },

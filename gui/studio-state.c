@@ -295,6 +295,7 @@ static void add_controls(JsonBuilder *b, StudioWindow *w)
 	member_int(b, "min_width", min.width);   /* the window's minimum size */
 	member_int(b, "min_height", min.height);
 	member_box(b, w, "assign_button", w->assign_button);
+	member_box(b, w, "material_entry", gtk_bin_get_child(GTK_BIN(w->material_combo)));
 	/* the right-most controls of the 3D view and force-map pages */
 	member_box(b, w, "el_scale", w->el_scale);
 	member_box(b, w, "export_button", w->export_button);
@@ -360,6 +361,7 @@ gboolean studio_window_write_state(StudioWindow *w, const char *path, long probe
 	member_str(b, "last_error", w->last_error);
 	member_int(b, "questions", w->n_questions);
 	member_str(b, "last_question", w->last_question);
+	member_int(b, "question_open", w->question_open);
 	member_str(b, "gl_error", w->gl_error);
 	member_int(b, "renders", w->render_count);
 	/* the source direction of the dir/litfrac views (deg, body frame) */

@@ -353,11 +353,31 @@ gboolean studio_view_hud_draw(GtkWidget *hud, cairo_t *cr, StudioWindow *w)
 			cairo_save(cr);
 			cairo_rectangle(cr, r[0], r[1] - TITLE_PX, r[2], TITLE_PX);
 			cairo_clip(cr);
+			/* the longest title and form of the counts that fit the panel (the
+			 * count of back facets ran out of the panel on HST at 1280 px):
+			 * "Sun from +X" or "+X", then the counts long, short or shortest */
+			static const char *const heads[] = { "Sun from %s", "%s" };
+			static const char *const forms[] = { "lit %zu · shadowed %zu · back %zu",
+							     "lit %zu · shad. %zu · back %zu", "L %zu · S %zu · B %zu" };
+			char head[32];
+			double x = 0;
+			for (size_t h = 0; h < G_N_ELEMENTS(heads); h++) {
+				snprintf(head, sizeof head, heads[h], pname[k]);
+				cairo_select_font_face(cr, "Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_BOLD);
+				cairo_set_font_size(cr, 13);
+				x = r[0] + 6 + hud_width(cr, head) + 10;
+				cairo_select_font_face(cr, "Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+				cairo_set_font_size(cr, 11);
+				int fits = 0;
+				for (size_t f = 0; f < G_N_ELEMENTS(forms) && !fits; f++) {
+					snprintf(buf, sizeof buf, forms[f], s->lit, s->shadowed, s->back);
+					fits = x + hud_width(cr, buf) <= r[0] + r[2] - 4;
+				}
+				if (fits)
+					break;
+			}
 			cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
-			snprintf(buf, sizeof buf, "Sun from %s", pname[k]);
-			hud_text(cr, r[0] + 6, r[1] - 8, buf, 1, 13);
-			double x = r[0] + 6 + hud_width(cr, buf) + 12;
-			snprintf(buf, sizeof buf, r[2] > 330 ? "lit %zu · shadowed %zu · back %zu" : "lit %zu · shad. %zu · back %zu", s->lit, s->shadowed, s->back);
+			hud_text(cr, r[0] + 6, r[1] - 8, head, 1, 13);
 			cairo_set_source_rgb(cr, 0.3, 0.3, 0.3);
 			hud_text(cr, x, r[1] - 8, buf, 0, 11);
 			cairo_restore(cr);

@@ -121,6 +121,7 @@ struct _StudioWindow {
 	 * scripted answer to the next one (answer=cancel|discard), 0: ask */
 	char *last_question;
 	guint n_questions;
+	int question_open;               /* 1 while the question waits for its answer */
 	int answer;
 };
 

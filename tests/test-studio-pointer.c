@@ -22,6 +22,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
+#include <sys/wait.h>
 
 #include "studio-harness.h"
 #include "testutil.h"
@@ -184,12 +185,117 @@ static void test_pointer(gconstpointer data)
 	g_free(shot);
 }
 
+/* The keyboard, as a person types: a material name typed into the side
+ * panel's box and Enter assigns it to the selected facets (Enter did
+ * nothing: only the Assign button did; and the window-wide F shortcut of
+ * Fit ate the letter: "gold_foil" arrived as "gold_oil"); F in the view
+ * still fits; Ctrl+W with that edit not saved
+ * asks, Escape (Cancel) keeps the window and the edit, Ctrl+W again and
+ * Alt+D (Discard edits) closes it (before, Ctrl+W did nothing and the
+ * window manager's close button dropped the edit without a word). */
+static void test_keyboard(gconstpointer data)
+{
+	const struct studio_ctx *c = data;
+	SKIP_IF_NEEDED(c);
+	char *xdt = g_find_program_in_path("xdotool");
+	if (!xdt) {
+		g_test_skip("xdotool not found (install xdotool to drive the keyboard)");
+		return;
+	}
+	g_free(xdt);
+	enum { N = 5 };
+	char *j[N], *g[N], *ja[N], *ga[N];
+	for (int i = 0; i < N; i++) {
+		char n[32];
+		snprintf(n, sizeof n, "kb-%d.json", i);
+		j[i] = studio_tmp_path(c, n);
+		ja[i] = g_strconcat("state=", j[i], NULL);
+		snprintf(n, sizeof n, "kb-go-%d", i);
+		g[i] = studio_tmp_path(c, n);
+		ga[i] = g_strconcat("wait-file=", g[i], NULL);
+	}
+	const char *argv[] = { "--open", "meshes/generated/sat.obj", "--probe", "0", "--action", "select=0,1",
+			       "--action", "frame", "--action", ja[0], "--action", ga[1], "--action", ja[1],
+			       "--action", ga[2], "--action", ja[2], "--action", ga[3], "--action", ja[3],
+			       "--action", ga[4], "--action", ja[4], NULL };
+	GPid pid = studio_spawn(c, argv, NULL);
+	g_assert_true(studio_wait_for_file(pid, j[0]));
+	JsonNode *s0 = studio_state_load(j[0]);
+	char x[16], y[16];
+	snprintf(x, sizeof x, "%d", (int)(studio_state_int(s0, "$.view.root_x") + studio_state_int(s0, "$.controls.material_entry.x") +
+					  studio_state_int(s0, "$.controls.material_entry.width") / 3));
+	snprintf(y, sizeof y, "%d", (int)(studio_state_int(s0, "$.view.root_y") + studio_state_int(s0, "$.controls.material_entry.y") +
+					  studio_state_int(s0, "$.controls.material_entry.height") / 2));
+	char *mat = studio_state_str(s0, "$.model.probe.material");
+	g_assert_cmpstr(mat, !=, "gold_foil");
+	g_free(mat);
+	/* 1. click into the material box, type a name, Enter */
+	studio_xdotool(c, (const char *[]){ "mousemove", x, y, "click", "1", "type", "gold_foil", NULL });
+	studio_xdotool(c, (const char *[]){ "key", "Return", NULL });
+	/* then a click in the view (keyboard focus there), two wheel notches, F: fitted again */
+	char vx[16], vy[16];
+	snprintf(vx, sizeof vx, "%d", (int)(studio_state_int(s0, "$.view.root_x") + studio_state_int(s0, "$.view.x") + 20));
+	snprintf(vy, sizeof vy, "%d", (int)(studio_state_int(s0, "$.view.root_y") + studio_state_int(s0, "$.view.y") + 60));
+	studio_xdotool(c, (const char *[]){ "mousemove", vx, vy, "click", "1", "click", "4", "click", "4", "key", "f", NULL });
+	touch(g[1]);
+	g_assert_true(studio_wait_for_file(pid, j[1]));
+	JsonNode *s1 = studio_state_load(j[1]);
+	mat = studio_state_str(s1, "$.model.probe.material");
+	g_assert_cmpstr(mat, ==, "gold_foil");
+	g_free(mat);
+	g_assert_cmpint(studio_state_int(s1, "$.model.dirty"), ==, 1);
+	/* (the fit's zoom from the turned camera: rounding only; without F it is 1.15^2 more) */
+	umb_assert_rel(studio_state_dbl(s1, "$.camera.zoom"), studio_state_dbl(s0, "$.camera.zoom"), 1e-12,
+		       "zoom after two wheel notches and F (fit)");
+	g_assert_cmpint(studio_state_int(s1, "$.questions"), ==, 0);
+	/* 2. Ctrl+W: the question is up (the state is written while it waits) */
+	studio_xdotool(c, (const char *[]){ "key", "ctrl+w", NULL });
+	touch(g[2]);
+	g_assert_true(studio_wait_for_file(pid, j[2]));
+	JsonNode *s2 = studio_state_load(j[2]);
+	g_assert_cmpint(studio_state_int(s2, "$.questions"), ==, 1);
+	g_assert_cmpint(studio_state_int(s2, "$.question_open"), ==, 1);
+	char *q = studio_state_str(s2, "$.last_question");
+	g_assert_nonnull(strstr(q, "sat.obj has edits that are not saved"));
+	g_free(q);
+	/* 3. Escape: Cancel, the window and the edit stay */
+	studio_xdotool(c, (const char *[]){ "key", "Escape", NULL });
+	touch(g[3]);
+	g_assert_true(studio_wait_for_file(pid, j[3]));
+	JsonNode *s3 = studio_state_load(j[3]);
+	g_assert_cmpint(studio_state_int(s3, "$.model.dirty"), ==, 1);
+	g_assert_cmpint(studio_state_int(s3, "$.question_open"), ==, 0);
+	/* 4. Ctrl+W, Alt+D (Discard edits): closed, exit 0, the last state never written */
+	studio_xdotool(c, (const char *[]){ "mousemove", x, y, "key", "ctrl+w", NULL });
+	int status = -1;
+	for (int k = 0; k < 100 && !g_file_test(j[4], G_FILE_TEST_EXISTS); k++) {
+		studio_xdotool(c, (const char *[]){ "key", "alt+d", NULL });
+		if (waitpid(pid, &status, WNOHANG) == pid) {
+			pid = 0;
+			break;
+		}
+		g_usleep(100000); /* until the question is up: Alt+D before it does nothing */
+	}
+	g_assert_cmpint(pid, ==, 0); /* closed */
+	g_assert_true(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+	g_assert_false(g_file_test(j[4], G_FILE_TEST_EXISTS));
+	for (JsonNode **p = (JsonNode *[]){ s0, s1, s2, s3, NULL }; *p; p++)
+		json_node_unref(*p);
+	for (int i = 0; i < N; i++) {
+		g_free(j[i]);
+		g_free(g[i]);
+		g_free(ja[i]);
+		g_free(ga[i]);
+	}
+}
+
 int main(int argc, char **argv)
 {
 	g_test_init(&argc, &argv, NULL);
 	struct studio_ctx c;
 	studio_ctx_init(&c);
 	g_test_add_data_func("/studio/pointer/orbit-pan-wheel-pick-box", &c, test_pointer);
+	g_test_add_data_func("/studio/pointer/keyboard-material-enter-close-question", &c, test_keyboard);
 	int rc = g_test_run();
 	studio_ctx_finish(&c);
 	return rc;
