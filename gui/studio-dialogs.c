@@ -9,6 +9,20 @@
 #include <math.h>
 #include <string.h>
 
+/* Start a file dialog in the folder of path (the open mesh or table), not in
+ * the folder Studio was started from (Save offered the start folder, so
+ * sat-fixed.obj went wherever the terminal was). */
+static void start_in_folder_of(GtkFileChooser *fc, const char *path)
+{
+	if (!path)
+		return;
+	char *abs = g_canonicalize_filename(path, NULL), *dir = g_path_get_dirname(abs);
+	if (g_file_test(dir, G_FILE_TEST_IS_DIR))
+		gtk_file_chooser_set_current_folder(fc, dir);
+	g_free(dir);
+	g_free(abs);
+}
+
 void studio_dialog_save(GSimpleAction *a, GVariant *p, gpointer user)
 {
 	StudioWindow *w = user;
@@ -17,6 +31,7 @@ void studio_dialog_save(GSimpleAction *a, GVariant *p, gpointer user)
 	GtkFileChooserNative *fc = gtk_file_chooser_native_new("Save the conditioned mesh", GTK_WINDOW(w),
 							       GTK_FILE_CHOOSER_ACTION_SAVE, "_Save", "_Cancel");
 	gtk_file_chooser_set_do_overwrite_confirmation(GTK_FILE_CHOOSER(fc), TRUE);
+	start_in_folder_of(GTK_FILE_CHOOSER(fc), w->doc->path);
 	char *base = g_path_get_basename(w->doc->path), *dot = strrchr(base, '.');
 	if (dot)
 		*dot = 0;
@@ -83,6 +98,7 @@ void studio_dialog_open_mesh(GSimpleAction *a, GVariant *p, gpointer user)
 	GtkWidget *fc = gtk_file_chooser_dialog_new("Open a mesh", GTK_WINDOW(w), GTK_FILE_CHOOSER_ACTION_OPEN,
 						    "_Cancel", GTK_RESPONSE_CANCEL, "_Open", GTK_RESPONSE_ACCEPT, NULL);
 	gtk_dialog_set_default_response(GTK_DIALOG(fc), GTK_RESPONSE_ACCEPT);
+	start_in_folder_of(GTK_FILE_CHOOSER(fc), w->doc ? w->doc->path : NULL);
 	GtkFileFilter *f = gtk_file_filter_new();
 	gtk_file_filter_set_name(f, "Meshes (OBJ, STL, PLY, glTF, COLLADA, 3DS, FBX)");
 	const char *pats[] = { "*.obj", "*.stl", "*.ply", "*.gltf", "*.glb", "*.dae", "*.3ds", "*.fbx",
@@ -143,11 +159,12 @@ static void on_recent_activated(GtkRecentChooser *rc, StudioWindow *w)
 
 /* A native file chooser: the chosen file name (g_free it), or NULL.  save:
  * a save dialog suggesting name, with overwrite confirmation. */
-static char *choose_file(StudioWindow *w, const char *title, int save, const char *name)
+static char *choose_file(StudioWindow *w, const char *title, int save, const char *name, const char *near)
 {
 	GtkFileChooserNative *fc = gtk_file_chooser_native_new(title, GTK_WINDOW(w),
 							       save ? GTK_FILE_CHOOSER_ACTION_SAVE : GTK_FILE_CHOOSER_ACTION_OPEN,
 							       save ? "_Save" : "_Open", "_Cancel");
+	start_in_folder_of(GTK_FILE_CHOOSER(fc), near);
 	if (save) {
 		gtk_file_chooser_set_do_overwrite_confirmation(GTK_FILE_CHOOSER(fc), TRUE);
 		gtk_file_chooser_set_current_name(GTK_FILE_CHOOSER(fc), name);
@@ -162,7 +179,7 @@ static char *choose_file(StudioWindow *w, const char *title, int save, const cha
 void studio_dialog_open_table(GSimpleAction *a, GVariant *p, gpointer user)
 {
 	StudioWindow *w = user;
-	char *fn = choose_file(w, "Open a table", 0, NULL);
+	char *fn = choose_file(w, "Open a table", 0, NULL, w->table_path ? w->table_path : w->doc ? w->doc->path : NULL);
 	if (fn && studio_window_open_table(w, fn))
 		gtk_notebook_set_current_page(GTK_NOTEBOOK(w->notebook), 1);
 	g_free(fn);
@@ -171,7 +188,7 @@ void studio_dialog_open_table(GSimpleAction *a, GVariant *p, gpointer user)
 void studio_dialog_export_plot(GSimpleAction *a, GVariant *p, gpointer user)
 {
 	StudioWindow *w = user;
-	char *fn = w->table ? choose_file(w, "Export the plot (.png or .svg)", 1, "force-map.png") : NULL;
+	char *fn = w->table ? choose_file(w, "Export the plot (.png or .svg)", 1, "force-map.png", w->table_path) : NULL;
 	if (fn)
 		g_action_group_activate_action(G_ACTION_GROUP(w), "export-plot", g_variant_new_string(fn));
 	g_free(fn);
@@ -179,7 +196,7 @@ void studio_dialog_export_plot(GSimpleAction *a, GVariant *p, gpointer user)
 
 void studio_dialog_open_albedo(GSimpleAction *a, GVariant *p, gpointer user)
 {
-	char *fn = choose_file(user, "Open an albedo grid (CSV)", 0, NULL);
+	char *fn = choose_file(user, "Open an albedo grid (CSV)", 0, NULL, NULL);
 	if (fn)
 		studio_window_albedo_open(user, fn);
 	g_free(fn);
@@ -193,7 +210,7 @@ void studio_dialog_save_view(GSimpleAction *a, GVariant *p, gpointer user)
 	if (dot)
 		*dot = 0;
 	char *name = g_strconcat(base, "-view.png", NULL);
-	char *fn = choose_file(w, "Save the 3D view as a PNG image", 1, name);
+	char *fn = choose_file(w, "Save the 3D view as a PNG image", 1, name, w->doc ? w->doc->path : NULL);
 	if (fn)
 		g_action_group_activate_action(G_ACTION_GROUP(w), "save-view-to", g_variant_new_string(fn));
 	g_free(fn);

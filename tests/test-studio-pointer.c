@@ -289,6 +289,57 @@ static void test_keyboard(gconstpointer data)
 	}
 }
 
+/* Ctrl+S and Enter save next to the mesh: the Save dialog starts in the
+ * mesh's folder (it started in the folder Studio was run from, so the
+ * conditioned mesh went there: here the source tree, not the copy opened). */
+static void test_save_folder(gconstpointer data)
+{
+	const struct studio_ctx *c = data;
+	SKIP_IF_NEEDED(c);
+	char *xdt = g_find_program_in_path("xdotool");
+	if (!xdt) {
+		g_test_skip("xdotool not found (install xdotool to drive the keyboard)");
+		return;
+	}
+	g_free(xdt);
+	char *dir = studio_tmp_path(c, "save-here"), *mesh = g_build_filename(dir, "sat_flipped.obj", NULL),
+	     *want = g_build_filename(dir, "sat_flipped-fixed.obj", NULL), *text = NULL;
+	g_assert_cmpint(g_mkdir_with_parents(dir, 0755), ==, 0);
+	gsize n = 0;
+	char *src = umb_test_src_path("meshes/generated/sat_flipped.obj");
+	g_assert_true(g_file_get_contents(src, &text, &n, NULL));
+	g_free(src);
+	g_assert_true(g_file_set_contents(mesh, text, (gssize)n, NULL));
+	g_free(text);
+	char *j0 = studio_tmp_path(c, "sv-0.json"), *go = studio_tmp_path(c, "sv-go"), *j1 = studio_tmp_path(c, "sv-1.json");
+	char *a0 = g_strconcat("state=", j0, NULL), *ag = g_strconcat("wait-file=", go, NULL), *a1 = g_strconcat("state=", j1, NULL);
+	const char *argv[] = { "--open", mesh, "--action", "flip=2,3", "--action", "frame", "--action", a0,
+			       "--action", ag, "--action", a1, "--quit", NULL };
+	GPid pid = studio_spawn(c, argv, NULL);
+	g_assert_true(studio_wait_for_file(pid, j0));
+	JsonNode *s0 = studio_state_load(j0);
+	char x[16], y[16];
+	snprintf(x, sizeof x, "%d", (int)(studio_state_int(s0, "$.view.root_x") + studio_state_int(s0, "$.view.x") + 40));
+	snprintf(y, sizeof y, "%d", (int)(studio_state_int(s0, "$.view.root_y") + studio_state_int(s0, "$.view.y") + 40));
+	studio_xdotool(c, (const char *[]){ "mousemove", x, y, "key", "ctrl+s", NULL });
+	for (int k = 0; k < 100 && !g_file_test(want, G_FILE_TEST_EXISTS); k++) {
+		g_usleep(100000); /* until the dialog is up: Enter before it does nothing in the view */
+		studio_xdotool(c, (const char *[]){ "key", "Return", NULL });
+	}
+	g_assert_true(g_file_test(want, G_FILE_TEST_EXISTS));
+	touch(go);
+	g_assert_cmpint(studio_wait(pid), ==, 0);
+	JsonNode *s1 = studio_state_load(j1);
+	g_assert_cmpint(studio_state_int(s1, "$.model.dirty"), ==, 0);
+	char *path = studio_state_str(s1, "$.model.path");
+	g_assert_cmpstr(path, ==, want);
+	g_free(path);
+	json_node_unref(s0);
+	json_node_unref(s1);
+	for (char **p = (char *[]){ dir, mesh, want, j0, go, j1, a0, ag, a1, NULL }; *p; p++)
+		g_free(*p);
+}
+
 int main(int argc, char **argv)
 {
 	g_test_init(&argc, &argv, NULL);
@@ -296,6 +347,7 @@ int main(int argc, char **argv)
 	studio_ctx_init(&c);
 	g_test_add_data_func("/studio/pointer/orbit-pan-wheel-pick-box", &c, test_pointer);
 	g_test_add_data_func("/studio/pointer/keyboard-material-enter-close-question", &c, test_keyboard);
+	g_test_add_data_func("/studio/pointer/save-dialog-in-mesh-folder", &c, test_save_folder);
 	int rc = g_test_run();
 	studio_ctx_finish(&c);
 	return rc;
