@@ -24,6 +24,8 @@
  * shadowed, which is what all candidates would give (every lit piece would
  * lie inside it; it is a candidate, as its shadow covers f).  On HST ~60 %
  * of the wholly shadowed facets are decided so, most by the first hint.
+ * The candidates are clipped one by one as the grid query finds them
+ * (exact_visit), and the query stops as soon as nothing of f is left lit.
  * An occluder whose box in the culling projection (perpendicular to u)
  * misses the image there of the lit pieces' box is skipped before anything
  * is computed for it, and a piece wholly on one side of an occluder's edge
