@@ -710,6 +710,10 @@ void studio_jobs_dialog(StudioWindow *w)
 						  "Specular bounces" };
 	GtkWidget *spins[] = { step, spacing, adaptive, bounces };
 	for (int i = 0; i < 4; i++) {
+		/* not "numeric": GTK's numeric filter dropped keys past the shown
+		 * digits without a word (2.25 deg became 2.2, a 0.00005 m spacing
+		 * 0.0000 = the default); spin_read refuses what is no number */
+		gtk_spin_button_set_numeric(GTK_SPIN_BUTTON(spins[i]), FALSE);
 		g_object_set_data(G_OBJECT(spins[i]), "umbra-what", (gpointer)spin_names[i]);
 		g_object_set_data(G_OBJECT(spins[i]), "umbra-integer", GINT_TO_POINTER(spins[i] == bounces));
 		g_signal_connect(spins[i], "activate", G_CALLBACK(on_spin_activate), info);
