@@ -740,9 +740,10 @@ void studio_jobs_dialog(StudioWindow *w)
 		double nb = 0;
 		if (!ge && gtk_widget_get_sensitive(bounces))
 			spin_read(bounces, "Specular bounces", 1, &nb, &ge);
-		if (!ge && !studio_parse_numbers(gtk_entry_get_text(GTK_ENTRY(refe)), ',', req.ref_m, 3))
+		if (!ge && !studio_parse_point(gtk_entry_get_text(GTK_ENTRY(refe)), req.ref_m))
 			g_set_error(&ge, G_OPTION_ERROR, G_OPTION_ERROR_BAD_VALUE,
-				    "Reference point '%s': expected X, Y, Z in metres", gtk_entry_get_text(GTK_ENTRY(refe)));
+				    "Reference point '%s': expected X, Y, Z in metres (with decimal commas: X; Y; Z)",
+				    gtk_entry_get_text(GTK_ENTRY(refe)));
 		if (ge) { /* keep the dialog open with the parser's message */
 			show_refusal(info, ge->message);
 			g_error_free(ge);

@@ -1,6 +1,7 @@
 /* Umbra Studio: locale-independent number parsing and printing (see studio-num.h). */
 #include "studio-num.h"
 
+#include <float.h>
 #include <locale.h>
 #include <math.h>
 #include <stdio.h>
@@ -66,6 +67,27 @@ gboolean studio_spin_text_value(const char *text, const char *shown, double cur,
 	}
 	*v = x;
 	return TRUE;
+}
+
+gboolean studio_parse_point(const char *s, double out[3])
+{
+	if (!s)
+		return FALSE;
+	if (!strchr(s, ';'))
+		return studio_parse_numbers(s, ',', out, 3);
+	char **f = g_strsplit(s, ";", -1);
+	double v[3];
+	gboolean ok = g_strv_length(f) == 3;
+	for (int i = 0; ok && i < 3; i++) {
+		char *why = NULL;
+		ok = studio_spin_text_value(g_strstrip(f[i]), NULL, 0, -DBL_MAX, DBL_MAX, 0, &v[i], &why);
+		g_free(why);
+	}
+	g_strfreev(f);
+	if (ok)
+		for (int i = 0; i < 3; i++)
+			out[i] = v[i];
+	return ok;
 }
 
 /* The C locale for this thread while f runs (POSIX 2008 uselocale). */

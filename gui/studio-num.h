@@ -27,6 +27,11 @@ gboolean studio_parse_numbers(const char *s, char sep, double *out, int n);
 gboolean studio_spin_text_value(const char *text, const char *shown, double cur, double lo, double hi,
 				int integer, double *v, char **why);
 
+/* A point X, Y, Z as a person types it: "0.1, 0.2, 0" (comma-separated,
+ * decimal points), or "0,1; 0,2; 0" (semicolon-separated, each number with a
+ * decimal point or the locale's decimal comma).  FALSE (out untouched) otherwise. */
+gboolean studio_parse_point(const char *s, double out[3]);
+
 /* printf family in the C locale ("%.3g" prints 1.5, never 1,5). */
 char *studio_strdup_printf(const char *fmt, ...) G_GNUC_PRINTF(1, 2);
 char *studio_strdup_vprintf(const char *fmt, va_list ap) G_GNUC_PRINTF(1, 0);

@@ -225,6 +225,33 @@ static void test_spin_text(void)
 	g_free(old);
 }
 
+/* The reference point of the Generate-table dialog: X, Y, Z, or X; Y; Z so
+ * that a decimal comma can be typed (0,1, 0, 0 was only refused). */
+static void test_point_text(void)
+{
+	double p[3] = { 9, 9, 9 };
+	g_assert_true(studio_parse_point("0.1, -0.2, 3", p));
+	g_assert_cmpfloat(p[0], ==, 0.1);
+	g_assert_cmpfloat(p[1], ==, -0.2);
+	g_assert_cmpfloat(p[2], ==, 3);
+	g_assert_true(studio_parse_point(" 0.5; 0 ; -1e-3 ", p));
+	g_assert_cmpfloat(p[0], ==, 0.5);
+	g_assert_cmpfloat(p[2], ==, -1e-3);
+	g_assert_false(studio_parse_point("0,1, 0, 0", p)); /* four numbers: refused, not misread */
+	g_assert_false(studio_parse_point("1; 2", p));
+	g_assert_false(studio_parse_point("1; x; 2", p));
+	g_assert_cmpfloat(p[0], ==, 0.5); /* untouched */
+	char *old = g_strdup(setlocale(LC_NUMERIC, NULL));
+	if (setlocale(LC_NUMERIC, "de_DE.UTF-8")) {
+		g_assert_true(studio_parse_point("0,1; -0,25; 2", p));
+		g_assert_cmpfloat(p[0], ==, 0.1);
+		g_assert_cmpfloat(p[1], ==, -0.25);
+		g_assert_cmpfloat(p[2], ==, 2);
+	}
+	setlocale(LC_NUMERIC, old);
+	g_free(old);
+}
+
 int main(int argc, char **argv)
 {
 	g_test_init(&argc, &argv, NULL);
@@ -233,5 +260,6 @@ int main(int argc, char **argv)
 	g_test_add_func("/studio-doc/open-error", test_open_error);
 	g_test_add_func("/studio-doc/shadows-mode", test_shadows_mode);
 	g_test_add_func("/studio-doc/spin-text-as-typed", test_spin_text);
+	g_test_add_func("/studio-doc/point-text-decimal-comma", test_point_text);
 	return g_test_run();
 }
