@@ -194,16 +194,18 @@ static void reset_triangle(struct exact_work *w, const struct pt tri[3])
 }
 
 /* Signed distances d of the n corners of p from the line through o with
- * unit direction e (left positive), 0 within tol; returns which signs occur
- * (1: some positive, 2: some negative) and sets *nz to the corners on it. */
-static int line_dist(const struct pt *p, int n, struct pt o, struct pt e, double tol, double *d,
+ * direction e (left positive), times |e|; 0 within tol, that is where
+ * d^2 <= tl2 = (tol |e|)^2 (no square root or division per edge); returns
+ * which signs occur (1: some positive, 2: some negative) and sets *nz to the
+ * corners on it. */
+static int line_dist(const struct pt *p, int n, struct pt o, struct pt e, double tl2, double *d,
 		     int *nz)
 {
 	int sides = 0, z = 0;
 	for (int i = 0; i < n; i++) {
 		double v = e.x * (p[i].y - o.y) - e.y * (p[i].x - o.x);
 		/* without branches (the signs are not predictable) */
-		int on = fabs(v) <= tol, s = v > 0 ? 1 : 2;
+		int on = v * v <= tl2, s = v > 0 ? 1 : 2;
 		d[i] = on ? 0.0 : v;
 		z += on;
 		sides |= on ? 0 : s;
@@ -251,6 +253,7 @@ static int subtract(struct exact_work *w, const struct pt *q, int nq, const doub
 	int removed = 0, ne = -1;
 	size_t n0 = w->na, dead = 0;
 	struct pt eo[8], ed[8];
+	double etl2[8], tol2 = tol * tol;
 	for (size_t k = 0; k < n0; k++) {
 		const double *bx = w->a[k].box;
 		if (bx[0] >= qb[1] - tol || bx[1] <= qb[0] + tol || bx[2] >= qb[3] - tol ||
@@ -260,11 +263,12 @@ static int subtract(struct exact_work *w, const struct pt *q, int nq, const doub
 			ne = 0;
 			for (int e = 0; e < nq; e++) {
 				struct pt a = q[e], b = q[e + 1 == nq ? 0 : e + 1];
-				double dx = b.x - a.x, dy = b.y - a.y, len = sqrt(dx * dx + dy * dy);
-				if (!(len > tol))
+				double dx = b.x - a.x, dy = b.y - a.y, l2 = dx * dx + dy * dy;
+				if (!(l2 > tol2))
 					continue;
 				eo[ne] = a;
-				ed[ne] = (struct pt){ dx / len, dy / len };
+				ed[ne] = (struct pt){ dx, dy };
+				etl2[ne] = tol2 * l2;
 				ne++;
 			}
 		}
@@ -278,7 +282,7 @@ static int subtract(struct exact_work *w, const struct pt *q, int nq, const doub
 			int nin, nz;
 			double d[EXACT_MAX_CORNERS];
 			struct piece *o = &out[n_out];
-			int sides = line_dist(cur, nc, eo[e], ed[e], tol, d, &nz);
+			int sides = line_dist(cur, nc, eo[e], ed[e], etl2[e], d, &nz);
 			/* what split would give, without copying: all inside (the
 			 * outside part is the < 3 corners on the line), or all
 			 * outside (nothing inside: the piece stays whole) */
@@ -339,7 +343,7 @@ oom:
 /* The facet frame: origin a, unit ex along AB, ey = n x ex. */
 struct frame {
 	const double *a, *n;
-	double ex[3], ey[3], un, ux, uy;
+	double ex[3], ey[3], un, inv_un, ux, uy;
 };
 
 /* The corners v of facet g, their offsets d from f's frame origin and
@@ -373,7 +377,7 @@ static int occluder_polygon(const double *v[3], const double d[3][3], const doub
 	struct pt pj[3];
 	double b0 = INFINITY, b1 = -INFINITY, b2 = INFINITY, b3 = -INFINITY;
 	for (int i = 0; i < 3; i++) {
-		double s = h[i] / fr->un;
+		double s = h[i] * fr->inv_un;
 		pj[i].x = umb_v3_dot(d[i], fr->ex) - s * fr->ux;
 		pj[i].y = umb_v3_dot(d[i], fr->ey) - s * fr->uy;
 		b0 = dmin(b0, pj[i].x);
@@ -546,6 +550,7 @@ static int exact_facet(const struct umb_scene *scene, struct cull *cu, struct cu
 		return 1;
 	umb_v3_cross(fr.ey, fr.n, fr.ex);
 	fr.un = umb_v3_dot(u, fr.n);
+	fr.inv_un = 1.0 / fr.un;
 	fr.ux = umb_v3_dot(u, fr.ex);
 	fr.uy = umb_v3_dot(u, fr.ey);
 	struct pt tri[3] = { { 0, 0 },
