@@ -208,8 +208,29 @@ static gboolean on_key(GtkWidget *wid, GdkEventKey *ev, StudioWindow *w)
 	return FALSE;
 }
 
+/* Keys the text boxes own: while a text box (material name, a number) has
+ * the keyboard, Escape and Ctrl+Z / Ctrl+Shift+Z / Ctrl+Y go to it, not to
+ * the window-wide Escape (select none) and Undo / Redo of the mesh: Escape
+ * typed to leave the material box dropped the facets just selected for it,
+ * and Ctrl+Z undid the last mesh edit.  The window's handlers run before
+ * its accelerators (key-press-event is run-last). */
+static gboolean on_window_key(GtkWidget *win, GdkEventKey *ev, StudioWindow *w)
+{
+	GtkWidget *f = gtk_window_get_focus(GTK_WINDOW(win));
+	if (!f || !GTK_IS_EDITABLE(f))
+		return FALSE;
+	const guint mods = ev->state & gtk_accelerator_get_default_mod_mask();
+	const int undo_key = ev->keyval == GDK_KEY_z || ev->keyval == GDK_KEY_Z || ev->keyval == GDK_KEY_y ||
+			     ev->keyval == GDK_KEY_Y;
+	if (!(ev->keyval == GDK_KEY_Escape && !mods) && !((mods & GDK_CONTROL_MASK) && undo_key))
+		return FALSE;
+	gtk_window_propagate_key_event(GTK_WINDOW(win), ev);
+	return TRUE;
+}
+
 void studio_input_connect(StudioWindow *w)
 {
+	g_signal_connect(w, "key-press-event", G_CALLBACK(on_window_key), w);
 	gtk_widget_add_events(w->glarea, GDK_BUTTON_PRESS_MASK | GDK_BUTTON_RELEASE_MASK |
 						 GDK_POINTER_MOTION_MASK | GDK_SCROLL_MASK | GDK_SMOOTH_SCROLL_MASK |
 						 GDK_KEY_PRESS_MASK);

@@ -214,8 +214,11 @@ static void test_keyboard(gconstpointer data)
 		g[i] = studio_tmp_path(c, n);
 		ga[i] = g_strconcat("wait-file=", g[i], NULL);
 	}
+	char *jk = studio_tmp_path(c, "kb-typing.json"), *gk = studio_tmp_path(c, "kb-go-typing");
+	char *jka = g_strconcat("state=", jk, NULL), *gka = g_strconcat("wait-file=", gk, NULL);
 	const char *argv[] = { "--open", "meshes/generated/sat.obj", "--probe", "0", "--action", "select=0,1",
-			       "--action", "frame", "--action", ja[0], "--action", ga[1], "--action", ja[1],
+			       "--action", "frame", "--action", ja[0], "--action", gka, "--action", jka,
+			       "--action", ga[1], "--action", ja[1],
 			       "--action", ga[2], "--action", ja[2], "--action", ga[3], "--action", ja[3],
 			       "--action", ga[4], "--action", ja[4], NULL };
 	GPid pid = studio_spawn(c, argv, NULL);
@@ -232,6 +235,23 @@ static void test_keyboard(gconstpointer data)
 	/* 1. click into the material box, type a name, Enter */
 	studio_xdotool(c, (const char *[]){ "mousemove", x, y, "click", "1", "type", "gold_foil", NULL });
 	studio_xdotool(c, (const char *[]){ "key", "Return", NULL });
+	/* still in the box: Escape and Ctrl+Z are the box's, not the window's
+	 * select-none and Undo (they dropped the two selected facets and undid
+	 * the assignment just made) */
+	studio_xdotool(c, (const char *[]){ "key", "Escape", "key", "ctrl+z", NULL });
+	touch(gk);
+	g_assert_true(studio_wait_for_file(pid, jk));
+	JsonNode *sk = studio_state_load(jk);
+	mat = studio_state_str(sk, "$.model.probe.material");
+	g_assert_cmpstr(mat, ==, "gold_foil");
+	g_free(mat);
+	g_assert_cmpint(studio_state_int(sk, "$.model.selected"), ==, 2);
+	g_assert_cmpint(studio_state_int(sk, "$.model.undo"), ==, 1);
+	json_node_unref(sk);
+	g_free(jk);
+	g_free(gk);
+	g_free(jka);
+	g_free(gka);
 	/* then a click in the view (keyboard focus there), two wheel notches, F: fitted again */
 	char vx[16], vy[16];
 	snprintf(vx, sizeof vx, "%d", (int)(studio_state_int(s0, "$.view.root_x") + studio_state_int(s0, "$.view.x") + 20));
