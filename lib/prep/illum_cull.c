@@ -472,22 +472,18 @@ static int cull_keep(const struct cull *c, size_t f, size_t g, const double fb[4
 	return 0;
 }
 
-/* Candidates of facet f into c->cand; fb is f's projected box padded by
- * 2 delta. */
-static void cull_candidates(struct cull *c, size_t f, const double fb[4], double fdmin)
+/* The grid's candidates of facet f in cell order (a cell's nearest first,
+ * each facet once), fixed by the mesh and the direction whatever the threads
+ * or shards; fb is f's projected box padded by 2 delta.  The items' float
+ * boxes and depths are rounded outwards, so these tests reject only what the
+ * exact ones would (a superset is visited).  visit returns non-zero to stop;
+ * inlined into both callers so that the sampled masks' collector is no
+ * indirect call. */
+static inline __attribute__((always_inline)) int
+grid_each(struct cull *c, size_t f, const double fb[4], double dlim, umb_cull_visit_fn visit, void *ctx)
 {
 	uint32_t mark = (uint32_t)f + 1;
-	c->n_cand = 0;
-	if (!c->cell_start) {
-		for (size_t g = 0; g < c->m->n_facets; g++)
-			if (g != f && cull_keep(c, f, g, fb, fdmin))
-				c->cand[c->n_cand++] = (uint32_t)g;
-		return;
-	}
 	c->stamp[f] = mark;
-	/* the items' float boxes and depths are rounded outwards, so this
-	 * rejects only what cull_keep would */
-	double dlim = fdmin - c->delta;
 	float fl[4] = { float_down(fb[0]), float_up(fb[1]), float_down(fb[2]), float_up(fb[3]) };
 	float dl = float_down(dlim);
 	int y0, n = tri_spans(c, f, c->query_pad, &y0, c->span);
@@ -505,10 +501,42 @@ static void cull_candidates(struct cull *c, size_t f, const double fb[4], double
 				if ((it->box[0] > fl[1]) | (it->box[1] < fl[0]) | (it->box[2] > fl[3]) |
 				    (it->box[3] < fl[2]))
 					continue;
-				if (cull_keep(c, f, g, fb, fdmin))
-					c->cand[c->n_cand++] = g;
+				if (visit(ctx, g, it->box))
+					return 1;
 			}
 		}
+	return 0;
+}
+
+struct keep_ctx {
+	struct cull *c;
+	size_t f;
+	const double *fb;
+	double fdmin;
+};
+
+static inline int keep_visit(void *ctx, uint32_t g, const float box[4])
+{
+	struct keep_ctx *k = ctx;
+	(void)box;
+	if (cull_keep(k->c, k->f, g, k->fb, k->fdmin))
+		k->c->cand[k->c->n_cand++] = g;
+	return 0;
+}
+
+/* Candidates of facet f into c->cand; fb is f's projected box padded by
+ * 2 delta. */
+static void cull_candidates(struct cull *c, size_t f, const double fb[4], double fdmin)
+{
+	c->n_cand = 0;
+	if (!c->cell_start) {
+		for (size_t g = 0; g < c->m->n_facets; g++)
+			if (g != f && cull_keep(c, f, g, fb, fdmin))
+				c->cand[c->n_cand++] = (uint32_t)g;
+		return;
+	}
+	struct keep_ctx k = { c, f, fb, fdmin };
+	grid_each(c, f, fb, fdmin - c->delta, keep_visit, &k);
 }
 
 const double *umb_cull_boxes(const struct cull *c, double ex[3], double ey[3])
@@ -542,33 +570,7 @@ int umb_cull_each_candidate(struct cull *c, size_t f, umb_cull_visit_fn visit, v
 		}
 		return 0;
 	}
-	uint32_t mark = (uint32_t)f + 1;
-	c->stamp[f] = mark;
-	/* the float boxes and depths of the items are rounded outwards, so
-	 * these tests reject only what the exact ones would (a superset is
-	 * visited) */
-	float fl[4] = { float_down(fb[0]), float_up(fb[1]), float_down(fb[2]), float_up(fb[3]) };
-	float dl = float_down(dlim);
-	int y0, n = tri_spans(c, f, c->query_pad, &y0, c->span);
-	for (int y = 0; y < n; y++)
-		for (int x = c->span[y][0]; x <= c->span[y][1]; x++) {
-			size_t cell = (size_t)(y0 + y) * c->gn + x;
-			const struct cell_item *it = c->cell_item + c->cell_start[cell];
-			const struct cell_item *end = c->cell_item + c->cell_start[cell + 1];
-			/* nearest first: the rest of the cell is behind f */
-			for (; it < end && it->dmax > dl; it++) {
-				uint32_t g = it->g;
-				if (c->stamp[g] == mark)
-					continue; /* seen in an earlier cell */
-				c->stamp[g] = mark;
-				if ((it->box[0] > fl[1]) | (it->box[1] < fl[0]) | (it->box[2] > fl[3]) |
-				    (it->box[3] < fl[2]))
-					continue;
-				if (visit(ctx, g, it->box))
-					return 1;
-			}
-		}
-	return 0;
+	return grid_each(c, f, fb, dlim, visit, ctx);
 }
 
 /* Build the constraints of candidate g for facet f (m strips, sample
