@@ -322,9 +322,47 @@ static void test_table(void)
 	comma_off();
 }
 
+/* The child of test_log_lines (run only when UMB_TEST_LOG_CHILD is set): logs a VALIDATION
+ * line with two figures in the comma locale. */
+static void log_lines_child(void)
+{
+	g_assert_nonnull(umb_test_comma_locale());
+	g_test_message("VALIDATION|locale|test log|1|%.3g|%g|rel", 3.03e-8, 1e-7);
+	comma_off();
+}
+
+/* The VALIDATION lines the tests log (docs/validation.md is made from them) are the same bytes
+ * in a comma locale as in C: the known answer is the C text "3.03e-08", where a plain
+ * g_test_message writes "3,03e-08" (tests/testutil.h formats them in the C locale).  The test
+ * runs this program again for the child case, because GLib prints a test's messages only to
+ * the TAP stream. */
+static void test_log_lines(void)
+{
+	if (!comma_on())
+		return;
+	comma_off();
+	char *self = g_file_read_link("/proc/self/exe", NULL);
+	g_assert_nonnull(self);
+	char *argv[] = { self, "--tap", "-p", "/locale/test-log/child", NULL };
+	char **envp = g_environ_setenv(g_get_environ(), "UMB_TEST_LOG_CHILD", "1", TRUE);
+	char *out = NULL;
+	int status = -1;
+	g_assert_true(g_spawn_sync(NULL, argv, envp, G_SPAWN_STDERR_TO_DEV_NULL, NULL, NULL, &out, NULL,
+				   &status, NULL));
+	g_assert_true(g_spawn_check_wait_status(status, NULL));
+	g_assert_nonnull(strstr(out, "\n# VALIDATION|locale|test log|1|3.03e-08|1e-07|rel\n"));
+	g_free(out);
+	g_strfreev(envp);
+	g_free(self);
+}
+
 int main(int argc, char **argv)
 {
 	g_test_init(&argc, &argv, NULL);
+	if (g_getenv("UMB_TEST_LOG_CHILD")) {
+		g_test_add_func("/locale/test-log/child", log_lines_child);
+		return g_test_run();
+	}
 	g_test_add_func("/locale/read/meshes", test_meshes);
 	g_test_add_func("/locale/write/mesh-export", test_mesh_export);
 	g_test_add_func("/locale/read/albedo-grid", test_albedo);
@@ -332,5 +370,6 @@ int main(int argc, char **argv)
 	g_test_add_func("/locale/read/igrf", test_igrf);
 	g_test_add_func("/locale/read/spaceweather", test_spaceweather);
 	g_test_add_func("/locale/table/grid-and-exports", test_table);
+	g_test_add_func("/locale/test-log/validation-lines", test_log_lines);
 	return g_test_run();
 }

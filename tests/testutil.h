@@ -159,6 +159,25 @@ static inline char *umb_test_strdup_printf_c(const char *fmt, ...)
 	return s;
 }
 
+/* g_test_message in the C locale.  The VALIDATION lines that tools/validation-report.py turns
+ * into docs/validation.md, and every other figure a test logs, are then the same bytes under
+ * LC_ALL=de_DE.UTF-8 as in C ("3.03e-08", not "3,03e-08"): every test that includes this
+ * header gets it through the macro below, without a special call to remember. */
+static inline void umb_test_message_c(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+static inline void umb_test_message_c(const char *fmt, ...)
+{
+	struct umb_cnum_scope cs;
+	va_list ap;
+	g_assert_cmpint(umb_cnum_enter(&cs), ==, 0);
+	va_start(ap, fmt);
+	char *s = g_strdup_vprintf(fmt, ap);
+	va_end(ap);
+	umb_cnum_leave(&cs);
+	(g_test_message)("%s", s); /* the parentheses call GLib's function, not the macro */
+	g_free(s);
+}
+#define g_test_message(...) umb_test_message_c(__VA_ARGS__)
+
 static inline int umb_test_sscanf_c(const char *text, const char *fmt, ...)
 	__attribute__((format(scanf, 2, 3)));
 static inline int umb_test_sscanf_c(const char *text, const char *fmt, ...)
