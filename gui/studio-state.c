@@ -18,6 +18,7 @@
 #include <glib/gstdio.h>
 
 #include "umbra/atomic_file.h"
+#include "umbra/cnum.h"
 
 /* data to path whole or not at all (umb_atomic_write: temporary file in the
  * same folder, fsync, rename; the old file is kept on any failure). */
@@ -114,7 +115,7 @@ static void member_int(JsonBuilder *b, const char *name, gint64 v)
 static void add_dbl(JsonBuilder *b, double v)
 {
 	if (isfinite(v))
-		json_builder_add_double_value(b, v);
+		json_builder_add_double_value(b, umb_plus_zero(v)); /* 0, never "-0" */
 	else
 		json_builder_add_null_value(b);
 }

@@ -152,7 +152,7 @@ int analyze_psd(const struct csv *c, const char *path, const char *channels, dou
 		umb_snprintf_c(buf, sizeof buf, "%.17g", (double)k * fs / (double)N);
 		g_string_append(s, buf);
 		for (int j = 0; j < nc; j++) {
-			umb_snprintf_c(buf, sizeof buf, ",%.9g", psd[(size_t)j * nf + k]);
+			umb_snprintf_c(buf, sizeof buf, ",%.9g", umb_plus_zero(psd[(size_t)j * nf + k]));
 			g_string_append(s, buf);
 		}
 		g_string_append_c(s, '\n');

@@ -178,11 +178,11 @@ static int write_series(const char *path, const struct analyze_result *r, struct
 			g_string_append_printf(s, ",%s%s%s_rad", ix[i], k < 3 ? "_" : "", k < 3 ? axis_name[k] : "");
 	g_string_append_c(s, '\n');
 	for (size_t n = 0; n < r->used; n++) {
-		umb_snprintf_c(buf, sizeof buf, "%.17g", r->t_s[n]);
+		umb_snprintf_c(buf, sizeof buf, "%.17g", umb_plus_zero(r->t_s[n]));
 		g_string_append(s, buf);
 		for (int i = 0; i < 4; i++)
 			for (int k = 0; k < 4; k++) {
-				umb_snprintf_c(buf, sizeof buf, ",%.17g", v[i][4 * n + k]);
+				umb_snprintf_c(buf, sizeof buf, ",%.17g", umb_plus_zero(v[i][4 * n + k]));
 				g_string_append(s, buf);
 			}
 		g_string_append_c(s, '\n');

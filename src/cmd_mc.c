@@ -242,9 +242,9 @@ static int write_record(const struct campaign *c, const struct record *r, struct
 	g_string_append_printf(s, "case %ld\nseed %u\nstatus %s\nreason %s\n", r->index, r->seed, r->ok ? "ok" : "failed",
 			       r->reason);
 	for (size_t j = 0; j < c->n_el; j++)
-		g_string_append_printf(s, "value %zu %s\n", j, umb_fmt_g17(num, r->values[j]));
+		g_string_append_printf(s, "value %zu %s\n", j, umb_fmt_g17(num, umb_plus_zero(r->values[j])));
 	for (int m = 0; m < N_METRICS; m++)
-		g_string_append_printf(s, "metric %s %s\n", metrics[m].name, umb_fmt_g17(num, r->m[m]));
+		g_string_append_printf(s, "metric %s %s\n", metrics[m].name, umb_fmt_g17(num, umb_plus_zero(r->m[m])));
 	rc = tool_write_atomic(path, s->str, s->len, err);
 	g_string_free(s, TRUE);
 	g_free(path);
@@ -416,9 +416,9 @@ static int write_summary(const struct campaign *c, struct record *recs, int quie
 		n_failed += !r->ok;
 		g_string_append_printf(cs, "%ld,%u,%s", i, r->seed, r->ok ? "ok" : "failed");
 		for (size_t e = 0; e < c->n_el; e++)
-			g_string_append_printf(cs, ",%s", umb_fmt_g17(num, r->values[e]));
+			g_string_append_printf(cs, ",%s", umb_fmt_g17(num, umb_plus_zero(r->values[e])));
 		for (int m = 0; m < N_METRICS; m++)
-			g_string_append_printf(cs, ",%s", umb_fmt_g17(num, r->m[m]));
+			g_string_append_printf(cs, ",%s", umb_fmt_g17(num, umb_plus_zero(r->m[m])));
 		g_string_append_c(cs, '\n');
 	}
 	for (int m = 0; m < N_METRICS; m++) {
@@ -435,7 +435,7 @@ static int write_summary(const struct campaign *c, struct record *recs, int quie
 		g_string_append_printf(ss, "%s,%s,%zu", metrics[m].name, metrics[m].unit, st[m].n);
 		const double q[] = { st[m].mean, st[m].std, st[m].min, st[m].p50, st[m].p95, st[m].p99_73, st[m].max };
 		for (size_t k = 0; k < G_N_ELEMENTS(q); k++)
-			g_string_append_printf(ss, ",%s", umb_fmt_g17(num, q[k]));
+			g_string_append_printf(ss, ",%s", umb_fmt_g17(num, umb_plus_zero(q[k])));
 		g_string_append_printf(ss, ",%ld,%u\n", idx[st[m].i_max], recs[idx[st[m].i_max]].seed);
 	}
 

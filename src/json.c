@@ -111,7 +111,7 @@ void json_double(struct json *j, double v)
 {
 	value_prefix(j);
 	if (isfinite(v))
-		umb_fprintf_c(j->f, "%.17g", v);
+		umb_fprintf_c(j->f, "%.17g", umb_plus_zero(v)); /* 0, never "-0" */
 	else
 		fputs("null", j->f);
 }

@@ -358,7 +358,7 @@ void sim_csv_row(struct sim_csv *c, const struct sim_run *run, size_t isc)
 			}
 			if (!first)
 				line[len++] = ',';
-			len += (size_t)umb_fmt_g17_n(line + len, v[k]);
+			len += (size_t)umb_fmt_g17_n(line + len, umb_plus_zero(v[k]));
 			first = 0;
 		}
 	}

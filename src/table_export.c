@@ -24,7 +24,7 @@ static char *spad_slice_path(const struct umb_table *t, size_t k, const char *ou
 	for (size_t j = 0; j < t->n_x; j++) {
 		char v[48];
 		int rad = !strcmp(t->x[j].unit, "rad");
-		double x = t->x[j].nodes[ix[j]];
+		double x = umb_plus_zero(t->x[j].nodes[ix[j]]);
 		umb_snprintf_c(v, sizeof v, "%.10g%s", rad ? x * 180.0 / M_PI : x, rad ? "deg" : "");
 		g_string_append_printf(p, "-%s-%s", t->x[j].name, v);
 	}

@@ -298,10 +298,11 @@ static int get_many(const struct umb_table *t, const char *path, const char *dir
 		printf("\n");
 		for (unsigned i = 0; i < rows->len; i++) {
 			const struct dirs_row *r = &g_array_index(rows, struct dirs_row, i);
-			umb_fprintf_c(stdout, "%.17g,%.17g,%.17g,%.17g,%.17g", r->az_deg, r->el_deg, r->u[0], r->u[1],
-				      r->u[2]);
+			umb_fprintf_c(stdout, "%.17g,%.17g,%.17g,%.17g,%.17g", umb_plus_zero(r->az_deg),
+				      umb_plus_zero(r->el_deg), umb_plus_zero(r->u[0]), umb_plus_zero(r->u[1]),
+				      umb_plus_zero(r->u[2]));
 			for (size_t c = 0; c < nc; c++)
-				umb_fprintf_c(stdout, ",%.17g", vals[i * nc + c]);
+				umb_fprintf_c(stdout, ",%.17g", umb_plus_zero(vals[i * nc + c]));
 			printf("\n");
 		}
 	}

@@ -262,6 +262,26 @@ static gint skip_flat_object(const char *text, gint pos)
 	g_error("unterminated JSON object");
 }
 
+/* No number in text is a negative zero ("-0", "-0.0", "-0e+00"): JSON readers and CSV
+ * importers take it, but in a diff or a GMAT/xarray import it reads as a sign bug, so every
+ * writer prints 0 for any zero (umb_plus_zero, umbra/cnum.h).  before: what precedes a number
+ * (a JSON value follows '[', ':' or ','; a CSV field starts a line or follows ','). */
+static void no_negative_zero(const char *what, const char *text, const char *before)
+{
+	char *pat = g_strconcat("(", before, ")-0(\\.0*)?([eE][-+]?[0-9]+)?(?![0-9.eE])", NULL);
+	GRegex *re = g_regex_new(pat, G_REGEX_MULTILINE, 0, NULL);
+	GMatchInfo *mi = NULL;
+	g_assert_nonnull(re);
+	if (g_regex_match(re, text, 0, &mi)) {
+		gint at;
+		g_match_info_fetch_pos(mi, 0, &at, NULL);
+		g_error("%s: a negative zero at byte %d: ...%.60s...", what, at, text + at);
+	}
+	g_match_info_free(mi);
+	g_regex_unref(re);
+	g_free(pat);
+}
+
 static void check_json(const char *what, const char *text)
 {
 	GRegex *key = g_regex_new("\"([^\"]*)\":\\s*", 0, 0, NULL);
@@ -289,6 +309,7 @@ static void check_json(const char *what, const char *text)
 	g_assert_cmpint(keys, >, 1);
 	g_regex_unref(key);
 	g_regex_unref(rule);
+	no_negative_zero(what, text, "[\\[:,]\\s*");
 }
 
 static void test_json_keys(void)
@@ -300,6 +321,8 @@ static void test_json_keys(void)
 		{ "table", "info", "tables/kepler-srp-10deg.utab", "--json", NULL },
 		{ "table", "get", "tables/kepler-srp-10deg.utab", "--azel", "30", "-20", "--json", NULL },
 		{ "table", "check", "tables/cubesat-1u-area-10deg.utab", "meshes/nasa42/Cubesat_1U.obj", "-n", "10", "--json", NULL },
+		/* the zonal field on the x axis: accel_m_s2 y is -0.0 before it is printed */
+		{ "env", "gravity", "--model", "simple6", "--ecef", "7000000,0,0", NULL },
 	};
 	for (size_t i = 0; i < G_N_ELEMENTS(runs); i++) {
 		char *o = NULL;
@@ -337,6 +360,12 @@ static void test_json_keys(void)
 	g_assert_true(g_file_get_contents(sum, &text, NULL, NULL));
 	check_json("sim summary.json", text);
 	g_free(text);
+	/* its CSV too: t_mag_b_x_Nm is -0.0 (a product with a zero factor) in the first second */
+	char *csv = g_build_filename(out, "kepler.csv", NULL);
+	g_assert_true(g_file_get_contents(csv, &text, NULL, NULL));
+	no_negative_zero("sim kepler.csv", text, "^|,");
+	g_free(text);
+	g_free(csv);
 	g_free(sum);
 	g_free(out);
 }

@@ -44,11 +44,12 @@ enum umb_status umb_table_export_csv(const struct umb_table *t, const char *path
 			double az, el;
 			const double *v = umb_table_values_x_const(t, k, d);
 			umb_table_dir(t, d, NULL, &az, &el);
-			umb_fprintf_c(af.f, "%.17g,%.17g", az * 180.0 / M_PI, el * 180.0 / M_PI);
+			umb_fprintf_c(af.f, "%.17g,%.17g", umb_plus_zero(az * 180.0 / M_PI),
+				      umb_plus_zero(el * 180.0 / M_PI));
 			for (size_t j = 0; j < t->n_x; j++)
-				umb_fprintf_c(af.f, ",%.17g", t->x[j].nodes[ix[j]]);
+				umb_fprintf_c(af.f, ",%.17g", umb_plus_zero(t->x[j].nodes[ix[j]]));
 			for (size_t c = 0; c < t->n_channels; c++)
-				umb_fprintf_c(af.f, ",%.17g", v[c]);
+				umb_fprintf_c(af.f, ",%.17g", umb_plus_zero(v[c]));
 			fputc('\n', af.f);
 		}
 	}

@@ -63,6 +63,15 @@ int umb_cnum_enter(struct umb_cnum_scope *s);
 /* Go back to the locale the thread had at umb_cnum_enter.  errno is preserved. */
 void umb_cnum_leave(struct umb_cnum_scope *s);
 
+/* v, with a negative zero made +0 (every other value, NaN included, unchanged).  Writers of
+ * JSON, CSV and other text files pass their numbers through it: "-0" is a valid number, but
+ * in a diff, a GMAT or xarray import or a reviewer's eye it reads as a sign bug (a product
+ * with a negative zero factor, -0.0 * x).  umb_fmt_g17 itself stays printf's "%.17g". */
+static inline double umb_plus_zero(double v)
+{
+	return v == 0.0 ? 0.0 : v;
+}
+
 /* Characters umb_fmt_g17 needs, with the terminating NUL ("-2.2250738585072014e-308"). */
 #define UMB_FMT_G17_LEN 32
 
