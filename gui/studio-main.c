@@ -12,10 +12,12 @@
  * --state and --quit.
  */
 #include <gtk/gtk.h>
+#include <math.h>
 #include <signal.h>
 #include <stdio.h>
 #include <string.h>
 
+#include "studio-num.h"
 #include "studio-window.h"
 
 struct script {
@@ -187,7 +189,7 @@ static int on_command_line(GApplication *gapp, GApplicationCommandLine *cl, stru
 {
 	GVariantDict *o = g_application_command_line_get_options_dict(cl);
 	const char *open = NULL, *materials = NULL, *view = NULL, *shot = NULL, *state = NULL, *probe = NULL,
-		   *size = NULL, *unit = NULL, *table = NULL;
+		   *size = NULL, *unit = NULL, *table = NULL, *scale_text = NULL;
 	const char **actions = NULL, **rest = NULL;
 	gboolean quit = FALSE;
 	double scale = 0;
@@ -200,7 +202,7 @@ static int on_command_line(GApplication *gapp, GApplicationCommandLine *cl, stru
 	g_variant_dict_lookup(o, "size", "&s", &size);
 	g_variant_dict_lookup(o, "unit", "&s", &unit);
 	g_variant_dict_lookup(o, "table", "^&ay", &table);
-	g_variant_dict_lookup(o, "scale", "d", &scale);
+	g_variant_dict_lookup(o, "scale", "&s", &scale_text);
 	g_variant_dict_lookup(o, "action", "^a&s", &actions);
 	g_variant_dict_lookup(o, G_OPTION_REMAINING, "^a&ay", &rest);
 	g_variant_dict_lookup(o, "quit", "b", &quit);
@@ -212,6 +214,16 @@ static int on_command_line(GApplication *gapp, GApplicationCommandLine *cl, stru
 		w->materials_arg = g_strdup(materials);
 	if (unit && umb_mesh_unit_parse(unit, &w->load_opts.unit)) {
 		g_application_command_line_printerr(cl, "umbra-studio: --unit '%s': expected mm, cm, m or in\n", unit);
+		gtk_widget_destroy(GTK_WIDGET(w));
+		g_free(actions);
+		g_free(rest);
+		return 2;
+	}
+	/* a string, read here with a decimal point in every locale: GOption's own double option
+	 * takes the user's decimal comma ("2,5") under de_DE.UTF-8 and exits 1 on a bad value */
+	if (scale_text && (!studio_parse_numbers(scale_text, ',', &scale, 1) || !isfinite(scale) || !(scale > 0))) {
+		g_application_command_line_printerr(cl, "umbra-studio: --scale '%s': expected a finite positive "
+						    "number written with a decimal point (2.5)\n", scale_text);
 		gtk_widget_destroy(GTK_WIDGET(w));
 		g_free(actions);
 		g_free(rest);
@@ -298,7 +310,7 @@ int main(int argc, char **argv)
 		{ "open", 0, 0, G_OPTION_ARG_FILENAME, NULL, "Mesh to open", "MESH" },
 		{ "materials", 0, 0, G_OPTION_ARG_FILENAME, NULL, "Materials file (default: <stem>.materials.ini next to the mesh)", "FILE" },
 		{ "unit", 0, 0, G_OPTION_ARG_STRING, NULL, "Unit of the mesh coordinates: mm, cm, m (default), in", "UNIT" },
-		{ "scale", 0, 0, G_OPTION_ARG_DOUBLE, NULL, "Extra scale factor after the unit", "S" },
+		{ "scale", 0, 0, G_OPTION_ARG_STRING, NULL, "Extra scale factor after the unit (positive, decimal point: 2.5)", "S" },
 		{ "view", 0, 0, G_OPTION_ARG_STRING, NULL, "Display: six, dir:AZ,EL, litfrac:AZ,EL, normals, shaded, wireframe, materials", "VIEW" },
 		{ "action", 0, 0, G_OPTION_ARG_STRING_ARRAY, NULL, "Run a window action after opening (repeatable, in order): NAME or NAME=ARG", "ACTION" },
 		{ "screenshot", 0, 0, G_OPTION_ARG_FILENAME, NULL, "Save the window as PNG after the actions", "OUT.png" },
@@ -323,7 +335,7 @@ int main(int argc, char **argv)
 		"\n"
 		"Exit status: 0; 1 when a step could not run (unknown or disabled action) or an action\n"
 		"failed (an error shown in the window: a file that does not open or save, ...), each\n"
-		"named on stderr; 2 for a bad --unit or --size.\n"
+		"named on stderr; 2 for a bad --unit, --scale or --size.\n"
 		"\n"
 		"Example (headless, e.g. under xvfb-run):\n"
 		"  umbra-studio meshes/generated/sat_flipped.obj --view six --action check \\\n"

@@ -63,6 +63,35 @@ static void test_view_args(gconstpointer data)
 	g_free(b0);
 }
 
+/* --scale reads a decimal point in every locale: under de_DE.UTF-8 "2.5" scales sat.obj's
+ * 16.24 m^2 (its exact geometry) by 2.5^2 = 6.25, and "2,5" is refused, exit 2 naming the
+ * option, as are "abc" and "0" (GOption's double option took "2,5" there and exited 1 for
+ * "abc").  Tolerance 1e-7 relative, as tests/test-validate.c: the file's vertices are
+ * rounded decimals, 3e-8 off the exact area. */
+static void test_scale_option(gconstpointer data)
+{
+	const struct studio_ctx *c = data;
+	SKIP_LOCALE(c);
+	char *j = studio_tmp_path(c, "lc-scale.json");
+	const char *ok[] = { "meshes/generated/sat.obj", "--scale", "2.5", "--state", j, NULL };
+	g_assert_cmpint(studio_run(c, ok, "LC_ALL=" LOCALE, NULL), ==, 0);
+	JsonNode *st = studio_state_load(j);
+	umb_assert_rel(studio_state_dbl(st, "$.model.area_m2"), 16.24 * 6.25, 1e-7, "sat.obj area at --scale 2.5");
+	json_node_unref(st);
+	static const char *const bad[] = { "2,5", "abc", "0" };
+	for (size_t i = 0; i < G_N_ELEMENTS(bad); i++) {
+		const char *args[] = { "meshes/generated/sat.obj", "--scale", bad[i], NULL };
+		char *e = NULL;
+		g_assert_cmpint(studio_run(c, args, "LC_ALL=" LOCALE, &e), ==, 2);
+		char *want = g_strdup_printf("--scale '%s': expected a finite positive number", bad[i]);
+		if (!strstr(e, want))
+			g_error("--scale %s: stderr %s", bad[i], e);
+		g_free(want);
+		g_free(e);
+	}
+	g_free(j);
+}
+
 static int is_mesh(const char *name)
 {
 	static const char *ext[] = { ".obj", ".stl", ".ply", ".gltf", ".glb", ".dae", ".3ds", ".fbx" };
@@ -197,6 +226,7 @@ int main(int argc, char **argv)
 	studio_ctx_init(&c);
 	g_test_add_data_func("/studio/locale/view-and-set-dir-arguments", &c, test_view_args);
 	g_test_add_data_func("/studio/locale/open-every-mesh-and-albedo-grid", &c, test_open_everything);
+	g_test_add_data_func("/studio/locale/scale-option", &c, test_scale_option);
 	int rc = g_test_run();
 	studio_ctx_finish(&c);
 	return rc;
