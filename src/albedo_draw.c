@@ -111,7 +111,7 @@ int albedo_render(int argc, char **argv)
 		{ NULL },
 	};
 	GOptionContext *ctx = g_option_context_new("MAP - draw an albedo map as a world map");
-	g_option_context_add_main_entries(ctx, entries, NULL);
+	tool_options_add(ctx, entries);
 	g_option_context_set_description(ctx,
 		"MAP: an albedo map (.ualb) or a CSV grid.  Equirectangular world map, colour bar\n"
 		"0..1, 30-degree graticule.  Outputs are written atomically, their folder created.\n"

@@ -114,7 +114,7 @@ static int albedo_average(int argc, char **argv)
 		{ NULL },
 	};
 	GOptionContext *ctx = g_option_context_new("FILES... - average daily reflectivity files into a map");
-	g_option_context_add_main_entries(ctx, entries, NULL);
+	tool_options_add(ctx, entries);
 	g_option_context_set_summary(ctx,
 		"Averages TOMS/OMI Level-3 daily reflectivity files (or the converted text layout\n"
 		"of data/albedo, docs/albedo-format.md) cell by cell over their valid values (999 =\n"
@@ -268,7 +268,7 @@ static int albedo_convert(int argc, char **argv)
 		{ NULL },
 	};
 	GOptionContext *ctx = g_option_context_new("GRID.csv - convert a CERES or TOMS yearly CSV grid to a map");
-	g_option_context_add_main_entries(ctx, entries, NULL);
+	tool_options_add(ctx, entries);
 	g_option_context_set_description(ctx,
 		"The CSV: rows = latitude bands from the South Pole, columns = longitude bands from\n"
 		"-180 deg, fractions in [0, 1.5] (data/albedo/PROVENANCE.md).  Counts are unknown (0),\n"
@@ -316,7 +316,7 @@ static int albedo_info(int argc, char **argv)
 		{ NULL },
 	};
 	GOptionContext *ctx = g_option_context_new("MAP - grid, statistics and provenance of an albedo map");
-	g_option_context_add_main_entries(ctx, entries, NULL);
+	tool_options_add(ctx, entries);
 	g_option_context_set_description(ctx,
 		"MAP: an albedo map (.ualb, docs/albedo-format.md) or a CSV grid.\n"
 		"Units: reflectivity fraction; grid steps deg.\n"
@@ -380,7 +380,7 @@ static int albedo_export(int argc, char **argv)
 		{ NULL },
 	};
 	GOptionContext *ctx = g_option_context_new("MAP - write an albedo map as CSV or HDF5");
-	g_option_context_add_main_entries(ctx, entries, NULL);
+	tool_options_add(ctx, entries);
 	g_option_context_set_description(ctx,
 		"Outputs are written atomically, their folder created if missing.\n"
 		"Units: reflectivity fraction (mean, std), counts, flags 0 observed, 1 filled\n"

@@ -194,10 +194,8 @@ static int write_series(const char *path, const struct analyze_result *r, struct
 
 static int parse_number(const char *opt, const char *text, double *v, int positive)
 {
-	char *end;
-	errno = 0;
-	double d = umb_strtod_c(text, &end);
-	if (end == text || *end || errno == ERANGE || !isfinite(d) || (positive ? !(d > 0) : 0))
+	double d = 0;
+	if (tool_parse_number(text, &d) || (positive ? !(d > 0) : 0))
 		return tool_fail(CMD, "%s '%s': expected a finite%s number", opt, text, positive ? " positive" : "");
 	*v = d;
 	return 0;
@@ -231,7 +229,7 @@ int cmd_analyze(int argc, char **argv)
 
 	memset(&r, 0, sizeof r);
 	memset(&c, 0, sizeof c);
-	g_option_context_add_main_entries(ctx, entries, NULL);
+	tool_options_add(ctx, entries);
 	g_option_context_set_description(ctx,
 		"Reads a CSV of umbra sim (columns time_s, q_bi_w..z, and q_target_bi_w..z or --target;\n"
 		"a [slew] reference slew_q_ref_bi_w..z is the target from the slew's start on;\n"
@@ -264,7 +262,7 @@ int cmd_analyze(int argc, char **argv)
 	    (from && parse_number("--from", from, &o.from_s, 0)))
 		goto out;
 	if (settle) {
-		double d;
+		double d = 0;
 		if (parse_number("--settle-deg", settle, &d, 1))
 			goto out;
 		o.settle_rad = d * G_PI / 180;

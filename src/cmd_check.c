@@ -208,7 +208,7 @@ int cmd_check(int argc, char **argv)
 	int rc = TOOL_EXIT_USAGE, problems;
 
 	memset(&c, 0, sizeof c);
-	g_option_context_add_main_entries(ctx, entries, NULL);
+	tool_options_add(ctx, entries);
 	tool_mesh_add_options(ctx, &mo, 1);
 	g_option_context_set_description(ctx,
 		"Masks: for each direction u, a facet is back-facing (n.u <= 0), lit, or shadowed\n"

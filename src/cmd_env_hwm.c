@@ -134,7 +134,7 @@ int env_hwm(int argc, char **argv)
 		"without the magnetic ones, plus stl_h, f107a_sfu, f107_sfu and ap (quiet = Ap 4).\n"
 		"The models and their checks (NRL's checkhwm14 output, Hedin's HWM93 test driver):\n"
 		"docs/physics.md.");
-	g_option_context_add_main_entries(ctx, entries, NULL);
+	tool_options_add(ctx, entries);
 	int rc = TOOL_EXIT_USAGE;
 	struct umb_hwm14 *m = NULL;
 	double doy, sec, alt, lat, lon, ap = -1.0;

@@ -43,7 +43,7 @@ int cmd_fix(int argc, char **argv)
 	size_t *list = NULL, n_list = 0, *flip = NULL, n_flip = 0;
 	int rc = TOOL_EXIT_USAGE;
 
-	g_option_context_add_main_entries(ctx, entries, NULL);
+	tool_options_add(ctx, entries);
 	tool_mesh_add_options(ctx, &mo, 0);
 	g_option_context_set_description(ctx,
 		"Without --only, every facet 'umbra check' judges inward-facing is flipped; the\n"

@@ -214,7 +214,7 @@ int cmd_info(int argc, char **argv)
 		"wound edges, dropped duplicate facets, unmatched materials; dropped zero-area\n"
 		"triangles are a warning, --strict refuses them), 2 bad input or usage.\n"
 		"Example: umbra info meshes/nasa42/Kepler.obj --materials meshes/nasa42/Kepler.materials.ini");
-	g_option_context_add_main_entries(ctx, entries, NULL);
+	tool_options_add(ctx, entries);
 	tool_mesh_add_options(ctx, &mo, 1);
 	if ((rc = tool_parse_mesh_command("info", ctx, &argc, &argv)))
 		goto done;

@@ -739,7 +739,7 @@ static int mc_main(int argc, char **argv, int rank, int size)
 	c.ao.from_s = -INFINITY;
 	c.ao.target_optional = 1;
 	c.seed = 1;
-	g_option_context_add_main_entries(ctx, entries, NULL);
+	tool_options_add(ctx, entries);
 	g_option_context_set_description(ctx,
 		"Dispersions come from the scenario's [dispersion] group: GROUP.KEY = normal|uniform,\n"
 		"[MEAN,] SPREAD (docs/scenario.md). Case i (0-based) runs umbra sim with [simulation] seed\n"
@@ -778,18 +778,16 @@ static int mc_main(int argc, char **argv, int rank, int size)
 		c.seed = v;
 	}
 	if (window) {
-		char *end;
-		double d = umb_strtod_c(window, &end);
-		if (end == window || *end || !isfinite(d) || !(d > 0)) {
+		double d;
+		if (tool_parse_number(window, &d) || !(d > 0)) {
 			tool_fail(CMD, "--window '%s': expected a finite positive number of seconds", window);
 			goto out;
 		}
 		c.ao.window_s = d;
 	}
 	if (settle) {
-		char *end;
-		double d = umb_strtod_c(settle, &end);
-		if (end == settle || *end || !isfinite(d) || !(d > 0)) {
+		double d;
+		if (tool_parse_number(settle, &d) || !(d > 0)) {
 			tool_fail(CMD, "--settle-deg '%s': expected a finite positive number", settle);
 			goto out;
 		}
@@ -806,9 +804,8 @@ static int mc_main(int argc, char **argv, int rank, int size)
 		for (int k = 0; sets && sets[k]; k++)
 			g_ptr_array_add(ov, g_strdup(sets[k]));
 		if (duration) {
-			char *end;
-			double d = g_ascii_strtod(duration, &end);
-			if (end == duration || *end || !isfinite(d) || !(d > 0)) {
+			double d;
+			if (tool_parse_number(duration, &d) || !(d > 0)) {
 				g_ptr_array_free(ov, TRUE);
 				tool_fail(CMD, "--duration '%s': must be a finite positive number of seconds", duration);
 				goto out;

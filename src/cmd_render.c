@@ -68,7 +68,7 @@ int cmd_render(int argc, char **argv)
 	memset(il, 0, sizeof il);
 	memset(&orient, 0, sizeof orient);
 	umb_render_opts_default(&ro);
-	g_option_context_add_main_entries(ctx, entries, NULL);
+	tool_options_add(ctx, entries);
 	tool_mesh_add_options(ctx, &mo, 1);
 	g_option_context_set_description(ctx,
 		"Colour code (HPS paper, Fig. 4): yellow lit, red shadowed, blue back-facing or\n"

@@ -91,9 +91,8 @@ static int fail_step(const struct scenario *sc, const struct sim_run *run, const
 /* --duration: a finite positive number of seconds (no "nan", "0", "-1", "5s"). */
 static int parse_duration(const char *text, char **override)
 {
-	char *end;
-	double d = g_ascii_strtod(text, &end);
-	if (end == text || *end || !isfinite(d) || !(d > 0))
+	double d;
+	if (tool_parse_number(text, &d) || !(d > 0))
 		return tool_fail("sim", "--duration '%s': must be a finite positive number of seconds", text);
 	char num[UMB_FMT_G17_LEN];
 	*override = g_strconcat("simulation.duration_s=", umb_fmt_g17(num, d), NULL);
@@ -131,7 +130,7 @@ int cmd_sim(int argc, char **argv)
 	memset(&run, 0, sizeof run);
 	run.hil.fd = -1;
 	memset(csv, 0, sizeof csv);
-	g_option_context_add_main_entries(ctx, entries, NULL);
+	tool_options_add(ctx, entries);
 	g_option_context_set_description(ctx,
 		"The scenario is a key file with a strict schema (docs/scenario.md, or --print-schema);\n"
 		"Units: SI, as the key and column names say (duration_s, mass_kg, rate_b_x_rad_s).\n"

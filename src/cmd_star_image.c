@@ -185,7 +185,7 @@ int cmd_star_image(int argc, char **argv)
 	int rc = TOOL_EXIT_USAGE;
 
 	memset(&o, 0, sizeof o);
-	g_option_context_add_main_entries(ctx, entries, NULL);
+	tool_options_add(ctx, entries);
 	g_option_context_set_description(ctx,
 		"The stars of the catalogue brighter than --mag-limit are projected through the\n"
 		"star tracker's pinhole (boresight = sensor +z, columns along sensor +x, rows along\n"

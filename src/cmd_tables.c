@@ -277,7 +277,7 @@ static int tables_run(int argc, char **argv)
 	size_t n_angles = 0;
 	struct umb_joint joint = { { 0, 0, 0 }, { 0, 0, 0 } };
 
-	g_option_context_add_main_entries(ctx, entries, NULL);
+	tool_options_add(ctx, entries);
 	g_option_context_set_summary(ctx,
 		"For every direction of an azimuth/elevation grid (body frame, towards the Sun for srp,\n"
 		"where the flow comes from for drag), casts rays to find the lit part of every facet and\n"

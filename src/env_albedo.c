@@ -63,7 +63,7 @@ int env_albedo(int argc, char **argv)
 		"A D-SPOSE file (docs/albedo-format.md) adds map_month and the Earth infrared of its\n"
 		"emissivity block: ir_irradiance_W_m2, ir_nadir_irradiance_W_m2 (docs/physics.md\n"
 		"\"Earth infrared\").");
-	g_option_context_add_main_entries(ctx, entries, NULL);
+	tool_options_add(ctx, entries);
 	int rc = TOOL_EXIT_USAGE;
 	struct umb_time t;
 	struct umb_err err = { 0 };

@@ -65,7 +65,7 @@ static int env_body_run(const struct env_body *b, int argc, char **argv)
 	GOptionContext *ctx = g_option_context_new(b->title);
 	g_option_context_set_summary(ctx, b->summary);
 	g_option_context_set_description(ctx, b->example);
-	g_option_context_add_main_entries(ctx, entries, NULL);
+	tool_options_add(ctx, entries);
 	int rc = TOOL_EXIT_USAGE;
 	struct umb_time t;
 	struct umb_err err = { 0 };

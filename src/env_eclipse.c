@@ -38,7 +38,7 @@ int env_eclipse(int argc, char **argv)
 		"annular, total) and srp_pressure_Pa = 1361 W/m^2 / c * (1 AU / d)^2 * lit_fraction,\n"
 		"d the spacecraft-Sun distance.  Conical shadows of the Earth (sphere, WGS84 a) and\n"
 		"the Moon, Sun and Moon from the Meeus series.");
-	g_option_context_add_main_entries(ctx, entries, NULL);
+	tool_options_add(ctx, entries);
 	int rc = TOOL_EXIT_USAGE;
 	struct umb_time t;
 	struct umb_err err = { 0 };

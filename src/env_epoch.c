@@ -110,13 +110,9 @@ int env_epoch_position(const char *cmd, const char *utc, const char *mjd_tt, con
 
 int env_parse_num(const char *cmd, const char *opt, const char *text, double *v)
 {
-	char *end;
-	errno = 0;
-	double x = umb_strtod_c(text, &end);
-	if (end == text || *end || errno || !isfinite(x)) {
+	if (tool_parse_number(text, v)) {
 		tool_fail(cmd, "%s: not a number: '%s'", opt, text);
 		return -1;
 	}
-	*v = x;
 	return 0;
 }

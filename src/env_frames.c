@@ -45,7 +45,7 @@ int env_frames(int argc, char **argv)
 		"(and v_*_m_s with --velocity) and the WGS84 geodetic latitude/longitude (deg) and\n"
 		"height (m) of the point.  GCRF <-> ITRF: IAU 2006/2000A CIO based (ERFA), with the\n"
 		"EOP when given; TEME: GMST 1982 (Vallado et al. 2006).");
-	g_option_context_add_main_entries(ctx, entries, NULL);
+	tool_options_add(ctx, entries);
 	int rc = TOOL_EXIT_USAGE, nin;
 	struct umb_time t;
 	struct umb_eop eop = { 0 };

@@ -104,7 +104,7 @@ int env_gravity(int argc, char **argv)
 		"--model simple6 is HPS's simple model: the zonal terms J2..J6 of EGM2008\n"
 		"(tide free, GM 3.986004415e14, a 6378136.3 m) in closed form, equal to the\n"
 		"series truncated at degree 6, order 0; --degree and --order do not apply.");
-	g_option_context_add_main_entries(ctx, entries, NULL);
+	tool_options_add(ctx, entries);
 	int rc = TOOL_EXIT_USAGE;
 	struct umb_gravity_model *model = NULL;
 	struct umb_gravity_workspace ws;

@@ -33,7 +33,7 @@ int env_harris_priester(int argc, char **argv)
 	g_option_context_set_summary(ctx,
 		"Prints rho_kg_m3 (kg/m^3) from the Montenbruck & Gill table 3.8 (mean solar activity,\n"
 		"100..1000 km geodetic height; above 1000 km the density is 0 and above_table is true).");
-	g_option_context_add_main_entries(ctx, entries, NULL);
+	tool_options_add(ctx, entries);
 	int rc = TOOL_EXIT_USAGE;
 	double r_sun[3], r_sat[3], rho;
 	int flags = 0;

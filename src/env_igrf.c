@@ -20,16 +20,6 @@
 #define CMD "env igrf"
 #define DEFAULT_MODEL "data/magnetic/igrf14coeffs.txt" /* below tool_data_dir() */
 
-static int parse_year(const char *text, double *year)
-{
-	char *end;
-	double y = umb_strtod_c(text, &end);
-	if (end == text || *end || !isfinite(y))
-		return -1;
-	*year = y;
-	return 0;
-}
-
 int env_igrf(int argc, char **argv)
 {
 	char *o_utc = NULL, *o_year = NULL, *o_gd = NULL, *o_gc = NULL, *o_model = NULL;
@@ -59,7 +49,7 @@ int env_igrf(int argc, char **argv)
 		"model's last epoch, where the secular variation is extrapolated).\n"
 		"--utc is converted to a decimal year of the UTC calendar and also gives\n"
 		"b_gcrf_nT (GCRF vector, IAU 2006/2000A, without EOP).");
-	g_option_context_add_main_entries(ctx, entries, NULL);
+	tool_options_add(ctx, entries);
 	int rc = TOOL_EXIT_USAGE;
 	struct umb_igrf *model = NULL;
 	struct umb_err err = { 0 };
@@ -76,7 +66,7 @@ int env_igrf(int argc, char **argv)
 		tool_fail(CMD, "give exactly one of --geodetic or --geocentric (see --help)");
 		goto out;
 	}
-	if (o_year && parse_year(o_year, &year)) {
+	if (o_year && tool_parse_number(o_year, &year)) {
 		tool_fail(CMD, "--year: expected a decimal year, got '%s'", o_year);
 		goto out;
 	}

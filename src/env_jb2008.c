@@ -69,7 +69,7 @@ int env_jb2008(int argc, char **argv)
 		"point in GCRF (IAU 2006/2000A, dUT1 = 0), both turned to the mean equator and equinox of date\n"
 		"(IAU 2006 precession) for sun_ra_rad, sun_dec_rad and ra_rad, as the model's angles are of date.\n"
 		"The model and its checks against the reference code are in docs/physics.md.");
-	g_option_context_add_main_entries(ctx, entries, NULL);
+	tool_options_add(ctx, entries);
 	int rc = TOOL_EXIT_USAGE;
 	struct umb_jb2008_sol *sol = NULL;
 	struct umb_jb2008_dtc *dtc = NULL;

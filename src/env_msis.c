@@ -61,7 +61,7 @@ int env_msis(int argc, char **argv)
 		"number densities n_he_m3, n_o_m3, n_n2_m3, n_o2_m3, n_ar_m3, n_h_m3, n_n_m3, n_anom_o_m3.\n"
 		"Either --doy --sec --f107a --f107 --ap (or --ap-array), or --utc with the indices from the\n"
 		"space-weather file (explicit --f107a/--f107/--ap/--ap-array override them).");
-	g_option_context_add_main_entries(ctx, entries, NULL);
+	tool_options_add(ctx, entries);
 	int rc = TOOL_EXIT_USAGE;
 	struct umb_sw *sw = NULL;
 	struct umb_err err = { 0 };

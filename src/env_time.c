@@ -32,7 +32,7 @@ int env_time(int argc, char **argv)
 		"Prints the epoch as MJD in UTC, TAI, TT, UT1 (UTC + dUT1) and TDB, two-part Julian\n"
 		"dates (ERFA style), TAI-UTC (leap seconds from ERFA), day of year, seconds of day,\n"
 		"decimal year, GMST (IAU 2006 and IAU 1982) and the Earth rotation angle in radians.");
-	g_option_context_add_main_entries(ctx, entries, NULL);
+	tool_options_add(ctx, entries);
 	int rc = TOOL_EXIT_USAGE, doy;
 	struct umb_time t;
 	double sod, dy;

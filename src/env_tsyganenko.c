@@ -23,11 +23,8 @@
 
 static int parse_num(const char *opt, const char *text, double *v)
 {
-	char *end;
-	double x = umb_strtod_c(text, &end);
-	if (end == text || *end || !isfinite(x))
+	if (tool_parse_number(text, v))
 		return tool_fail(CMD, "%s: expected a number, got '%s'", opt, text), -1;
-	*v = x;
 	return 0;
 }
 
@@ -111,7 +108,7 @@ int env_tsyganenko(int argc, char **argv)
 		"adds the inputs, magnetopause_sigma (1.08 on the model magnetopause) and\n"
 		"region (inside, boundary_layer, outside: there the external field is the\n"
 		"model's IMF minus its dipole).");
-	g_option_context_add_main_entries(ctx, entries, NULL);
+	tool_options_add(ctx, entries);
 	int rc = TOOL_EXIT_USAGE;
 	struct umb_igrf *igrf = NULL;
 	struct umb_err err = { 0 };

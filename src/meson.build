@@ -9,6 +9,7 @@
 # modules link too (each takes only the objects it calls).
 tool_common_sources = files(
   'tool_util.c',
+  'tool_options.c',
   'tool_signal.c',
   'tool_paths.c',
   'tool_hdf5.c',

@@ -223,7 +223,7 @@ int plot_series(int argc, char **argv)
 	int rc = TOOL_EXIT_USAGE, xcol = -1, ycols[MAX_Y], ny = 0;
 	char **ys = NULL;
 
-	g_option_context_add_main_entries(ctx, entries, NULL);
+	tool_options_add(ctx, entries);
 	g_option_context_set_description(ctx, "A channel names every column it starts (rate_b: rate_b_x/y/z), or one column.\n"
 					      "Columns with different units go to separate panels (one per unit, sharing the\n"
 					      "x axis); the unit comes from the column suffix (_rad_s: rad/s).  960 px wide,\n"

@@ -220,7 +220,7 @@ int plot_table(int argc, char **argv)
 	struct umb_table *t = NULL;
 	int rc = TOOL_EXIT_USAGE;
 
-	g_option_context_add_main_entries(ctx, entries, NULL);
+	tool_options_add(ctx, entries);
 	g_option_context_set_description(ctx,
 		"Units: azimuth and elevation in degrees (direction towards the source, body frame); the\n"
 		"colour bar is in the channel's unit (m^2, m^3).  960 x 540 px (points for PDF).\n"

@@ -288,7 +288,7 @@ int table_check(int argc, char **argv)
 	struct tool_progress bar;
 	int rc = TOOL_EXIT_USAGE, model_ok = 0;
 
-	g_option_context_add_main_entries(ctx, entries, NULL);
+	tool_options_add(ctx, entries);
 	g_option_context_set_summary(ctx,
 		"Computes the table's channels directly (same mesh, materials and options, read from the\n"
 		"table's provenance) at directions between the grid nodes - cell centres and edge\n"

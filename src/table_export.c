@@ -81,7 +81,7 @@ int table_export(int argc, char **argv)
 	struct umb_table *t = NULL;
 	int rc = TOOL_EXIT_USAGE;
 
-	g_option_context_add_main_entries(ctx, entries, NULL);
+	tool_options_add(ctx, entries);
 	g_option_context_set_description(ctx,
 		"Formats: docs/table-format.md.  Outputs are written atomically, their folder created\n"
 		"if missing.  A table with extra axes (speed_ratio, temp_ratio, joint_angle): CSV has a\n"
@@ -153,7 +153,7 @@ int table_merge(int argc, char **argv)
 	struct umb_err err = { 0 };
 	int rc = TOOL_EXIT_USAGE;
 
-	g_option_context_add_main_entries(ctx, entries, NULL);
+	tool_options_add(ctx, entries);
 	g_option_context_set_description(ctx,
 		"Every part's CRC is checked; the parts must come from the same mesh, options and grid\n"
 		"and cover every direction exactly once (any order).  The result is byte-identical to\n"

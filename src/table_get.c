@@ -338,7 +338,7 @@ int table_get(int argc, char **argv)
 	gboolean dummy = FALSE;
 
 	entries[1].arg_data = &dummy;
-	g_option_context_add_main_entries(ctx, entries, NULL);
+	tool_options_add(ctx, entries);
 	g_option_context_set_description(ctx,
 		"The direction is the unit vector towards the source in body axes: towards the Sun\n"
 		"for SRP, the direction the flow comes from for drag (docs/conventions.md).\n"

@@ -76,7 +76,7 @@ int table_info(int argc, char **argv)
 	struct umb_table *t = NULL;
 	int rc = TOOL_EXIT_USAGE;
 
-	g_option_context_add_main_entries(ctx, entries, NULL);
+	tool_options_add(ctx, entries);
 	g_option_context_set_description(ctx,
 		"Units: axes in deg, reference point in m, channels per unit pressure (force m^2,\n"
 		"torque m^3, area m^2), sizes in bytes.\n"

@@ -78,6 +78,18 @@ int tool_fail_err(const char *cmd, const struct umb_err *err);
  * TOOL_EXIT_USAGE; 0 on success. */
 int tool_parse_mesh_command(const char *cmd, GOptionContext *ctx, int *argc, char ***argv);
 
+/* Add entries (ended by a NULL long_name) as the main options of ctx, as
+ * g_option_context_add_main_entries, but with every G_OPTION_ARG_DOUBLE entry
+ * read by tool_parse_number into its variable whatever the locale: "2.5", never
+ * "2,5"; a bad value is a parse error naming the option (the caller prints it
+ * and exits TOOL_EXIT_USAGE).  Every command adds its options through this
+ * (src/tool_options.c). */
+void tool_options_add(GOptionContext *ctx, const GOptionEntry *entries);
+
+/* text as one finite C-locale number (decimal point, leading blanks allowed,
+ * nothing after it, no nan/inf/overflow) into *v; 0, or -1 with *v untouched. */
+int tool_parse_number(const char *text, double *v);
+
 /* Parse option opt ("--dir") text "X,Y,Z" into dir, three finite numbers not
  * all zero (not normalised).  On error prints and returns TOOL_EXIT_USAGE. */
 int tool_parse_direction(const char *cmd, const char *opt, const char *text, double dir[3]);

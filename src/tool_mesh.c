@@ -32,11 +32,10 @@ int tool_mesh_parse_units(const char *cmd, const char *unit, const char *scale,
 	if (unit && umb_mesh_unit_parse(unit, &lo->unit) != UMB_OK)
 		return tool_fail(cmd, "--unit '%s': expected mm, cm, m or in", unit);
 	if (scale) {
-		char *end;
-		double v = g_ascii_strtod(scale, &end);
+		double v;
 		/* 0 is refused, not read as "default": the API's 0-means-1 is not
 		 * the user's */
-		if (end == scale || *end || !isfinite(v) || v <= 0.0)
+		if (tool_parse_number(scale, &v) || v <= 0.0)
 			return tool_fail(cmd, "--scale '%s': expected a finite positive number", scale);
 		lo->scale = v;
 	}

@@ -129,6 +129,7 @@ tool_tests = [
   'sim-telescope-flex',
   'sim-spin-slosh',
   'cli-tour',
+  'cli-numbers',
 ]
 
 foreach t : rt_tests
