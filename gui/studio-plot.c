@@ -142,36 +142,119 @@ static void text(cairo_t *cr, double x, double y, double ax, double ay, const ch
 	cairo_show_text(cr, s);
 }
 
-/* The title over the plot frame (width w px, not over the colour bar): 14 px
- * type, smaller (down to 9 px) when it is longer, and cut with an ellipsis
- * when it does not fit even then (a narrow window, a long file name). */
-static void fit_title(cairo_t *cr, char *title, size_t cap, double w)
+/* Cut text (in buf of cap bytes) with an ellipsis until it is at most w wide in the
+ * current font; whole UTF-8 characters. */
+static void ellipsize(cairo_t *cr, char *buf, size_t cap, double w)
 {
 	cairo_text_extents_t e;
-	cairo_set_font_size(cr, 14);
-	cairo_text_extents(cr, title, &e);
-	if (e.x_advance <= w || w <= 0)
-		return;
-	double fs = 14 * w / e.x_advance;
-	cairo_set_font_size(cr, fs < 9 ? 9 : fs);
-	size_t n = strlen(title);
+	size_t n = strlen(buf);
 	for (;;) {
-		cairo_text_extents(cr, title, &e);
+		cairo_text_extents(cr, buf, &e);
 		if (e.x_advance <= w || n == 0)
 			break;
 		/* drop one UTF-8 character before the ellipsis */
-		if (n >= 3 && !strcmp(title + n - 3, "\u2026"))
+		if (n >= 3 && !strcmp(buf + n - 3, "\u2026"))
 			n -= 3;
 		do { /* whole UTF-8 characters, until the ellipsis fits in cap */
-			while (n > 0 && ((unsigned char)title[n - 1] & 0xC0) == 0x80)
+			while (n > 0 && ((unsigned char)buf[n - 1] & 0xC0) == 0x80)
 				n--;
 			if (n > 0)
 				n--;
 		} while (n > 0 && n + 4 > cap);
-		strcpy(title + n, "\u2026");
+		strcpy(buf + n, "\u2026");
 		n += 3;
 		if (n == 3)
 			break;
+	}
+}
+
+static double advance(cairo_t *cr, const char *s)
+{
+	cairo_text_extents_t e;
+	cairo_text_extents(cr, s, &e);
+	return e.x_advance;
+}
+
+/* Copy the n bytes of src at s into a line buffer, without blanks at either end. */
+static void copy_line(char line[STUDIO_PLOT_TITLE_MAX], const char *s, size_t n)
+{
+	while (n > 0 && *s == ' ')
+		s++, n--;
+	while (n > 0 && s[n - 1] == ' ')
+		n--;
+	if (n >= STUDIO_PLOT_TITLE_MAX)
+		n = STUDIO_PLOT_TITLE_MAX - 1;
+	memcpy(line, s, n);
+	line[n] = '\0';
+}
+
+int studio_plot_title_lines(cairo_t *cr, const char *title, double w, char lines[2][STUDIO_PLOT_TITLE_MAX],
+			    double *size_px)
+{
+	static const char dash[] = " \u2014 ";
+	lines[1][0] = '\0';
+	copy_line(lines[0], title, strlen(title));
+	*size_px = STUDIO_PLOT_TITLE_PX;
+	cairo_set_font_size(cr, *size_px);
+	if (w <= 0 || advance(cr, lines[0]) <= w)
+		return 1;
+	*size_px = STUDIO_PLOT_TITLE_MIN_PX;
+	cairo_set_font_size(cr, *size_px);
+	if (advance(cr, lines[0]) <= w)
+		return 1;
+	/* two lines: after the dash between the quantity and the table when the first part
+	 * fits, else after the last blank that lets the first line fit */
+	const char *d = strstr(title, dash), *brk = NULL;
+	if (d) {
+		copy_line(lines[0], title, (size_t)(d - title));
+		if (advance(cr, lines[0]) <= w)
+			brk = d;
+	}
+	if (!brk) {
+		for (const char *b = strchr(title, ' '); b; b = strchr(b + 1, ' ')) {
+			copy_line(lines[0], title, (size_t)(b - title));
+			if (advance(cr, lines[0]) > w)
+				break;
+			brk = b;
+		}
+	}
+	if (!brk) { /* not even the first word fits: one line, cut */
+		copy_line(lines[0], title, strlen(title));
+		ellipsize(cr, lines[0], STUDIO_PLOT_TITLE_MAX, w);
+		return 1;
+	}
+	copy_line(lines[0], title, (size_t)(brk - title));
+	const char *rest = brk;
+	if (!strncmp(rest, dash, strlen(dash)))
+		rest += strlen(dash);
+	copy_line(lines[1], rest, strlen(rest));
+	/* a line that ends or starts at the dash reads as a fragment: drop the dash */
+	size_t n0 = strlen(lines[0]);
+	if (n0 >= 4 && !strcmp(lines[0] + n0 - 4, " \u2014"))
+		lines[0][n0 - 4] = '\0';
+	if (!strncmp(lines[1], "\u2014 ", 4))
+		memmove(lines[1], lines[1] + 4, strlen(lines[1] + 4) + 1);
+	ellipsize(cr, lines[1], STUDIO_PLOT_TITLE_MAX, w);
+	return 2;
+}
+
+/* Draw the title over the plot frame (x0, width w px, not over the colour bar): one line
+ * at the top as before, or two lines of 12 px above the frame (y0 40). */
+static void draw_title(cairo_t *cr, const char *title, double x0, double w)
+{
+	char lines[2][STUDIO_PLOT_TITLE_MAX];
+	double px;
+	int n = studio_plot_title_lines(cr, title, w, lines, &px);
+	cairo_set_font_size(cr, px);
+	if (n == 1) {
+		text(cr, x0, 14, 0, 0, lines[0]);
+		return;
+	}
+	cairo_font_extents_t fe;
+	cairo_font_extents(cr, &fe);
+	for (int i = 0; i < 2; i++) {
+		cairo_move_to(cr, x0, 3 + fe.ascent + i * fe.height);
+		cairo_show_text(cr, lines[i]);
 	}
 }
 
@@ -181,7 +264,7 @@ static void fmt_value(char *buf, size_t n, double v, double step)
 		studio_snprintf(buf, n, "%.2e", v);
 	else {
 		int dec = step >= 1 ? 0 : (int)ceil(-log10(step) - 1e-9);
-		snprintf(buf, n, "%.*f", dec > 6 ? 6 : dec, v);
+		studio_snprintf(buf, n, "%.*f", dec > 6 ? 6 : dec, v); /* "0.5" in every locale */
 	}
 }
 
@@ -252,7 +335,7 @@ void studio_plot_draw(const struct studio_plot *p, cairo_t *cr, double width, do
 	int div;
 	layout(p, width, height, &f);
 	value_range(p, &f.lo, &f.hi, &div);
-	char title[320], unit[40], kind[96];
+	char title[STUDIO_PLOT_TITLE_MAX], unit[40], kind[96];
 	snprintf(unit, sizeof unit, "%s", ch->unit[0] ? ch->unit : "1");
 	/* a table with extra axes is drawn at their first nodes: say which */
 	if (t->n_x == 1)
@@ -273,9 +356,8 @@ void studio_plot_draw(const struct studio_plot *p, cairo_t *cr, double width, do
 		studio_snprintf(title, sizeof title, "%s (%s) along elevation at azimuth %.1f deg — %s%s%s",
 			 ch->name, unit, t->az[nearest(t->az, t->n_az, p->cut_deg / DEG)] * DEG, kind,
 			 p->title ? ", " : "", p->title ? p->title : "");
-	fit_title(cr, title, sizeof title, f.w);
 	cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
-	text(cr, f.x0, 14, 0, 0, title);
+	draw_title(cr, title, f.x0, f.w);
 	cairo_set_font_size(cr, 12);
 
 	if (p->kind == STUDIO_PLOT_MAP) {

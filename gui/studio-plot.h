@@ -47,6 +47,22 @@ void studio_plot_frame(const struct studio_plot *p, double width, double height,
 /* A 1-2-5 tick step giving about n ticks over range. */
 double studio_plot_nice_step(double range, int n);
 
+/* The plot title's type size (px): 14, or 12 (never smaller) when it does not
+ * fit the frame on one line; and the longest title (bytes, with the NUL). */
+#define STUDIO_PLOT_TITLE_PX 14.0
+#define STUDIO_PLOT_TITLE_MIN_PX 12.0
+#define STUDIO_PLOT_TITLE_MAX 320
+
+/* The title as drawn over a frame w px wide with cr's font face: one line of
+ * STUDIO_PLOT_TITLE_PX type when it fits, else lines of STUDIO_PLOT_TITLE_MIN_PX
+ * type: one, or two split after the " — " between the quantity and the table
+ * (else after the last blank that lets the first line fit), the second cut
+ * with an ellipsis when it does not fit (a narrow window, a long file name).
+ * Fills lines (lines[1] empty for one line) and *size_px; returns the number
+ * of lines; leaves cr's font size at *size_px. */
+int studio_plot_title_lines(cairo_t *cr, const char *title, double w, char lines[2][STUDIO_PLOT_TITLE_MAX],
+			    double *size_px);
+
 /* Size of export-plot's image (px, or pt for SVG). */
 #define STUDIO_PLOT_EXPORT_W 900
 #define STUDIO_PLOT_EXPORT_H 560

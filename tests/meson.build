@@ -214,6 +214,10 @@ if have_gui and is_variable('studio_exe')
   # its desktop entry, icon and AppStream metadata (no display needed)
   exe = executable('test-studio-desktop', 'test-studio-desktop.c', dependencies: [umbra_rt_dep, glib_dep, gtk_dep])
   test('studio-desktop', exe, protocol: 'tap', args: ['--tap'], env: test_env, suite: 'gui')
+  # its force-map plots drawn into memory (cairo, no display): locale, narrow titles
+  exe = executable('test-studio-plot', 'test-studio-plot.c', '../gui/studio-plot.c', '../gui/studio-num.c',
+    include_directories: include_directories('../gui'), dependencies: [umbra_rt_dep, glib_dep, gtk_dep])
+  test('studio-plot', exe, protocol: 'tap', args: ['--tap'], env: test_env, suite: 'gui')
 endif
 
 # Benchmarks (meson benchmark(), never timed unit tests).
