@@ -513,6 +513,10 @@ static enum umb_status build_spacecraft(const struct scenario *sc, const char *n
 			umb_err_prefix(err, "%s: [%s] albedo_tolerance_N: ", sc->path, grp);
 			return st;
 		}
+		char *scheme = scenario_string(sc, "spacecraft", name, "albedo_scheme");
+		if (scheme && !strcmp(scheme, "patches"))
+			umb_albedo_force_set_scheme(run->albedo_force[i], UMB_ALBEDO_SCHEME_PATCHES);
+		g_free(scheme);
 		cfg.albedo_force = run->albedo_force[i];
 	}
 	cfg.gyro.noise_rad_s = scenario_double(sc, "sensors", name, "gyro_noise_rad_s");

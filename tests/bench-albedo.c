@@ -8,10 +8,15 @@
  * bicubic, the full sum against the direction clusters; bilinear, the
  * blocks (lib/rt/albedo_blocks.c: nodes of cells as one source where
  * their certified bound fits) at tolerances of 1e-3 to 3 x the mean |F|;
- * the irradiance alone.  Issue 12's targets: under 20 us per evaluation and at least 10x
- * faster than the full sum.  Times are thread CPU time, best of 5 passes
+ * the patches (lib/rt/albedo_patches.c: rectangles of cells as one source,
+ * halved where their error estimate is largest until the sum is within
+ * the tolerance) at 1e-3 .. 0.1 of the mean |F|, against the full sum and
+ * against the converged integral; the irradiance alone.  Issue 12's
+ * targets: under 20 us per evaluation and at least 10x faster than the
+ * full sum.  Times are thread CPU time, best of 5 passes
  * over the orbit.  Instruction counts: valgrind --tool=callgrind
- * bench-albedo --count full (or bins, or blocks: at 3 x the mean |F|),
+ * bench-albedo --count full (or bins, or blocks: at 3 x the mean |F|, or
+ * patches: at 1e-2),
  * less --count none (the setup), over the 96 points. */
 #include <math.h>
 #include <stdio.h>
@@ -80,13 +85,17 @@ int main(int argc, char **argv)
 	if (count) {
 		struct umb_albedo_force *w = NULL;
 		int full = !strcmp(count, "full"), none = !strcmp(count, "none"), blk = !strcmp(count, "blocks");
-		if (!full && !none && !blk && strcmp(count, "bins")) {
-			fprintf(stderr, "bench-albedo: --count full|bins|blocks|none\n");
+		int pat = !strcmp(count, "patches");
+		if (!full && !none && !blk && !pat && strcmp(count, "bins")) {
+			fprintf(stderr, "bench-albedo: --count full|bins|blocks|patches|none\n");
 			return 2;
 		}
-		umb_albedo_force_new(t, full ? 0.0 : blk ? 1.35e-4 : 4.5e-8, &w, &err);
+		/* patches: at 1e-2 of the mean |F| */
+		umb_albedo_force_new(t, full ? 0.0 : blk ? 1.35e-4 : pat ? 4.5e-7 : 4.5e-8, &w, &err);
 		if (blk)
 			umb_albedo_force_set_scheme(w, UMB_ALBEDO_SCHEME_BLOCKS);
+		if (pat)
+			umb_albedo_force_set_scheme(w, UMB_ALBEDO_SCHEME_PATCHES);
 		for (int k = 0; k < NPT && !none; k++) {
 			double f[3];
 			umb_albedo_force_eval(w, m, r_e[k], sun, 1361.0, dcm[k], full ? &per_cell : NULL,
@@ -205,6 +214,75 @@ int main(int argc, char **argv)
 			umb_albedo_force_free(blk);
 		}
 	}
+	/* the patches (an estimate against the full sum, calibrated) at
+	 * tolerances of the mean |F|; and the converged integral (the per-cell
+	 * walk with its pieces cut 8 x finer), against which the full sum is
+	 * itself an approximation */
+	static const double pat_tol[] = { 1e-3, 1e-2, 3e-2, 1e-1 };
+	enum { N_PAT = sizeof pat_tol / sizeof pat_tol[0] };
+	double best_pat[N_PAT], pat_worst[N_PAT];
+	{
+		struct umb_albedo_force *full = NULL;
+		struct umb_albedo_opts conv = { .per_cell = 1, .block_rad = UMB_ALBEDO_BLOCK_RAD / 8,
+						.edge_fraction = UMB_ALBEDO_EDGE_FRACTION / 8 };
+		double F[NPT][3], FC[NPT][3], w_full = 0.0;
+		umb_albedo_force_new(t, 0.0, &full, &err);
+		for (int k = 0; k < NPT; k++) {
+			double d[3];
+			umb_albedo_force_eval(full, m, r_e[k], sun, 1361.0, dcm[k], &per_cell,
+					      UMB_INTERP_BILINEAR, F[k], NULL, NULL);
+			umb_albedo_force_eval(full, m, r_e[k], sun, 1361.0, dcm[k], &conv, UMB_INTERP_BILINEAR,
+					      FC[k], NULL, NULL);
+			umb_v3_sub(d, F[k], FC[k]);
+			w_full = fmax(w_full, umb_v3_norm(d));
+		}
+		umb_albedo_force_free(full);
+		printf("patches (bilinear, estimate against the full sum; the full sum itself is %.2g of mean "
+		       "|F| from the converged integral):\n", w_full / fmean);
+		for (int q = 0; q < N_PAT; q++) {
+			struct umb_albedo_force *pt = NULL;
+			double tol = pat_tol[q] * fmean, worst = 0.0, worst_c = 0.0, worst_e = 0.0, ratio = 0.0;
+			size_t n_src = 0, n_pt = 0, n_lit = 0, n_in = 0, n_held = 0;
+			umb_albedo_force_new(t, tol, &pt, &err);
+			umb_albedo_force_set_scheme(pt, UMB_ALBEDO_SCHEME_PATCHES);
+			best_pat[q] = 1e30;
+			for (int pass = 0; pass < 5; pass++) {
+				double t0 = now_s();
+				for (int k = 0; k < NPT; k++) {
+					double f[3], d[3];
+					struct umb_albedo_force_report rep;
+					umb_albedo_force_eval(pt, m, r_e[k], sun, 1361.0, dcm[k], NULL,
+							      UMB_INTERP_BILINEAR, f, NULL, &rep);
+					if (pass)
+						continue;
+					umb_v3_sub(d, f, F[k]);
+					double e = umb_v3_norm(d);
+					umb_v3_sub(d, f, FC[k]);
+					worst_c = fmax(worst_c, umb_v3_norm(d));
+					worst = fmax(worst, e);
+					if (rep.n_sources) {
+						n_lit++;
+						n_src += rep.n_sources;
+						n_pt += rep.n_blocks;
+						n_in += e <= tol;
+						n_held += e <= rep.bound_N;
+						worst_e = fmax(worst_e, rep.bound_N);
+						ratio = fmax(ratio, e / rep.bound_N);
+					}
+				}
+				best_pat[q] = fmin(best_pat[q], (now_s() - t0) / NPT);
+			}
+			pat_worst[q] = worst;
+			printf("  tolerance %.0e of mean |F| (%.3g N): %.1f us per evaluation (%.1fx the full sum), "
+			       "%.0f sources of which %.0f patches per lit point; worst |F - F_full| %.3g N (%.2g of "
+			       "mean |F|), within the tolerance at %zu of %zu lit points; worst estimate %.3g N, "
+			       "error within it at %zu, largest error/estimate %.2f; worst |F - F_converged| %.2g "
+			       "of mean |F|\n", pat_tol[q], tol, best_pat[q] * 1e6, best_full[0] / best_pat[q],
+			       (double)n_src / (double)n_lit, (double)n_pt / (double)n_lit, worst, worst / fmean,
+			       n_in, n_lit, worst_e, n_held, ratio, worst_c / fmean);
+			umb_albedo_force_free(pt);
+		}
+	}
 	/* the irradiance alone: the per-cell walk, its flat pass, the blocks */
 	double best_w[3] = { 1e30, 1e30, 1e30 };
 	size_t nsrc[3] = { 0, 0, 0 };
@@ -230,8 +308,15 @@ int main(int argc, char **argv)
 		load[0] = NAN;
 	printf("host load average %.1f (1 min) at the end, on %ld processors\n", load[0],
 	       sysconf(_SC_NPROCESSORS_ONLN));
-	printf("issue 12 targets (bilinear, under 20 us and >= 10x the full sum): %s\n",
-	       best_fast[0] < 20e-6 && best_full[0] >= 10.0 * best_fast[0] ? "met" : "not met");
+	printf("issue 12 targets (bilinear, under 20 us and >= 10x the full sum) at 1e-3 of mean |F|: "
+	       "exact bins %s, patches %s\n",
+	       best_fast[0] < 20e-6 && best_full[0] >= 10.0 * best_fast[0] ? "met" : "not met",
+	       best_pat[0] < 20e-6 && best_full[0] >= 10.0 * best_pat[0] ? "met" : "not met");
+	for (int q = 0; q < N_PAT; q++)
+		printf("  patches at %.0e of mean |F|: %.1f us, %.1fx (%s)\n", pat_tol[q], best_pat[q] * 1e6,
+		       best_full[0] / best_pat[q],
+		       best_pat[q] < 20e-6 && best_full[0] >= 10.0 * best_pat[q] ? "both met" : "not both");
+	(void)pat_worst;
 	umb_albedo_free(m);
 	umb_table_free(t);
 	free(v);

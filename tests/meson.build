@@ -51,6 +51,7 @@ rt_tests = [
   'srp',
   'albedo',
   'albedo-flat',
+  'albedo-patches',
   'drag',
   'time',
   'frames',

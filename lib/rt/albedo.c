@@ -12,6 +12,8 @@
 #include "umbra/cnum.h"
 #include "umbra/vecmath.h"
 
+#include "albedo_walk.h"
+
 /* The arrays finish() derives from the reflectivities. */
 static void free_derived(struct umb_albedo_map *m)
 {
@@ -24,6 +26,11 @@ static void free_derived(struct umb_albedo_map *m)
 	free(m->col_cs);
 	free(m->cut_row);
 	free(m->cut_col);
+	free(m->patch_sat);
+	free(m->patch_lat_cs);
+	free(m->patch_lon_cs);
+	free(m->patch_hw_cs);
+	m->patch_sat = m->patch_lat_cs = m->patch_lon_cs = m->patch_hw_cs = NULL;
 }
 
 void umb_albedo_free(struct umb_albedo_map *m)
@@ -321,6 +328,9 @@ static enum umb_status finish(struct umb_albedo_map *m, struct umb_err *err)
 		m->col_cs[2 * j + 1] = sin(lon);
 	}
 	cut_tables(m);
+	if (umb_alb_patches_build(m))
+		return umb_err_set(err, UMB_ERR_NOMEM, "albedo: out of memory for %zu x %zu cells",
+				   m->n_lat, m->n_lon);
 	return UMB_OK;
 }
 

@@ -70,6 +70,84 @@ void umb_alb_blocks_bins(const struct umb_albedo_map *m, const double r_e[3], co
 			 struct umb_alb_bins *bins, struct umb_albedo_result *res, double *bound_N,
 			 size_t *n_blocks);
 
+/* The albedo force by patches (lib/rt/albedo_patches.c): rectangles of
+ * map cells as one source each (moments from the map's summed-area
+ * tables), those crossed by an edge one soft source, single cells as the
+ * full sum, the patch of the largest error estimate halved until the sum of
+ * the estimates is within cfg->tol_N; into the bins (begun by the caller).
+ * res as umb_albedo_irradiance's; *est_N: that sum (N, an estimate against
+ * the full sum, not a certified bound); *n_patches: the rectangles of
+ * several cells taken as one source. */
+#define UMB_ALB_PATCH_LEVELS 4
+#define UMB_ALB_PATCH_CUBE_N 16
+/* The estimate's scales, on its spread and kernel terms, which are upper
+ * estimates (the largest curvature near the direction, the largest kernel
+ * error of a sweep), and on a soft edge patch's irradiance range (between
+ * 0 and an upper bound, so its soft value may be off by the larger of
+ * itself and what the bound leaves above it): calibrated on the benchmark's
+ * orbit (HST table, and the Kepler table tumbling, reflection and
+ * emission), where the error stayed below 0.52 of the estimate at every
+ * point for tolerances of 1e-3 .. 0.1 of the mean force (docs/physics.md
+ * "Albedo force"; tests/test-albedo-patches.c checks that it holds). */
+#define UMB_ALB_PATCH_CAL 0.06
+#define UMB_ALB_PATCH_SOFT 0.25
+/* A patch waiting in the heap: its rectangle of cells (j0 < n_lon, j1 - j0
+ * <= n_lon), irradiance, E u, spread (W/m^2), estimate (W/m^2 m^2) and the
+ * side to halve. */
+struct umb_alb_patch {
+	uint32_t i0, i1, j0, j1;
+	double e, s[3], spread, est;
+	uint8_t split_lat;
+};
+struct umb_alb_patch_cfg {
+	/* per level l, for patches at most rad_max / 2^l across: the local
+	 * curvature of the force channels (m^2/rad^2) and largest |F_n| (m^2)
+	 * per texel of umb_alb_cube_texel_n (UMB_ALB_PATCH_CUBE_N), over the
+	 * nodes within half that size and a table cell's diagonal */
+	const float *cube_h[UMB_ALB_PATCH_LEVELS];
+	const float *cube_f[UMB_ALB_PATCH_LEVELS];
+	double tol_N;         /* tolerance (N) on the sum of the estimates */
+	struct umb_alb_patch *heap; /* [heap_cap] workspace */
+	size_t heap_cap;
+	double rad_max;       /* largest apparent size of a patch (rad) */
+	double edge_rad;      /* largest size on the ground of a soft edge patch (rad) */
+};
+void umb_alb_patches_bins(const struct umb_albedo_map *m, const double r_e[3], const double sun_e[3],
+			  double phi_W_m2, const struct umb_albedo_opts *opts,
+			  const struct umb_alb_patch_cfg *cfg, struct umb_alb_bins *bins,
+			  struct umb_albedo_result *res, double *est_N, size_t *n_patches);
+
+/* A cube map of directions: n x n texels on each of the 6 faces (the
+ * clusters' bounds: UMB_ALB_CUBE_N); the texel of the nonzero vector u
+ * (the face of its largest component, then the other two over it). */
+#define UMB_ALB_CUBE_N 8
+#define UMB_ALB_CUBE_TEXELS (6 * UMB_ALB_CUBE_N * UMB_ALB_CUBE_N)
+static inline size_t umb_alb_cube_texel_n(const double u[3], int n)
+{
+	double ax = fabs(u[0]), ay = fabs(u[1]), az = fabs(u[2]), m, p, q;
+	size_t face;
+	if (ax >= ay && ax >= az) {
+		face = u[0] > 0.0 ? 0 : 1;
+		m = ax, p = u[1], q = u[2];
+	} else if (ay >= az) {
+		face = u[1] > 0.0 ? 2 : 3;
+		m = ay, p = u[0], q = u[2];
+	} else {
+		face = u[2] > 0.0 ? 4 : 5;
+		m = az, p = u[0], q = u[1];
+	}
+	if (!(m > 0.0))
+		return 0;
+	int a = (int)((p / m + 1.0) * 0.5 * n), b = (int)((q / m + 1.0) * 0.5 * n);
+	a = a < 0 ? 0 : a >= n ? n - 1 : a;
+	b = b < 0 ? 0 : b >= n ? n - 1 : b;
+	return (face * (size_t)n + (size_t)a) * (size_t)n + (size_t)b;
+}
+static inline size_t umb_alb_cube_texel(const double u[3])
+{
+	return umb_alb_cube_texel_n(u, UMB_ALB_CUBE_N);
+}
+
 /* Largest error (rad) of the bins' azimuth and elevation (albedo_bins.c). */
 #define UMB_ALB_BIN_ANGLE_RAD 2.5e-6
 

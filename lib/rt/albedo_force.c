@@ -12,6 +12,7 @@
 
 #define MAX_SOURCES 65536
 #define C_LIGHT 299792458.0
+#define UMB_ALBEDO_PATCH_HEAP 16384 /* patches in the heap: > the cells in view at 300 km on a 1-degree map */
 
 struct umb_albedo_force {
 	const struct umb_table *t;
@@ -44,6 +45,11 @@ struct umb_albedo_force {
 	struct umb_alb_bins bins;
 	int bins_ok;
 	enum umb_albedo_scheme scheme;
+	/* the patches (albedo_patches.c): their cube maps of the curvature and
+	 * |F_n| (margin: half the largest patch and a table cell's diagonal) */
+	float *cube_patch_h[UMB_ALB_PATCH_LEVELS], *cube_patch_f[UMB_ALB_PATCH_LEVELS];
+	double patch_rad, edge_rad;
+	struct umb_alb_patch *patch_heap; /* [UMB_ALBEDO_PATCH_HEAP] */
 };
 
 void umb_albedo_force_set_scheme(struct umb_albedo_force *w, enum umb_albedo_scheme scheme)
@@ -54,13 +60,19 @@ void umb_albedo_force_set_scheme(struct umb_albedo_force *w, enum umb_albedo_sch
 /* the blocks serve (bilinear, exact bins allowed): only when chosen; AUTO
  * takes the exact bins, faster than the blocks at every tolerance measured
  * (docs/physics.md "Albedo force") */
+void umb_albedo_force_set_patches(struct umb_albedo_force *w, double patch_rad, double edge_rad)
+{
+	w->patch_rad = patch_rad > 0.0 ? fmin(patch_rad, UMB_ALBEDO_PATCH_RAD_MAX) : UMB_ALBEDO_PATCH_RAD_MAX;
+	w->edge_rad = edge_rad > 0.0 ? edge_rad : UMB_ALBEDO_PATCH_EDGE_RAD;
+}
+
 static int use_blocks(const struct umb_albedo_force *w)
 {
 	return w->scheme == UMB_ALBEDO_SCHEME_BLOCKS;
 }
 
-#define CUBE_N 8
-#define CUBE_TEXELS (6 * CUBE_N * CUBE_N)
+#define CUBE_N UMB_ALB_CUBE_N
+#define CUBE_TEXELS UMB_ALB_CUBE_TEXELS
 
 /* Largest second derivative over a unit angle of the force channels at
  * node (i el, j az) of t, from its 3-point stencils (m^2/rad^2). */
@@ -104,45 +116,21 @@ double umb_albedo_table_curvature(const struct umb_table *t, const int f_ch[3])
 	return h;
 }
 
-/* texel of the unit (or any nonzero) vector u: face by its largest
- * component, then the other two over it */
-static size_t cube_texel(const double u[3])
-{
-	double ax = fabs(u[0]), ay = fabs(u[1]), az = fabs(u[2]), m, p, q;
-	size_t face;
-	if (ax >= ay && ax >= az) {
-		face = u[0] > 0.0 ? 0 : 1;
-		m = ax, p = u[1], q = u[2];
-	} else if (ay >= az) {
-		face = u[1] > 0.0 ? 2 : 3;
-		m = ay, p = u[0], q = u[2];
-	} else {
-		face = u[2] > 0.0 ? 4 : 5;
-		m = az, p = u[0], q = u[1];
-	}
-	if (!(m > 0.0))
-		return 0;
-	int a = (int)((p / m + 1.0) * 0.5 * CUBE_N), b = (int)((q / m + 1.0) * 0.5 * CUBE_N);
-	a = a < 0 ? 0 : a >= CUBE_N ? CUBE_N - 1 : a;
-	b = b < 0 ? 0 : b >= CUBE_N ? CUBE_N - 1 : b;
-	return (face * CUBE_N + (size_t)a) * CUBE_N + (size_t)b;
-}
-
 /* A cube map: per texel the largest node curvature (and |F_n|) of the
  * table nodes within the texel's radius plus margin_rad of its centre:
  * the nodes whose bilinear cells and stencils the directions within
  * margin_rad - (cell diagonal) of any direction of the texel use. */
-static void cube_build(const struct umb_albedo_force *w, double margin_rad, float *cube_h,
-		       float *cube_f)
+static void cube_build_n(const struct umb_albedo_force *w, int cn, double margin_rad, float *cube_h,
+			 float *cube_f)
 {
 	const struct umb_table *t = w->t;
 	const size_t na = t->n_az, ne = t->n_el;
 	for (size_t face = 0; face < 6; face++)
-		for (int a = 0; a < CUBE_N; a++)
-			for (int b = 0; b < CUBE_N; b++) {
+		for (int a = 0; a < cn; a++)
+			for (int b = 0; b < cn; b++) {
 				double c[3], corner[4][3], rad = 0.0, h = 0.0, f = 0.0;
-				double pa[2] = { -1.0 + 2.0 * a / CUBE_N, -1.0 + 2.0 * (a + 1) / CUBE_N };
-				double pb[2] = { -1.0 + 2.0 * b / CUBE_N, -1.0 + 2.0 * (b + 1) / CUBE_N };
+				double pa[2] = { -1.0 + 2.0 * a / cn, -1.0 + 2.0 * (a + 1) / cn };
+				double pb[2] = { -1.0 + 2.0 * b / cn, -1.0 + 2.0 * (b + 1) / cn };
 				double sg = face % 2 ? -1.0 : 1.0;
 				for (int k = 0; k < 5; k++) {
 					double p = k < 4 ? pa[k / 2] : 0.5 * (pa[0] + pa[1]);
@@ -165,12 +153,18 @@ static void cube_build(const struct umb_albedo_force *w, double margin_rad, floa
 					h = fmax(h, w->node_h[n]);
 					f = fmax(f, w->node_f[n]);
 				}
-				size_t k = (face * CUBE_N + (size_t)a) * CUBE_N + (size_t)b;
+				size_t k = (face * cn + (size_t)a) * cn + (size_t)b;
 				/* rounded up to float */
 				cube_h[k] = nextafterf((float)h, INFINITY);
 				if (cube_f)
 					cube_f[k] = nextafterf((float)f, INFINITY);
 			}
+}
+
+static void cube_build(const struct umb_albedo_force *w, double margin_rad, float *cube_h,
+		       float *cube_f)
+{
+	cube_build_n(w, CUBE_N, margin_rad, cube_h, cube_f);
 }
 
 void umb_albedo_force_free(struct umb_albedo_force *w)
@@ -187,6 +181,11 @@ void umb_albedo_force_free(struct umb_albedo_force *w)
 	free(w->node_f);
 	free(w->cube_walk_h);
 	free(w->cube_walk_f);
+	free(w->patch_heap);
+	for (int l = 0; l < UMB_ALB_PATCH_LEVELS; l++) {
+		free(w->cube_patch_h[l]);
+		free(w->cube_patch_f[l]);
+	}
 	for (int l = 0; l <= UMB_ALBEDO_FORCE_REFINE; l++) {
 		free(w->cube_cl_h[l]);
 		free(w->ring0[l]);
@@ -210,6 +209,13 @@ static int local_bounds(struct umb_albedo_force *w)
 	w->node_f = malloc(nn * sizeof *w->node_f);
 	w->cube_walk_h = malloc(CUBE_TEXELS * sizeof *w->cube_walk_h);
 	w->cube_walk_f = malloc(CUBE_TEXELS * sizeof *w->cube_walk_f);
+	const size_t n_pt = 6 * UMB_ALB_PATCH_CUBE_N * UMB_ALB_PATCH_CUBE_N;
+	for (int l = 0; l < UMB_ALB_PATCH_LEVELS; l++) {
+		w->cube_patch_h[l] = malloc(n_pt * sizeof *w->cube_patch_h[l]);
+		w->cube_patch_f[l] = malloc(n_pt * sizeof *w->cube_patch_f[l]);
+		if (!w->cube_patch_h[l] || !w->cube_patch_f[l])
+			return 1;
+	}
 	for (int l = 0; l <= UMB_ALBEDO_FORCE_REFINE; l++)
 		if (!(w->cube_cl_h[l] = malloc(CUBE_TEXELS * sizeof *w->cube_cl_h[l])))
 			return 1;
@@ -235,6 +241,9 @@ static int local_bounds(struct umb_albedo_force *w)
 		d_el = fmax(d_el, t->el[i + 1] - t->el[i]);
 	double diag = hypot(d_az, d_el);
 	cube_build(w, diag + UMB_ALBEDO_BLOCK_RAD, w->cube_walk_h, w->cube_walk_f);
+	for (int l = 0; l < UMB_ALB_PATCH_LEVELS; l++)
+		cube_build_n(w, UMB_ALB_PATCH_CUBE_N, diag + 0.5 * UMB_ALBEDO_PATCH_RAD_MAX / (double)(1 << l),
+			     w->cube_patch_h[l], w->cube_patch_f[l]);
 	for (int l = 0; l <= UMB_ALBEDO_FORCE_REFINE; l++)
 		cube_build(w, diag + M_SQRT2 * UMB_ALBEDO_FORCE_CLUSTER_RAD / (double)(1 << l),
 			   w->cube_cl_h[l], NULL);
@@ -259,6 +268,8 @@ enum umb_status umb_albedo_force_new(const struct umb_table *srp, double tol_N,
 		return umb_err_set(err, UMB_ERR_NOMEM, "albedo force: out of memory");
 	w->t = srp;
 	w->tol_N = tol_N;
+	w->patch_rad = UMB_ALBEDO_PATCH_RAD_MAX;
+	w->edge_rad = UMB_ALBEDO_PATCH_EDGE_RAD;
 	for (int q = 0; q < 6; q++)
 		if ((w->ch[q] = umb_table_channel_index(srp, names[q])) < 0) {
 			umb_albedo_force_free(w);
@@ -281,6 +292,7 @@ enum umb_status umb_albedo_force_new(const struct umb_table *srp, double tol_N,
 	double rmin = UMB_ALBEDO_FORCE_CLUSTER_RAD / (double)(1 << UMB_ALBEDO_FORCE_REFINE);
 	w->n_cl_cap = clusters_for(rmin);
 	w->src = malloc(MAX_SOURCES * sizeof *w->src);
+	w->patch_heap = malloc(UMB_ALBEDO_PATCH_HEAP * sizeof *w->patch_heap);
 	w->ce = calloc(w->n_cl_cap, sizeof *w->ce);
 	w->cs = calloc(w->n_cl_cap, sizeof *w->cs);
 	w->used = malloc(w->n_cl_cap * sizeof *w->used);
@@ -302,7 +314,7 @@ enum umb_status umb_albedo_force_new(const struct umb_table *srp, double tol_N,
 	for (int l = 0; l <= UMB_ALBEDO_FORCE_REFINE; l++)
 		if (!w->ring0[l] || !w->ring_n[l])
 			w->used = (free(w->used), NULL);
-	if (!w->src || !w->ce || !w->cs || !w->used) {
+	if (!w->src || !w->ce || !w->cs || !w->used || !w->patch_heap) {
 		umb_albedo_force_free(w);
 		return umb_err_set(err, UMB_ERR_NOMEM, "albedo force: out of memory");
 	}
@@ -378,7 +390,7 @@ static size_t texel_of(const struct umb_albedo_force *w, const double u_e[3])
 {
 	double u_b[3];
 	umb_m3_mul_v3(u_b, w->dcm_be, u_e);
-	return cube_texel(u_b);
+	return umb_alb_cube_texel(u_b);
 }
 
 /* the walk's part of the bound (N): what the merged blocks hide, at the
@@ -467,6 +479,7 @@ static void put_result(const struct umb_albedo_force *w, const double f[3], cons
 		report->cluster_rad = rad;
 		report->bound_N = bound;
 		report->n_blocks = 0;
+		report->certified = 1;
 	}
 }
 
@@ -540,7 +553,19 @@ enum umb_status umb_albedo_force_eval(struct umb_albedo_force *w, const struct u
 		double f[3], t[3], bound, bound_blocks = 0.0;
 		size_t n_blocks = 0;
 		umb_alb_bins_begin(&w->bins, dcm_be);
-		if (use_blocks(w))
+		if (w->scheme == UMB_ALBEDO_SCHEME_PATCHES) {
+			/* a tenth of the tolerance left for the bins' angles */
+			struct umb_alb_patch_cfg cfg = { .tol_N = 0.9 * w->tol_N, .heap = w->patch_heap,
+							 .heap_cap = UMB_ALBEDO_PATCH_HEAP,
+							 .rad_max = w->patch_rad, .edge_rad = w->edge_rad };
+			for (int l = 0; l < UMB_ALB_PATCH_LEVELS; l++) {
+				cfg.cube_h[l] = w->cube_patch_h[l];
+				cfg.cube_f[l] = w->cube_patch_f[l];
+			}
+			umb_alb_patches_bins(map, r_e, sun_e, phi_W_m2, opts, &cfg, &w->bins, &res,
+					     &bound_blocks, &n_blocks);
+		}
+		else if (use_blocks(w))
 			umb_alb_blocks_bins(map, r_e, sun_e, phi_W_m2, opts, w->tol_N, &w->bins, &res,
 					    &bound_blocks, &n_blocks);
 		else
@@ -549,8 +574,11 @@ enum umb_status umb_albedo_force_eval(struct umb_albedo_force *w, const struct u
 		w->e_total = res.e_total_W_m2;
 		size_t n_cells = umb_alb_bins_end(&w->bins, f, t, &bound);
 		put_result(w, f, t, n_cells, 0.0, bound + bound_blocks, f_b, t_ref_b, report);
-		if (report)
+		if (report) {
 			report->n_blocks = n_blocks;
+			/* the patches' part is an estimate */
+			report->certified = w->scheme != UMB_ALBEDO_SCHEME_PATCHES;
+		}
 		return UMB_OK;
 	}
 	/* clustered: the cells that the horizon or the terminator crosses stay

@@ -44,7 +44,7 @@
  * and E u to s.  The lit factor s.n and the seen factor n.zen - R/r are
  * each linear across a small piece, so a piece crossed by the terminator
  * or the horizon counts the mean of their positive parts. */
-static void piece(const struct umb_alb_walk *w, const double mo[3], double a, double b, double *e,
+void umb_alb_piece_soft(const struct umb_alb_walk *w, const double mo[3], double a, double b, double *e,
 		  double s[3])
 {
 	const double R = UMB_ALBEDO_R_EARTH_M;
@@ -285,7 +285,7 @@ static void cell(const struct umb_alb_walk *w, const struct umb_albedo_node *nd,
 		umb_v3_scale(mo, c, rho * A);
 		double ha = rad0, hb = rad1 * cl;
 		if (k == 3) {
-			piece(w, mo, ha, hb, e, s);
+			umb_alb_piece_soft(w, mo, ha, hb, e, s);
 			continue;
 		}
 		/* spread of a small flat rectangle: (a^2/3) N N^T + (b^2/3) E E^T */
@@ -345,7 +345,7 @@ void umb_alb_leaf_as(const struct umb_alb_walk *w, const struct umb_albedo_node 
 	if (k == 3) {
 		double a = 0.5 * (nd->lat1 - nd->lat0);
 		double b = 0.5 * (nd->lon1 - nd->lon0) * hypot(nd->c_e[0], nd->c_e[1]);
-		piece(w, nd->m_e, a, b, e, s);
+		umb_alb_piece_soft(w, nd->m_e, a, b, e, s);
 		return;
 	}
 	double rho = w->m->refl[nd->cell];
@@ -395,7 +395,7 @@ static void irradiance(const struct umb_albedo_map *m, const double r_e[3], cons
 			double e = 0.0, s[3] = { 0, 0, 0 };
 			double a = 0.5 * (nd->lat1 - nd->lat0);
 			double b = 0.5 * (nd->lon1 - nd->lon0) * hypot(nd->c_e[0], nd->c_e[1]);
-			piece(&w, nd->m_e, a, b, &e, s);
+			umb_alb_piece_soft(&w, nd->m_e, a, b, &e, s);
 			umb_alb_emit(&w, e, s, 0.0, e > 0.0 ? fmax(e, node_bound(&w, nd)) : 0.0);
 			continue;
 		}

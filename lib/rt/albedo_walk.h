@@ -32,6 +32,18 @@ int umb_alb_walk_init(struct umb_alb_walk *w, const struct umb_albedo_map *m, co
 void umb_alb_piece2(const struct umb_alb_walk *w, double W, const double m1[3], const double m2[6],
 		    double *e, double s[3], double *spread);
 
+/* A piece of moment mo (sum rho int e dA, m^2) and half-sizes a (rad,
+ * north-south) and b (rad, east-west) about its centroid, crossed by the
+ * horizon or the terminator (a = b = 0: wholly lit and seen): the mean of
+ * the positive parts of the lit and seen factors across it, the kernel at
+ * its centroid; adds its irradiance to *e and E u to s. */
+void umb_alb_piece_soft(const struct umb_alb_walk *w, const double mo[3], double a, double b,
+			double *e, double s[3]);
+
+/* The map's summed-area tables and trigonometry for the patches
+ * (lib/rt/albedo_patches.c); nonzero: out of memory. */
+int umb_alb_patches_build(struct umb_albedo_map *m);
+
 /* A map cell (its leaf node) as the per-cell walk takes it: classified by
  * its own cap, then one second-order piece, one soft piece or cut; adds
  * its irradiance to *e and E u to s. */

@@ -48,6 +48,7 @@ rt_sources = files(
   'albedo_force.c',
   'albedo_bins.c',
   'albedo_blocks.c',
+  'albedo_patches.c',
   'earth_ir.c',
   'drag_fmf.c',
   'table.c',

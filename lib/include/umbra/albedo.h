@@ -82,7 +82,17 @@ struct umb_albedo_map {
 			       * cos, sin of their bounds (a cell cut in 2 x 2 pieces) */
 	double *cut_col;      /* [4 n_lon] the west and east halves of each column: cos
 			       * and sin of their mid-longitude */
+	/* the patches (umbra/albedo_force.h UMB_ALBEDO_SCHEME_PATCHES): */
+	double *patch_sat;    /* [(n_lat + 1) (n_lon + 1) UMB_ALBEDO_SAT_CH] summed-area
+			       * tables of the cells' W, M1 (3), M2 (6) (m^2): entry (i, j)
+			       * sums rows < i and columns < j */
+	double *patch_lat_cs; /* [2 (2 n_lat + 1)] cos, sin of the latitudes of the
+			       * half-rows -90 + t 90 / n_lat deg */
+	double *patch_lon_cs; /* [2 (4 n_lon + 1)] cos, sin of the longitudes of the
+			       * half-columns -180 + t 180 / n_lon deg */
+	double *patch_hw_cs;  /* [2 (n_lon + 1)] cos, sin of k 180 / n_lon deg */
 };
+#define UMB_ALBEDO_SAT_CH 10
 
 /* Read a grid: a CSV of n_lat rows (latitude bands from the South Pole
  * northwards, each 180/n_lat deg) of n_lon values (longitude bands from -180

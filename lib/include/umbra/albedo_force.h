@@ -63,25 +63,44 @@ struct umb_albedo_force_report {
 	size_t n_lookups;     /* table lookups (clusters, or sources for the full sum), or
 			       * blends of occupied table cells (exact bins) */
 	double cluster_rad;   /* cluster size used (0: full sum or exact bins) */
-	double bound_N;       /* bound on |F - F_full| (N), 0 for the full sum */
-	size_t n_blocks;      /* nodes of several cells taken as one source (blocks) */
+	double bound_N;       /* bound on |F - F_full| (N), 0 for the full sum; for the
+			       * patches an error estimate (certified = 0) */
+	size_t n_blocks;      /* nodes of several cells taken as one source (blocks), or
+			       * rectangles of several cells (patches) */
+	int certified;        /* 1: bound_N is a bound; 0: an estimate (patches) */
 };
 
 /* How a tolerance above 0 is met with bilinear lookups (bicubic: always
- * the direction clusters): the exact bins over the full sum's own sources,
- * or blocks: nodes of the map's quadtree as one source each where a
- * certified bound of what that changes against their cells fits their
- * share of the tolerance (lib/rt/albedo_blocks.c; report n_blocks, and
- * their bounds in bound_N).  AUTO (the default): the exact bins, which
- * were faster at every tolerance measured (docs/physics.md "Albedo
- * force": the bound is far above the error, no block fits below ~1 x the
- * force on the benchmark). */
+ * the direction clusters):
+ *  - BINS (AUTO, the default): the exact bins over the full sum's own
+ *    sources; certified, ~1e-6 of |F|; about 2x faster than the full sum.
+ *  - BLOCKS: nodes of the map's quadtree as one source each where a
+ *    certified bound of what that changes against their cells fits their
+ *    share of the tolerance (lib/rt/albedo_blocks.c; report n_blocks, and
+ *    their bounds in bound_N); the bound is far above the error, no block
+ *    fits below ~1 x the force on the benchmark.
+ *  - PATCHES: rectangles of cells as one source each, as large as an
+ *    error estimate lets them be within the tolerance (lib/rt/albedo_patches.c):
+ *    the cost follows the tolerance, not the map's resolution; bound_N is
+ *    then that estimate (certified = 0), docs/physics.md "Albedo force"
+ *    gives how it compared with the error.
+ */
 enum umb_albedo_scheme {
 	UMB_ALBEDO_SCHEME_AUTO = 0,
 	UMB_ALBEDO_SCHEME_BINS,
 	UMB_ALBEDO_SCHEME_BLOCKS,
+	UMB_ALBEDO_SCHEME_PATCHES,
 };
 void umb_albedo_force_set_scheme(struct umb_albedo_force *w, enum umb_albedo_scheme scheme);
+
+/* The patches' largest sizes (UMB_ALBEDO_SCHEME_PATCHES): seen from the
+ * spacecraft (rad, at most and by default UMB_ALBEDO_PATCH_RAD_MAX), and on
+ * the ground for one crossed by the horizon or the terminator (rad, default
+ * UMB_ALBEDO_PATCH_EDGE_RAD); 0: the default.  Below these, the tolerance
+ * sets the sizes. */
+#define UMB_ALBEDO_PATCH_RAD_MAX 1.0
+#define UMB_ALBEDO_PATCH_EDGE_RAD 0.3
+void umb_albedo_force_set_patches(struct umb_albedo_force *w, double patch_rad, double edge_rad);
 
 /* Workspace for the SRP table srp (kept, not copied; a whole table, not a
  * part), with the force channels Fx Fy Fz and torque channels Tx Ty Tz;
