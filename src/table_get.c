@@ -22,12 +22,9 @@ static int take_azel(int *argc, char **argv, double azel[2], int *found)
 			continue;
 		if (i + 2 >= *argc)
 			return -1;
-		for (int k = 0; k < 2; k++) {
-			char *end;
-			azel[k] = umb_strtod_c(argv[i + 1 + k], &end);
-			if (end == argv[i + 1 + k] || *end || !isfinite(azel[k]))
+		for (int k = 0; k < 2; k++)
+			if (tool_parse_number(argv[i + 1 + k], &azel[k]))
 				return -1;
-		}
 		for (int k = i; k + 3 <= *argc; k++)
 			argv[k] = argv[k + 3];
 		*argc -= 3;
@@ -222,7 +219,7 @@ int table_parse_at(const char *cmd, const struct umb_table *t, const char *path,
 	int have[UMB_TABLE_MAX_X] = { 0 };
 	for (size_t i = 0; at && at[i]; i++) {
 		const char *eq = strchr(at[i], '=');
-		char name[UMB_TABLE_NAME_LEN], *end;
+		char name[UMB_TABLE_NAME_LEN];
 		if (!eq || eq == at[i] || (size_t)(eq - at[i]) >= sizeof name)
 			return tool_fail(cmd, "--at '%s': expected NAME=VALUE (an extra axis of the table)",
 					 at[i]);
@@ -232,8 +229,8 @@ int table_parse_at(const char *cmd, const struct umb_table *t, const char *path,
 		if (k < 0)
 			return tool_fail(cmd, "--at '%s': %s has no extra axis '%s'%s", at[i], path, name,
 					 t->n_x ? "" : " (it has only azimuth and elevation)");
-		double v = umb_strtod_c(eq + 1, &end);
-		if (end == eq + 1 || *end || !isfinite(v))
+		double v;
+		if (tool_parse_number(eq + 1, &v))
 			return tool_fail(cmd, "--at '%s': '%s' is not a number", at[i], eq + 1);
 		if (have[k])
 			return tool_fail(cmd, "--at '%s': the axis '%s' is given twice", at[i], name);
