@@ -8,7 +8,8 @@
  *    summed-area tables, the longitude wrap and the halving;
  *  - over one 700 km orbit of a real mesh's table (HST, the benchmark's
  *    case) at tolerances of 1e-3 .. 0.1 of the mean |F|, and tumbling with
- *    the Kepler table (sources over the whole table, its poles and seam):
+ *    the Kepler table (sources over the whole table, its poles and seam),
+ *    and HST at 400 and 2,000 km:
  *    |F - F_full| is within the tolerance at every lit point, and within
  *    the reported estimate (which is calibrated, not certified: this is
  *    the check of that calibration), with fewer sources than cells;
@@ -135,16 +136,16 @@ struct orbit {
 	double worst, worst_est, ratio, fmean;
 };
 
-/* One 700 km orbit (51.6 deg, the Sun 30 deg off the orbit plane) on the
- * 1 x 1.25 degree grid, body z to nadir and x along the track, or
- * tumbling; tol_rel of the full sum's mean |F| over the orbit. */
-static void orbit_run(const char *table, double tol_rel, int npt, int tumble, int emit,
+/* One circular orbit at alt_m (51.6 deg, the Sun 30 deg off the orbit
+ * plane) on the 1 x 1.25 degree grid, body z to nadir and x along the
+ * track, or tumbling; tol_rel of the full sum's mean |F| over the orbit. */
+static void orbit_run(const char *table, double alt_m, double tol_rel, int npt, int tumble, int emit,
 		      struct orbit *o)
 {
 	struct umb_err err = { 0 };
 	struct umb_table *t = open_table(table);
 	struct umb_albedo_map *m = field_map(180, 288);
-	const double R = UMB_ALBEDO_R_EARTH_M, r = R + 700e3, inc = 51.6 * M_PI / 180;
+	const double R = UMB_ALBEDO_R_EARTH_M, r = R + alt_m, inc = 51.6 * M_PI / 180;
 	double sun[3] = { cos(0.5), sin(0.5) * 0.5, 0.8 };
 	umb_v3_normalize(sun, sun);
 	struct umb_albedo_opts per_cell = { .per_cell = 1, .emit = emit }, fast = { .emit = emit };
@@ -244,7 +245,7 @@ static void test_orbit_hst(void)
 	static const double tols[4] = { 1e-3, 1e-2, 3e-2, 1e-1 };
 	for (int q = 0; q < 4; q++) {
 		struct orbit o;
-		orbit_run("tables/hst-srp-10deg.utab", tols[q], 96, 0, 0, &o);
+		orbit_run("tables/hst-srp-10deg.utab", 700e3, tols[q], 96, 0, 0, &o);
 		check_orbit("HST, 700 km orbit", &o, tols[q]);
 		if (q == 1)
 			g_test_message("VALIDATION|albedo force|patches (estimate) vs full cell sum, HST SRP table, bilinear, 1x1.25 deg grid, 700 km orbit, tolerance 1e-2 x the mean force|%zu|%.2g|%.2g N (the tolerance, met at every point)|N",
@@ -256,9 +257,24 @@ static void test_orbit_tumbling(void)
 {
 	for (int emit = 0; emit < 2; emit++) {
 		struct orbit o;
-		orbit_run("tables/kepler-srp-10deg.utab", 1e-2, 40, 1, emit, &o);
+		orbit_run("tables/kepler-srp-10deg.utab", 700e3, 1e-2, 40, 1, emit, &o);
 		check_orbit(emit ? "Kepler tumbling, emission" : "Kepler tumbling, reflection", &o, 1e-2);
 	}
+}
+
+/* The calibration at other heights: 400 and 2,000 km (the kernel's sweep
+ * was at 700 km), HST, tolerances 1e-2 and 0.1. */
+static void test_orbit_heights(void)
+{
+	static const double alt_m[2] = { 400e3, 2000e3 }, tols[2] = { 1e-2, 1e-1 };
+	for (int a = 0; a < 2; a++)
+		for (int q = 0; q < 2; q++) {
+			struct orbit o;
+			char what[64];
+			orbit_run("tables/hst-srp-10deg.utab", alt_m[a], tols[q], 48, 0, 0, &o);
+			g_snprintf(what, sizeof what, "HST, %.0f km orbit", alt_m[a] / 1e3);
+			check_orbit(what, &o, tols[q]);
+		}
 }
 
 /* No state between calls: a point evaluated after another gives the same
@@ -299,6 +315,7 @@ int main(int argc, char **argv)
 	g_test_add_func("/albedo/patches/single-cells", test_single_cells);
 	g_test_add_func("/albedo/patches/orbit-hst", test_orbit_hst);
 	g_test_add_func("/albedo/patches/orbit-tumbling", test_orbit_tumbling);
+	g_test_add_func("/albedo/patches/orbit-heights", test_orbit_heights);
 	g_test_add_func("/albedo/patches/deterministic", test_deterministic);
 	return g_test_run();
 }

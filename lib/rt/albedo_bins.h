@@ -85,12 +85,13 @@ void umb_alb_blocks_bins(const struct umb_albedo_map *m, const double r_e[3], co
  * error of a sweep), and on a soft edge patch's irradiance range (between
  * 0 and an upper bound, so its soft value may be off by the larger of
  * itself and what the bound leaves above it): calibrated on the benchmark's
- * orbit (HST table, and the Kepler table tumbling, reflection and
- * emission), where the error stayed below 0.52 of the estimate at every
- * point for tolerances of 1e-3 .. 0.1 of the mean force (docs/physics.md
- * "Albedo force"; tests/test-albedo-patches.c checks that it holds). */
+ * orbit (HST table at 400, 700 and 2,000 km, and the Kepler table
+ * tumbling, reflection and emission), where the error stayed below 0.62
+ * of the estimate at every point for tolerances of 1e-3 .. 0.1 of the mean
+ * force (docs/physics.md "Albedo force"; tests/test-albedo-patches.c
+ * checks that it holds). */
 #define UMB_ALB_PATCH_CAL 0.06
-#define UMB_ALB_PATCH_SOFT 0.25
+#define UMB_ALB_PATCH_SOFT 0.1
 /* A patch waiting in the heap: its rectangle of cells (j0 < n_lon, j1 - j0
  * <= n_lon), irradiance, E u, spread (W/m^2), estimate (W/m^2 m^2) and the
  * side to halve. */
