@@ -80,17 +80,23 @@ void umb_alb_blocks_bins(const struct umb_albedo_map *m, const double r_e[3], co
  * several cells taken as one source. */
 #define UMB_ALB_PATCH_LEVELS 4
 #define UMB_ALB_PATCH_CUBE_N 16
-/* The estimate's scales, on its spread and kernel terms, which are upper
- * estimates (the largest curvature near the direction, the largest kernel
- * error of a sweep), and on a soft edge patch's irradiance range (between
- * 0 and an upper bound, so its soft value may be off by the larger of
- * itself and what the bound leaves above it): calibrated on the benchmark's
- * orbit (HST table at 400, 700 and 2,000 km, and the Kepler table
- * tumbling, reflection and emission), where the error stayed below 0.62
- * of the estimate at every point for tolerances of 1e-3 .. 0.1 of the mean
- * force (docs/physics.md "Albedo force"; tests/test-albedo-patches.c
- * checks that it holds). */
+/* The estimate's scales: on its spread term (the largest curvature near
+ * the direction, an upper estimate of the table's second derivative); on
+ * its kernel term (the largest error of a sweep: a quarter of it, since
+ * near nadir the cells the full sum cuts make the error one-signed); on a
+ * soft edge patch's irradiance range (between 0 and an upper bound, so
+ * its soft value may be off by the larger of itself and what the bound
+ * leaves above it).  Calibrated on the benchmark's orbit (HST table at 400,
+ * 700 and 2,000 km, and the Kepler table tumbling, reflection and
+ * emission): the error stayed below 0.44 of the estimate at every point
+ * for tolerances of 1e-3 .. 0.1 of the mean force (docs/physics.md "Albedo
+ * force"; tests/test-albedo-patches.c checks that it holds).  With the
+ * kernel's at 0.06, as the spread's, it held as well, but not when the
+ * patches were first cut smaller (an a-priori split by share of the
+ * tolerance): at 1e-3, 44 of 63 points, error/estimate 5.1; at 0.25, 62 of
+ * 63 (1.4). */
 #define UMB_ALB_PATCH_CAL 0.06
+#define UMB_ALB_PATCH_CAL_KERN 0.25
 #define UMB_ALB_PATCH_SOFT 0.1
 /* A patch waiting in the heap: its rectangle of cells (j0 < n_lon, j1 - j0
  * <= n_lon), irradiance, E u, spread (W/m^2), estimate (W/m^2 m^2) and the

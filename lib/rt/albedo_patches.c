@@ -31,8 +31,9 @@
  *     go where the error is.
  *  3. The patches are binned on the table's cells (albedo_bins.c).
  * The sum of the estimates is reported.  It is an estimate, not a
- * certified bound (a bilinear table's curvature is not bounded; its scale
- * UMB_ALB_PATCH_CAL is calibrated, docs/physics.md gives how it held).
+ * certified bound (a bilinear table's curvature is not bounded; its scales
+ * UMB_ALB_PATCH_CAL, _CAL_KERN, _SOFT are calibrated, docs/physics.md gives
+ * how it held).
  * Nothing is allocated: the heap is the caller's.
  */
 #include "umbra/albedo.h"
@@ -286,14 +287,14 @@ static int classify_rect(const struct pwalk *pw, const struct rect *q, double *r
 	if (!(kern > spread))
 		*split_lat = an2 >= ae2;
 	if (!edge) {
-		*rate = UMB_ALB_PATCH_CAL * (spread + kern);
+		*rate = UMB_ALB_PATCH_CAL * spread + UMB_ALB_PATCH_CAL_KERN * kern;
 		return R_PATCH;
 	}
 	/* an edge: its direction within a quarter of its size; its irradiance
 	 * anywhere between 0 and the upper bound k W max(n.s) max(cos t_sat) /
 	 * d_min^2 (its soft value may be 0 with some light in a corner):
 	 * *e_up_rate times W */
-	*rate = UMB_ALB_PATCH_CAL * (0.25 * f * sqrt(a2) + kern);
+	*rate = UMB_ALB_PATCH_CAL * 0.25 * f * sqrt(a2) + UMB_ALB_PATCH_CAL_KERN * kern;
 	*e_up_rate = w->k * (w->emit ? 1.0 : sn) * w->r * (zn - w->cos_h) * idl2 * sqrt(idl2);
 	*f_loc = f;
 	return R_SOFT;
