@@ -13,8 +13,8 @@
  * the tolerance) at 1e-3 .. 0.1 of the mean |F|, against the full sum and
  * against the converged integral; the irradiance alone.  Issue 12's
  * targets: under 20 us per evaluation and at least 10x faster than the
- * full sum.  Times are thread CPU time, best of 5 passes
- * over the orbit.  Instruction counts: valgrind --tool=callgrind
+ * full sum.  Times are thread CPU time, best of 15 passes over the orbit
+ * (blocks and the irradiance alone: 5).  Instruction counts: valgrind --tool=callgrind
  * bench-albedo --count full (or bins, or blocks: at 3 x the mean |F|, or
  * patches: at 1e-2),
  * less --count none (the setup), over the 96 points. */
@@ -38,6 +38,9 @@ static double now_s(void)
 }
 
 #define NPT 96
+/* passes over the orbit of the full sums, the exact bins and the patches
+ * (the best is kept: this shared host's speed varies by 1.5x) */
+#define PASSES 15
 
 int main(int argc, char **argv)
 {
@@ -116,7 +119,7 @@ int main(int argc, char **argv)
 		double F[NPT][3], worst = 0.0, worst_b = 0.0, fm = 0.0;
 		size_t lk_full = 0, lk_fast = 0;
 		umb_albedo_force_new(t, 0.0, &full, &err);
-		for (int pass = 0; pass < 5; pass++) {
+		for (int pass = 0; pass < PASSES; pass++) {
 			double t0 = now_s();
 			for (int k = 0; k < NPT; k++) {
 				struct umb_albedo_force_report rep;
@@ -131,7 +134,7 @@ int main(int argc, char **argv)
 		if (h == 0)
 			fmean = fm;
 		umb_albedo_force_new(t, 1e-3 * fmean, &fast, &err);
-		for (int pass = 0; pass < 5; pass++) {
+		for (int pass = 0; pass < PASSES; pass++) {
 			double t0 = now_s();
 			for (int k = 0; k < NPT; k++) {
 				double f[3], d[3];
@@ -148,10 +151,10 @@ int main(int argc, char **argv)
 		printf("albedo force, 1 x 1.25 deg grid, HST SRP table, %s, 700 km orbit (%d points):\n",
 		       how_name[h], NPT);
 		printf("  full cell sum: %.1f us per evaluation, %.0f table lookups\n", best_full[h] * 1e6,
-		       (double)lk_full / (5 * NPT));
+		       (double)lk_full / (PASSES * NPT));
 		printf("  %s %.1f us per evaluation, %.0f %s (%.1fx faster)\n",
 		       h ? "clusters:     " : "exact bins:   ", best_fast[h] * 1e6,
-		       (double)lk_fast / (5 * NPT), h ? "table lookups" : "occupied table cells",
+		       (double)lk_fast / (PASSES * NPT), h ? "table lookups" : "occupied table cells",
 		       best_full[h] / best_fast[h]);
 		printf("  mean |F| %.4g N; worst |F - F_full| %.3g N (%.2g of mean |F|), worst bound %.3g N "
 		       "(tolerance %.3g N)\n", fm, worst, worst / fm, worst_b, 1e-3 * fmean);
@@ -246,7 +249,7 @@ int main(int argc, char **argv)
 			umb_albedo_force_new(t, tol, &pt, &err);
 			umb_albedo_force_set_scheme(pt, UMB_ALBEDO_SCHEME_PATCHES);
 			best_pat[q] = 1e30;
-			for (int pass = 0; pass < 5; pass++) {
+			for (int pass = 0; pass < PASSES; pass++) {
 				double t0 = now_s();
 				for (int k = 0; k < NPT; k++) {
 					double f[3], d[3];
