@@ -9,7 +9,7 @@
  *  - over one 700 km orbit of a real mesh's table (HST, the benchmark's
  *    case) at tolerances of 1e-3 .. 0.1 of the mean |F|, and tumbling with
  *    the Kepler table (sources over the whole table, its poles and seam),
- *    and HST at 400 and 2,000 km:
+ *    and HST at 300, 400, 2,000 km and GEO:
  *    |F - F_full| is within the tolerance at every lit point, and within
  *    the reported estimate (which is calibrated, not certified: this is
  *    the check of that calibration), with fewer sources than cells;
@@ -262,12 +262,12 @@ static void test_orbit_tumbling(void)
 	}
 }
 
-/* The calibration at other heights: 400 and 2,000 km (the kernel's sweep
- * was at 700 km), HST, tolerances 1e-2 and 0.1. */
+/* The calibration at other heights: 300, 400, 2,000 km and GEO (the
+ * kernel's sweep was at 700 km), HST, tolerances 1e-2 and 0.1. */
 static void test_orbit_heights(void)
 {
-	static const double alt_m[2] = { 400e3, 2000e3 }, tols[2] = { 1e-2, 1e-1 };
-	for (int a = 0; a < 2; a++)
+	static const double alt_m[4] = { 300e3, 400e3, 2000e3, 35786e3 }, tols[2] = { 1e-2, 1e-1 };
+	for (int a = 0; a < 4; a++)
 		for (int q = 0; q < 2; q++) {
 			struct orbit o;
 			char what[64];

@@ -86,10 +86,11 @@ void umb_alb_blocks_bins(const struct umb_albedo_map *m, const double r_e[3], co
  * near nadir the cells the full sum cuts make the error one-signed); on a
  * soft edge patch's irradiance range (between 0 and an upper bound, so
  * its soft value may be off by the larger of itself and what the bound
- * leaves above it).  Calibrated on the benchmark's orbit (HST table at 400,
- * 700 and 2,000 km, and the Kepler table tumbling, reflection and
- * emission): the error stayed below 0.44 of the estimate at every point
- * for tolerances of 1e-3 .. 0.1 of the mean force (docs/physics.md "Albedo
+ * leaves above it).  Calibrated on the benchmark's orbit (HST table at 700
+ * km, and the Kepler table tumbling, reflection and emission; checked at
+ * 300, 400, 2,000 km and GEO): the error stayed below 0.74 of the estimate
+ * at every point (0.44 below GEO) for tolerances of 1e-3 .. 0.1 of the
+ * mean force (docs/physics.md "Albedo
  * force"; tests/test-albedo-patches.c checks that it holds).  With the
  * kernel's at 0.06, as the spread's, it held as well, but not when the
  * patches were first cut smaller (an a-priori split by share of the
