@@ -515,8 +515,10 @@ static enum umb_status build_spacecraft(const struct scenario *sc, const char *n
 		}
 		char *scheme = scenario_string(sc, "spacecraft", name, "albedo_scheme");
 		if (scheme && !strcmp(scheme, "patches"))
-			umb_albedo_force_set_scheme(run->albedo_force[i], UMB_ALBEDO_SCHEME_PATCHES);
+			st = umb_albedo_force_set_scheme(run->albedo_force[i], UMB_ALBEDO_SCHEME_PATCHES);
 		g_free(scheme);
+		if (st)
+			return umb_err_set(err, st, "%s: [%s] albedo_scheme: out of memory", sc->path, grp);
 		cfg.albedo_force = run->albedo_force[i];
 	}
 	cfg.gyro.noise_rad_s = scenario_double(sc, "sensors", name, "gyro_noise_rad_s");

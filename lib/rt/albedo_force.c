@@ -50,22 +50,18 @@ struct umb_albedo_force {
 	float *cube_patch_h[UMB_ALB_PATCH_LEVELS], *cube_patch_f[UMB_ALB_PATCH_LEVELS];
 	double patch_rad, edge_rad;
 	struct umb_alb_patch *patch_heap; /* [UMB_ALBEDO_PATCH_HEAP] */
+	double diag_rad;      /* the table's largest cell diagonal */
 };
 
-void umb_albedo_force_set_scheme(struct umb_albedo_force *w, enum umb_albedo_scheme scheme)
-{
-	w->scheme = scheme;
-}
-
-/* the blocks serve (bilinear, exact bins allowed): only when chosen; AUTO
- * takes the exact bins, faster than the blocks at every tolerance measured
- * (docs/physics.md "Albedo force") */
 void umb_albedo_force_set_patches(struct umb_albedo_force *w, double patch_rad, double edge_rad)
 {
 	w->patch_rad = patch_rad > 0.0 ? fmin(patch_rad, UMB_ALBEDO_PATCH_RAD_MAX) : UMB_ALBEDO_PATCH_RAD_MAX;
 	w->edge_rad = edge_rad > 0.0 ? edge_rad : UMB_ALBEDO_PATCH_EDGE_RAD;
 }
 
+/* the blocks serve (bilinear, exact bins allowed): only when chosen; AUTO
+ * takes the exact bins, faster than the blocks at every tolerance measured
+ * (docs/physics.md "Albedo force") */
 static int use_blocks(const struct umb_albedo_force *w)
 {
 	return w->scheme == UMB_ALBEDO_SCHEME_BLOCKS;
@@ -209,13 +205,6 @@ static int local_bounds(struct umb_albedo_force *w)
 	w->node_f = malloc(nn * sizeof *w->node_f);
 	w->cube_walk_h = malloc(CUBE_TEXELS * sizeof *w->cube_walk_h);
 	w->cube_walk_f = malloc(CUBE_TEXELS * sizeof *w->cube_walk_f);
-	const size_t n_pt = 6 * UMB_ALB_PATCH_CUBE_N * UMB_ALB_PATCH_CUBE_N;
-	for (int l = 0; l < UMB_ALB_PATCH_LEVELS; l++) {
-		w->cube_patch_h[l] = malloc(n_pt * sizeof *w->cube_patch_h[l]);
-		w->cube_patch_f[l] = malloc(n_pt * sizeof *w->cube_patch_f[l]);
-		if (!w->cube_patch_h[l] || !w->cube_patch_f[l])
-			return 1;
-	}
 	for (int l = 0; l <= UMB_ALBEDO_FORCE_REFINE; l++)
 		if (!(w->cube_cl_h[l] = malloc(CUBE_TEXELS * sizeof *w->cube_cl_h[l])))
 			return 1;
@@ -240,14 +229,48 @@ static int local_bounds(struct umb_albedo_force *w)
 	for (size_t i = 0; i + 1 < ne; i++)
 		d_el = fmax(d_el, t->el[i + 1] - t->el[i]);
 	double diag = hypot(d_az, d_el);
+	w->diag_rad = diag;
 	cube_build(w, diag + UMB_ALBEDO_BLOCK_RAD, w->cube_walk_h, w->cube_walk_f);
-	for (int l = 0; l < UMB_ALB_PATCH_LEVELS; l++)
-		cube_build_n(w, UMB_ALB_PATCH_CUBE_N, diag + 0.5 * UMB_ALBEDO_PATCH_RAD_MAX / (double)(1 << l),
-			     w->cube_patch_h[l], w->cube_patch_f[l]);
 	for (int l = 0; l <= UMB_ALBEDO_FORCE_REFINE; l++)
 		cube_build(w, diag + M_SQRT2 * UMB_ALBEDO_FORCE_CLUSTER_RAD / (double)(1 << l),
 			   w->cube_cl_h[l], NULL);
 	return 0;
+}
+
+/* The patches' heap and cube maps (UMB_ALB_PATCH_LEVELS levels, for
+ * patches up to UMB_ALBEDO_PATCH_RAD_MAX / 2^l: margin half that and a
+ * table cell's diagonal), made when the scheme is chosen: ~12 ms and 1.3 MB
+ * that the other schemes do not pay.  Nonzero: out of memory. */
+static int patch_tables(struct umb_albedo_force *w)
+{
+	const size_t n_pt = 6 * UMB_ALB_PATCH_CUBE_N * UMB_ALB_PATCH_CUBE_N;
+	if (w->patch_heap)
+		return 0;
+	for (int l = 0; l < UMB_ALB_PATCH_LEVELS; l++) {
+		free(w->cube_patch_h[l]);
+		free(w->cube_patch_f[l]);
+		w->cube_patch_h[l] = malloc(n_pt * sizeof *w->cube_patch_h[l]);
+		w->cube_patch_f[l] = malloc(n_pt * sizeof *w->cube_patch_f[l]);
+		if (!w->cube_patch_h[l] || !w->cube_patch_f[l])
+			return 1;
+	}
+	struct umb_alb_patch *heap = malloc(UMB_ALBEDO_PATCH_HEAP * sizeof *heap);
+	if (!heap)
+		return 1;
+	for (int l = 0; l < UMB_ALB_PATCH_LEVELS; l++)
+		cube_build_n(w, UMB_ALB_PATCH_CUBE_N,
+			     w->diag_rad + 0.5 * UMB_ALBEDO_PATCH_RAD_MAX / (double)(1 << l), w->cube_patch_h[l],
+			     w->cube_patch_f[l]);
+	w->patch_heap = heap;
+	return 0;
+}
+
+enum umb_status umb_albedo_force_set_scheme(struct umb_albedo_force *w, enum umb_albedo_scheme scheme)
+{
+	if (scheme == UMB_ALBEDO_SCHEME_PATCHES && patch_tables(w))
+		return UMB_ERR_NOMEM;
+	w->scheme = scheme;
+	return UMB_OK;
 }
 
 static size_t clusters_for(double rad)
@@ -292,7 +315,6 @@ enum umb_status umb_albedo_force_new(const struct umb_table *srp, double tol_N,
 	double rmin = UMB_ALBEDO_FORCE_CLUSTER_RAD / (double)(1 << UMB_ALBEDO_FORCE_REFINE);
 	w->n_cl_cap = clusters_for(rmin);
 	w->src = malloc(MAX_SOURCES * sizeof *w->src);
-	w->patch_heap = malloc(UMB_ALBEDO_PATCH_HEAP * sizeof *w->patch_heap);
 	w->ce = calloc(w->n_cl_cap, sizeof *w->ce);
 	w->cs = calloc(w->n_cl_cap, sizeof *w->cs);
 	w->used = malloc(w->n_cl_cap * sizeof *w->used);
@@ -314,7 +336,7 @@ enum umb_status umb_albedo_force_new(const struct umb_table *srp, double tol_N,
 	for (int l = 0; l <= UMB_ALBEDO_FORCE_REFINE; l++)
 		if (!w->ring0[l] || !w->ring_n[l])
 			w->used = (free(w->used), NULL);
-	if (!w->src || !w->ce || !w->cs || !w->used || !w->patch_heap) {
+	if (!w->src || !w->ce || !w->cs || !w->used) {
 		umb_albedo_force_free(w);
 		return umb_err_set(err, UMB_ERR_NOMEM, "albedo force: out of memory");
 	}

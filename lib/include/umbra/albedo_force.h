@@ -91,7 +91,9 @@ enum umb_albedo_scheme {
 	UMB_ALBEDO_SCHEME_BLOCKS,
 	UMB_ALBEDO_SCHEME_PATCHES,
 };
-void umb_albedo_force_set_scheme(struct umb_albedo_force *w, enum umb_albedo_scheme scheme);
+/* UMB_ERR_NOMEM (the scheme unchanged): the patches' tables (~1.3 MB, made
+ * here, so that the other schemes do not pay for them). */
+enum umb_status umb_albedo_force_set_scheme(struct umb_albedo_force *w, enum umb_albedo_scheme scheme);
 
 /* The patches' largest sizes (UMB_ALBEDO_SCHEME_PATCHES): seen from the
  * spacecraft (rad, at most and by default UMB_ALBEDO_PATCH_RAD_MAX), and on
